@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(blockflow VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(BLOCKFLOW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(BLOCKFLOW_BUILD_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(BLOCKFLOW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)
+find_package(tinyxml2 REQUIRED)
+find_package(muparser REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(blocks)
+add_subdirectory(runner)
+
+if(BLOCKFLOW_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,12 @@
+# The built-in block library: one header/source pair per family.
+add_library(blockflow_blocks
+  continuous.cpp
+  discrete.cpp
+  library.cpp
+  arithmetic.cpp
+  sources.cpp
+)
+add_library(blockflow::blocks ALIAS blockflow_blocks)
+target_include_directories(blockflow_blocks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(blockflow_blocks PUBLIC blockflow::core)
+set_target_properties(blockflow_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)

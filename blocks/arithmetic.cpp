@@ -1,0 +1,230 @@
+#include "arithmetic.h"
+
+#include <algorithm>
+
+#include "blockflow/error.h"
+
+namespace blockflow::blocks {
+namespace {
+
+double at(const Eigen::Map<const Eigen::VectorXd>& u, int i) {
+  return u.size() == 1 ? u[0] : u[i];
+}
+
+std::string width_text(int w) {
+  return std::to_string(w);
+}
+
+}  // namespace
+
+// --- Gain ------------------------------------------------------------------------------
+
+Gain::Gain(Eigen::MatrixXd gain, bool matrix) : gain_(std::move(gain)), matrix_(matrix) {
+  declare_input("u");
+  declare_output("y", matrix_ ? static_cast<int>(gain_.rows()) : kInheritedWidth);
+  declare_sample_time(SampleTime::inherited());
+}
+
+void Gain::infer_output_widths(std::span<const int> in, std::span<int> out) const {
+  if (matrix_) return;  // declared: the rows of K
+  out[0] = gain_.size() > 1 ? static_cast<int>(gain_.size()) : in[0];
+}
+
+void Gain::configure(Configuration& config) {
+  const int u = config.input_width(0);
+  if (matrix_ && u != gain_.cols()) {
+    throw BlockError("input 'u' has width " + width_text(u) + ", but the gain matrix has " +
+                     width_text(static_cast<int>(gain_.cols())) + " columns");
+  }
+  if (!matrix_ && gain_.size() > 1 && u != 1 && u != gain_.size()) {
+    throw BlockError("input 'u' has width " + width_text(u) + ", but the gain has " +
+                     width_text(static_cast<int>(gain_.size())) + " elements");
+  }
+}
+
+void Gain::output(Context& c) const {
+  const auto u = c.input(0);
+  auto y = c.output(0);
+  if (matrix_) {
+    y.noalias() = gain_ * u;
+  } else if (gain_.size() == 1) {
+    y = gain_(0, 0) * u;
+  } else {
+    for (int i = 0; i < y.size(); ++i) y[i] = gain_(i, 0) * at(u, i);
+  }
+}
+
+// --- Sum -------------------------------------------------------------------------------
+
+Sum::Sum(const std::string& signs) {
+  for (char s : signs) {
+    if (s == ' ' || s == '|') continue;
+    if (s != '+' && s != '-') {
+      throw BlockError("signs must be a string of '+' and '-', like \"+-\" (got \"" + signs +
+                       "\")");
+    }
+    signs_.push_back(s == '+' ? 1.0 : -1.0);
+  }
+  if (signs_.empty()) throw BlockError("signs is empty; write one '+' or '-' per input");
+  for (std::size_t i = 0; i < signs_.size(); ++i) declare_input(std::to_string(i + 1));
+  declare_output("y");
+  declare_sample_time(SampleTime::inherited());
+}
+
+void Sum::infer_output_widths(std::span<const int> in, std::span<int> out) const {
+  if (signs_.size() == 1) {
+    out[0] = 1;
+    return;
+  }
+  Block::infer_output_widths(in, out);
+}
+
+void Sum::configure(Configuration& config) {
+  if (signs_.size() > 1) Block::configure(config);
+}
+
+void Sum::output(Context& c) const {
+  auto y = c.output(0);
+  if (signs_.size() == 1) {
+    y[0] = signs_[0] * c.input(0).sum();
+    return;
+  }
+  if (y.size() == 1) {  // the common scalar case, without the loop over elements
+    double v = 0;
+    for (std::size_t p = 0; p < signs_.size(); ++p)
+      v += signs_[p] * c.input_value(static_cast<int>(p));
+    y[0] = v;
+    return;
+  }
+  y.setZero();
+  for (std::size_t p = 0; p < signs_.size(); ++p) {
+    const auto u = c.input(static_cast<int>(p));
+    if (u.size() == 1) {
+      y.array() += signs_[p] * u[0];
+    } else {
+      y += signs_[p] * u;
+    }
+  }
+}
+
+// --- Product ---------------------------------------------------------------------------
+
+Product::Product(const std::string& ops) {
+  for (char o : ops) {
+    if (o == ' ') continue;
+    if (o != '*' && o != '/') {
+      throw BlockError("ops must be a string of '*' and '/', like \"**/\" (got \"" + ops + "\")");
+    }
+    divide_.push_back(o == '/');
+  }
+  if (divide_.empty()) throw BlockError("ops is empty; write one '*' or '/' per input");
+  for (std::size_t i = 0; i < divide_.size(); ++i) declare_input(std::to_string(i + 1));
+  declare_output("y");
+  declare_sample_time(SampleTime::inherited());
+}
+
+void Product::infer_output_widths(std::span<const int> in, std::span<int> out) const {
+  if (divide_.size() == 1) {
+    out[0] = 1;
+    return;
+  }
+  Block::infer_output_widths(in, out);
+}
+
+void Product::configure(Configuration& config) {
+  if (divide_.size() > 1) Block::configure(config);
+}
+
+void Product::output(Context& c) const {
+  auto y = c.output(0);
+  if (divide_.size() == 1) {
+    const double p = c.input(0).prod();
+    y[0] = divide_[0] ? 1.0 / p : p;
+    return;
+  }
+  y.setOnes();
+  for (std::size_t p = 0; p < divide_.size(); ++p) {
+    const auto u = c.input(static_cast<int>(p));
+    for (int i = 0; i < y.size(); ++i) {
+      if (divide_[p]) {
+        y[i] /= at(u, i);
+      } else {
+        y[i] *= at(u, i);
+      }
+    }
+  }
+}
+
+// --- Saturation ------------------------------------------------------------------------
+
+Saturation::Saturation(Eigen::VectorXd lower, Eigen::VectorXd upper)
+    : lower_(std::move(lower)), upper_(std::move(upper)) {
+  const Eigen::Index n = std::max(lower_.size(), upper_.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lo = lower_[lower_.size() == 1 ? 0 : i];
+    const double hi = upper_[upper_.size() == 1 ? 0 : i];
+    if ((lower_.size() != 1 && lower_.size() != n) || (upper_.size() != 1 && upper_.size() != n)) {
+      throw BlockError("lower and upper have different lengths");
+    }
+    if (lo > hi) throw BlockError("lower is above upper");
+  }
+  declare_input("u");
+  declare_output("y");
+  declare_sample_time(SampleTime::inherited());
+}
+
+void Saturation::configure(Configuration& config) {
+  const int u = config.input_width(0);
+  for (const Eigen::VectorXd* limit : {&lower_, &upper_}) {
+    if (limit->size() != 1 && limit->size() != u) {
+      throw BlockError("input 'u' has width " + width_text(u) + ", but the limits have " +
+                       width_text(static_cast<int>(limit->size())) + " elements");
+    }
+  }
+}
+
+void Saturation::output(Context& c) const {
+  const auto u = c.input(0);
+  auto y = c.output(0);
+  for (int i = 0; i < y.size(); ++i) {
+    const double lo = lower_[lower_.size() == 1 ? 0 : i];
+    const double hi = upper_[upper_.size() == 1 ? 0 : i];
+    y[i] = std::clamp(u[i], lo, hi);
+  }
+}
+
+void register_arithmetic_blocks(BlockRegistry& registry) {
+  using K = ParameterKind;
+  registry.add(
+      {"Gain",
+       "y = k .* u, or y = K * u when the gain is written with rows",
+       {{"gain", K::kMatrix, "1", "scalar, vector (element-wise) or matrix with ';' between rows"}},
+       {{"u", "any width"}},
+       {{"y", "k .* u, or K * u"}},
+       [](const ParameterValues& p) {
+         return std::make_unique<Gain>(p.matrix("gain"), p.has_rows("gain"));
+       }});
+  registry.add({"Sum",
+                "adds and subtracts its inputs",
+                {{"signs", K::kText, "++", "one '+' or '-' per input, e.g. \"+-\""}},
+                {{"1, 2, ...", "one per sign; equal widths, or scalars"}},
+                {{"y", "the signed sum (one sign: the sum of the input's elements)"}},
+                [](const ParameterValues& p) { return std::make_unique<Sum>(p.text("signs")); }});
+  registry.add({"Product",
+                "multiplies and divides its inputs element-wise",
+                {{"ops", K::kText, "**", "one '*' or '/' per input, e.g. \"**/\""}},
+                {{"1, 2, ...", "one per op; equal widths, or scalars"}},
+                {{"y", "the product (one op: the product of the input's elements)"}},
+                [](const ParameterValues& p) { return std::make_unique<Product>(p.text("ops")); }});
+  registry.add(
+      {"Saturation",
+       "limits its input to [lower, upper]",
+       {{"lower", K::kVector, "-1", "lower limit"}, {"upper", K::kVector, "1", "upper limit"}},
+       {{"u", "any width"}},
+       {{"y", "the limited input"}},
+       [](const ParameterValues& p) {
+         return std::make_unique<Saturation>(p.vector("lower"), p.vector("upper"));
+       }});
+}
+
+}  // namespace blockflow::blocks

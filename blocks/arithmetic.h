@@ -1,0 +1,65 @@
+// Memoryless arithmetic; all inherit their sample time from their inputs.
+//   Gain        y = k .* u (scalar or vector k), or y = K * u (K written with rows: "1, 2; 3, 4")
+//   Sum         y = s1*u1 + s2*u2 + ...  signs="+-+"; one sign: y = +/- sum of u's elements
+//   Product     y = u1 * u2 / u3 ...     ops="**/";  one op: the product of u's elements
+//   Saturation  y = min(max(u, lower), upper)
+// Element-wise on vectors; a scalar input expands against vector ones.
+#pragma once
+
+#include <string>
+
+#include "blockflow/registry.h"
+
+namespace blockflow::blocks {
+
+class Gain final : public Block {
+ public:
+  // <block type="Gain" name="k" gain="1/tau"/>
+  Gain(Eigen::MatrixXd gain, bool matrix);
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+
+ private:
+  Eigen::MatrixXd gain_;
+  bool matrix_;
+};
+
+class Sum final : public Block {
+ public:
+  // <block type="Sum" name="e" signs="+-"/>
+  explicit Sum(const std::string& signs);
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+
+ private:
+  std::vector<double> signs_;
+};
+
+class Product final : public Block {
+ public:
+  // <block type="Product" name="p" ops="**/"/>
+  explicit Product(const std::string& ops);
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+
+ private:
+  std::vector<bool> divide_;
+};
+
+class Saturation final : public Block {
+ public:
+  // <block type="Saturation" name="limit" lower="-1" upper="1"/>
+  Saturation(Eigen::VectorXd lower, Eigen::VectorXd upper);
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+
+ private:
+  Eigen::VectorXd lower_, upper_;
+};
+
+void register_arithmetic_blocks(BlockRegistry& registry);
+
+}  // namespace blockflow::blocks

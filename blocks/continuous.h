@@ -1,0 +1,25 @@
+// Continuous blocks: states integrated by the solver between major steps.
+//   Integrator  dx/dt = u, y = x, x(0) = initial   (no direct feedthrough)
+#pragma once
+
+#include "blockflow/registry.h"
+
+namespace blockflow::blocks {
+
+class Integrator final : public Block {
+ public:
+  // <block type="Integrator" name="x" initial="0"/>
+  explicit Integrator(Eigen::VectorXd initial);
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void configure(Configuration& config) override;
+  void initialize(Context& c) const override;
+  void output(Context& c) const override { c.output(0) = c.continuous_state(); }
+  void derivatives(Context& c) const override { c.derivatives() = c.input(0); }
+
+ private:
+  Eigen::VectorXd initial_;
+};
+
+void register_continuous_blocks(BlockRegistry& registry);
+
+}  // namespace blockflow::blocks

@@ -1,0 +1,33 @@
+// Discrete blocks: run at the hits of their sample time ("PERIOD" or "PERIOD, OFFSET").
+//   UnitDelay      y(k) = x(k); x(k+1) = u(k); x(0) = initial   (no direct feedthrough)
+//   ZeroOrderHold  y(k) = u(k), held until the next hit
+#pragma once
+
+#include "blockflow/registry.h"
+
+namespace blockflow::blocks {
+
+class UnitDelay final : public Block {
+ public:
+  // <block type="UnitDelay" name="z" sample_time="1e-3" initial="0"/>
+  UnitDelay(SampleTime sample_time, Eigen::VectorXd initial);
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void configure(Configuration& config) override;
+  void initialize(Context& c) const override;
+  void output(Context& c) const override { c.output(0) = c.discrete_state(); }
+  void update(Context& c) const override { c.discrete_state() = c.input(0); }
+
+ private:
+  Eigen::VectorXd initial_;
+};
+
+class ZeroOrderHold final : public Block {
+ public:
+  // <block type="ZeroOrderHold" name="sampled" sample_time="Ts"/>
+  explicit ZeroOrderHold(SampleTime sample_time);
+  void output(Context& c) const override { c.output(0) = c.input(0); }
+};
+
+void register_discrete_blocks(BlockRegistry& registry);
+
+}  // namespace blockflow::blocks

@@ -1,0 +1,54 @@
+// Sources: blocks without inputs.
+//   Constant  y = value                                   (constant: computed once)
+//   Step      y = before for t < time, after for t >= time (continuous)
+//   Sine      y = amplitude*sin(2*pi*frequency*t + phase) + bias   (frequency in Hz)
+//   Clock     y = t
+// Vector parameters give vector outputs; scalars expand against vectors.
+#pragma once
+
+#include "blockflow/registry.h"
+
+namespace blockflow::blocks {
+
+class Constant final : public Block {
+ public:
+  // <block type="Constant" name="c" value="1, 2"/>
+  explicit Constant(Eigen::VectorXd value);
+  void output(Context& c) const override;
+
+ private:
+  Eigen::VectorXd value_;
+};
+
+class Step final : public Block {
+ public:
+  // <block type="Step" name="r" time="0.1" before="0" after="1"/>
+  Step(double time, Eigen::VectorXd before, Eigen::VectorXd after);
+  void output(Context& c) const override;
+
+ private:
+  double time_;
+  Eigen::VectorXd before_, after_;
+};
+
+class Sine final : public Block {
+ public:
+  // <block type="Sine" name="yd" amplitude="1" frequency="0.25"/>
+  Sine(Eigen::VectorXd amplitude, Eigen::VectorXd frequency, Eigen::VectorXd phase,
+       Eigen::VectorXd bias);
+  void output(Context& c) const override;
+
+ private:
+  Eigen::VectorXd amplitude_, omega_, phase_, bias_;
+};
+
+class Clock final : public Block {
+ public:
+  // <block type="Clock" name="t"/>
+  Clock();
+  void output(Context& c) const override { c.output_value(0) = c.time(); }
+};
+
+void register_source_blocks(BlockRegistry& registry);
+
+}  // namespace blockflow::blocks

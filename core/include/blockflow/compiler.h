@@ -1,0 +1,37 @@
+// Diagram definition -> compiled model. Checks everything that can be checked before a
+// run: connections, widths, sample times, algebraic loops, parameters, settings.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "blockflow/diagram.h"
+#include "blockflow/model.h"
+#include "blockflow/registry.h"
+
+namespace blockflow {
+
+// Settings given outside the diagram (the runner's options); they win over the file's.
+struct CompileOptions {
+  std::vector<std::pair<std::string, std::string>> parameter_overrides;  // --set NAME=EXPR
+  std::optional<std::string> stop;
+  std::optional<std::string> solver;
+  std::optional<std::string> step;
+};
+
+// Throws DiagramError at the first fault, with the file and line of the element at fault.
+CompiledModel compile(const DiagramDefinition& diagram, const BlockRegistry& registry,
+                      const CompileOptions& options = {});
+
+// Blocks sorted so that every block comes after the blocks that drive its direct-feedthrough
+// inputs; `edges` are (driver, consumer) pairs. `loops` lists each algebraic loop found
+// (its blocks, in index order); the order is meaningful only when there are none.
+struct ExecutionOrder {
+  std::vector<int> order;
+  std::vector<std::vector<int>> loops;
+};
+ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<int, int>>& edges);
+
+}  // namespace blockflow

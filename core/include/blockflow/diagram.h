@@ -1,0 +1,65 @@
+// A diagram as written: blocks, connections, logs and settings, with the place each was
+// written. The loader produces it; the compiler checks it and turns it into a model.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "blockflow/error.h"
+
+namespace blockflow {
+
+struct ParameterDefinition {
+  std::string name;
+  std::string expression;
+  SourceLocation where;
+};
+
+struct BlockDefinition {
+  std::string type;
+  std::string name;
+  // The block's parameters in the order written: (attribute name, expression).
+  std::vector<std::pair<std::string, std::string>> parameters;
+  SourceLocation where;
+};
+
+struct ConnectionDefinition {
+  std::string from;  // an output: "block", "block.NAME" or "block.N" (1-based)
+  std::string to;    // an input, written the same way
+  SourceLocation where;
+};
+
+struct LogDefinition {
+  std::string signal;  // an output port reference
+  std::string name;    // the CSV column; the signal reference when empty
+  std::string every;   // an expression; empty: every major step
+  SourceLocation where;
+};
+
+struct SimulationDefinition {
+  std::optional<std::string> start;
+  std::optional<std::string> stop;
+  std::optional<std::string> solver;
+  std::optional<std::string> step;
+  SourceLocation where;
+};
+
+struct DiagramDefinition {
+  std::string name;
+  SourceLocation where;
+  std::vector<ParameterDefinition> parameters;
+  SimulationDefinition simulation;
+  std::vector<BlockDefinition> blocks;
+  std::vector<ConnectionDefinition> connections;
+  std::vector<LogDefinition> logs;
+};
+
+// Reads a diagram file (format 1). Throws DiagramError for malformed XML and for unknown
+// elements or attributes of the format itself; block parameters are checked by compile().
+DiagramDefinition load_diagram_file(const std::string& path);
+// The same from text; `file_name` is used in error messages.
+DiagramDefinition load_diagram_text(const std::string& text, const std::string& file_name);
+
+}  // namespace blockflow

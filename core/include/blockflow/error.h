@@ -1,0 +1,53 @@
+// Errors with a place: every message a user sees reads `FILE:LINE: error: ...`.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace blockflow {
+
+// Where something was written: a file and a 1-based line, or a pseudo-file such as
+// "command line" (line 0) for options given to the runner.
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+
+  std::string to_string() const { return line > 0 ? file + ":" + std::to_string(line) : file; }
+};
+
+// A fault in a diagram or its options, found before the simulation starts (exit status 2).
+class DiagramError : public std::runtime_error {
+ public:
+  DiagramError(SourceLocation where, const std::string& message)
+      : std::runtime_error(where.to_string() + ": error: " + message),
+        where_(std::move(where)),
+        message_(message) {}
+
+  const SourceLocation& where() const { return where_; }
+  // The message without the location prefix.
+  const std::string& message() const { return message_; }
+
+ private:
+  SourceLocation where_;
+  std::string message_;
+};
+
+// A fault found while the simulation runs, e.g. a NaN in a signal (exit status 1).
+class SimulationError : public std::runtime_error {
+ public:
+  SimulationError(SourceLocation where, const std::string& message, double time)
+      : std::runtime_error(where.to_string() + ": error: " + message), time_(time) {}
+  double time() const { return time_; }
+
+ private:
+  double time_;
+};
+
+// Thrown by a block (from its constructor or configure()) about its own parameters or
+// ports. The compiler adds the block's name, type and location.
+class BlockError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace blockflow

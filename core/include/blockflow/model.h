@@ -1,0 +1,67 @@
+// A compiled model: every port resolved to a slice of one signal buffer, widths and sample
+// times propagated, blocks sorted by direct feedthrough. Immutable once built; a
+// Simulation keeps all run-time state apart, so one model runs many times, concurrently.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blockflow/block.h"
+#include "blockflow/error.h"
+#include "blockflow/sample_time.h"
+
+namespace blockflow {
+
+// A block's rate: an index into CompiledModel::rates, or one of these.
+inline constexpr int kContinuousRate = -1;
+inline constexpr int kConstantRate = -2;
+
+struct CompiledBlock {
+  std::unique_ptr<Block> block;
+  std::string name;
+  std::string type;
+  SourceLocation where;
+  std::vector<SignalSlice> inputs;                   // the slice of the output driving each input
+  std::vector<SignalSlice> outputs;                  // this block's own outputs
+  SampleTime sample_time = SampleTime::inherited();  // resolved: never inherited
+  int rate = kContinuousRate;
+  int continuous_offset = 0;
+  int continuous_size = 0;
+  int discrete_offset = 0;
+  int discrete_size = 0;
+};
+
+struct LogColumn {
+  std::string name;            // CSV column
+  int offset = 0;              // in the signal buffer
+  int rate = kContinuousRate;  // kContinuousRate: every major step; else an index in rates
+  int block = 0;               // the block whose output is logged
+};
+
+struct CompiledModel {
+  std::string name;
+  std::string file;
+  std::vector<CompiledBlock> blocks;  // as declared
+  std::vector<int> execution_order;   // all blocks, sorted by direct feedthrough
+  std::vector<SampleTime> rates;      // the distinct discrete rates, fastest first
+  std::vector<LogColumn> logs;
+  int signal_size = 0;
+  int continuous_state_size = 0;
+  int discrete_state_size = 0;
+
+  double start_time = 0;
+  double stop_time = 10;
+  double step = 1e-3;  // the solver's major step (fixed-step solvers)
+  std::string solver = "rk4";
+
+  // Derived schedules, in execution order.
+  std::vector<int> constant_blocks;    // computed once, at the start
+  std::vector<int> major_blocks;       // continuous and discrete: computed at major steps
+  std::vector<int> minor_blocks;       // continuous: also computed at the solver's stages
+  std::vector<int> derivative_blocks;  // with continuous state
+  std::vector<int> update_blocks;      // discrete, with discrete state
+  bool has_continuous_part = false;    // any continuous block: the solver grid is used
+};
+
+}  // namespace blockflow

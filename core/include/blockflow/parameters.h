@@ -1,0 +1,54 @@
+// Block parameters: what a block type declares, and the values a block is built from.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace blockflow {
+
+enum class ParameterKind {
+  kScalar,  // one expression: gain="1/tau"
+  kVector,  // comma-separated expressions: initial="0, 0, 1"
+  kMatrix,  // rows separated by ';': gain="1, 2; 3, 4"
+  kText,    // taken as written: signs="+-"
+};
+
+struct ParameterSpec {
+  std::string name;
+  ParameterKind kind = ParameterKind::kScalar;
+  std::optional<std::string> default_value;  // absent: the parameter is required
+  std::string doc;                           // one line, with units
+};
+
+// The evaluated parameters handed to a block type's factory. Asking for a name the type did
+// not declare, or with the wrong kind, is a programming error (std::logic_error).
+class ParameterValues {
+ public:
+  struct Value {
+    ParameterKind kind = ParameterKind::kScalar;
+    Eigen::MatrixXd numbers;  // scalar: 1x1; vector: n x 1; matrix: rows x cols
+    bool has_rows = false;    // a matrix written with ';'
+    std::string text;         // the expression as written
+  };
+
+  void set(const std::string& name, Value value) { values_[name] = std::move(value); }
+
+  double scalar(std::string_view name) const;
+  Eigen::VectorXd vector(std::string_view name) const;
+  const Eigen::MatrixXd& matrix(std::string_view name) const;
+  // True when a matrix parameter was written with rows ("1, 2; 3, 4").
+  bool has_rows(std::string_view name) const;
+  // The text of a kText parameter, or the expression of any other.
+  const std::string& text(std::string_view name) const;
+
+ private:
+  const Value& find(std::string_view name) const;
+  std::map<std::string, Value, std::less<>> values_;
+};
+
+}  // namespace blockflow

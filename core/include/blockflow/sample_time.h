@@ -1,0 +1,62 @@
+// When a block runs: continuously, at periodic hits, once (constant), or as its drivers do.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace blockflow {
+
+class SampleTime {
+ public:
+  enum class Kind { kContinuous, kDiscrete, kInherited, kConstant };
+
+  static SampleTime continuous() { return SampleTime(Kind::kContinuous, 0, 0); }
+  static SampleTime inherited() { return SampleTime(Kind::kInherited, 0, 0); }
+  static SampleTime constant() { return SampleTime(Kind::kConstant, 0, 0); }
+  // Hits at t = k * period + offset, k = 0, 1, ...; period > 0 and 0 <= offset < period,
+  // else BlockError.
+  static SampleTime discrete(double period, double offset = 0);
+  // The usual parameter convention: "-1" inherited, "0" continuous, "P" or "P, OFFSET".
+  static SampleTime from_parameter(const Eigen::VectorXd& value);
+
+  Kind kind() const { return kind_; }
+  bool is_discrete() const { return kind_ == Kind::kDiscrete; }
+  bool is_continuous() const { return kind_ == Kind::kContinuous; }
+  double period() const { return period_; }
+  double offset() const { return offset_; }
+
+  // The time of hit k, computed from k (never accumulated) so that hit times are exact
+  // to the last bit and equal hits of different rates compare equal.
+  double hit_time(std::int64_t k) const { return grid_time(k, period_, offset_); }
+  // The first k whose hit is at or after t (within time_tolerance).
+  std::int64_t first_hit_at_or_after(double t) const;
+
+  std::string to_string() const;
+  bool operator==(const SampleTime&) const = default;
+
+ private:
+  SampleTime(Kind kind, double period, double offset)
+      : kind_(kind), period_(period), offset_(offset) {}
+  static double grid_time(std::int64_t k, double period, double offset);
+
+  Kind kind_;
+  double period_;
+  double offset_;
+};
+
+// Two times closer than this are the same instant (hits of different rates, the stop time).
+inline double time_tolerance(double t) {
+  const double scale = t < 0 ? -t : t;
+  return 1e-12 * (scale > 1 ? scale : 1);
+}
+inline bool same_time(double a, double b) {
+  const double d = a - b;
+  return (d < 0 ? -d : d) <= time_tolerance(a);
+}
+
+// The k-th point of a uniform grid t = k * step (the fixed-step solver's major steps).
+double uniform_grid_time(std::int64_t k, double step);
+
+}  // namespace blockflow

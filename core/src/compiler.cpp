@@ -1,0 +1,533 @@
+// compile(): the checklist, in order.
+//   1. evaluate the diagram's parameters and build every block from its attributes
+//   2. resolve every connection; every input driven exactly once
+//   3. sort by direct feedthrough (Boost.Graph); reject algebraic loops, naming the blocks
+//   4. propagate widths; lay out the signal buffer; let each block check its widths and
+//      size its states
+//   5. propagate sample times (inherited: the fastest driver) and collect the rates
+//   6. resolve the logs and the simulation settings; derive the schedules
+#include "blockflow/compiler.h"
+
+#include <algorithm>
+#include <charconv>
+#include <deque>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "blockflow/expression.h"
+#include "blockflow/solver.h"
+#include "parameter_evaluation.h"
+
+namespace blockflow {
+namespace {
+
+struct PortRef {
+  int block = -1;
+  int port = -1;
+};
+
+// A's rate is faster than B's: continuous > discrete (shorter period first) > constant.
+bool faster(const SampleTime& a, const SampleTime& b) {
+  using Kind = SampleTime::Kind;
+  auto rank = [](const SampleTime& s) {
+    switch (s.kind()) {
+      case Kind::kContinuous:
+        return 3;
+      case Kind::kDiscrete:
+        return 2;
+      case Kind::kConstant:
+        return 1;
+      case Kind::kInherited:
+        return 0;
+    }
+    return 0;
+  };
+  if (rank(a) != rank(b)) return rank(a) > rank(b);
+  if (a.is_discrete()) {
+    return a.period() < b.period() || (a.period() == b.period() && a.offset() < b.offset());
+  }
+  return false;
+}
+
+class Compiler {
+ public:
+  Compiler(const DiagramDefinition& diagram, const BlockRegistry& registry,
+           const CompileOptions& options)
+      : diagram_(diagram), registry_(registry), options_(options) {}
+
+  CompiledModel run() {
+    model_.name = diagram_.name;
+    model_.file = diagram_.where.file;
+    detail::define_parameters(diagram_, options_.parameter_overrides, scope_);
+    build_blocks();
+    resolve_connections();
+    sort_blocks();
+    propagate_widths();
+    lay_out_signals();
+    propagate_sample_times();
+    resolve_logs();
+    resolve_settings();
+    derive_schedules();
+    return std::move(model_);
+  }
+
+ private:
+  const BlockDefinition& definition(int block) const { return diagram_.blocks[block]; }
+  std::string describe(int block) const { return detail::describe(definition(block)); }
+  std::string input_name(int block, int port) const {
+    return "input '" + model_.blocks[block].block->inputs()[port].name + "' of " + describe(block);
+  }
+  std::string output_name(int block, int port) const {
+    return "output '" + model_.blocks[block].block->outputs()[port].name + "' of " +
+           describe(block);
+  }
+  [[noreturn]] void fail_at_block(int block, const std::string& message) const {
+    throw DiagramError(definition(block).where, message);
+  }
+
+  void build_blocks() {
+    std::vector<std::string> type_names;
+    for (const BlockType* t : registry_.types()) type_names.push_back(t->name);
+    for (const BlockDefinition& def : diagram_.blocks) {
+      if (def.name.find('.') != std::string::npos) {
+        throw DiagramError(def.where, "block name '" + def.name +
+                                          "' contains '.', which separates a block from its port");
+      }
+      auto [it, inserted] = index_.emplace(def.name, static_cast<int>(model_.blocks.size()));
+      if (!inserted) {
+        throw DiagramError(def.where, "duplicate block name '" + def.name +
+                                          "' (first defined at line " +
+                                          std::to_string(definition(it->second).where.line) + ")");
+      }
+      const BlockType* type = registry_.find(def.type);
+      if (type == nullptr) {
+        throw DiagramError(def.where, "unknown block type '" + def.type + "' for block '" +
+                                          def.name + "'" + did_you_mean(def.type, type_names));
+      }
+      ParameterValues values = detail::evaluate_block_parameters(def, *type, scope_);
+      CompiledBlock b;
+      try {
+        b.block = type->factory(values);
+      } catch (const BlockError& e) {
+        throw DiagramError(def.where, detail::describe(def) + ": " + e.what());
+      } catch (const std::exception& e) {
+        throw DiagramError(def.where,
+                           detail::describe(def) + ": the block's factory failed: " + e.what());
+      }
+      b.name = def.name;
+      b.type = def.type;
+      b.where = def.where;
+      b.inputs.resize(b.block->inputs().size());
+      b.outputs.resize(b.block->outputs().size());
+      model_.blocks.push_back(std::move(b));
+    }
+    drivers_.resize(model_.blocks.size());
+    consumers_.resize(model_.blocks.size());
+    for (std::size_t i = 0; i < model_.blocks.size(); ++i) {
+      drivers_[i].assign(model_.blocks[i].inputs.size(), PortRef{});
+    }
+  }
+
+  // "block", "block.NAME" or "block.N" (1-based) -> a port of that block.
+  PortRef resolve_port(const std::string& text, bool output, const SourceLocation& where) const {
+    const char* kind = output ? "output" : "input";
+    std::string block_name = text;
+    std::string port_name;
+    auto it = index_.find(text);
+    if (it == index_.end()) {
+      const std::size_t dot = text.rfind('.');
+      if (dot != std::string::npos) {
+        block_name = text.substr(0, dot);
+        port_name = text.substr(dot + 1);
+        it = index_.find(block_name);
+      }
+    }
+    if (it == index_.end()) {
+      std::vector<std::string> names;
+      for (const CompiledBlock& b : model_.blocks) names.push_back(b.name);
+      throw DiagramError(where, "unknown block '" + block_name + "' in '" + text + "'" +
+                                    did_you_mean(block_name, names));
+    }
+    const int block = it->second;
+    const Block& b = *model_.blocks[block].block;
+    const std::vector<PortDeclaration>& ports = output ? b.outputs() : b.inputs();
+    std::vector<std::string> names;
+    for (const PortDeclaration& p : ports) names.push_back(p.name);
+    auto list = [&names] {
+      std::string s;
+      for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+      return s.empty() ? std::string("none") : s;
+    };
+    if (ports.empty()) throw DiagramError(where, describe(block) + " has no " + kind + "s");
+    if (port_name.empty()) {
+      if (ports.size() != 1) {
+        throw DiagramError(where, describe(block) + " has " + std::to_string(ports.size()) + " " +
+                                      kind + "s (" + list() + "); name one, e.g. '" + block_name +
+                                      "." + names[0] + "'");
+      }
+      return {block, 0};
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == port_name) return {block, static_cast<int>(i)};
+    }
+    int number = 0;
+    auto [end, ec] = std::from_chars(port_name.data(), port_name.data() + port_name.size(), number);
+    if (ec == std::errc() && end == port_name.data() + port_name.size()) {
+      if (number >= 1 && number <= static_cast<int>(ports.size())) return {block, number - 1};
+      throw DiagramError(where, describe(block) + " has no " + kind + " " + port_name + "; its " +
+                                    kind + "s are 1.." + std::to_string(ports.size()) + " (" +
+                                    list() + ")");
+    }
+    throw DiagramError(where, describe(block) + " has no " + kind + " '" + port_name + "'; its " +
+                                  kind + "s: " + list());
+  }
+
+  void resolve_connections() {
+    std::vector<std::vector<int>> line_of(model_.blocks.size());
+    for (std::size_t i = 0; i < model_.blocks.size(); ++i) {
+      line_of[i].assign(model_.blocks[i].inputs.size(), 0);
+    }
+    for (const ConnectionDefinition& c : diagram_.connections) {
+      const PortRef from = resolve_port(c.from, true, c.where);
+      const PortRef to = resolve_port(c.to, false, c.where);
+      PortRef& driver = drivers_[to.block][to.port];
+      if (driver.block >= 0) {
+        throw DiagramError(c.where, input_name(to.block, to.port) +
+                                        " is driven twice (already connected at line " +
+                                        std::to_string(line_of[to.block][to.port]) + ")");
+      }
+      driver = from;
+      line_of[to.block][to.port] = c.where.line;
+      consumers_[from.block].push_back(to.block);
+    }
+    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+      for (std::size_t p = 0; p < drivers_[b].size(); ++p) {
+        if (drivers_[b][p].block < 0) {
+          fail_at_block(static_cast<int>(b),
+                        input_name(static_cast<int>(b), static_cast<int>(p)) + " is not connected");
+        }
+      }
+    }
+  }
+
+  void sort_blocks() {
+    std::vector<std::pair<int, int>> edges;
+    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+      const auto& inputs = model_.blocks[b].block->inputs();
+      for (std::size_t p = 0; p < inputs.size(); ++p) {
+        if (inputs[p].feedthrough == Feedthrough::kDirect) {
+          edges.emplace_back(drivers_[b][p].block, static_cast<int>(b));
+        }
+      }
+    }
+    ExecutionOrder sorted = sort_by_feedthrough(static_cast<int>(model_.blocks.size()), edges);
+    if (!sorted.loops.empty()) {
+      const std::vector<int>& loop = sorted.loops.front();
+      std::string names;
+      for (int b : loop) names += (names.empty() ? "'" : ", '") + model_.blocks[b].name + "'";
+      fail_at_block(loop.front(),
+                    "algebraic loop through blocks " + names +
+                        ": each feeds the next directly; break it with a block that has state "
+                        "(UnitDelay, Integrator)");
+    }
+    model_.execution_order = std::move(sorted.order);
+  }
+
+  void propagate_widths() {
+    const std::size_t n = model_.blocks.size();
+    widths_.resize(n);
+    for (std::size_t b = 0; b < n; ++b) {
+      for (const PortDeclaration& p : model_.blocks[b].block->outputs()) {
+        widths_[b].push_back(p.width);
+      }
+    }
+    // A work list: a block is revisited when an output driving it changes. A loop that
+    // nothing outside gives a width (x' = -x) is scalar, as in Simulink: the first unknown
+    // output in execution order is seeded with width 1 and the list runs again.
+    std::deque<int> work(model_.execution_order.begin(), model_.execution_order.end());
+    std::vector<char> queued(n, 1);
+    auto enqueue_consumers = [&](int b) {
+      for (int c : consumers_[b]) {
+        if (!queued[c]) {
+          queued[c] = 1;
+          work.push_back(c);
+        }
+      }
+    };
+    std::vector<int> in, out;
+    long budget = 64 * static_cast<long>(n) + 64;
+    for (;;) {
+      while (!work.empty()) {
+        const int b = work.front();
+        work.pop_front();
+        queued[b] = 0;
+        if (--budget < 0) fail_at_block(b, "port widths do not settle around " + describe(b));
+        input_widths(b, in);
+        out = widths_[b];
+        model_.blocks[b].block->infer_output_widths(in, out);
+        for (std::size_t p = 0; p < out.size(); ++p) {
+          if (out[p] == kInheritedWidth) out[p] = widths_[b][p];  // known widths stay known
+        }
+        if (out != widths_[b]) {
+          widths_[b] = out;
+          enqueue_consumers(b);
+        }
+      }
+      const int seed = first_unknown_output();
+      if (seed < 0) break;
+      for (int& w : widths_[seed]) {
+        if (w == kInheritedWidth) w = 1;
+      }
+      enqueue_consumers(seed);
+    }
+    for (std::size_t b = 0; b < n; ++b) {
+      for (std::size_t p = 0; p < widths_[b].size(); ++p) {
+        if (widths_[b][p] < 1) {
+          fail_at_block(
+              static_cast<int>(b),
+              "cannot infer the width of " + output_name(static_cast<int>(b), static_cast<int>(p)));
+        }
+      }
+    }
+  }
+
+  int first_unknown_output() const {
+    for (int b : model_.execution_order) {
+      for (int w : widths_[b]) {
+        if (w == kInheritedWidth) return b;
+      }
+    }
+    return -1;
+  }
+
+  // Each input's width: its driver's, or its declared width while the driver's is unknown.
+  void input_widths(int b, std::vector<int>& in) const {
+    const auto& declared = model_.blocks[b].block->inputs();
+    in.assign(declared.size(), kInheritedWidth);
+    for (std::size_t p = 0; p < declared.size(); ++p) {
+      const PortRef d = drivers_[b][p];
+      in[p] = widths_[d.block][d.port] != kInheritedWidth ? widths_[d.block][d.port]
+                                                          : declared[p].width;
+    }
+  }
+
+  void lay_out_signals() {
+    // Outputs in execution order, so a step walks the buffer forwards.
+    int offset = 0;
+    for (int b : model_.execution_order) {
+      for (std::size_t p = 0; p < widths_[b].size(); ++p) {
+        model_.blocks[b].outputs[p] = {offset, widths_[b][p]};
+        offset += widths_[b][p];
+      }
+    }
+    model_.signal_size = offset;
+    std::vector<int> in;
+    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+      CompiledBlock& cb = model_.blocks[b];
+      const auto& declared = cb.block->inputs();
+      for (std::size_t p = 0; p < declared.size(); ++p) {
+        const PortRef d = drivers_[b][p];
+        cb.inputs[p] = model_.blocks[d.block].outputs[d.port];
+        if (declared[p].width != kInheritedWidth && declared[p].width != cb.inputs[p].width) {
+          fail_at_block(static_cast<int>(b),
+                        "width mismatch: " + input_name(static_cast<int>(b), static_cast<int>(p)) +
+                            " takes width " + std::to_string(declared[p].width) + ", but " +
+                            output_name(d.block, d.port) + " has width " +
+                            std::to_string(cb.inputs[p].width));
+        }
+      }
+      input_widths(static_cast<int>(b), in);
+      Configuration config(in, widths_[b]);
+      try {
+        cb.block->configure(config);
+      } catch (const BlockError& e) {
+        fail_at_block(static_cast<int>(b),
+                      "width mismatch in " + describe(static_cast<int>(b)) + ": " + e.what());
+      }
+      cb.continuous_offset = model_.continuous_state_size;
+      cb.continuous_size = config.continuous_state_size();
+      model_.continuous_state_size += cb.continuous_size;
+      cb.discrete_offset = model_.discrete_state_size;
+      cb.discrete_size = config.discrete_state_size();
+      model_.discrete_state_size += cb.discrete_size;
+    }
+  }
+
+  void propagate_sample_times() {
+    const std::size_t n = model_.blocks.size();
+    std::vector<char> inherited(n, 0);
+    for (std::size_t b = 0; b < n; ++b) {
+      CompiledBlock& cb = model_.blocks[b];
+      cb.sample_time = cb.block->sample_time();
+      if (cb.sample_time.kind() == SampleTime::Kind::kInherited) {
+        inherited[b] = 1;
+        if (cb.inputs.empty()) cb.sample_time = SampleTime::constant();
+      }
+    }
+    // Passes in execution order until nothing changes; rates only get faster, so it ends.
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (int b : model_.execution_order) {
+        if (!inherited[b]) continue;
+        SampleTime fastest = model_.blocks[b].sample_time;
+        for (const PortRef& d : drivers_[b]) {
+          const SampleTime& s = model_.blocks[d.block].sample_time;
+          if (faster(s, fastest)) fastest = s;
+        }
+        if (!(fastest == model_.blocks[b].sample_time)) {
+          model_.blocks[b].sample_time = fastest;
+          changed = true;
+        }
+      }
+    }
+    for (CompiledBlock& cb : model_.blocks) {
+      // Still inherited: only inherited blocks drive it, in a loop. Run it at every step.
+      if (cb.sample_time.kind() == SampleTime::Kind::kInherited) {
+        cb.sample_time = SampleTime::continuous();
+      }
+      if (cb.continuous_size > 0 && !cb.sample_time.is_continuous()) {
+        throw DiagramError(cb.where, "block '" + cb.name + "' (" + cb.type +
+                                         ") has continuous state but runs at a " +
+                                         cb.sample_time.to_string() + " rate");
+      }
+      if (cb.sample_time.is_discrete()) add_rate(cb.sample_time);
+    }
+  }
+
+  int add_rate(const SampleTime& s) {
+    for (std::size_t r = 0; r < model_.rates.size(); ++r) {
+      if (same_time(model_.rates[r].period(), s.period()) &&
+          same_time(model_.rates[r].offset(), s.offset())) {
+        return static_cast<int>(r);
+      }
+    }
+    model_.rates.push_back(s);
+    return static_cast<int>(model_.rates.size()) - 1;
+  }
+
+  int rate_of(const SampleTime& s) {
+    if (s.is_continuous()) return kContinuousRate;
+    if (s.kind() == SampleTime::Kind::kConstant) return kConstantRate;
+    return add_rate(s);
+  }
+
+  void resolve_logs() {
+    std::vector<std::string> columns{"time"};
+    for (const LogDefinition& log : diagram_.logs) {
+      const PortRef source = resolve_port(log.signal, true, log.where);
+      const SignalSlice slice = model_.blocks[source.block].outputs[source.port];
+      int rate = kContinuousRate;
+      if (!log.every.empty()) {
+        double every = 0;
+        try {
+          every = scope_.scalar(log.every);
+        } catch (const std::invalid_argument& e) {
+          throw DiagramError(log.where, "log '" + log.signal + "', every: " + e.what());
+        }
+        if (!(every > 0)) {
+          throw DiagramError(log.where, "log '" + log.signal + "': every must be positive (got " +
+                                            log.every + ")");
+        }
+        rate = add_rate(SampleTime::discrete(every));
+      }
+      const std::string name = log.name.empty() ? log.signal : log.name;
+      for (int i = 0; i < slice.width; ++i) {
+        const std::string column = slice.width == 1 ? name : name + "[" + std::to_string(i) + "]";
+        if (std::find(columns.begin(), columns.end(), column) != columns.end()) {
+          throw DiagramError(log.where, "log column '" + column + "' is used twice");
+        }
+        columns.push_back(column);
+        model_.logs.push_back({column, slice.offset + i, rate, source.block});
+      }
+    }
+  }
+
+  double setting(const std::optional<std::string>& option, const std::optional<std::string>& file,
+                 const char* name, double fallback) const {
+    const SourceLocation where =
+        option ? SourceLocation{"command line", 0} : diagram_.simulation.where;
+    const std::optional<std::string>& text = option ? option : file;
+    if (!text) return fallback;
+    try {
+      return scope_.scalar(*text);
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError(where, std::string("simulation ") + name + ": " + e.what());
+    }
+  }
+
+  void resolve_settings() {
+    const SimulationDefinition& sim = diagram_.simulation;
+    const SourceLocation file_place = sim.where.file.empty() ? diagram_.where : sim.where;
+    auto place = [&](const std::optional<std::string>& option) {
+      return option ? SourceLocation{"command line", 0} : file_place;
+    };
+    model_.start_time = setting(std::nullopt, sim.start, "start", 0.0);
+    model_.stop_time = setting(options_.stop, sim.stop, "stop", 10.0);
+    if (model_.stop_time < 0) {
+      throw DiagramError(place(options_.stop),
+                         "negative stop time " + *(options_.stop ? options_.stop : sim.stop));
+    }
+    if (model_.stop_time < model_.start_time) {
+      throw DiagramError(place(options_.stop), "stop time is before the start time");
+    }
+    // Default step: a thousandth of the run, but no longer than the fastest rate.
+    double fallback = (model_.stop_time - model_.start_time) / 1000;
+    for (const SampleTime& r : model_.rates) fallback = std::min(fallback, r.period());
+    if (!(fallback > 0)) fallback = 1e-3;
+    model_.step = setting(options_.step, sim.step, "step", fallback);
+    if (!(model_.step > 0)) {
+      throw DiagramError(place(options_.step), "the solver step must be positive");
+    }
+    model_.solver = options_.solver.value_or(sim.solver.value_or("rk4"));
+    if (!make_solver(model_.solver, 0)) {
+      std::string known;
+      for (const std::string& s : solver_names()) known += (known.empty() ? "" : ", ") + s;
+      throw DiagramError(place(options_.solver), "unknown solver '" + model_.solver + "'" +
+                                                     did_you_mean(model_.solver, solver_names()) +
+                                                     " (known: " + known + ")");
+    }
+  }
+
+  void derive_schedules() {
+    // Rates were numbered as found; number them fastest first, and renumber the logs'.
+    const std::vector<SampleTime> found = model_.rates;
+    std::stable_sort(model_.rates.begin(), model_.rates.end(), faster);
+    for (LogColumn& column : model_.logs) {
+      if (column.rate >= 0) column.rate = add_rate(found[column.rate]);
+    }
+    for (int b : model_.execution_order) {
+      CompiledBlock& cb = model_.blocks[b];
+      cb.rate = rate_of(cb.sample_time);
+      if (cb.rate == kConstantRate) {
+        model_.constant_blocks.push_back(b);
+        continue;
+      }
+      model_.major_blocks.push_back(b);
+      if (cb.rate == kContinuousRate) {
+        model_.minor_blocks.push_back(b);
+        model_.has_continuous_part = true;
+      }
+      if (cb.continuous_size > 0) model_.derivative_blocks.push_back(b);
+      if (cb.rate >= 0 && cb.discrete_size > 0) model_.update_blocks.push_back(b);
+    }
+  }
+
+  const DiagramDefinition& diagram_;
+  const BlockRegistry& registry_;
+  const CompileOptions& options_;
+  ExpressionScope scope_;
+  CompiledModel model_;
+  std::unordered_map<std::string, int> index_;
+  std::vector<std::vector<PortRef>> drivers_;  // per block, per input
+  std::vector<std::vector<int>> consumers_;    // per block: blocks it drives (repeats allowed)
+  std::vector<std::vector<int>> widths_;       // per block, per output
+};
+
+}  // namespace
+
+CompiledModel compile(const DiagramDefinition& diagram, const BlockRegistry& registry,
+                      const CompileOptions& options) {
+  return Compiler(diagram, registry, options).run();
+}
+
+}  // namespace blockflow

@@ -1,0 +1,46 @@
+// The direct-feedthrough graph: Boost.Graph stays inside this file.
+#include <algorithm>
+#include <iterator>
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/strong_components.hpp>
+#include <boost/graph/topological_sort.hpp>
+
+#include "blockflow/compiler.h"
+
+namespace blockflow {
+
+ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<int, int>>& edges) {
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
+  Graph graph(static_cast<std::size_t>(block_count));
+  for (const auto& [from, to] : edges) boost::add_edge(from, to, graph);
+
+  ExecutionOrder result;
+
+  // Loops: strongly connected components of more than one block, or a block feeding itself.
+  std::vector<int> component(static_cast<std::size_t>(block_count));
+  const int count = boost::strong_components(graph, component.data());
+  std::vector<std::vector<int>> members(static_cast<std::size_t>(count));
+  for (int b = 0; b < block_count; ++b) members[component[b]].push_back(b);
+  for (const auto& [from, to] : edges) {
+    if (from == to && members[component[from]].size() == 1) {
+      members[component[from]].push_back(-1);  // mark the self-loop
+    }
+  }
+  for (std::vector<int>& m : members) {
+    if (m.size() > 1) {
+      std::erase(m, -1);
+      result.loops.push_back(std::move(m));
+    }
+  }
+  std::sort(result.loops.begin(), result.loops.end());
+  if (!result.loops.empty()) return result;
+
+  // topological_sort emits vertices in reverse topological order: reverse it.
+  result.order.reserve(static_cast<std::size_t>(block_count));
+  boost::topological_sort(graph, std::back_inserter(result.order));
+  std::reverse(result.order.begin(), result.order.end());
+  return result;
+}
+
+}  // namespace blockflow

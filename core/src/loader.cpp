@@ -1,0 +1,174 @@
+// XML diagram format 1 -> DiagramDefinition. tinyxml2 stays inside this file.
+#include <algorithm>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <tinyxml2.h>
+
+#include "blockflow/diagram.h"
+#include "blockflow/registry.h"
+
+namespace blockflow {
+namespace {
+
+using tinyxml2::XMLAttribute;
+using tinyxml2::XMLDocument;
+using tinyxml2::XMLElement;
+
+class Loader {
+ public:
+  explicit Loader(std::string file) : file_(std::move(file)) {}
+
+  DiagramDefinition load(const std::string& text) {
+    XMLDocument doc(true, tinyxml2::COLLAPSE_WHITESPACE);
+    if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+      fail(std::max(1, doc.ErrorLineNum()), "malformed XML: " + describe(doc));
+    }
+    const XMLElement* root = doc.RootElement();
+    if (root == nullptr) fail(1, "no root element; expected <diagram>");
+    if (std::string(root->Name()) != "diagram") {
+      fail(root, "the root element is <" + std::string(root->Name()) + ">; expected <diagram>");
+    }
+    return diagram(root);
+  }
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& message) const {
+    throw DiagramError({file_, line}, message);
+  }
+  [[noreturn]] void fail(const XMLElement* e, const std::string& message) const {
+    fail(e->GetLineNum(), message);
+  }
+  SourceLocation where(const XMLElement* e) const { return {file_, e->GetLineNum()}; }
+
+  static std::string describe(const XMLDocument& doc) {
+    std::string name = XMLDocument::ErrorIDToName(doc.ErrorID());
+    if (name.rfind("XML_ERROR_", 0) == 0) name = name.substr(10);
+    for (char& c : name) c = c == '_' ? ' ' : static_cast<char>(std::tolower(c));
+    return name;
+  }
+
+  // Every attribute of `e` must be one of `allowed`.
+  void check_attributes(const XMLElement* e, const std::vector<std::string>& allowed) const {
+    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      bool known = false;
+      for (const std::string& name : allowed) known = known || name == a->Name();
+      if (!known) {
+        fail(e, "unknown attribute '" + std::string(a->Name()) + "' of <" + e->Name() + ">" +
+                    did_you_mean(a->Name(), allowed));
+      }
+    }
+  }
+
+  std::string required(const XMLElement* e, const char* attribute) const {
+    const char* value = e->Attribute(attribute);
+    if (value == nullptr) {
+      fail(e, "<" + std::string(e->Name()) + "> needs the attribute '" + attribute + "'");
+    }
+    if (*value == '\0') {
+      fail(e, "attribute '" + std::string(attribute) + "' of <" + e->Name() + "> is empty");
+    }
+    return value;
+  }
+
+  static std::optional<std::string> optional(const XMLElement* e, const char* attribute) {
+    const char* value = e->Attribute(attribute);
+    if (value == nullptr) return std::nullopt;
+    return std::string(value);
+  }
+
+  DiagramDefinition diagram(const XMLElement* root) {
+    check_attributes(root, {"name", "format"});
+    DiagramDefinition d;
+    d.name = required(root, "name");
+    d.where = where(root);
+    if (auto format = optional(root, "format"); format && *format != "1") {
+      fail(root, "unsupported diagram format '" + *format + "'; this blockflow reads format 1");
+    }
+    const std::vector<std::string> elements = {"parameters", "simulation", "block", "connect",
+                                               "log"};
+    bool seen_simulation = false;
+    for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string name = e->Name();
+      if (name == "parameters") {
+        parameters(e, d);
+      } else if (name == "simulation") {
+        if (seen_simulation) fail(e, "a second <simulation> element");
+        seen_simulation = true;
+        simulation(e, d);
+      } else if (name == "block") {
+        block(e, d);
+      } else if (name == "connect") {
+        check_attributes(e, {"from", "to"});
+        d.connections.push_back({required(e, "from"), required(e, "to"), where(e)});
+      } else if (name == "log") {
+        check_attributes(e, {"signal", "name", "every"});
+        d.logs.push_back({required(e, "signal"), optional(e, "name").value_or(""),
+                          optional(e, "every").value_or(""), where(e)});
+      } else {
+        fail(e, "unknown element <" + name + "> in <diagram>" + did_you_mean(name, elements));
+      }
+    }
+    return d;
+  }
+
+  void parameters(const XMLElement* list, DiagramDefinition& d) {
+    check_attributes(list, {});
+    for (const XMLElement* e = list->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      if (std::string(e->Name()) != "parameter") {
+        fail(e, "unknown element <" + std::string(e->Name()) + "> in <parameters>" +
+                    did_you_mean(e->Name(), {"parameter"}));
+      }
+      check_attributes(e, {"name", "value"});
+      d.parameters.push_back({required(e, "name"), required(e, "value"), where(e)});
+    }
+  }
+
+  void simulation(const XMLElement* e, DiagramDefinition& d) {
+    check_attributes(e, {"start", "stop", "solver", "step"});
+    no_children(e);
+    d.simulation = {optional(e, "start"), optional(e, "stop"), optional(e, "solver"),
+                    optional(e, "step"), where(e)};
+  }
+
+  void block(const XMLElement* e, DiagramDefinition& d) {
+    no_children(e);
+    BlockDefinition b;
+    b.type = required(e, "type");
+    b.name = required(e, "name");
+    b.where = where(e);
+    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      const std::string name = a->Name();
+      if (name != "type" && name != "name") b.parameters.emplace_back(name, a->Value());
+    }
+    d.blocks.push_back(std::move(b));
+  }
+
+  void no_children(const XMLElement* e) const {
+    if (const XMLElement* child = e->FirstChildElement()) {
+      fail(child,
+           "unexpected element <" + std::string(child->Name()) + "> inside <" + e->Name() + ">");
+    }
+  }
+
+  std::string file_;
+};
+
+}  // namespace
+
+DiagramDefinition load_diagram_text(const std::string& text, const std::string& file_name) {
+  return Loader(file_name).load(text);
+}
+
+DiagramDefinition load_diagram_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DiagramError({path, 0}, "cannot open the diagram file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_diagram_text(text.str(), path);
+}
+
+}  // namespace blockflow

@@ -1,0 +1,47 @@
+#include "blockflow/parameters.h"
+
+#include <stdexcept>
+
+namespace blockflow {
+
+const ParameterValues::Value& ParameterValues::find(std::string_view name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) {
+    throw std::logic_error("block asked for undeclared parameter '" + std::string(name) + "'");
+  }
+  return it->second;
+}
+
+double ParameterValues::scalar(std::string_view name) const {
+  const Value& v = find(name);
+  if (v.kind != ParameterKind::kScalar) {
+    throw std::logic_error("parameter '" + std::string(name) + "' is not a scalar");
+  }
+  return v.numbers(0, 0);
+}
+
+Eigen::VectorXd ParameterValues::vector(std::string_view name) const {
+  const Value& v = find(name);
+  if (v.kind == ParameterKind::kText) {
+    throw std::logic_error("parameter '" + std::string(name) + "' is text");
+  }
+  return Eigen::Map<const Eigen::VectorXd>(v.numbers.data(), v.numbers.size());
+}
+
+const Eigen::MatrixXd& ParameterValues::matrix(std::string_view name) const {
+  const Value& v = find(name);
+  if (v.kind == ParameterKind::kText) {
+    throw std::logic_error("parameter '" + std::string(name) + "' is text");
+  }
+  return v.numbers;
+}
+
+bool ParameterValues::has_rows(std::string_view name) const {
+  return find(name).has_rows;
+}
+
+const std::string& ParameterValues::text(std::string_view name) const {
+  return find(name).text;
+}
+
+}  // namespace blockflow

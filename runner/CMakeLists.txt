@@ -1,0 +1,9 @@
+# The command-line runner: build/bin/blockflow.
+add_executable(blockflow
+  blocks_command.cpp
+  diagram_options.cpp
+  main.cpp
+  run_command.cpp
+  validate_command.cpp
+)
+target_link_libraries(blockflow PRIVATE blockflow::core blockflow::blocks CLI11::CLI11)

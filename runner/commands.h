@@ -1,0 +1,51 @@
+// The runner's subcommands: each has an options struct, a setup_* that declares its
+// command-line options and a run_* that does the work and returns the exit status.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "blockflow/compiler.h"
+#include "blockflow/model.h"
+
+namespace blockflow::runner {
+
+// Exit statuses.
+inline constexpr int kSuccess = 0;
+inline constexpr int kSimulationFailed = 1;
+inline constexpr int kBadInput = 2;
+
+// Options shared by the commands that compile a diagram.
+struct DiagramOptions {
+  std::string diagram;
+  std::vector<std::string> sets;   // NAME=EXPR
+  std::string stop, solver, step;  // empty: as the diagram says
+};
+void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options);
+// Loads and compiles; throws DiagramError.
+CompiledModel load_and_compile(const DiagramOptions& options);
+
+struct RunOptions {
+  DiagramOptions diagram;
+  std::string out;  // empty: <diagram name>.csv; "-": standard output
+  bool quiet = false;
+};
+void setup_run(CLI::App& app, RunOptions& options);
+int run_run(const RunOptions& options);
+
+struct ValidateOptions {
+  DiagramOptions diagram;
+  bool verbose = false;
+};
+void setup_validate(CLI::App& app, ValidateOptions& options);
+int run_validate(const ValidateOptions& options);
+
+struct BlocksOptions {
+  std::string type;  // empty: list them all
+};
+void setup_blocks(CLI::App& app, BlocksOptions& options);
+int run_blocks(const BlocksOptions& options);
+
+}  // namespace blockflow::runner

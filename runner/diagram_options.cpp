@@ -1,0 +1,33 @@
+#include "blockflow/diagram.h"
+#include "commands.h"
+#include "library.h"
+
+namespace blockflow::runner {
+
+void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options) {
+  command.add_option("diagram", options.diagram, "the diagram file (XML)")->required();
+  command.add_option("--set", options.sets, "override a diagram parameter: NAME=EXPR");
+  if (simulation_options) {
+    command.add_option("--stop", options.stop, "stop time [s] (expression)");
+    command.add_option("--solver", options.solver, "euler, heun or rk4");
+    command.add_option("--step", options.step, "the solver's step [s] (expression)");
+  }
+}
+
+CompiledModel load_and_compile(const DiagramOptions& options) {
+  CompileOptions compile_options;
+  for (const std::string& set : options.sets) {
+    const std::size_t eq = set.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw DiagramError({"command line", 0}, "--set expects NAME=EXPR, got '" + set + "'");
+    }
+    compile_options.parameter_overrides.emplace_back(set.substr(0, eq), set.substr(eq + 1));
+  }
+  if (!options.stop.empty()) compile_options.stop = options.stop;
+  if (!options.solver.empty()) compile_options.solver = options.solver;
+  if (!options.step.empty()) compile_options.step = options.step;
+  const BlockRegistry registry = builtin_registry();
+  return compile(load_diagram_file(options.diagram), registry, compile_options);
+}
+
+}  // namespace blockflow::runner

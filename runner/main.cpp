@@ -1,0 +1,35 @@
+// blockflow: validate, run and list block diagrams.
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  using namespace blockflow::runner;
+  CLI::App app{"blockflow: simulate block diagrams written in XML"};
+  app.require_subcommand(1);
+  RunOptions run;
+  ValidateOptions validate;
+  BlocksOptions blocks;
+  setup_run(app, run);
+  setup_validate(app, validate);
+  setup_blocks(app, blocks);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    return status == 0 ? kSuccess : kBadInput;
+  }
+
+  try {
+    if (app.got_subcommand("run")) return run_run(run);
+    if (app.got_subcommand("validate")) return run_validate(validate);
+    if (app.got_subcommand("blocks")) return run_blocks(blocks);
+  } catch (const std::exception& e) {
+    // A fault of blockflow itself, not of the diagram: say so plainly.
+    std::fprintf(stderr, "blockflow: internal error: %s\n", e.what());
+    return kSimulationFailed;
+  }
+  return kBadInput;
+}

@@ -1,0 +1,32 @@
+include(Catch)
+
+add_executable(blockflow_tests
+  blocks_test.cpp
+  engine_test.cpp
+  errors_test.cpp
+  main.cpp
+  solver_test.cpp
+  support.cpp
+)
+target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks Catch2::Catch2)
+target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(blockflow_tests)
+
+# The runner, as a user meets it: exit statuses, messages and output files.
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:blockflow>
+         ${PROJECT_SOURCE_DIR})
+
+# Every shipped diagram validates against the format's schema.
+find_program(XMLLINT xmllint REQUIRED)
+file(GLOB_RECURSE shipped_diagrams ${PROJECT_SOURCE_DIR}/diagrams/*.xml
+     ${PROJECT_SOURCE_DIR}/tests/data/*.xml)
+list(FILTER shipped_diagrams EXCLUDE REGEX "/invalid/")
+foreach(diagram ${shipped_diagrams})
+  file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR} ${diagram})
+  add_test(NAME "schema: ${name}"
+           COMMAND ${XMLLINT} --noout --schema ${PROJECT_SOURCE_DIR}/docs/diagram.xsd ${diagram})
+endforeach()
+add_test(NAME "schema rejects an unknown element"
+         COMMAND ${XMLLINT} --noout --schema ${PROJECT_SOURCE_DIR}/docs/diagram.xsd
+                 ${PROJECT_SOURCE_DIR}/tests/data/invalid/unknown_element.xml)
+set_tests_properties("schema rejects an unknown element" PROPERTIES WILL_FAIL TRUE)

@@ -1,0 +1,174 @@
+// The built-in blocks: outputs for known inputs, vectors, feedthrough and parameter errors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "blockflow/expression.h"
+#include "library.h"
+#include "support.h"
+
+using namespace blockflow;
+using namespace blockflow::testing;
+
+namespace {
+
+// Runs `body` for 1 s at 0.25 s steps and returns column `name` (the last row by default).
+std::vector<double> last_row(const std::string& body, const std::vector<std::string>& columns) {
+  const Table t = run_text(diagram(body, R"(<simulation stop="1" step="0.25"/>)"));
+  std::vector<double> out;
+  for (const std::string& c : columns) out.push_back(t.column(c).back());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("sources: Constant, Step, Sine, Clock", "[blocks]") {
+  const Table t = run_text(diagram(R"(
+    <block type="Constant" name="c" value="1, -2"/>
+    <block type="Step" name="s" time="0.5" before="-1" after="3"/>
+    <block type="Sine" name="w" amplitude="2" frequency="0.5" phase="pi/2" bias="1"/>
+    <block type="Clock" name="t"/>
+    <log signal="c" name="c"/><log signal="s" name="s"/><log signal="w" name="w"/>
+    <log signal="t" name="t"/>)",
+                                   R"(<simulation stop="1" step="0.25"/>)"));
+  const std::vector<double> time = t.times();
+  REQUIRE(time.size() == 5);
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    CHECK(t.column("c[0]")[i] == 1);
+    CHECK(t.column("c[1]")[i] == -2);
+    CHECK(t.column("s")[i] == (time[i] < 0.5 ? -1 : 3));
+    CHECK(t.column("w")[i] == Approx(2 * std::sin(M_PI * time[i] + M_PI / 2) + 1).margin(1e-15));
+    CHECK(t.column("t")[i] == time[i]);
+  }
+}
+
+TEST_CASE("Gain: scalar, element-wise vector and matrix", "[blocks]") {
+  const std::string source = R"(<block type="Constant" name="u" value="1, 2"/>)";
+  CHECK(last_row(source + R"(<block type="Gain" name="g" gain="3"/>
+    <connect from="u" to="g"/><log signal="g" name="y"/>)",
+                 {"y[0]", "y[1]"}) == std::vector<double>{3, 6});
+  CHECK(last_row(source + R"(<block type="Gain" name="g" gain="10, 100"/>
+    <connect from="u" to="g"/><log signal="g" name="y"/>)",
+                 {"y[0]", "y[1]"}) == std::vector<double>{10, 200});
+  CHECK(last_row(source + R"(<block type="Gain" name="g" gain="1, 2; 3, 4; 5, 6"/>
+    <connect from="u" to="g"/><log signal="g" name="y"/>)",
+                 {"y[0]", "y[1]", "y[2]"}) == std::vector<double>{5, 11, 17});
+  // A row vector times the input: an inner product.
+  CHECK(last_row(source + R"(<block type="Gain" name="g" gain="1, 1;"/>
+    <connect from="u" to="g"/><log signal="g" name="y"/>)",
+                 {"y"}) == std::vector<double>{3});
+}
+
+TEST_CASE("Sum and Product: signs, scalar expansion, one-input reductions", "[blocks]") {
+  const std::string sources = R"(
+    <block type="Constant" name="v" value="1, 2, 3"/>
+    <block type="Constant" name="k" value="10"/>)";
+  CHECK(last_row(sources + R"(<block type="Sum" name="s" signs="+-"/>
+    <connect from="v" to="s.1"/><connect from="k" to="s.2"/><log signal="s" name="y"/>)",
+                 {"y[0]", "y[1]", "y[2]"}) == std::vector<double>{-9, -8, -7});
+  CHECK(last_row(sources + R"(<block type="Sum" name="s" signs="-"/>
+    <connect from="v" to="s"/><log signal="s" name="y"/>)",
+                 {"y"}) == std::vector<double>{-6});
+  CHECK(last_row(sources + R"(<block type="Product" name="p" ops="/*"/>
+    <connect from="k" to="p.1"/><connect from="v" to="p.2"/><log signal="p" name="y"/>)",
+                 {"y[0]", "y[1]", "y[2]"}) == std::vector<double>{0.1, 0.2, 0.30000000000000004});
+  CHECK(last_row(sources + R"(<block type="Product" name="p" ops="*"/>
+    <connect from="v" to="p"/><log signal="p" name="y"/>)",
+                 {"y"}) == std::vector<double>{6});
+}
+
+TEST_CASE("Saturation limits element-wise", "[blocks]") {
+  CHECK(last_row(R"(<block type="Constant" name="u" value="-5, 0.5, 5"/>
+    <block type="Saturation" name="s" lower="-1" upper="1, 1, 2"/>
+    <connect from="u" to="s"/><log signal="s" name="y"/>)",
+                 {"y[0]", "y[1]", "y[2]"}) == std::vector<double>{-1, 0.5, 2});
+}
+
+TEST_CASE("UnitDelay and ZeroOrderHold", "[blocks]") {
+  const Table t = run_text(diagram(R"(
+    <block type="Clock" name="t"/>
+    <block type="ZeroOrderHold" name="held" sample_time="0.3"/>
+    <block type="UnitDelay" name="delayed" sample_time="0.3" initial="-1"/>
+    <connect from="t" to="held"/>
+    <connect from="held" to="delayed"/>
+    <log signal="held" name="held"/><log signal="delayed" name="delayed"/>)",
+                                   R"(<simulation stop="1" step="0.1"/>)"));
+  const std::vector<double> time = t.times(), held = t.column("held"),
+                            delayed = t.column("delayed");
+  REQUIRE(time.size() == 11);
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    const double last_hit = std::floor(time[i] / 0.3 + 1e-9) * 0.3;
+    CHECK(held[i] == Approx(last_hit).margin(1e-12));
+    CHECK(delayed[i] == Approx(last_hit < 0.3 ? -1 : last_hit - 0.3).margin(1e-12));
+  }
+}
+
+TEST_CASE("feedthrough declarations", "[blocks]") {
+  const BlockRegistry registry = builtin_registry();
+  auto make = [&](const std::string& type, const std::string& xml_params) {
+    const CompiledModel m =
+        compile_text(diagram(R"(<block type="Sine" name="src"/><block type=")" + type +
+                             R"(" name="b" )" + xml_params + R"(/><connect from="src" to="b"/>)"));
+    return m.blocks[1].block->inputs()[0].feedthrough;
+  };
+  CHECK(make("Gain", "") == Feedthrough::kDirect);
+  CHECK(make("ZeroOrderHold", R"(sample_time="0.1")") == Feedthrough::kDirect);
+  CHECK(make("UnitDelay", R"(sample_time="0.1")") == Feedthrough::kNone);
+  CHECK(make("Integrator", "") == Feedthrough::kNone);
+}
+
+TEST_CASE("bad block parameters are errors at the block's line", "[blocks][errors]") {
+  CHECK(compile_error(diagram(R"(<block type="Sum" name="s" signs="+x"/>)")) ==
+        "test.xml:3: error: block 's' (Sum): signs must be a string of '+' and '-', like \"+-\" "
+        "(got \"+x\")");
+  CHECK(compile_error(diagram(R"(<block type="Saturation" name="s" lower="1" upper="0"/>)")) ==
+        "test.xml:3: error: block 's' (Saturation): lower is above upper");
+  CHECK(
+      compile_error(diagram(R"(<block type="Sine" name="s" amplitude="1, 2" bias="1, 2, 3"/>)")) ==
+      "test.xml:3: error: block 's' (Sine): amplitude, frequency, phase and bias: parameters "
+      "have lengths 2 and 3; use one length, or scalars");
+}
+
+TEST_CASE("each type's spec sheet names the ports its blocks declare", "[blocks][registry]") {
+  const BlockRegistry registry = builtin_registry();
+  for (const BlockType* type : registry.types()) {
+    bool all_defaults = true;
+    for (const ParameterSpec& p : type->parameters) all_defaults &= p.default_value.has_value();
+    if (!all_defaults) continue;
+    ExpressionScope scope;
+    ParameterValues values;
+    for (const ParameterSpec& p : type->parameters) {
+      ParameterValues::Value v;
+      v.kind = p.kind;
+      v.text = *p.default_value;
+      if (p.kind != ParameterKind::kText) v.numbers = scope.matrix(v.text, &v.has_rows);
+      values.set(p.name, v);
+    }
+    const std::unique_ptr<Block> block = type->factory(values);
+    INFO(type->name);
+    REQUIRE(block->outputs().size() == type->outputs.size());
+    for (std::size_t i = 0; i < type->outputs.size(); ++i) {
+      CHECK(block->outputs()[i].name == type->outputs[i].name);
+    }
+    if (type->inputs.size() == 1 && type->inputs[0].name.find(',') == std::string::npos) {
+      REQUIRE(block->inputs().size() == 1);
+      CHECK(block->inputs()[0].name == type->inputs[0].name);
+    }
+  }
+}
+
+TEST_CASE("expressions: numbers, parameters, vectors and matrices", "[expression]") {
+  ExpressionScope scope;
+  scope.define("tau", 0.5);
+  CHECK(scope.scalar("1/tau") == 2);
+  CHECK(scope.scalar(" 2.5e-3 ") == 0.0025);
+  CHECK(scope.scalar("2*pi") == Approx(2 * M_PI));
+  CHECK(scope.vector("1, min(2, 3), tau") == Eigen::Vector3d(1, 2, 0.5));
+  bool rows = false;
+  const Eigen::MatrixXd m = scope.matrix("1, 2; 3, 4", &rows);
+  CHECK(rows);
+  CHECK(m(1, 0) == 3);
+  CHECK_THROWS_WITH(scope.scalar("1, 2"), "expected one value, got a list: '1, 2'");
+  CHECK_THROWS_WITH(scope.scalar("1/0"), "'1/0' is not a finite number");
+  CHECK_THROWS_WITH(scope.matrix("1, 2; 3"), "matrix rows have different lengths in '1, 2; 3'");
+}

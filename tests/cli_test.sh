@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# The runner as a user meets it: exit statuses, one-line errors, the files it writes.
+# Usage: cli_test.sh BLOCKFLOW SOURCE_DIR
+set -u
+blockflow=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+failures=0
+check() {  # check DESCRIPTION COMMAND...: the command must succeed
+  local what=$1
+  shift
+  if "$@"; then echo "ok: $what"; else echo "FAILED: $what"; failures=$((failures + 1)); fi
+}
+status_of() { "$@" >out.txt 2>err.txt; echo $?; }
+
+first=$src/diagrams/examples/first_order.xml
+
+# A run writes <name>.csv in the working directory, with a summary line on stderr.
+check "run exits 0" test "$(status_of "$blockflow" run "$first")" = 0
+check "run writes first_order.csv" test -f first_order.csv
+check "the CSV has a header and 5001 rows" test "$(wc -l <first_order.csv)" = 5002
+check "the header names the logs" test "$(head -1 first_order.csv)" = "time,y,y_sampled"
+check "the summary names the steps" grep -q "5001 major steps" err.txt
+
+# Deterministic: a second run is byte-identical.
+"$blockflow" run "$first" --out second.csv --quiet
+check "two runs give byte-identical CSV" cmp -s first_order.csv second.csv
+status_of "$blockflow" run "$first" -q -o third.csv >/dev/null
+check "--quiet prints nothing" test ! -s err.txt
+
+# --out - writes to standard output; --set and --stop change the run.
+check "--out - writes CSV to stdout" test "$("$blockflow" run "$first" -o - -q --stop 0.002 | wc -l)" = 4
+"$blockflow" run "$first" -o slow.csv -q --set tau=1
+check "--set changes the result" bash -c "! cmp -s first_order.csv slow.csv"
+
+# Bad input: exit 2 and one line FILE:LINE: error: on stderr, no CSV.
+cat >bad.xml <<'XML'
+<diagram name="bad" format="1">
+  <block type="Gain" name="g" gain="2"/>
+</diagram>
+XML
+check "a bad diagram exits 2" test "$(status_of "$blockflow" run bad.xml)" = 2
+check "with one error line" test "$(wc -l <err.txt)" = 1
+check "naming file, line, block and port" \
+  grep -qx "bad.xml:2: error: input 'u' of block 'g' (Gain) is not connected" err.txt
+check "and no CSV" test ! -e bad.csv
+check "a missing file exits 2" test "$(status_of "$blockflow" run missing.xml)" = 2
+check "a bad option exits 2" test "$(status_of "$blockflow" run "$first" --stpo 1)" = 2
+check "a bad --set exits 2" test "$(status_of "$blockflow" run "$first" --set nothing)" = 2
+check "unknown --set names the parameter" grep -q "^command line: error: --set expects NAME=EXPR" err.txt
+
+# A non-finite signal: exit 1, the block, port and time named, the rows before it kept.
+check "a NaN/Inf run exits 1" test "$(status_of "$blockflow" run "$src/tests/data/divide_by_zero.xml" -o inf.csv)" = 1
+check "naming block, port and time" \
+  grep -q "divide_by_zero.xml:8: error: output 'y' of block 'ratio' (Product) is +Inf at t = 1$" err.txt
+check "saying the CSV is incomplete" grep -q "is incomplete" err.txt
+check "keeping the rows before the fault" test "$(wc -l <inf.csv)" = 5
+
+# validate and blocks.
+check "validate exits 0" test "$(status_of "$blockflow" validate --verbose "$first")" = 0
+check "validate shows sample times" grep -q "sampled .*discrete 0.01" out.txt
+check "validate --verbose shows the execution order" grep -q "execution order:" out.txt
+check "validate of a bad diagram exits 2" test "$(status_of "$blockflow" validate bad.xml)" = 2
+check "blocks lists the library" test "$("$blockflow" blocks | wc -l)" -ge 11
+check "blocks TYPE shows parameters" bash -c "'$blockflow' blocks UnitDelay | grep -q 'sample_time .*required'"
+check "an unknown type exits 2" test "$(status_of "$blockflow" blocks Gian)" = 2
+check "no subcommand exits 2" test "$(status_of "$blockflow")" = 2
+
+echo "$failures failed"
+[ "$failures" = 0 ]

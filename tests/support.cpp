@@ -1,0 +1,89 @@
+#include "support.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+#include "blockflow/diagram.h"
+#include "library.h"
+
+namespace blockflow::testing {
+
+std::string source_path(const std::string& relative) {
+  return std::string(BLOCKFLOW_SOURCE_DIR) + "/" + relative;
+}
+
+CompiledModel compile_text(const std::string& xml, const CompileOptions& options) {
+  const BlockRegistry registry = builtin_registry();
+  return compile(load_diagram_text(xml, "test.xml"), registry, options);
+}
+
+CompiledModel compile_file(const std::string& path, const CompileOptions& options) {
+  const BlockRegistry registry = builtin_registry();
+  return compile(load_diagram_file(path), registry, options);
+}
+
+std::string compile_error(const std::string& xml, const CompileOptions& options) {
+  try {
+    compile_text(xml, options);
+  } catch (const DiagramError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::vector<double> Table::column(const std::string& name) const {
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (header[c] != name) continue;
+    std::vector<double> values;
+    for (const auto& row : rows) values.push_back(row[c]);
+    return values;
+  }
+  throw std::invalid_argument("no column " + name);
+}
+
+Table run(const CompiledModel& model) {
+  char* buffer = nullptr;
+  std::size_t size = 0;
+  std::FILE* memory = open_memstream(&buffer, &size);
+  Table table;
+  {
+    CsvWriter csv(memory);
+    Simulation simulation(model);
+    table.summary = simulation.run(&csv);
+  }
+  std::fclose(memory);
+  table.csv.assign(buffer, size);
+  std::free(buffer);
+
+  std::istringstream lines(table.csv);
+  std::string line;
+  std::getline(lines, line);
+  std::istringstream names(line);
+  for (std::string name; std::getline(names, name, ',');) table.header.push_back(name);
+  while (std::getline(lines, line)) {
+    std::vector<double> row;
+    std::size_t begin = 0;
+    for (std::size_t i = 0; i <= line.size(); ++i) {
+      if (i == line.size() || line[i] == ',') {
+        const std::string cell = line.substr(begin, i - begin);
+        row.push_back(cell.empty() ? std::nan("") : std::stod(cell));
+        begin = i + 1;
+      }
+    }
+    table.rows.push_back(row);
+  }
+  return table;
+}
+
+Table run_text(const std::string& xml, const CompileOptions& options) {
+  return run(compile_text(xml, options));
+}
+
+std::string diagram(const std::string& body, const std::string& simulation) {
+  return "<diagram name=\"test\" format=\"1\">\n" + simulation + "\n" + body + "\n</diagram>\n";
+}
+
+}  // namespace blockflow::testing

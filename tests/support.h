@@ -1,0 +1,39 @@
+// Helpers shared by the tests: compile and run diagrams written inline.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "blockflow/compiler.h"
+#include "blockflow/simulator.h"
+
+namespace blockflow::testing {
+
+// A diagram file shipped with blockflow, by its path from the source tree's top.
+std::string source_path(const std::string& relative);
+
+CompiledModel compile_text(const std::string& xml, const CompileOptions& options = {});
+CompiledModel compile_file(const std::string& path, const CompileOptions& options = {});
+
+// The full text of DiagramError::what() compiling `xml` (file name "test.xml"), or "" if it
+// compiled.
+std::string compile_error(const std::string& xml, const CompileOptions& options = {});
+
+struct Table {
+  std::string csv;
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;  // empty cells are NaN
+  RunSummary summary;
+
+  std::vector<double> column(const std::string& name) const;
+  std::vector<double> times() const { return column("time"); }
+};
+
+Table run(const CompiledModel& model);
+Table run_text(const std::string& xml, const CompileOptions& options = {});
+
+// `<diagram>` around `body`, with a simulation element.
+std::string diagram(const std::string& body,
+                    const std::string& simulation = R"(<simulation stop="1" step="0.01"/>)");
+
+}  // namespace blockflow::testing
