@@ -1,9 +1,12 @@
 # The built-in block library: one header/source pair per family.
 add_library(blockflow_blocks
+  adaptive.cpp
+  arithmetic.cpp
   continuous.cpp
   discrete.cpp
   library.cpp
-  arithmetic.cpp
+  mechanical.cpp
+  routing.cpp
   sources.cpp
 )
 add_library(blockflow::blocks ALIAS blockflow_blocks)

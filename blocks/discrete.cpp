@@ -3,17 +3,6 @@
 #include "blockflow/error.h"
 
 namespace blockflow::blocks {
-namespace {
-
-SampleTime positive_sample_time(const Eigen::VectorXd& value) {
-  if (value.size() < 1 || value.size() > 2 || !(value[0] > 0)) {
-    throw BlockError("sample_time must be a positive period, or PERIOD, OFFSET");
-  }
-  return SampleTime::discrete(value[0], value.size() == 2 ? value[1] : 0.0);
-}
-
-}  // namespace
-
 UnitDelay::UnitDelay(SampleTime sample_time, Eigen::VectorXd initial)
     : initial_(std::move(initial)) {
   declare_input("u", kInheritedWidth, Feedthrough::kNone);
@@ -63,7 +52,7 @@ void register_discrete_blocks(BlockRegistry& registry) {
                 {{"u", "any width (no direct feedthrough)"}},
                 {{"y", "the input one sample ago"}},
                 [](const ParameterValues& p) {
-                  return std::make_unique<UnitDelay>(positive_sample_time(p.vector("sample_time")),
+                  return std::make_unique<UnitDelay>(SampleTime::periodic(p.vector("sample_time")),
                                                      p.vector("initial"));
                 }});
   registry.add({"ZeroOrderHold",
@@ -73,7 +62,7 @@ void register_discrete_blocks(BlockRegistry& registry) {
                 {{"y", "the held sample"}},
                 [](const ParameterValues& p) {
                   return std::make_unique<ZeroOrderHold>(
-                      positive_sample_time(p.vector("sample_time")));
+                      SampleTime::periodic(p.vector("sample_time")));
                 }});
 }
 

@@ -1,8 +1,11 @@
 #include "library.h"
 
+#include "adaptive.h"
 #include "arithmetic.h"
 #include "continuous.h"
 #include "discrete.h"
+#include "mechanical.h"
+#include "routing.h"
 #include "sources.h"
 
 namespace blockflow {
@@ -12,6 +15,9 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_arithmetic_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
+  blocks::register_routing_blocks(registry);
+  blocks::register_mechanical_blocks(registry);
+  blocks::register_adaptive_blocks(registry);
 }
 
 BlockRegistry builtin_registry() {

@@ -1,7 +1,9 @@
 include(Catch)
 
 add_executable(blockflow_tests
+  ${PROJECT_SOURCE_DIR}/examples/blocks/first_order_lag.cpp
   blocks_test.cpp
+  custom_block_test.cpp
   engine_test.cpp
   errors_test.cpp
   main.cpp
@@ -30,3 +32,9 @@ add_test(NAME "schema rejects an unknown element"
          COMMAND ${XMLLINT} --noout --schema ${PROJECT_SOURCE_DIR}/docs/diagram.xsd
                  ${PROJECT_SOURCE_DIR}/tests/data/invalid/unknown_element.xml)
 set_tests_properties("schema rejects an unknown element" PROPERTIES WILL_FAIL TRUE)
+
+if(BLOCKFLOW_SANITIZE)
+  # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s <regex> (used by
+  # Catch2) when sanitizers are on; our own code keeps the warning.
+  target_compile_options(blockflow_tests PRIVATE -Wno-maybe-uninitialized)
+endif()

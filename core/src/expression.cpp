@@ -101,6 +101,7 @@ double ExpressionScope::scalar(const std::string& expression) const {
 }
 
 Eigen::VectorXd ExpressionScope::vector(const std::string& expression) const {
+  if (trim(expression).empty()) return Eigen::VectorXd(0);  // "no value", e.g. no limit
   const std::vector<std::string> parts = split_top_level(expression, ',');
   Eigen::VectorXd v(static_cast<Eigen::Index>(parts.size()));
   for (std::size_t i = 0; i < parts.size(); ++i) v[static_cast<Eigen::Index>(i)] = scalar(parts[i]);

@@ -47,6 +47,13 @@ SampleTime SampleTime::from_parameter(const Eigen::VectorXd& value) {
   return discrete(value[0], value.size() == 2 ? value[1] : 0.0);
 }
 
+SampleTime SampleTime::periodic(const Eigen::VectorXd& value) {
+  if (value.size() < 1 || value.size() > 2 || !(value[0] > 0)) {
+    throw BlockError("sample_time must be a positive period, or PERIOD, OFFSET");
+  }
+  return discrete(value[0], value.size() == 2 ? value[1] : 0.0);
+}
+
 double SampleTime::grid_time(std::int64_t k, double period, double offset) {
   return grid_point(k, period) + offset;
 }

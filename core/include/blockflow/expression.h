@@ -25,7 +25,7 @@ class ExpressionScope {
   std::vector<std::string> names() const;
 
   double scalar(const std::string& expression) const;
-  // "a, b, c": a column vector.
+  // "a, b, c": a column vector; "" an empty one.
   Eigen::VectorXd vector(const std::string& expression) const;
   // "a, b; c, d": rows separated by ';'. `has_rows` tells whether a ';' was written.
   Eigen::MatrixXd matrix(const std::string& expression, bool* has_rows = nullptr) const;

@@ -20,6 +20,8 @@ class SampleTime {
   static SampleTime discrete(double period, double offset = 0);
   // The usual parameter convention: "-1" inherited, "0" continuous, "P" or "P, OFFSET".
   static SampleTime from_parameter(const Eigen::VectorXd& value);
+  // A discrete block's `sample_time` parameter: "PERIOD" or "PERIOD, OFFSET", period > 0.
+  static SampleTime periodic(const Eigen::VectorXd& value);
 
   Kind kind() const { return kind_; }
   bool is_discrete() const { return kind_ == Kind::kDiscrete; }

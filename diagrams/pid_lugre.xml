@@ -1,0 +1,76 @@
+<?xml version="1.0"?>
+<!-- The fixed-gain baseline of the paper: an incremental PID built only from primitives,
+       du(k) = kp (e - e1) + ki e + kd (e - 2 e1 + e2),   u(k) = u(k-1) + du(k),
+     around the servo with LuGre friction (paper eqs. 1-4). The experiment's values are in
+     docs/paper.md. -->
+<diagram name="pid_lugre" format="1">
+  <parameters>
+    <parameter name="Ts" value="1e-3"/>
+    <parameter name="kp" value="2"/>
+    <parameter name="ki" value="0.002"/>
+    <parameter name="kd" value="300"/>
+    <parameter name="J" value="0.01"/>
+    <parameter name="sigma0" value="260"/>
+    <parameter name="sigma1" value="2.5"/>
+    <parameter name="sigma2" value="0.02"/>
+    <parameter name="Fc" value="0.28"/>
+    <parameter name="Fs" value="0.34"/>
+    <parameter name="vs" value="0.01"/>
+  </parameters>
+  <simulation stop="20" solver="rk4" step="1e-4"/>
+
+  <!-- reference yd(t) = sin(0.5 pi t) and measurement, sampled at Ts -->
+  <block type="Sine" name="reference" amplitude="1" frequency="0.25"/>
+  <block type="ZeroOrderHold" name="yd" sample_time="Ts"/>
+  <block type="ZeroOrderHold" name="y" sample_time="Ts"/>
+  <block type="Sum" name="e" signs="+-"/>
+  <connect from="reference" to="yd"/>
+  <connect from="load.theta" to="y"/>
+  <connect from="yd" to="e.1"/>
+  <connect from="y" to="e.2"/>
+
+  <!-- incremental PID from delays, sums and gains -->
+  <block type="UnitDelay" name="e1" sample_time="Ts"/>
+  <block type="UnitDelay" name="e2" sample_time="Ts"/>
+  <block type="Sum" name="de" signs="+-"/>
+  <block type="Gain" name="two_e1" gain="2"/>
+  <block type="Sum" name="dde" signs="+-+"/>
+  <block type="Gain" name="P" gain="kp"/>
+  <block type="Gain" name="I" gain="ki"/>
+  <block type="Gain" name="D" gain="kd"/>
+  <block type="Sum" name="du" signs="+++"/>
+  <block type="UnitDelay" name="u1" sample_time="Ts"/>
+  <block type="Sum" name="u" signs="++"/>
+  <connect from="e" to="e1"/>
+  <connect from="e1" to="e2"/>
+  <connect from="e" to="de.1"/>
+  <connect from="e1" to="de.2"/>
+  <connect from="e1" to="two_e1"/>
+  <connect from="e" to="dde.1"/>
+  <connect from="two_e1" to="dde.2"/>
+  <connect from="e2" to="dde.3"/>
+  <connect from="de" to="P"/>
+  <connect from="e" to="I"/>
+  <connect from="dde" to="D"/>
+  <connect from="P" to="du.1"/>
+  <connect from="I" to="du.2"/>
+  <connect from="D" to="du.3"/>
+  <connect from="u1" to="u.1"/>
+  <connect from="du" to="u.2"/>
+  <connect from="u" to="u1"/>
+
+  <!-- the servo: J theta'' = u - F, F from the LuGre model -->
+  <block type="Sum" name="torque" signs="+-"/>
+  <block type="Inertia" name="load" J="J"/>
+  <block type="LuGreFriction" name="friction" sigma0="sigma0" sigma1="sigma1" sigma2="sigma2"
+         Fc="Fc" Fs="Fs" vs="vs"/>
+  <connect from="u" to="torque.1"/>
+  <connect from="friction" to="torque.2"/>
+  <connect from="torque" to="load"/>
+  <connect from="load.omega" to="friction"/>
+
+  <log signal="yd" name="yd" every="Ts"/>
+  <log signal="y" name="y" every="Ts"/>
+  <log signal="e" name="e" every="Ts"/>
+  <log signal="u" name="u" every="Ts"/>
+</diagram>
