@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(blocks)
 add_subdirectory(runner)
+add_subdirectory(bench)
 
 if(BLOCKFLOW_BUILD_TESTS)
   enable_testing()

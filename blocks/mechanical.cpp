@@ -9,7 +9,7 @@ namespace blockflow::blocks {
 // --- Inertia -----------------------------------------------------------------------------
 
 Inertia::Inertia(double J, double theta0, double omega0) : J_(J), theta0_(theta0), omega0_(omega0) {
-  if (!(J > 0)) throw BlockError("J must be positive (got " + std::to_string(J) + ")");
+  if (!(J > 0)) throw BlockError("J must be positive");
   declare_input("torque", 1, Feedthrough::kNone);
   declare_output("theta", 1);
   declare_output("omega", 1);

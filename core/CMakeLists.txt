@@ -12,6 +12,7 @@ add_library(blockflow_core
   src/sample_time.cpp
   src/simulator.cpp
   src/solver.cpp
+  src/text.cpp
 )
 add_library(blockflow::core ALIAS blockflow_core)
 target_include_directories(blockflow_core PUBLIC

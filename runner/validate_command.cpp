@@ -32,12 +32,11 @@ int run_validate(const ValidateOptions& options) {
   std::printf("simulation: %g s to %g s, solver %s, step %g s\n", model.start_time, model.stop_time,
               model.solver.c_str(), model.step);
   auto print_block = [&](const CompiledBlock& b) {
-    std::string widths;
-    for (const SignalSlice& s : b.outputs)
-      widths += (widths.empty() ? "" : ",") + std::to_string(s.width);
+    std::vector<std::string> widths;
+    for (const SignalSlice& s : b.outputs) widths.push_back(std::to_string(s.width));
     std::printf("  %-*s  %-*s  %-24s out %s\n", static_cast<int>(name_width), b.name.c_str(),
                 static_cast<int>(type_width), b.type.c_str(), b.sample_time.to_string().c_str(),
-                widths.empty() ? "-" : widths.c_str());
+                widths.empty() ? "-" : join(widths, ",").c_str());
   };
   std::printf("blocks:\n");
   for (const CompiledBlock& b : model.blocks) print_block(b);

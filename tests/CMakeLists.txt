@@ -2,15 +2,19 @@ include(Catch)
 
 add_executable(blockflow_tests
   ${PROJECT_SOURCE_DIR}/examples/blocks/first_order_lag.cpp
+  adaptive_test.cpp
   blocks_test.cpp
   custom_block_test.cpp
   engine_test.cpp
   errors_test.cpp
   main.cpp
+  mechanical_test.cpp
+  paper_test.cpp
   solver_test.cpp
   support.cpp
 )
-target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks Catch2::Catch2)
+target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks blockflow_twins
+                      Catch2::Catch2)
 target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(blockflow_tests)
 

@@ -25,8 +25,8 @@ TEST_CASE("the documented example block compiles, registers and runs", "[blocks]
   const Table t = run(compile(d, registry));
   CHECK(t.column("y").back() == Approx(2 * (1 - std::exp(-4.0))).epsilon(1e-10));
 
-  const DiagramDefinition bad = load_diagram_text(
-      diagram(R"(<block type="FirstOrderLag" name="lag" tau="0"/>)"), "test.xml");
+  const DiagramDefinition bad =
+      load_diagram_text(diagram(R"(<block type="FirstOrderLag" name="lag" tau="0"/>)"), "test.xml");
   try {
     compile(bad, registry);
     FAIL("tau = 0 was accepted");

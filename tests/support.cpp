@@ -1,5 +1,6 @@
 #include "support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -84,6 +85,52 @@ Table run_text(const std::string& xml, const CompileOptions& options) {
 
 std::string diagram(const std::string& body, const std::string& simulation) {
   return "<diagram name=\"test\" format=\"1\">\n" + simulation + "\n" + body + "\n</diagram>\n";
+}
+
+BlockHarness::BlockHarness(Block& block, const std::vector<int>& input_widths) : block_(block) {
+  std::vector<int> outputs;
+  for (const PortDeclaration& p : block.outputs()) outputs.push_back(p.width);
+  block.infer_output_widths(input_widths, outputs);
+  Configuration config(input_widths, outputs);
+  block.configure(config);
+  int offset = 0;
+  for (int w : input_widths) {
+    inputs_.push_back({offset, w});
+    offset += w;
+  }
+  for (int w : outputs) {
+    outputs_.push_back({offset, w});
+    offset += w;
+  }
+  signals.assign(static_cast<std::size_t>(offset), 0.0);
+  continuous_state.assign(static_cast<std::size_t>(config.continuous_state_size()), 0.0);
+  derivative.assign(continuous_state.size(), 0.0);
+  discrete_state.assign(static_cast<std::size_t>(config.discrete_state_size()), 0.0);
+}
+
+void BlockHarness::set_input(int port, const std::vector<double>& values) {
+  if (values.size() != static_cast<std::size_t>(inputs_[port].width)) {
+    throw std::invalid_argument("wrong input width");
+  }
+  std::copy(values.begin(), values.end(), signals.begin() + inputs_[port].offset);
+}
+
+double BlockHarness::value(int port, int element) const {
+  return signals[outputs_[port].offset + element];
+}
+
+void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
+  Context::Pointers p;
+  p.signals = signals.data();
+  p.inputs = inputs_.data();
+  p.outputs = outputs_.data();
+  p.continuous_state = continuous_state.data();
+  p.derivatives = derivative.data();
+  p.continuous_size = static_cast<int>(continuous_state.size());
+  p.discrete_state = discrete_state.data();
+  p.discrete_size = static_cast<int>(discrete_state.size());
+  Context context(t, p);
+  (block_.*method)(context);
 }
 
 }  // namespace blockflow::testing

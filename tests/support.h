@@ -36,4 +36,25 @@ Table run_text(const std::string& xml, const CompileOptions& options = {});
 std::string diagram(const std::string& body,
                     const std::string& simulation = R"(<simulation stop="1" step="0.01"/>)");
 
+// One block outside any diagram, with inputs set by hand: for block-level tests.
+class BlockHarness {
+ public:
+  BlockHarness(Block& block, const std::vector<int>& input_widths);
+
+  void set_input(int port, const std::vector<double>& values);
+  double value(int output_port, int element = 0) const;  // an output's value
+
+  void initialize(double t = 0) { call(&Block::initialize, t); }
+  void output(double t = 0) { call(&Block::output, t); }
+  void update(double t = 0) { call(&Block::update, t); }
+  void derivatives(double t = 0) { call(&Block::derivatives, t); }
+
+  std::vector<double> signals, continuous_state, derivative, discrete_state;
+
+ private:
+  void call(void (Block::*method)(Context&) const, double t);
+  Block& block_;
+  std::vector<SignalSlice> inputs_, outputs_;
+};
+
 }  // namespace blockflow::testing

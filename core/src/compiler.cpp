@@ -153,11 +153,7 @@ class Compiler {
     const std::vector<PortDeclaration>& ports = output ? b.outputs() : b.inputs();
     std::vector<std::string> names;
     for (const PortDeclaration& p : ports) names.push_back(p.name);
-    auto list = [&names] {
-      std::string s;
-      for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-      return s.empty() ? std::string("none") : s;
-    };
+    auto list = [&names] { return join(names, ", "); };
     if (ports.empty()) throw DiagramError(where, describe(block) + " has no " + kind + "s");
     if (port_name.empty()) {
       if (ports.size() != 1) {
@@ -223,8 +219,9 @@ class Compiler {
     ExecutionOrder sorted = sort_by_feedthrough(static_cast<int>(model_.blocks.size()), edges);
     if (!sorted.loops.empty()) {
       const std::vector<int>& loop = sorted.loops.front();
-      std::string names;
-      for (int b : loop) names += (names.empty() ? "'" : ", '") + model_.blocks[b].name + "'";
+      std::vector<std::string> quoted;
+      for (int b : loop) quoted.push_back("'" + model_.blocks[b].name + "'");
+      const std::string names = join(quoted, ", ");
       fail_at_block(loop.front(),
                     "algebraic loop through blocks " + names +
                         ": each feeds the next directly; break it with a block that has state "
@@ -480,8 +477,7 @@ class Compiler {
     }
     model_.solver = options_.solver.value_or(sim.solver.value_or("rk4"));
     if (!make_solver(model_.solver, 0)) {
-      std::string known;
-      for (const std::string& s : solver_names()) known += (known.empty() ? "" : ", ") + s;
+      const std::string known = join(solver_names(), ", ");
       throw DiagramError(place(options_.solver), "unknown solver '" + model_.solver + "'" +
                                                      did_you_mean(model_.solver, solver_names()) +
                                                      " (known: " + known + ")");

@@ -15,13 +15,9 @@ class FirstOrderLag final : public blockflow::Block {
     declare_output("y", 1);
     declare_sample_time(blockflow::SampleTime::continuous());
   }
-  void configure(blockflow::Configuration& config) override {
-    config.set_continuous_state_size(1);
-  }
+  void configure(blockflow::Configuration& config) override { config.set_continuous_state_size(1); }
   void initialize(blockflow::Context& c) const override { c.continuous_state()[0] = initial_; }
-  void output(blockflow::Context& c) const override {
-    c.output_value(0) = c.continuous_state()[0];
-  }
+  void output(blockflow::Context& c) const override { c.output_value(0) = c.continuous_state()[0]; }
   void derivatives(blockflow::Context& c) const override {
     c.derivatives()[0] = (c.input_value(0) - c.continuous_state()[0]) / tau_;
   }
@@ -32,7 +28,8 @@ class FirstOrderLag final : public blockflow::Block {
 
 void register_lag(blockflow::BlockRegistry& registry) {
   using blockflow::ParameterKind;
-  registry.add({"FirstOrderLag", "y' = (u - y)/tau",
+  registry.add({"FirstOrderLag",
+                "y' = (u - y)/tau",
                 {{"tau", ParameterKind::kScalar, std::nullopt, "time constant [s]"},
                  {"initial", ParameterKind::kScalar, "0", "y(0)"}},
                 {{"u", "scalar"}},

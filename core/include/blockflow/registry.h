@@ -9,6 +9,7 @@
 
 #include "blockflow/block.h"
 #include "blockflow/parameters.h"
+#include "blockflow/text.h"
 
 namespace blockflow {
 
@@ -40,11 +41,5 @@ class BlockRegistry {
  private:
   std::vector<BlockType> types_;
 };
-
-// The names in `candidates` close to `name` (edit distance), best first, for "did you mean".
-std::vector<std::string> close_matches(std::string_view name,
-                                       const std::vector<std::string>& candidates);
-// "; did you mean 'a' or 'b'?" or "" when nothing is close.
-std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 
 }  // namespace blockflow

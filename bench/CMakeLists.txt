@@ -1,0 +1,4 @@
+# Hand-written twins of the shipped diagrams (plain C++, no engine): the tests check the
+# engine against them; the benchmarks time the engine against them.
+add_library(blockflow_twins paper_twins.cpp)
+target_include_directories(blockflow_twins PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,20 @@
+// Small text helpers for messages.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace blockflow {
+
+// The names in `candidates` closest to `name` (edit distance, case-insensitive), for "did
+// you mean"; empty when none is close.
+std::vector<std::string> close_matches(std::string_view name,
+                                       const std::vector<std::string>& candidates);
+// "; did you mean 'a' or 'b'?" or "" when nothing is close.
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
+
+// "a, b, c" for separator ", ".
+std::string join(const std::vector<std::string>& parts, std::string_view separator);
+
+}  // namespace blockflow

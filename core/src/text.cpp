@@ -1,0 +1,73 @@
+#include "blockflow/text.h"
+
+#include <algorithm>
+#include <cctype>
+
+namespace blockflow {
+
+namespace {
+
+// Optimal string alignment distance, case-insensitive: an insertion, a deletion, a
+// substitution or a swap of neighbours ("Gian" for "Gain") costs one.
+int edit_distance(std::string_view a, std::string_view b) {
+  auto same = [](char x, char y) {
+    return std::tolower(static_cast<unsigned char>(x)) ==
+           std::tolower(static_cast<unsigned char>(y));
+  };
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (same(a[i - 1], b[j - 1]) ? 0 : 1)});
+      if (i > 1 && j > 1 && same(a[i - 1], b[j - 2]) && same(a[i - 2], b[j - 1])) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[n][m];
+}
+
+}  // namespace
+
+std::vector<std::string> close_matches(std::string_view name,
+                                       const std::vector<std::string>& candidates) {
+  const int limit = std::max<int>(1, static_cast<int>(name.size()) / 3);
+  std::vector<std::pair<int, std::string>> scored;
+  for (const std::string& c : candidates) {
+    const int d = edit_distance(name, c);
+    if (d <= limit) scored.emplace_back(d, c);
+  }
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Only the closest: "blok" suggests 'block', not also 'log'.
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < scored.size() && i < 3 && scored[i].first == scored[0].first; ++i) {
+    out.push_back(scored[i].second);
+  }
+  return out;
+}
+
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {
+  const std::vector<std::string> matches = close_matches(name, candidates);
+  if (matches.empty()) return "";
+  std::string text = "; did you mean ";
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (i > 0) text += i + 1 == matches.size() ? " or " : ", ";
+    text += "'" + matches[i] + "'";
+  }
+  return text + "?";
+}
+
+std::string join(const std::vector<std::string>& parts, std::string_view separator) {
+  std::string text;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) text += separator;
+    text += parts[i];
+  }
+  return text;
+}
+
+}  // namespace blockflow

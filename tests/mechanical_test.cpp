@@ -1,0 +1,110 @@
+// The servo plant's blocks: Inertia (eq. 1) and LuGreFriction (eqs. 2-4).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "mechanical.h"
+#include "support.h"
+
+using namespace blockflow;
+using namespace blockflow::testing;
+
+namespace {
+
+const blocks::LuGreParameters kPaper;  // the paper's values are the defaults
+
+// The Stribeck curve: steady-state friction at constant velocity v.
+double stribeck(double v) {
+  const double p = (v / kPaper.vs) * (v / kPaper.vs);
+  return (kPaper.Fc + (kPaper.Fs - kPaper.Fc) * std::exp(-p)) * (v > 0 ? 1 : -1) +
+         kPaper.sigma2 * v;
+}
+
+}  // namespace
+
+TEST_CASE("LuGre at constant velocity settles on the Stribeck curve", "[blocks][lugre]") {
+  for (double v : {-1.0, -0.1, -0.01, -0.002, 0.002, 0.01, 0.1, 1.0}) {
+    CompileOptions options;
+    options.parameter_overrides = {{"v", std::to_string(v)}};
+    const Table t = run_text(diagram(R"(
+      <parameters><parameter name="v" value="0"/></parameters>
+      <block type="Constant" name="velocity" value="v"/>
+      <block type="LuGreFriction" name="friction"/>
+      <connect from="velocity" to="friction"/>
+      <log signal="friction" name="F"/>)",
+                                     R"(<simulation stop="20" step="1e-3"/>)"),
+                             options);
+    INFO("v = " << v);
+    CHECK(t.column("F").back() == Approx(stribeck(v)).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("LuGre pre-sliding: a small displacement meets a spring of stiffness sigma0",
+          "[blocks][lugre]") {
+  // x(t) = A sin(2 pi t), far below the break-away displacement Fs/sigma0 = 1.3e-3 rad:
+  // the bristles follow, z ~ x, and F ~ sigma0 x + (sigma1 + sigma2) v.
+  const double A = 1e-6;
+  const Table t = run_text(diagram(R"(
+    <parameters><parameter name="A" value="1e-6"/></parameters>
+    <block type="Sine" name="velocity" amplitude="2*pi*A" frequency="1" phase="pi/2"/>
+    <block type="Integrator" name="x" initial="0"/>
+    <block type="LuGreFriction" name="friction"/>
+    <connect from="velocity" to="x"/>
+    <connect from="velocity" to="friction"/>
+    <log signal="friction" name="F"/><log signal="x" name="x"/>
+    <log signal="velocity" name="v"/>)",
+                                   R"(<simulation stop="2" step="1e-4"/>)"));
+  const std::vector<double> F = t.column("F"), x = t.column("x"), v = t.column("v");
+  double worst = 0;
+  for (std::size_t i = 0; i < F.size(); ++i) {
+    const double spring = kPaper.sigma0 * x[i] + (kPaper.sigma1 + kPaper.sigma2) * v[i];
+    worst = std::max(worst, std::abs(F[i] - spring));
+  }
+  INFO("max deviation from the spring " << worst << " N·m, peak spring force "
+                                        << kPaper.sigma0 * A);
+  CHECK(worst < 1e-2 * kPaper.sigma0 * A);
+}
+
+TEST_CASE("LuGre declares feedthrough from velocity and one state", "[blocks][lugre]") {
+  blocks::LuGreFriction friction(kPaper);
+  REQUIRE(friction.inputs().size() == 1);
+  CHECK(friction.inputs()[0].feedthrough == Feedthrough::kDirect);
+  BlockHarness h(friction, {1});
+  REQUIRE(h.continuous_state.size() == 1);
+  h.continuous_state[0] = 1e-4;
+  h.set_input(0, {0.05});
+  h.output();
+  h.derivatives();
+  const double zdot = h.derivative[0];
+  CHECK(zdot == Approx(0.05 - kPaper.sigma0 * 0.05 * 1e-4 /
+                                  (kPaper.Fc + (kPaper.Fs - kPaper.Fc) * std::exp(-25.0))));
+  CHECK(h.value(0) == Approx(kPaper.sigma0 * 1e-4 + kPaper.sigma1 * zdot + kPaper.sigma2 * 0.05));
+}
+
+TEST_CASE("Inertia integrates a constant torque exactly", "[blocks][inertia]") {
+  // theta = theta0 + omega0 t + tau t^2 / (2 J): rk4 is exact on a quadratic.
+  const Table t = run_text(diagram(R"(
+    <block type="Constant" name="tau" value="0.3"/>
+    <block type="Inertia" name="load" J="0.01" theta0="0.5" omega0="-2"/>
+    <connect from="tau" to="load"/>
+    <log signal="load.theta" name="theta"/><log signal="load.omega" name="omega"/>)",
+                                   R"(<simulation stop="2" step="0.1"/>)"));
+  const std::vector<double> time = t.times(), theta = t.column("theta"), omega = t.column("omega");
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    const double s = time[i];
+    CHECK(theta[i] == Approx(0.5 - 2 * s + 0.3 * s * s / (2 * 0.01)).epsilon(1e-13));
+    CHECK(omega[i] == Approx(-2 + 0.3 * s / 0.01).epsilon(1e-13));
+  }
+}
+
+TEST_CASE("plant parameter errors name the block and its line", "[blocks][errors]") {
+  CHECK(compile_error(diagram(R"(<block type="Inertia" name="load" J="0"/>)")) ==
+        "test.xml:3: error: block 'load' (Inertia): J must be positive");
+  CHECK(compile_error(diagram(R"(<block type="Inertia" name="load"/>)")) ==
+        "test.xml:3: error: block 'load' (Inertia) needs the parameter 'J' (moment of inertia "
+        "[kg·m²], > 0)");
+  CHECK(compile_error(diagram(R"(<block type="LuGreFriction" name="f" Fs="0.1"/>)")) ==
+        "test.xml:3: error: block 'f' (LuGreFriction): need 0 < Fc <= Fs");
+  CHECK(compile_error(diagram(R"(<block type="LuGreFriction" name="f" vs="0"/>)")) ==
+        "test.xml:3: error: block 'f' (LuGreFriction): vs must be positive");
+}
