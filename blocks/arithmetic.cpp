@@ -175,6 +175,8 @@ Saturation::Saturation(Eigen::VectorXd lower, Eigen::VectorXd upper)
 
 void Saturation::configure(Configuration& config) {
   const int u = config.input_width(0);
+  config.set_discrete_state_size(u);      // per element: -1 at lower, 0 between, +1 at upper
+  config.set_zero_crossing_count(2 * u);  // u - lower and u - upper
   for (const Eigen::VectorXd* limit : {&lower_, &upper_}) {
     if (limit->size() != 1 && limit->size() != u) {
       throw BlockError("input 'u' has width " + width_text(u) + ", but the limits have " +
@@ -186,11 +188,58 @@ void Saturation::configure(Configuration& config) {
 void Saturation::output(Context& c) const {
   const auto u = c.input(0);
   auto y = c.output(0);
+  auto mode = c.discrete_state();
   for (int i = 0; i < y.size(); ++i) {
     const double lo = lower_[lower_.size() == 1 ? 0 : i];
     const double hi = upper_[upper_.size() == 1 ? 0 : i];
+    if (c.hold_mode()) {  // the mode of the last major step, until the crossing is found
+      y[i] = mode[i] < 0 ? lo : mode[i] > 0 ? hi : u[i];
+      continue;
+    }
     y[i] = std::clamp(u[i], lo, hi);
+    if (c.major_step()) mode[i] = u[i] < lo ? -1 : u[i] > hi ? 1 : 0;
   }
+}
+
+void Saturation::zero_crossings(Context& c, std::span<double> g) const {
+  const auto u = c.input(0);
+  for (int i = 0; i < u.size(); ++i) {
+    g[2 * i] = u[i] - lower_[lower_.size() == 1 ? 0 : i];
+    g[2 * i + 1] = u[i] - upper_[upper_.size() == 1 ? 0 : i];
+  }
+}
+
+// --- Abs and Sign ----------------------------------------------------------------------
+
+AbsOrSign::AbsOrSign(bool sign) : sign_(sign) {
+  declare_input("u");
+  declare_output("y");
+  declare_sample_time(SampleTime::inherited());
+}
+
+void AbsOrSign::configure(Configuration& config) {
+  config.set_discrete_state_size(config.input_width(0));  // sign(u) per element, as a mode
+  config.set_zero_crossing_count(config.input_width(0));  // at u = 0
+}
+
+void AbsOrSign::output(Context& c) const {
+  const auto u = c.input(0);
+  auto y = c.output(0);
+  auto mode = c.discrete_state();
+  for (int i = 0; i < u.size(); ++i) {
+    double s = u[i] > 0 ? 1 : u[i] < 0 ? -1 : 0;
+    if (c.hold_mode()) {
+      s = mode[i];
+    } else if (c.major_step()) {
+      mode[i] = s;
+    }
+    y[i] = sign_ ? s : s * u[i];
+  }
+}
+
+void AbsOrSign::zero_crossings(Context& c, std::span<double> g) const {
+  const auto u = c.input(0);
+  for (int i = 0; i < u.size(); ++i) g[i] = u[i];
 }
 
 void register_arithmetic_blocks(BlockRegistry& registry) {

@@ -2,7 +2,8 @@
 //   Gain        y = k .* u (scalar or vector k), or y = K * u (K written with rows: "1, 2; 3, 4")
 //   Sum         y = s1*u1 + s2*u2 + ...  signs="+-+"; one sign: y = +/- sum of u's elements
 //   Product     y = u1 * u2 / u3 ...     ops="**/";  one op: the product of u's elements
-//   Saturation  y = min(max(u, lower), upper)
+//   Saturation  y = min(max(u, lower), upper)       zero crossings at both limits
+//   Abs, Sign   y = |u|, y = sign(u)                zero crossing at u = 0
 // Element-wise on vectors; a scalar input expands against vector ones.
 #pragma once
 
@@ -55,9 +56,22 @@ class Saturation final : public Block {
   Saturation(Eigen::VectorXd lower, Eigen::VectorXd upper);
   void configure(Configuration& config) override;
   void output(Context& c) const override;
+  void zero_crossings(Context& c, std::span<double> g) const override;
 
  private:
   Eigen::VectorXd lower_, upper_;
+};
+
+class AbsOrSign final : public Block {
+ public:
+  // <block type="Abs" name="a"/>, <block type="Sign" name="s"/>
+  explicit AbsOrSign(bool sign);
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+  void zero_crossings(Context& c, std::span<double> g) const override;
+
+ private:
+  bool sign_;
 };
 
 void register_arithmetic_blocks(BlockRegistry& registry);

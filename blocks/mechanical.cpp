@@ -53,22 +53,44 @@ LuGreFriction::LuGreFriction(const LuGreParameters& p) : p_(p) {
 
 void LuGreFriction::configure(Configuration& config) {
   config.set_continuous_state_size(1);
+  config.set_discrete_state_size(1);  // the direction of sliding, sign(v), as a mode
+  config.set_zero_crossing_count(1);  // |v| has a kink at v = 0
+}
+
+double LuGreFriction::bristle_rate(double v, double z, double speed) const {
+  const double ratio = v / p_.vs;
+  const double sigma0_g = p_.Fc + (p_.Fs - p_.Fc) * std::exp(-ratio * ratio);  // (4)
+  return v - p_.sigma0 * speed * z / sigma0_g;                                 // (3)
 }
 
 double LuGreFriction::bristle_rate(double v, double z) const {
-  const double ratio = v / p_.vs;
-  const double sigma0_g = p_.Fc + (p_.Fs - p_.Fc) * std::exp(-ratio * ratio);  // (4)
-  return v - p_.sigma0 * std::abs(v) * z / sigma0_g;                           // (3)
+  return bristle_rate(v, z, std::abs(v));
+}
+
+// |v|, or while the engine locates a zero crossing, v times the direction held since the
+// last major step: smooth through v = 0 until the step is ended there.
+double LuGreFriction::speed(const Context& c, double v) const {
+  double& direction = c.discrete_state()[0];
+  if (c.hold_mode()) return direction * v;
+  if (c.major_step()) direction = v > 0 ? 1 : v < 0 ? -1 : 0;
+  return std::abs(v);
 }
 
 void LuGreFriction::output(Context& c) const {
   const double v = c.input_value(0);
   const double z = c.continuous_state()[0];
-  c.output_value(0) = p_.sigma0 * z + p_.sigma1 * bristle_rate(v, z) + p_.sigma2 * v;  // (2)
+  const double zdot = bristle_rate(v, z, speed(c, v));
+  c.output_value(0) = p_.sigma0 * z + p_.sigma1 * zdot + p_.sigma2 * v;  // (2)
 }
 
 void LuGreFriction::derivatives(Context& c) const {
-  c.derivatives()[0] = bristle_rate(c.input_value(0), c.continuous_state()[0]);
+  const double v = c.input_value(0);
+  const double speed = c.hold_mode() ? c.discrete_state()[0] * v : std::abs(v);
+  c.derivatives()[0] = bristle_rate(v, c.continuous_state()[0], speed);
+}
+
+void LuGreFriction::zero_crossings(Context& c, std::span<double> g) const {
+  g[0] = c.input_value(0);
 }
 
 void register_mechanical_blocks(BlockRegistry& registry) {

@@ -7,7 +7,8 @@
 //                  dz/dt = v − |v|·z / g(v)                                     (3)
 //                  σ0·g(v) = Fc + (Fs − Fc)·exp(−(v/vs)²)                       (4)
 //                  input velocity v; output F (direct feedthrough, through σ1·dz/dt
-//                  and σ2·v); state z, the mean bristle deflection
+//                  and σ2·v); state z, the mean bristle deflection; a zero crossing at
+//                  v = 0, where |v| has its kink
 #pragma once
 
 #include "blockflow/registry.h"
@@ -45,11 +46,15 @@ class LuGreFriction final : public Block {
   void initialize(Context& c) const override { c.continuous_state()[0] = p_.z0; }
   void output(Context& c) const override;
   void derivatives(Context& c) const override;
+  void zero_crossings(Context& c, std::span<double> g) const override;
 
   // dz/dt at (v, z), eq (3) with (4).
   double bristle_rate(double v, double z) const;
 
  private:
+  double bristle_rate(double v, double z, double speed) const;
+  double speed(const Context& c, double v) const;
+
   LuGreParameters p_;
 };
 

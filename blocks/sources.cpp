@@ -44,8 +44,20 @@ Step::Step(double time, Eigen::VectorXd before, Eigen::VectorXd after)
   declare_sample_time(SampleTime::continuous());
 }
 
+void Step::configure(Configuration& config) {
+  config.set_discrete_state_size(1);  // 0 before the step, 1 after, as a mode
+  config.set_zero_crossing_count(1);  // at t = time
+}
+
 void Step::output(Context& c) const {
-  const Eigen::VectorXd& v = c.time() < time_ ? before_ : after_;
+  double& stepped = c.discrete_state()[0];
+  bool after = c.time() >= time_;
+  if (c.hold_mode()) {
+    after = stepped != 0;
+  } else if (c.major_step()) {
+    stepped = after ? 1 : 0;
+  }
+  const Eigen::VectorXd& v = after ? after_ : before_;
   auto y = c.output(0);
   for (int i = 0; i < y.size(); ++i) y[i] = at(v, i);
 }
@@ -67,6 +79,10 @@ void Sine::output(Context& c) const {
   for (int i = 0; i < y.size(); ++i) {
     y[i] = at(amplitude_, i) * std::sin(at(omega_, i) * t + at(phase_, i)) + at(bias_, i);
   }
+}
+
+void Step::zero_crossings(Context& c, std::span<double> g) const {
+  g[0] = c.time() - time_;
 }
 
 Clock::Clock() {

@@ -1,6 +1,7 @@
 // Sources: blocks without inputs.
 //   Constant  y = value                                   (constant: computed once)
-//   Step      y = before for t < time, after for t >= time (continuous)
+//   Step      y = before for t < time, after for t >= time (continuous; a zero crossing
+//             at t = time)
 //   Sine      y = amplitude*sin(2*pi*frequency*t + phase) + bias   (frequency in Hz)
 //   Clock     y = t
 // Vector parameters give vector outputs; scalars expand against vectors.
@@ -24,7 +25,9 @@ class Step final : public Block {
  public:
   // <block type="Step" name="r" time="0.1" before="0" after="1"/>
   Step(double time, Eigen::VectorXd before, Eigen::VectorXd after);
+  void configure(Configuration& config) override;
   void output(Context& c) const override;
+  void zero_crossings(Context& c, std::span<double> g) const override;
 
  private:
   double time_;

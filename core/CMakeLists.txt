@@ -11,7 +11,10 @@ add_library(blockflow_core
   src/registry.cpp
   src/sample_time.cpp
   src/simulator.cpp
+  src/rosenbrock.cpp
+  src/runge_kutta.cpp
   src/solver.cpp
+  src/step_control.cpp
   src/text.cpp
 )
 add_library(blockflow::core ALIAS blockflow_core)

@@ -20,8 +20,8 @@ inline constexpr int kBadInput = 2;
 // Options shared by the commands that compile a diagram.
 struct DiagramOptions {
   std::string diagram;
-  std::vector<std::string> sets;   // NAME=EXPR
-  std::string stop, solver, step;  // empty: as the diagram says
+  std::vector<std::string> sets;               // NAME=EXPR
+  std::string stop, solver, step, rtol, atol;  // empty: as the diagram says
 };
 void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options);
 // Loads and compiles; throws DiagramError.

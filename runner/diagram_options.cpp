@@ -9,8 +9,11 @@ void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simula
   command.add_option("--set", options.sets, "override a diagram parameter: NAME=EXPR");
   if (simulation_options) {
     command.add_option("--stop", options.stop, "stop time [s] (expression)");
-    command.add_option("--solver", options.solver, "euler, heun or rk4");
-    command.add_option("--step", options.step, "the solver's step [s] (expression)");
+    command.add_option("--solver", options.solver,
+                       "euler, heun, rk4 (fixed step); bs23, dopri5, rosenbrock23 (error control)");
+    command.add_option("--step", options.step, "the fixed-step solvers' step [s] (expression)");
+    command.add_option("--rtol", options.rtol, "relative tolerance of error-controlled solvers");
+    command.add_option("--atol", options.atol, "absolute tolerance (one, or one per state)");
   }
 }
 
@@ -26,6 +29,8 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
   if (!options.stop.empty()) compile_options.stop = options.stop;
   if (!options.solver.empty()) compile_options.solver = options.solver;
   if (!options.step.empty()) compile_options.step = options.step;
+  if (!options.rtol.empty()) compile_options.rtol = options.rtol;
+  if (!options.atol.empty()) compile_options.atol = options.atol;
   const BlockRegistry registry = builtin_registry();
   return compile(load_diagram_file(options.diagram), registry, compile_options);
 }

@@ -96,12 +96,23 @@ int run_run(const RunOptions& options) {
     status = kSimulationFailed;
   }
   if (status == kSuccess && !options.quiet) {
+    const SolverStats& st = summary.solver;
+    std::string solver = "solver " + model.solver + ": " + std::to_string(st.evaluations) +
+                         " derivative evaluations";
+    if (is_error_controlled(model.solver)) {
+      solver += ", " + std::to_string(st.accepted) + " steps accepted, " +
+                std::to_string(st.rejected) + " rejected";
+      if (st.jacobians > 0) {
+        solver += ", " + std::to_string(st.jacobians) + " Jacobians, " +
+                  std::to_string(st.factorizations) + " LU factorisations";
+      }
+      solver += ", " + std::to_string(summary.zero_crossings) + " zero crossings";
+    }
     std::fprintf(stderr,
-                 "%s: simulated %g s to %g s in %ld major steps (%ld derivative evaluations, "
-                 "solver %s) in %.3f s; wrote %ld rows to %s\n",
+                 "%s: simulated %g s to %g s in %ld major steps (%s) in %.3f s; wrote %ld rows "
+                 "to %s\n",
                  model.name.c_str(), model.start_time, summary.end_time, summary.major_steps,
-                 summary.evaluations, model.solver.c_str(), seconds_since(began), summary.rows,
-                 shown_path);
+                 solver.c_str(), seconds_since(began), summary.rows, shown_path);
   }
   return status;
 }

@@ -6,6 +6,7 @@ add_executable(blockflow_tests
   blocks_test.cpp
   custom_block_test.cpp
   engine_test.cpp
+  error_control_test.cpp
   errors_test.cpp
   main.cpp
   mechanical_test.cpp

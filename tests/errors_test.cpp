@@ -126,7 +126,8 @@ TEST_CASE("non-positive sample time or step, negative stop, unknown solver", "[e
   CHECK(compile_error(diagram(kSource, R"(<simulation stop="-1"/>)")) ==
         "test.xml:2: error: negative stop time -1");
   CHECK(compile_error(diagram(kSource, R"(<simulation solver="rk5"/>)")) ==
-        "test.xml:2: error: unknown solver 'rk5'; did you mean 'rk4'? (known: euler, heun, rk4)");
+        "test.xml:2: error: unknown solver 'rk5'; did you mean 'rk4'? (known: euler, heun, rk4, "
+        "bs23, dopri5, rosenbrock23)");
   CHECK(compile_error(diagram(kSource, R"(<simulation stop="abc"/>)")) ==
         "test.xml:2: error: simulation stop: unknown parameter 'abc' in 'abc'");
 }

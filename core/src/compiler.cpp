@@ -347,6 +347,9 @@ class Compiler {
       cb.discrete_offset = model_.discrete_state_size;
       cb.discrete_size = config.discrete_state_size();
       model_.discrete_state_size += cb.discrete_size;
+      cb.zero_crossing_offset = model_.zero_crossing_size;
+      cb.zero_crossing_count = config.zero_crossing_count();
+      model_.zero_crossing_size += cb.zero_crossing_count;
     }
   }
 
@@ -476,12 +479,52 @@ class Compiler {
       throw DiagramError(place(options_.step), "the solver step must be positive");
     }
     model_.solver = options_.solver.value_or(sim.solver.value_or("rk4"));
+    resolve_error_control(place);
     if (!make_solver(model_.solver, 0)) {
       const std::string known = join(solver_names(), ", ");
       throw DiagramError(place(options_.solver), "unknown solver '" + model_.solver + "'" +
                                                      did_you_mean(model_.solver, solver_names()) +
                                                      " (known: " + known + ")");
     }
+  }
+
+  template <typename Place>
+  void resolve_error_control(Place place) {
+    const SimulationDefinition& sim = diagram_.simulation;
+    SolverSettings& s = model_.solver_settings;
+    s.rtol = setting(options_.rtol, sim.rtol, "rtol", s.rtol);
+    if (!(s.rtol > 0) || s.rtol >= 1) {
+      throw DiagramError(place(options_.rtol), "rtol must be in (0, 1)");
+    }
+    const std::optional<std::string>& atol = options_.atol ? options_.atol : sim.atol;
+    if (atol) {
+      try {
+        const Eigen::VectorXd v = scope_.vector(*atol);
+        s.atol.assign(v.data(), v.data() + v.size());
+      } catch (const std::invalid_argument& e) {
+        throw DiagramError(place(options_.atol), std::string("simulation atol: ") + e.what());
+      }
+      const int n = model_.continuous_state_size;
+      if (s.atol.empty() || (s.atol.size() != 1 && static_cast<int>(s.atol.size()) != n)) {
+        throw DiagramError(place(options_.atol),
+                           "atol needs one value, or one per continuous "
+                           "state (" +
+                               std::to_string(n) + ")");
+      }
+      for (double a : s.atol) {
+        if (!(a >= 0)) throw DiagramError(place(options_.atol), "atol must not be negative");
+      }
+    }
+    s.max_step = setting(std::nullopt, sim.max_step, "max_step", s.max_step);
+    s.initial_step = setting(std::nullopt, sim.initial_step, "initial_step", 0.0);
+    if (!(s.max_step > 0) || s.initial_step < 0) {
+      throw DiagramError(place(std::nullopt), "max_step and initial_step must be positive");
+    }
+    if (sim.zero_crossings && *sim.zero_crossings != "on" && *sim.zero_crossings != "off") {
+      throw DiagramError(place(std::nullopt),
+                         "zero_crossings is 'on' or 'off', not '" + *sim.zero_crossings + "'");
+    }
+    model_.zero_crossings = sim.zero_crossings.value_or("on") == "on";
   }
 
   void derive_schedules() {
@@ -491,6 +534,7 @@ class Compiler {
     for (LogColumn& column : model_.logs) {
       if (column.rate >= 0) column.rate = add_rate(found[column.rate]);
     }
+    model_.rate_runs_blocks.assign(model_.rates.size(), 0);
     for (int b : model_.execution_order) {
       CompiledBlock& cb = model_.blocks[b];
       cb.rate = rate_of(cb.sample_time);
@@ -505,6 +549,10 @@ class Compiler {
       }
       if (cb.continuous_size > 0) model_.derivative_blocks.push_back(b);
       if (cb.rate >= 0 && cb.discrete_size > 0) model_.update_blocks.push_back(b);
+      if (cb.rate == kContinuousRate && cb.zero_crossing_count > 0) {
+        model_.crossing_blocks.push_back(b);
+      }
+      if (cb.rate >= 0) model_.rate_runs_blocks[cb.rate] = 1;
     }
   }
 

@@ -128,10 +128,20 @@ class Loader {
   }
 
   void simulation(const XMLElement* e, DiagramDefinition& d) {
-    check_attributes(e, {"start", "stop", "solver", "step"});
+    check_attributes(e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step",
+                         "initial_step", "zero_crossings"});
     no_children(e);
-    d.simulation = {optional(e, "start"), optional(e, "stop"), optional(e, "solver"),
-                    optional(e, "step"), where(e)};
+    SimulationDefinition& s = d.simulation;
+    s.start = optional(e, "start");
+    s.stop = optional(e, "stop");
+    s.solver = optional(e, "solver");
+    s.step = optional(e, "step");
+    s.rtol = optional(e, "rtol");
+    s.atol = optional(e, "atol");
+    s.max_step = optional(e, "max_step");
+    s.initial_step = optional(e, "initial_step");
+    s.zero_crossings = optional(e, "zero_crossings");
+    s.where = where(e);
   }
 
   void block(const XMLElement* e, DiagramDefinition& d) {

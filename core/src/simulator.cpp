@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "blockflow/error.h"
@@ -18,14 +19,9 @@ class Simulation::Continuous final : public OdeSystem {
     // Blocks read the state through the same view they initialize it with; at a stage they
     // only read it.
     double* state = const_cast<double*>(x);
-    if (!outputs_current) {
-      for (int b : s_.model_.minor_blocks) {
-        Context c = s_.context(b, t, state, dx);
-        s_.model_.blocks[b].block->output(c);
-      }
-    }
+    if (!outputs_current) s_.minor_outputs(t, state);
     for (int b : s_.model_.derivative_blocks) {
-      Context c = s_.context(b, t, state, dx);
+      Context c = s_.context(b, t, state, dx, outputs_current);
       s_.model_.blocks[b].block->derivatives(c);
     }
   }
@@ -40,7 +36,6 @@ Simulation::Simulation(const CompiledModel& model)
       continuous_state_(static_cast<std::size_t>(model.continuous_state_size), 0.0),
       discrete_state_(static_cast<std::size_t>(model.discrete_state_size), 0.0),
       hit_(model.rates.size(), 0),
-      solver_(make_solver(model.solver, model.continuous_state_size)),
       continuous_(std::make_unique<Continuous>(*this)) {
   pointers_.reserve(model.blocks.size());
   rate_.reserve(model.blocks.size());
@@ -55,15 +50,22 @@ Simulation::Simulation(const CompiledModel& model)
     pointers_.push_back(p);
     rate_.push_back(b.rate);
   }
+  const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
+  crossings_start_.resize(crossings);
+  crossings_end_.resize(crossings);
+  crossings_trial_.resize(crossings);
+  interpolated_.resize(continuous_state_.size());
 }
 
 Simulation::~Simulation() = default;
 
-Context Simulation::context(int block, double t, double* x, double* dx) {
+Context Simulation::context(int block, double t, double* x, double* dx, bool major) {
   Context::Pointers p = pointers_[block];
   const int offset = model_.blocks[block].continuous_offset;
   p.continuous_state = x + offset;
   p.derivatives = dx != nullptr ? dx + offset : nullptr;
+  p.major_step = major;
+  p.hold_mode = !major && hold_mode_;
   return Context(t, p);
 }
 
@@ -74,6 +76,23 @@ void Simulation::compute_outputs(const std::vector<int>& blocks, double t) {
     if (rate >= 0 && !hit_[rate]) continue;  // discrete and not hit: its output is held
     Context c = context(b, t, x, nullptr);
     model_.blocks[b].block->output(c);
+  }
+}
+
+void Simulation::minor_outputs(double t, double* x) {
+  for (int b : model_.minor_blocks) {
+    Context c = context(b, t, x, nullptr, false);
+    model_.blocks[b].block->output(c);
+  }
+}
+
+void Simulation::evaluate_crossings(double t, double* x, std::vector<double>& g) {
+  for (int b : model_.crossing_blocks) {
+    const CompiledBlock& cb = model_.blocks[b];
+    Context c = context(b, t, x, nullptr, false);
+    cb.block->zero_crossings(c,
+                             std::span<double>(g.data() + cb.zero_crossing_offset,
+                                               static_cast<std::size_t>(cb.zero_crossing_count)));
   }
 }
 
@@ -106,6 +125,21 @@ void Simulation::check_finite(double t) const {
   for (int b : model_.major_blocks) check(b);
 }
 
+void Simulation::solver_failed(const SolverFailure& failure, double t) const {
+  std::string message = std::string(model_.solver) + " failed: " + failure.what();
+  SourceLocation where{model_.file, 0};
+  for (const CompiledBlock& cb : model_.blocks) {
+    const int i = failure.worst_state();
+    if (i >= cb.continuous_offset && i < cb.continuous_offset + cb.continuous_size) {
+      message += "; the largest error estimate is in state " +
+                 std::to_string(i - cb.continuous_offset) + " of block '" + cb.name + "' (" +
+                 cb.type + ")";
+      where = cb.where;
+    }
+  }
+  throw SimulationError(where, message, t);
+}
+
 void Simulation::write_row(CsvWriter& csv, double t) {
   bool due = false;
   for (const LogColumn& column : model_.logs) {
@@ -123,11 +157,118 @@ void Simulation::write_row(CsvWriter& csv, double t) {
   csv.end_row();
 }
 
+// Multi-function Illinois on the dense output: the earliest sign change in (t, t + h].
+// Returns the fraction of the step at which to end it, just past the crossing, so that the
+// next major step sees the new sign.
+double Simulation::locate_crossing(double t, double h) {
+  auto changed = [](double a, double b) { return (a < 0 && b >= 0) || (a > 0 && b <= 0); };
+  double lo = 0, hi = 1;
+  std::vector<double> g_lo = crossings_start_, g_hi = crossings_end_;
+  const double tolerance = 8 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
+  int kept = 0;  // +1: the low end was kept last time, -1 the high end (Illinois)
+  for (int iteration = 0; iteration < 200 && (hi - lo) * h > tolerance; ++iteration) {
+    // The earliest secant root among the functions that change sign in [lo, hi].
+    double trial = hi;
+    for (std::size_t i = 0; i < g_lo.size(); ++i) {
+      if (!changed(g_lo[i], g_hi[i])) continue;
+      const double root = lo + (hi - lo) * g_lo[i] / (g_lo[i] - g_hi[i]);
+      trial = std::min(trial, root);
+    }
+    // Keep the trial strictly inside, away from the ends, so the bracket always shrinks.
+    const double margin = 0.1 * (hi - lo) * (kept == 0 ? 0.0 : 0.01);
+    trial = std::clamp(trial, lo + std::max(margin, tolerance / h / 2),
+                       hi - std::max(margin, tolerance / h / 2));
+    solver_->interpolate(trial, interpolated_);
+    minor_outputs(t + trial * h, interpolated_.data());
+    evaluate_crossings(t + trial * h, interpolated_.data(), crossings_trial_);
+    bool crossed = false;
+    for (std::size_t i = 0; i < g_lo.size(); ++i) crossed |= changed(g_lo[i], crossings_trial_[i]);
+    if (crossed) {
+      hi = trial;
+      g_hi = crossings_trial_;
+      if (kept == -1) {
+        for (double& g : g_lo) g /= 2;
+      }
+      kept = -1;
+    } else {
+      lo = trial;
+      g_lo = crossings_trial_;
+      if (kept == 1) {
+        for (double& g : g_hi) g /= 2;
+      }
+      kept = 1;
+    }
+  }
+  return hi;
+}
+
+void Simulation::log_inside_step(double t0, double h, double t1, CsvWriter& csv) {
+  // `every` logs whose rate runs no block: their rows inside (t0, t1) come from the dense
+  // output, so logging does not shorten the solver's steps.
+  for (;;) {
+    double next = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < model_.rates.size(); ++r) {
+      if (!model_.rate_runs_blocks[r]) next = std::min(next, next_hit_[r]);
+    }
+    if (!(next < t1) || same_time(next, t1)) return;
+    for (std::size_t r = 0; r < model_.rates.size(); ++r) {
+      hit_[r] = !model_.rate_runs_blocks[r] && same_time(next_hit_[r], next);
+    }
+    solver_->interpolate((next - t0) / h, interpolated_);
+    minor_outputs(next, interpolated_.data());
+    csv.begin_row(next);
+    for (const LogColumn& column : model_.logs) {
+      if (column.rate >= 0 && hit_[column.rate]) {
+        csv.value(signals_[column.offset]);
+      } else {
+        csv.empty();
+      }
+    }
+    csv.end_row();
+    for (std::size_t r = 0; r < model_.rates.size(); ++r) {
+      if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
+    }
+  }
+}
+
+double Simulation::integrate_adaptive(double t, double t_limit, CsvWriter* csv,
+                                      RunSummary& summary) {
+  const bool locate = hold_mode_;
+  double h = 0;
+  try {
+    h = solver_->step(*continuous_, t, t_limit - t, continuous_state_);
+  } catch (const SolverFailure& failure) {
+    solver_failed(failure, t);
+  }
+  double t1 = h >= t_limit - t ? t_limit : t + h;
+  if (locate) {
+    minor_outputs(t1, continuous_state_.data());
+    evaluate_crossings(t1, continuous_state_.data(), crossings_end_);
+    bool crossed = false;
+    for (std::size_t i = 0; i < crossings_end_.size(); ++i) {
+      const double a = crossings_start_[i], b = crossings_end_[i];
+      crossed |= (a < 0 && b >= 0) || (a > 0 && b <= 0);
+    }
+    if (crossed) {
+      const double theta = locate_crossing(t, h);
+      if (theta < 1) {
+        solver_->interpolate(theta, continuous_state_);
+        t1 = t + theta * h;
+      }
+      ++summary.zero_crossings;
+    }
+  }
+  if (csv != nullptr) log_inside_step(t, h, t1, *csv);
+  return t1;
+}
+
 RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
   std::fill(signals_.begin(), signals_.end(), 0.0);
   std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
   std::fill(discrete_state_.begin(), discrete_state_.end(), 0.0);
-  solver_ = make_solver(model_.solver, model_.continuous_state_size);
+  solver_ = make_solver(model_.solver, model_.continuous_state_size, model_.solver_settings);
+  const bool adaptive = solver_->error_controlled() && model_.continuous_state_size > 0;
+  hold_mode_ = adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;
 
   const double start = model_.start_time;
   const double stop = model_.stop_time;
@@ -142,11 +283,11 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
   }
 
   const std::size_t rate_count = model_.rates.size();
-  std::vector<std::int64_t> next_k(rate_count);
-  std::vector<double> next_hit(rate_count);
+  next_k_.assign(rate_count, 0);
+  next_hit_.assign(rate_count, 0.0);
   for (std::size_t r = 0; r < rate_count; ++r) {
-    next_k[r] = model_.rates[r].first_hit_at_or_after(start);
-    next_hit[r] = model_.rates[r].hit_time(next_k[r]);
+    next_k_[r] = model_.rates[r].first_hit_at_or_after(start);
+    next_hit_[r] = model_.rates[r].hit_time(next_k_[r]);
   }
   std::int64_t grid_k = static_cast<std::int64_t>(std::floor(start / model_.step));
 
@@ -159,7 +300,7 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
   RunSummary summary;
   double t = start;
   for (;;) {
-    for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit[r], t);
+    for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
     compute_outputs(model_.major_blocks, t);
     check_finite(t);
     if (csv != nullptr) write_row(*csv, t);
@@ -169,14 +310,22 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
       model_.blocks[b].block->update(c);
     }
     for (std::size_t r = 0; r < rate_count; ++r) {
-      if (hit_[r]) next_hit[r] = model_.rates[r].hit_time(++next_k[r]);
+      if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
     }
     ++summary.major_steps;
     if (progress && summary.major_steps % 4096 == 0) progress(t);
     if (t >= stop || same_time(t, stop)) break;
 
     double t_next = stop;
-    for (std::size_t r = 0; r < rate_count; ++r) t_next = std::min(t_next, next_hit[r]);
+    if (adaptive) {
+      for (std::size_t r = 0; r < rate_count; ++r) {
+        if (model_.rate_runs_blocks[r]) t_next = std::min(t_next, next_hit_[r]);
+      }
+      if (hold_mode_) evaluate_crossings(t, x, crossings_start_);
+      t = integrate_adaptive(t, t_next, csv, summary);
+      continue;
+    }
+    for (std::size_t r = 0; r < rate_count; ++r) t_next = std::min(t_next, next_hit_[r]);
     if (model_.has_continuous_part) {
       while (uniform_grid_time(grid_k, model_.step) <= t + time_tolerance(t)) ++grid_k;
       t_next = std::min(t_next, uniform_grid_time(grid_k, model_.step));
@@ -190,7 +339,7 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
   }
   summary.end_time = t;
   summary.rows = csv != nullptr ? csv->rows() : 0;
-  summary.evaluations = solver_->evaluations();
+  summary.solver = solver_->stats();
   return summary;
 }
 

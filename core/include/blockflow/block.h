@@ -68,6 +68,14 @@ class Context {
   double input_value(int port) const { return signals_[inputs_[port].offset]; }
   double& output_value(int port) const { return signals_[outputs_[port].offset]; }
 
+  // True at major steps (the outputs the log and the discrete blocks see); false at the
+  // solver's stages in between.
+  bool major_step() const { return major_step_; }
+  // True at the stages of a solver that locates zero crossings: a block with modes (a
+  // saturation's limits, a sign) must keep the mode it chose at the last major step, so
+  // that the solver integrates a smooth function and the engine finds the switch.
+  bool hold_mode() const { return hold_mode_; }
+
   Vector continuous_state() const { return Vector(continuous_state_, continuous_size_); }
   Vector derivatives() const { return Vector(derivatives_, continuous_size_); }
   Vector discrete_state() const { return Vector(discrete_state_, discrete_size_); }
@@ -82,6 +90,8 @@ class Context {
     int continuous_size = 0;
     double* discrete_state = nullptr;
     int discrete_size = 0;
+    bool major_step = true;
+    bool hold_mode = false;
   };
   Context(double time, const Pointers& p)
       : time_(time),
@@ -92,7 +102,9 @@ class Context {
         derivatives_(p.derivatives),
         continuous_size_(p.continuous_size),
         discrete_state_(p.discrete_state),
-        discrete_size_(p.discrete_size) {}
+        discrete_size_(p.discrete_size),
+        major_step_(p.major_step),
+        hold_mode_(p.hold_mode) {}
 
  private:
   double time_;
@@ -104,6 +116,8 @@ class Context {
   int continuous_size_;
   double* discrete_state_;
   int discrete_size_;
+  bool major_step_;
+  bool hold_mode_;
 };
 
 // What configure() sees and declares once every port width is known.
@@ -118,15 +132,20 @@ class Configuration {
   int output_count() const { return static_cast<int>(outputs_.size()); }
 
   void set_continuous_state_size(int n) { continuous_size_ = n; }
+  // Discrete state also holds a continuous block's modes (see Context::hold_mode).
   void set_discrete_state_size(int n) { discrete_size_ = n; }
+  // Functions of the inputs and states whose sign changes the engine locates in time.
+  void set_zero_crossing_count(int n) { zero_crossing_count_ = n; }
   int continuous_state_size() const { return continuous_size_; }
   int discrete_state_size() const { return discrete_size_; }
+  int zero_crossing_count() const { return zero_crossing_count_; }
 
  private:
   std::span<const int> inputs_;
   std::span<const int> outputs_;
   int continuous_size_ = 0;
   int discrete_size_ = 0;
+  int zero_crossing_count_ = 0;
 };
 
 class Block {
@@ -159,6 +178,9 @@ class Block {
   virtual void update(Context&) const {}
   // Blocks with continuous state: writes dx/dt into context.derivatives().
   virtual void derivatives(Context&) const {}
+  // Blocks that declared zero crossings: writes each function's value into g. A sign
+  // change between two major steps makes the engine end the step where it happens.
+  virtual void zero_crossings(Context&, std::span<double> /*g*/) const {}
 
  protected:
   Block() = default;

@@ -19,6 +19,8 @@ struct CompileOptions {
   std::optional<std::string> stop;
   std::optional<std::string> solver;
   std::optional<std::string> step;
+  std::optional<std::string> rtol;
+  std::optional<std::string> atol;
 };
 
 // Throws DiagramError at the first fault, with the file and line of the element at fault.

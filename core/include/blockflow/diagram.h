@@ -43,6 +43,11 @@ struct SimulationDefinition {
   std::optional<std::string> stop;
   std::optional<std::string> solver;
   std::optional<std::string> step;
+  std::optional<std::string> rtol;  // error-controlled solvers
+  std::optional<std::string> atol;  // one value, or one per continuous state
+  std::optional<std::string> max_step;
+  std::optional<std::string> initial_step;
+  std::optional<std::string> zero_crossings;  // "on" (default) or "off"
   SourceLocation where;
 };
 

@@ -10,6 +10,7 @@
 #include "blockflow/block.h"
 #include "blockflow/error.h"
 #include "blockflow/sample_time.h"
+#include "blockflow/solver.h"
 
 namespace blockflow {
 
@@ -30,6 +31,8 @@ struct CompiledBlock {
   int continuous_size = 0;
   int discrete_offset = 0;
   int discrete_size = 0;
+  int zero_crossing_offset = 0;
+  int zero_crossing_count = 0;
 };
 
 struct LogColumn {
@@ -42,18 +45,22 @@ struct LogColumn {
 struct CompiledModel {
   std::string name;
   std::string file;
-  std::vector<CompiledBlock> blocks;  // as declared
-  std::vector<int> execution_order;   // all blocks, sorted by direct feedthrough
-  std::vector<SampleTime> rates;      // the distinct discrete rates, fastest first
+  std::vector<CompiledBlock> blocks;   // as declared
+  std::vector<int> execution_order;    // all blocks, sorted by direct feedthrough
+  std::vector<SampleTime> rates;       // the distinct discrete rates, fastest first
+  std::vector<char> rate_runs_blocks;  // per rate: false for a rate that only logs use
   std::vector<LogColumn> logs;
   int signal_size = 0;
   int continuous_state_size = 0;
   int discrete_state_size = 0;
+  int zero_crossing_size = 0;
 
   double start_time = 0;
   double stop_time = 10;
   double step = 1e-3;  // the solver's major step (fixed-step solvers)
   std::string solver = "rk4";
+  SolverSettings solver_settings;  // error-controlled solvers
+  bool zero_crossings = true;      // located by error-controlled solvers
 
   // Derived schedules, in execution order.
   std::vector<int> constant_blocks;    // computed once, at the start
@@ -61,6 +68,7 @@ struct CompiledModel {
   std::vector<int> minor_blocks;       // continuous: also computed at the solver's stages
   std::vector<int> derivative_blocks;  // with continuous state
   std::vector<int> update_blocks;      // discrete, with discrete state
+  std::vector<int> crossing_blocks;    // continuous, with zero crossings
   bool has_continuous_part = false;    // any continuous block: the solver grid is used
 };
 

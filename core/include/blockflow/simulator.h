@@ -7,14 +7,23 @@
 //     log the columns due at t
 //     discrete updates of the blocks hit at t
 //     if t == stop: done
-//     t_next = min(next hit of any rate, next solver grid point, stop)
-//     integrate the continuous states from t to t_next      (minor steps: continuous
-//     t = t_next                                              blocks' outputs only)
+//     fixed-step solver:
+//       t_next = min(next hit of any rate, next solver grid point, stop)
+//       integrate the continuous states from t to t_next    (minor steps: continuous
+//                                                             blocks' outputs only)
+//     error-controlled solver:
+//       t_limit = min(next hit of a block's rate, stop)
+//       one accepted step of at most t_limit - t            (its own step size)
+//       if a zero-crossing function changed sign: find where on the dense output and
+//         end the step there, so the next major step switches the block's mode
+//       log the rows of `every` logs that fall inside the step, from the dense output
+//     t = t_next
 //
 // Hit times and grid points are computed from integers (k * period + offset), never
 // accumulated. All run-time state lives here; the model is only read.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -29,7 +38,8 @@ struct RunSummary {
   double end_time = 0;
   long major_steps = 0;
   long rows = 0;
-  long evaluations = 0;  // derivative evaluations by the solver
+  SolverStats solver;       // steps, evaluations, Jacobians, factorisations
+  long zero_crossings = 0;  // located and stepped to
 };
 
 class Simulation {
@@ -50,10 +60,18 @@ class Simulation {
  private:
   class Continuous;
 
-  Context context(int block, double t, double* x, double* dx);
+  Context context(int block, double t, double* x, double* dx, bool major = true);
   void compute_outputs(const std::vector<int>& blocks, double t);
   void check_finite(double t) const;
   void write_row(CsvWriter& csv, double t);
+  // Continuous blocks' outputs at a stage (t, x), holding their modes.
+  void minor_outputs(double t, double* x);
+  void evaluate_crossings(double t, double* x, std::vector<double>& g);
+  // Error-controlled integration from t to at most t_limit; returns the time reached.
+  double integrate_adaptive(double t, double t_limit, CsvWriter* csv, RunSummary& summary);
+  double locate_crossing(double t, double h);
+  void log_inside_step(double t0, double h, double t1, CsvWriter& csv);
+  [[noreturn]] void solver_failed(const SolverFailure& failure, double t) const;
 
   const CompiledModel& model_;
   std::vector<double> signals_;
@@ -64,6 +82,11 @@ class Simulation {
   std::vector<int> rate_;                    // per block
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
+  bool hold_mode_ = false;  // at stages: locating zero crossings
+  std::vector<double> crossings_start_, crossings_end_, crossings_trial_;
+  std::vector<double> interpolated_;
+  std::vector<std::int64_t> next_k_;
+  std::vector<double> next_hit_;
 };
 
 }  // namespace blockflow

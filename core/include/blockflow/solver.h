@@ -1,7 +1,13 @@
-// ODE solvers behind one interface. The simulator owns sample hits and major steps; a
-// solver only advances the continuous state over one step it is allowed to take.
+// ODE solvers behind one interface. The simulator owns sample hits, zero crossings and
+// major steps; a solver only advances the continuous state over one step it may take.
+//
+// Fixed-step methods (euler, heun, rk4) take exactly the step they are offered.
+// Error-controlled methods (dopri5, bs23, rosenbrock23) take at most that step, retrying
+// with smaller ones until the error estimate is within rtol/atol, keep their own proposal
+// for the next step, and can interpolate the state inside the step they just took.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -21,23 +27,59 @@ class OdeSystem {
   virtual void derivatives(double t, const double* x, double* dx, bool outputs_current) = 0;
 };
 
+struct SolverSettings {
+  double rtol = 1e-6;
+  std::vector<double> atol{1e-9};  // one value, or one per state
+  double max_step = std::numeric_limits<double>::infinity();
+  double initial_step = 0;  // 0: chosen from the derivatives at the start
+  int max_rejections = 64;  // in a row, before the run fails
+};
+
+struct SolverStats {
+  long accepted = 0;
+  long rejected = 0;
+  long evaluations = 0;  // of f(t, x)
+  long jacobians = 0;
+  long factorizations = 0;
+};
+
+// Why an error-controlled step could not be taken.
+class SolverFailure : public std::exception {
+ public:
+  SolverFailure(std::string message, int worst_state)
+      : message_(std::move(message)), worst_state_(worst_state) {}
+  const char* what() const noexcept override { return message_.c_str(); }
+  // The state with the largest error estimate, or -1.
+  int worst_state() const { return worst_state_; }
+
+ private:
+  std::string message_;
+  int worst_state_;
+};
+
 class Solver {
  public:
   virtual ~Solver() = default;
   virtual std::string_view name() const = 0;
-  // Advances x from t by at most h_max and returns the step taken. Fixed-step methods take
-  // h_max itself (the simulator has already shortened it to land on the next hit);
-  // error-controlled methods may take less.
+  virtual bool error_controlled() const { return false; }
+
+  // Advances x from t by at most h_max and returns the step taken. Throws SolverFailure.
   virtual double step(OdeSystem& system, double t, double h_max, std::span<double> x) = 0;
-  // Derivative evaluations so far.
-  long evaluations() const { return evaluations_; }
+
+  // Error-controlled methods: the state at t0 + theta·h within the last step (t0, h), 0 <=
+  // theta <= 1, written to `out`.
+  virtual void interpolate(double theta, std::span<double> out) const;
+
+  const SolverStats& stats() const { return stats_; }
 
  protected:
-  long evaluations_ = 0;
+  SolverStats stats_;
 };
 
 // A solver with workspace for `state_size` states, or nullptr for an unknown name.
-std::unique_ptr<Solver> make_solver(std::string_view name, int state_size);
+std::unique_ptr<Solver> make_solver(std::string_view name, int state_size,
+                                    const SolverSettings& settings = {});
 std::vector<std::string> solver_names();
+bool is_error_controlled(std::string_view name);
 
 }  // namespace blockflow
