@@ -2,3 +2,7 @@
 # engine against them; the benchmarks time the engine against them.
 add_library(blockflow_twins paper_twins.cpp)
 target_include_directories(blockflow_twins PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Benchmarks (run by scripts/bench, not by ctest: wall times have no place in tests).
+add_executable(solvers_bench solvers_bench.cpp)
+target_link_libraries(solvers_bench PRIVATE blockflow::core blockflow::blocks)

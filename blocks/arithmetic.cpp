@@ -228,7 +228,7 @@ void AbsOrSign::output(Context& c) const {
   auto mode = c.discrete_state();
   for (int i = 0; i < u.size(); ++i) {
     double s = u[i] > 0 ? 1 : u[i] < 0 ? -1 : 0;
-    if (c.hold_mode()) {
+    if (c.hold_mode() && mode[i] != 0) {  // from exactly 0 the sign is whatever u takes
       s = mode[i];
     } else if (c.major_step()) {
       mode[i] = s;

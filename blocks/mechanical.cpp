@@ -71,7 +71,8 @@ double LuGreFriction::bristle_rate(double v, double z) const {
 // last major step: smooth through v = 0 until the step is ended there.
 double LuGreFriction::speed(const Context& c, double v) const {
   double& direction = c.discrete_state()[0];
-  if (c.hold_mode()) return direction * v;
+  // Held only when known: from rest (v = 0) the direction is whatever v takes next.
+  if (c.hold_mode() && direction != 0) return direction * v;
   if (c.major_step()) direction = v > 0 ? 1 : v < 0 ? -1 : 0;
   return std::abs(v);
 }
@@ -85,7 +86,8 @@ void LuGreFriction::output(Context& c) const {
 
 void LuGreFriction::derivatives(Context& c) const {
   const double v = c.input_value(0);
-  const double speed = c.hold_mode() ? c.discrete_state()[0] * v : std::abs(v);
+  const double direction = c.discrete_state()[0];
+  const double speed = c.hold_mode() && direction != 0 ? direction * v : std::abs(v);
   c.derivatives()[0] = bristle_rate(v, c.continuous_state()[0], speed);
 }
 

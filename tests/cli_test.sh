@@ -58,6 +58,24 @@ check "naming block, port and time" \
 check "saying the CSV is incomplete" grep -q "is incomplete" err.txt
 check "keeping the rows before the fault" test "$(wc -l <inf.csv)" = 5
 
+# An error-controlled solver reports its steps; one that cannot go on exits 1.
+status_of "$blockflow" run "$src/diagrams/examples/mass_spring_damper.xml" -o msd.csv --solver dopri5 --rtol 1e-8 >/dev/null
+check "dopri5 reports accepted and rejected steps" grep -q "steps accepted, [0-9]* rejected" err.txt
+cat >blowup.xml <<'XML'
+<diagram name="blowup" format="1">
+  <simulation stop="2" solver="dopri5"/>
+  <block type="Integrator" name="x" initial="1"/>
+  <block type="Product" name="square" ops="**"/>
+  <connect from="x" to="square.1"/>
+  <connect from="x" to="square.2"/>
+  <connect from="square" to="x"/>
+  <log signal="x" name="x"/>
+</diagram>
+XML
+check "a solver failure exits 1" test "$(status_of "$blockflow" run blowup.xml)" = 1
+check "naming the state's block" grep -q "^blowup.xml:3: error: dopri5 failed: .* of block 'x' (Integrator)" err.txt
+check "and keeping the CSV" test "$(wc -l <blowup.csv)" -gt 10
+
 # validate and blocks.
 check "validate exits 0" test "$(status_of "$blockflow" validate --verbose "$first")" = 0
 check "validate shows sample times" grep -q "sampled .*discrete 0.01" out.txt

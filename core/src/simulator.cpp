@@ -19,7 +19,10 @@ class Simulation::Continuous final : public OdeSystem {
     // Blocks read the state through the same view they initialize it with; at a stage they
     // only read it.
     double* state = const_cast<double*>(x);
-    if (!outputs_current) s_.minor_outputs(t, state);
+    if (!outputs_current) {
+      s_.minor_outputs(t, state);
+      if (s_.hold_mode_) s_.watch_stage(t, state);
+    }
     for (int b : s_.model_.derivative_blocks) {
       Context c = s_.context(b, t, state, dx, outputs_current);
       s_.model_.blocks[b].block->derivatives(c);
@@ -96,6 +99,21 @@ void Simulation::evaluate_crossings(double t, double* x, std::vector<double>& g)
   }
 }
 
+// A crossing function that changes sign at a stage and back before the step ends leaves no
+// trace at the ends; the stages (dopri5's lie at 0.2, 0.3, 0.8, 0.89 and 1 of the step)
+// catch most such double crossings for the price of the crossing functions alone.
+void Simulation::watch_stage(double t, double* x) {
+  evaluate_crossings(t, x, crossings_trial_);
+  for (std::size_t i = 0; i < crossings_trial_.size(); ++i) {
+    if (sign_changed(crossings_start_[i], crossings_trial_[i])) {
+      stage_crossing_ = std::min(stage_crossing_, t);
+      return;
+    }
+  }
+}
+
+bool Simulation::sign_changed(double a, double b) { return (a < 0 && b >= 0) || (a > 0 && b <= 0); }
+
 void Simulation::check_finite(double t) const {
   bool finite = true;
   for (double v : signals_) finite &= std::isfinite(v);
@@ -160,29 +178,33 @@ void Simulation::write_row(CsvWriter& csv, double t) {
 // Multi-function Illinois on the dense output: the earliest sign change in (t, t + h].
 // Returns the fraction of the step at which to end it, just past the crossing, so that the
 // next major step sees the new sign.
-double Simulation::locate_crossing(double t, double h) {
-  auto changed = [](double a, double b) { return (a < 0 && b >= 0) || (a > 0 && b <= 0); };
-  double lo = 0, hi = 1;
+double Simulation::locate_crossing(double t, double h, double hi) {
+  // Past the crossing means strictly of the other sign: a function left at exactly zero
+  // would leave the block in its old mode.
+  auto past = [](double a, double b) { return (a < 0 && b > 0) || (a > 0 && b < 0); };
+  double lo = 0;
   std::vector<double> g_lo = crossings_start_, g_hi = crossings_end_;
+  bool any_past = false;
+  for (std::size_t i = 0; i < g_lo.size(); ++i) any_past |= past(g_lo[i], g_hi[i]);
+  if (!any_past) return hi;  // touching zero at the end: stop there
   const double tolerance = 8 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
   int kept = 0;  // +1: the low end was kept last time, -1 the high end (Illinois)
   for (int iteration = 0; iteration < 200 && (hi - lo) * h > tolerance; ++iteration) {
-    // The earliest secant root among the functions that change sign in [lo, hi].
+    // The earliest secant root among the functions that cross in [lo, hi].
     double trial = hi;
     for (std::size_t i = 0; i < g_lo.size(); ++i) {
-      if (!changed(g_lo[i], g_hi[i])) continue;
+      if (!sign_changed(g_lo[i], g_hi[i])) continue;
       const double root = lo + (hi - lo) * g_lo[i] / (g_lo[i] - g_hi[i]);
       trial = std::min(trial, root);
     }
-    // Keep the trial strictly inside, away from the ends, so the bracket always shrinks.
-    const double margin = 0.1 * (hi - lo) * (kept == 0 ? 0.0 : 0.01);
-    trial = std::clamp(trial, lo + std::max(margin, tolerance / h / 2),
-                       hi - std::max(margin, tolerance / h / 2));
+    // Strictly inside, so that the bracket always shrinks.
+    const double inset = tolerance / h / 2;
+    trial = std::clamp(trial, lo + inset, hi - inset);
     solver_->interpolate(trial, interpolated_);
     minor_outputs(t + trial * h, interpolated_.data());
     evaluate_crossings(t + trial * h, interpolated_.data(), crossings_trial_);
     bool crossed = false;
-    for (std::size_t i = 0; i < g_lo.size(); ++i) crossed |= changed(g_lo[i], crossings_trial_[i]);
+    for (std::size_t i = 0; i < g_lo.size(); ++i) crossed |= past(g_lo[i], crossings_trial_[i]);
     if (crossed) {
       hi = trial;
       g_hi = crossings_trial_;
@@ -192,7 +214,10 @@ double Simulation::locate_crossing(double t, double h) {
       kept = -1;
     } else {
       lo = trial;
-      g_lo = crossings_trial_;
+      for (std::size_t i = 0; i < g_lo.size(); ++i) {
+        // A function at exactly zero has not crossed yet: keep its old side's sign.
+        if (crossings_trial_[i] != 0) g_lo[i] = crossings_trial_[i];
+      }
       if (kept == 1) {
         for (double& g : g_hi) g /= 2;
       }
@@ -234,6 +259,7 @@ void Simulation::log_inside_step(double t0, double h, double t1, CsvWriter& csv)
 double Simulation::integrate_adaptive(double t, double t_limit, CsvWriter* csv,
                                       RunSummary& summary) {
   const bool locate = hold_mode_;
+  stage_crossing_ = std::numeric_limits<double>::infinity();
   double h = 0;
   try {
     h = solver_->step(*continuous_, t, t_limit - t, continuous_state_);
@@ -242,15 +268,30 @@ double Simulation::integrate_adaptive(double t, double t_limit, CsvWriter* csv,
   }
   double t1 = h >= t_limit - t ? t_limit : t + h;
   if (locate) {
+    // The bracket's high end: the step's end, or where a stage saw a sign change.
     minor_outputs(t1, continuous_state_.data());
     evaluate_crossings(t1, continuous_state_.data(), crossings_end_);
+    double hi = 1;
     bool crossed = false;
     for (std::size_t i = 0; i < crossings_end_.size(); ++i) {
-      const double a = crossings_start_[i], b = crossings_end_[i];
-      crossed |= (a < 0 && b >= 0) || (a > 0 && b <= 0);
+      crossed |= sign_changed(crossings_start_[i], crossings_end_[i]);
+    }
+    if (!crossed && stage_crossing_ < t1) {
+      // Confirm on the dense output: at the stage's time, else on a few points before it.
+      const double at_stage = (stage_crossing_ - t) / h;
+      for (double theta : {at_stage, at_stage / 4, at_stage / 2, 3 * at_stage / 4}) {
+        if (crossed || !(theta > 0)) continue;
+        solver_->interpolate(theta, interpolated_);
+        minor_outputs(t + theta * h, interpolated_.data());
+        evaluate_crossings(t + theta * h, interpolated_.data(), crossings_end_);
+        for (std::size_t i = 0; i < crossings_end_.size(); ++i) {
+          crossed |= sign_changed(crossings_start_[i], crossings_end_[i]);
+        }
+        if (crossed) hi = theta;
+      }
     }
     if (crossed) {
-      const double theta = locate_crossing(t, h);
+      const double theta = locate_crossing(t, h, hi);
       if (theta < 1) {
         solver_->interpolate(theta, continuous_state_);
         t1 = t + theta * h;

@@ -69,7 +69,11 @@ class Simulation {
   void evaluate_crossings(double t, double* x, std::vector<double>& g);
   // Error-controlled integration from t to at most t_limit; returns the time reached.
   double integrate_adaptive(double t, double t_limit, CsvWriter* csv, RunSummary& summary);
-  double locate_crossing(double t, double h);
+  // The fraction of the step (t, h) just past the earliest crossing in (0, hi]; the
+  // crossing functions at hi are in crossings_end_.
+  double locate_crossing(double t, double h, double hi);
+  void watch_stage(double t, double* x);
+  static bool sign_changed(double a, double b);
   void log_inside_step(double t0, double h, double t1, CsvWriter& csv);
   [[noreturn]] void solver_failed(const SolverFailure& failure, double t) const;
 
@@ -85,6 +89,7 @@ class Simulation {
   bool hold_mode_ = false;  // at stages: locating zero crossings
   std::vector<double> crossings_start_, crossings_end_, crossings_trial_;
   std::vector<double> interpolated_;
+  double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
   std::vector<std::int64_t> next_k_;
   std::vector<double> next_hit_;
 };
