@@ -50,7 +50,8 @@ Result run(const CompileOptions& options) {
       Simulation simulation(model);
       result.summary = simulation.run(&csv);
     }
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
+    times.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
     std::fclose(memory);
     if (repetition == 0) {
       std::string text(buffer, size);
@@ -96,16 +97,18 @@ void print(const char* label, const Result& r, double error) {
 
 int main() {
   const Result reference = run(with("dopri5", "1e-12", ""));
-  std::printf("LuGre servo, 2 s, 20 velocity reversals; error = max |theta - reference| at the "
-              "1 ms log points\n(reference: dopri5 at rtol 1e-12, atol 1e-15); rtol 1e-6 with "
-              "atol 1e-9; time: median of 5 runs\n\n");
+  std::printf(
+      "LuGre servo, 2 s, 20 velocity reversals; error = max |theta - reference| at the "
+      "1 ms log points\n(reference: dopri5 at rtol 1e-12, atol 1e-15); rtol 1e-6 with "
+      "atol 1e-9; time: median of 5 runs\n\n");
   struct Rung {
     const char* step;
     Result result;
     double error;
   };
   std::vector<Rung> ladder;
-  for (const char* step : {"1e-3", "5e-4", "4e-4", "3e-4", "2e-4", "1e-4", "5e-5", "2e-5", "1e-5"}) {
+  for (const char* step :
+       {"1e-3", "5e-4", "4e-4", "3e-4", "2e-4", "1e-4", "5e-5", "2e-5", "1e-5"}) {
     Result r = run(with("rk4", "", step));
     const double error = max_error(r, reference);
     ladder.push_back({step, std::move(r), error});

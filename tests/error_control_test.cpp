@@ -140,7 +140,7 @@ TEST_CASE("a harmonic oscillator over 100 periods", "[solver][adaptive]") {
   const std::vector<double> x = t.column("x"), v = t.column("v");
   const double error = std::abs(x.back() - 1);
   const double drift = std::abs(x.back() * x.back() + v.back() * v.back() - 1);
-  INFO("dopri5 at rtol 1e-10: error after 100 periods "
+  WARN("dopri5 at rtol 1e-10: error after 100 periods "
        << error << ", energy drift " << drift << ", " << t.summary.solver.accepted << " steps");
   CHECK(error < 1e-7);
   CHECK(drift < 1e-7);

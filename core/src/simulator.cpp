@@ -112,7 +112,9 @@ void Simulation::watch_stage(double t, double* x) {
   }
 }
 
-bool Simulation::sign_changed(double a, double b) { return (a < 0 && b >= 0) || (a > 0 && b <= 0); }
+bool Simulation::sign_changed(double a, double b) {
+  return (a < 0 && b >= 0) || (a > 0 && b <= 0);
+}
 
 void Simulation::check_finite(double t) const {
   bool finite = true;
