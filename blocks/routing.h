@@ -1,5 +1,7 @@
-// Signal routing.
-//   Mux  y = [u1; u2; ...]: concatenates its inputs (inputs = N)
+// Signal routing; no state, no arithmetic.
+//   Mux       y = [u1; u2; ...]: concatenates its inputs (inputs = N)
+//   Demux     splits u into consecutive pieces: outputs = N equal ones, or widths = "2, 1"
+//   Selector  y = u[indices], 1-based: indices = "3, 1"
 #pragma once
 
 #include "blockflow/registry.h"
@@ -13,6 +15,29 @@ class Mux final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration&) override {}
   void output(Context& c) const override;
+};
+
+class Demux final : public Block {
+ public:
+  // <block type="Demux" name="parts" widths="2, 1"/>
+  Demux(int outputs, std::vector<int> widths);
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+
+ private:
+  std::vector<int> widths_;  // empty: equal pieces
+};
+
+class Selector final : public Block {
+ public:
+  // <block type="Selector" name="first" indices="1"/>
+  explicit Selector(std::vector<int> indices);  // 0-based
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+
+ private:
+  std::vector<int> indices_;
 };
 
 void register_routing_blocks(BlockRegistry& registry);

@@ -5,6 +5,7 @@ add_library(blockflow_core
   src/csv_writer.cpp
   src/execution_order.cpp
   src/expression.cpp
+  src/flatten.cpp
   src/loader.cpp
   src/parameter_evaluation.cpp
   src/parameters.cpp

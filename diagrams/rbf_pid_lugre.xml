@@ -18,13 +18,6 @@
     <parameter name="weight0" value="1"/>
     <parameter name="eta" value="0.25"/>
     <parameter name="alpha" value="0.5"/>
-    <parameter name="J" value="0.01"/>
-    <parameter name="sigma0" value="260"/>
-    <parameter name="sigma1" value="2.5"/>
-    <parameter name="sigma2" value="0.02"/>
-    <parameter name="Fc" value="0.28"/>
-    <parameter name="Fs" value="0.34"/>
-    <parameter name="vs" value="0.01"/>
   </parameters>
   <simulation stop="20" solver="rk4" step="1e-4"/>
 
@@ -34,7 +27,7 @@
   <block type="ZeroOrderHold" name="y" sample_time="Ts"/>
   <block type="Sum" name="e" signs="+-"/>
   <connect from="reference" to="yd"/>
-  <connect from="load.theta" to="y"/>
+  <connect from="plant.theta" to="y"/>
   <connect from="yd" to="e.1"/>
   <connect from="y" to="e.2"/>
 
@@ -60,15 +53,9 @@
   <connect from="X" to="identifier.x"/>
   <connect from="y" to="identifier.y"/>
 
-  <!-- the servo: J theta'' = u - F, F from the LuGre model -->
-  <block type="Sum" name="torque" signs="+-"/>
-  <block type="Inertia" name="load" J="J"/>
-  <block type="LuGreFriction" name="friction" sigma0="sigma0" sigma1="sigma1" sigma2="sigma2"
-         Fc="Fc" Fs="Fs" vs="vs"/>
-  <connect from="pid.u" to="torque.1"/>
-  <connect from="friction" to="torque.2"/>
-  <connect from="torque" to="load"/>
-  <connect from="load.omega" to="friction"/>
+  <!-- the servo with LuGre friction, shared with the other paper diagram -->
+  <subsystem name="plant" file="servo_lugre.xml"/>
+  <connect from="pid.u" to="plant.u"/>
 
   <log signal="yd" name="yd" every="Ts"/>
   <log signal="y" name="y" every="Ts"/>

@@ -77,6 +77,32 @@ TEST_CASE("Sum and Product: signs, scalar expansion, one-input reductions", "[bl
                  {"y"}) == std::vector<double>{6});
 }
 
+TEST_CASE("Mux, Demux and Selector route vector elements", "[blocks][routing]") {
+  const Table t = run_text(diagram(R"(
+    <block type="Constant" name="a" value="1, 2"/>
+    <block type="Constant" name="b" value="3"/>
+    <block type="Mux" name="m" inputs="2"/>
+    <block type="Demux" name="split" widths="1, 2"/>
+    <block type="Demux" name="halves" outputs="3"/>
+    <block type="Selector" name="pick" indices="3, 1"/>
+    <connect from="a" to="m.1"/><connect from="b" to="m.2"/>
+    <connect from="m" to="split"/><connect from="m" to="halves"/><connect from="m" to="pick"/>
+    <log signal="m" name="m"/><log signal="split.2" name="tail"/>
+    <log signal="halves.3" name="third"/><log signal="pick" name="pick"/>)",
+                                   R"(<simulation stop="0" step="1"/>)"));
+  CHECK(t.header == std::vector<std::string>{"time", "m[0]", "m[1]", "m[2]", "tail[0]", "tail[1]",
+                                             "third", "pick[0]", "pick[1]"});
+  CHECK(t.rows.at(0) == std::vector<double>{0, 1, 2, 3, 2, 3, 3, 3, 1});
+  CHECK(compile_error(diagram(R"(<block type="Constant" name="a" value="1, 2"/>
+<block type="Demux" name="d" widths="2, 1"/><connect from="a" to="d"/>)")) ==
+        "test.xml:4: error: width mismatch in block 'd' (Demux): input 'u' has width 2, the widths "
+        "add up to 3");
+  CHECK(compile_error(diagram(R"(<block type="Constant" name="a" value="1, 2"/>
+<block type="Selector" name="s" indices="3"/><connect from="a" to="s"/>)")) ==
+        "test.xml:4: error: width mismatch in block 's' (Selector): index 3 is past the end of "
+        "input 'u' (width 2)");
+}
+
 TEST_CASE("Saturation limits element-wise", "[blocks]") {
   CHECK(last_row(R"(<block type="Constant" name="u" value="-5, 0.5, 5"/>
     <block type="Saturation" name="s" lower="-1" upper="1, 1, 2"/>
@@ -146,9 +172,14 @@ TEST_CASE("each type's spec sheet names the ports its blocks declare", "[blocks]
     }
     const std::unique_ptr<Block> block = type->factory(values);
     INFO(type->name);
-    REQUIRE(block->outputs().size() == type->outputs.size());
-    for (std::size_t i = 0; i < type->outputs.size(); ++i) {
-      CHECK(block->outputs()[i].name == type->outputs[i].name);
+    // A sheet may describe numbered ports at once ("1, 2, ...").
+    const bool numbered =
+        type->outputs.size() == 1 && type->outputs[0].name.find(',') != std::string::npos;
+    if (!numbered) {
+      REQUIRE(block->outputs().size() == type->outputs.size());
+      for (std::size_t i = 0; i < type->outputs.size(); ++i) {
+        CHECK(block->outputs()[i].name == type->outputs[i].name);
+      }
     }
     if (type->inputs.size() == 1 && type->inputs[0].name.find(',') == std::string::npos) {
       REQUIRE(block->inputs().size() == 1);

@@ -35,6 +35,13 @@ check "--out - writes CSV to stdout" test "$("$blockflow" run "$first" -o - -q -
 "$blockflow" run "$first" -o slow.csv -q --set tau=1
 check "--set changes the result" bash -c "! cmp -s first_order.csv slow.csv"
 
+# A nested parameter by its path.
+"$blockflow" run "$src/diagrams/pid_lugre.xml" -o heavy.csv -q --stop 1 --set plant.J=0.02
+"$blockflow" run "$src/diagrams/pid_lugre.xml" -o light.csv -q --stop 1
+check "--set plant.J changes the plant" bash -c "! cmp -s heavy.csv light.csv"
+check "an unknown path exits 2" test "$(status_of "$blockflow" run "$src/diagrams/pid_lugre.xml" --set plnt.J=1)" = 2
+check "naming the subsystems" grep -q "has no subsystem 'plnt'; did you mean 'plant'?" err.txt
+
 # Bad input: exit 2 and one line FILE:LINE: error: on stderr, no CSV.
 cat >bad.xml <<'XML'
 <diagram name="bad" format="1">

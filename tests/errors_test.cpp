@@ -55,13 +55,13 @@ TEST_CASE("expressions that do not parse or name unknown parameters", "[errors]"
 
 TEST_CASE("duplicate block name", "[errors]") {
   CHECK(compile_error(diagram(kSource + "\n" + kSource)) ==
-        "test.xml:4: error: duplicate block name 's' (first defined at line 3)");
+        "test.xml:4: error: duplicate name 's' in diagram 'test' (first used at line 3)");
 }
 
 TEST_CASE("from/to naming an unknown block or port", "[errors]") {
   const std::string blocks = kSource + "\n" + R"(<block type="Gain" name="g"/>)" + "\n";
   CHECK(compile_error(diagram(blocks + R"(<connect from="ss" to="g"/>)")) ==
-        "test.xml:5: error: unknown block 'ss' in 'ss'; did you mean 's'?");
+        "test.xml:5: error: unknown block or subsystem 'ss' in 'ss'; did you mean 's'?");
   CHECK(compile_error(diagram(blocks + R"(<connect from="s" to="g.x"/>)")) ==
         "test.xml:5: error: block 'g' (Gain) has no input 'x'; its inputs: u");
   CHECK(compile_error(diagram(blocks + R"(<connect from="s.2" to="g"/>)")) ==

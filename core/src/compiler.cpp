@@ -16,6 +16,7 @@
 
 #include "blockflow/expression.h"
 #include "blockflow/solver.h"
+#include "flatten.h"
 #include "parameter_evaluation.h"
 
 namespace blockflow {
@@ -58,7 +59,8 @@ class Compiler {
   CompiledModel run() {
     model_.name = diagram_.name;
     model_.file = diagram_.where.file;
-    detail::define_parameters(diagram_, options_.parameter_overrides, scope_);
+    flat_ = detail::flatten(diagram_, options_.parameter_overrides);
+    scope_ = flat_.root_scope;
     build_blocks();
     resolve_connections();
     sort_blocks();
@@ -72,7 +74,7 @@ class Compiler {
   }
 
  private:
-  const BlockDefinition& definition(int block) const { return diagram_.blocks[block]; }
+  const BlockDefinition& definition(int block) const { return flat_.blocks[block].definition; }
   std::string describe(int block) const { return detail::describe(definition(block)); }
   std::string input_name(int block, int port) const {
     return "input '" + model_.blocks[block].block->inputs()[port].name + "' of " + describe(block);
@@ -88,11 +90,8 @@ class Compiler {
   void build_blocks() {
     std::vector<std::string> type_names;
     for (const BlockType* t : registry_.types()) type_names.push_back(t->name);
-    for (const BlockDefinition& def : diagram_.blocks) {
-      if (def.name.find('.') != std::string::npos) {
-        throw DiagramError(def.where, "block name '" + def.name +
-                                          "' contains '.', which separates a block from its port");
-      }
+    for (const detail::FlatBlock& flat : flat_.blocks) {
+      const BlockDefinition& def = flat.definition;
       auto [it, inserted] = index_.emplace(def.name, static_cast<int>(model_.blocks.size()));
       if (!inserted) {
         throw DiagramError(def.where, "duplicate block name '" + def.name +
@@ -104,7 +103,7 @@ class Compiler {
         throw DiagramError(def.where, "unknown block type '" + def.type + "' for block '" +
                                           def.name + "'" + did_you_mean(def.type, type_names));
       }
-      ParameterValues values = detail::evaluate_block_parameters(def, *type, scope_);
+      ParameterValues values = detail::evaluate_block_parameters(def, *type, *flat.scope);
       CompiledBlock b;
       try {
         b.block = type->factory(values);
@@ -183,7 +182,7 @@ class Compiler {
     for (std::size_t i = 0; i < model_.blocks.size(); ++i) {
       line_of[i].assign(model_.blocks[i].inputs.size(), 0);
     }
-    for (const ConnectionDefinition& c : diagram_.connections) {
+    for (const ConnectionDefinition& c : flat_.connections) {
       const PortRef from = resolve_port(c.from, true, c.where);
       const PortRef to = resolve_port(c.to, false, c.where);
       PortRef& driver = drivers_[to.block][to.port];
@@ -413,14 +412,15 @@ class Compiler {
 
   void resolve_logs() {
     std::vector<std::string> columns{"time"};
-    for (const LogDefinition& log : diagram_.logs) {
+    for (const detail::FlatLog& flat : flat_.logs) {
+      const LogDefinition& log = flat.definition;
       const PortRef source = resolve_port(log.signal, true, log.where);
       const SignalSlice slice = model_.blocks[source.block].outputs[source.port];
       int rate = kContinuousRate;
       if (!log.every.empty()) {
         double every = 0;
         try {
-          every = scope_.scalar(log.every);
+          every = flat.scope->scalar(log.every);
         } catch (const std::invalid_argument& e) {
           throw DiagramError(log.where, "log '" + log.signal + "', every: " + e.what());
         }
@@ -449,7 +449,7 @@ class Compiler {
     const std::optional<std::string>& text = option ? option : file;
     if (!text) return fallback;
     try {
-      return scope_.scalar(*text);
+      return scope_->scalar(*text);
     } catch (const std::invalid_argument& e) {
       throw DiagramError(where, std::string("simulation ") + name + ": " + e.what());
     }
@@ -499,7 +499,7 @@ class Compiler {
     const std::optional<std::string>& atol = options_.atol ? options_.atol : sim.atol;
     if (atol) {
       try {
-        const Eigen::VectorXd v = scope_.vector(*atol);
+        const Eigen::VectorXd v = scope_->vector(*atol);
         s.atol.assign(v.data(), v.data() + v.size());
       } catch (const std::invalid_argument& e) {
         throw DiagramError(place(options_.atol), std::string("simulation atol: ") + e.what());
@@ -559,7 +559,8 @@ class Compiler {
   const DiagramDefinition& diagram_;
   const BlockRegistry& registry_;
   const CompileOptions& options_;
-  ExpressionScope scope_;
+  detail::FlatDiagram flat_;
+  const ExpressionScope* scope_ = nullptr;  // the diagram's own parameters
   CompiledModel model_;
   std::unordered_map<std::string, int> index_;
   std::vector<std::vector<PortRef>> drivers_;  // per block, per input

@@ -26,6 +26,10 @@ void ExpressionScope::define(const std::string& name, double value) {
   if (inserted) parser_->parser.DefineVar(name, &it->second);
 }
 
+void ExpressionScope::define_all(const ExpressionScope& other) {
+  for (const auto& [name, value] : other.values_) define(name, value);
+}
+
 bool ExpressionScope::defines(std::string_view name) const {
   return values_.find(name) != values_.end();
 }

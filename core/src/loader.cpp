@@ -88,19 +88,32 @@ class Loader {
     if (auto format = optional(root, "format"); format && *format != "1") {
       fail(root, "unsupported diagram format '" + *format + "'; this blockflow reads format 1");
     }
-    const std::vector<std::string> elements = {"parameters", "simulation", "block", "connect",
-                                               "log"};
+    contents(root, d, true);
+    return d;
+  }
+
+  // The elements of a diagram or of an inline subsystem.
+  void contents(const XMLElement* parent, DiagramDefinition& d, bool is_diagram) {
+    std::vector<std::string> elements = {"parameters", "block",   "subsystem", "inport",
+                                         "outport",    "connect", "log"};
+    if (is_diagram) elements.push_back("simulation");
     bool seen_simulation = false;
-    for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string name = e->Name();
       if (name == "parameters") {
         parameters(e, d);
-      } else if (name == "simulation") {
+      } else if (name == "simulation" && is_diagram) {
         if (seen_simulation) fail(e, "a second <simulation> element");
         seen_simulation = true;
         simulation(e, d);
       } else if (name == "block") {
         block(e, d);
+      } else if (name == "subsystem") {
+        subsystem(e, d);
+      } else if (name == "inport" || name == "outport") {
+        check_attributes(e, {"name"});
+        no_children(e);
+        (name == "inport" ? d.inports : d.outports).push_back({required(e, "name"), where(e)});
       } else if (name == "connect") {
         check_attributes(e, {"from", "to"});
         d.connections.push_back({required(e, "from"), required(e, "to"), where(e)});
@@ -108,11 +121,40 @@ class Loader {
         check_attributes(e, {"signal", "name", "every"});
         d.logs.push_back({required(e, "signal"), optional(e, "name").value_or(""),
                           optional(e, "every").value_or(""), where(e)});
-      } else {
-        fail(e, "unknown element <" + name + "> in <diagram>" + did_you_mean(name, elements));
+      } else if (!(name == "set" && !is_diagram)) {
+        fail(e, "unknown element <" + name + "> in <" + parent->Name() + ">" +
+                    did_you_mean(name, elements));
       }
     }
-    return d;
+  }
+
+  void subsystem(const XMLElement* e, DiagramDefinition& d) {
+    check_attributes(e, {"name", "file"});
+    SubsystemDefinition s;
+    s.name = required(e, "name");
+    s.where = where(e);
+    if (auto file = optional(e, "file")) {
+      if (file->empty()) fail(e, "attribute 'file' of <subsystem> is empty");
+      s.file = *file;
+    }
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      if (std::string(c->Name()) == "set") {
+        check_attributes(c, {"name", "value"});
+        no_children(c);
+        s.sets.push_back({required(c, "name"), required(c, "value"), where(c)});
+      } else if (!s.file.empty()) {
+        fail(c, "a <subsystem> read from a file holds only <set> elements, not <" +
+                    std::string(c->Name()) + ">");
+      }
+    }
+    if (s.file.empty()) {
+      auto body = std::make_shared<DiagramDefinition>();
+      body->name = s.name;
+      body->where = s.where;
+      contents(e, *body, false);
+      s.body = std::move(body);
+    }
+    d.subsystems.push_back(std::move(s));
   }
 
   void parameters(const XMLElement* list, DiagramDefinition& d) {

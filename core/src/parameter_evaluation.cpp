@@ -10,41 +10,6 @@ std::string describe(const BlockDefinition& block) {
   return "block '" + block.name + "' (" + block.type + ")";
 }
 
-void define_parameters(const DiagramDefinition& diagram,
-                       const std::vector<std::pair<std::string, std::string>>& overrides,
-                       ExpressionScope& scope) {
-  std::vector<std::string> declared;
-  for (const ParameterDefinition& p : diagram.parameters) declared.push_back(p.name);
-  const SourceLocation command_line{"command line", 0};
-  for (const auto& [name, expression] : overrides) {
-    if (std::find(declared.begin(), declared.end(), name) == declared.end()) {
-      throw DiagramError(command_line, "--set " + name + ": diagram '" + diagram.name +
-                                           "' has no parameter '" + name + "'" +
-                                           did_you_mean(name, declared));
-    }
-  }
-
-  std::set<std::string> defined;
-  for (const ParameterDefinition& p : diagram.parameters) {
-    if (!defined.insert(p.name).second) {
-      throw DiagramError(p.where, "parameter '" + p.name + "' is defined twice");
-    }
-    std::string expression = p.expression;
-    SourceLocation where = p.where;
-    for (const auto& [name, value] : overrides) {
-      if (name == p.name) {
-        expression = value;
-        where = command_line;
-      }
-    }
-    try {
-      scope.define(p.name, scope.scalar(expression));
-    } catch (const std::invalid_argument& e) {
-      throw DiagramError(where, "parameter '" + p.name + "': " + e.what());
-    }
-  }
-}
-
 ParameterValues evaluate_block_parameters(const BlockDefinition& block, const BlockType& type,
                                           const ExpressionScope& scope) {
   std::vector<std::string> names;

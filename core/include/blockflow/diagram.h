@@ -2,6 +2,7 @@
 // written. The loader produces it; the compiler checks it and turns it into a model.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -51,12 +52,32 @@ struct SimulationDefinition {
   SourceLocation where;
 };
 
+struct PortDefinition {
+  std::string name;
+  SourceLocation where;
+};
+
+struct DiagramDefinition;
+
+// <subsystem name="plant" file="servo_lugre.xml"> with <set> children, or an inline one
+// with the elements of a diagram. Flattened by compile(): it costs nothing at run time.
+struct SubsystemDefinition {
+  std::string name;
+  std::string file;                               // empty for an inline subsystem
+  std::vector<ParameterDefinition> sets;          // <set name value>: evaluated outside
+  std::shared_ptr<const DiagramDefinition> body;  // inline: the contents
+  SourceLocation where;
+};
+
 struct DiagramDefinition {
   std::string name;
   SourceLocation where;
-  std::vector<ParameterDefinition> parameters;
-  SimulationDefinition simulation;
+  std::vector<ParameterDefinition> parameters;  // a subsystem's: its interface, with defaults
+  SimulationDefinition simulation;              // ignored when used as a subsystem
+  std::vector<PortDefinition> inports;          // a subsystem's ports
+  std::vector<PortDefinition> outports;
   std::vector<BlockDefinition> blocks;
+  std::vector<SubsystemDefinition> subsystems;
   std::vector<ConnectionDefinition> connections;
   std::vector<LogDefinition> logs;
 };

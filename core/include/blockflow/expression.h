@@ -21,6 +21,8 @@ class ExpressionScope {
   ExpressionScope& operator=(const ExpressionScope&) = delete;
 
   void define(const std::string& name, double value);
+  // Defines every name `other` defines (a nested scope starts as a copy of its parent).
+  void define_all(const ExpressionScope& other);
   bool defines(std::string_view name) const;
   std::vector<std::string> names() const;
 

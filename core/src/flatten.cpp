@@ -1,0 +1,423 @@
+#include "flatten.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+#include "blockflow/text.h"
+
+namespace blockflow::detail {
+namespace {
+
+constexpr int kMaxDepth = 32;
+
+// Where a signal comes from, before the subsystem ports in between are looked through.
+struct Endpoint {
+  enum class Kind { kBlock, kInport, kOutport };
+  Kind kind = Kind::kBlock;
+  int instance = 0;  // kInport, kOutport: whose port
+  std::string name;  // kBlock: "path.port" as written; else the port's name
+};
+
+// One subsystem instance (the diagram itself is instance 0).
+struct Instance {
+  std::string path;  // "" for the diagram, "plant", "plant.motor", ...
+  const DiagramDefinition* definition = nullptr;
+  const ExpressionScope* scope = nullptr;
+  SourceLocation where;  // the <subsystem> element (the diagram's own element for 0)
+  std::map<std::string, int> children;
+  std::set<std::string> blocks;
+  std::map<std::string, Endpoint> inport_drivers;   // set by the parent's connections
+  std::map<std::string, Endpoint> outport_drivers;  // set by its own connections
+  std::map<std::string, SourceLocation> driven_at;  // "in:NAME" / "out:NAME" -> connect line
+
+  std::string prefixed(const std::string& name) const {
+    return path.empty() ? name : path + "." + name;
+  }
+  std::string title() const {
+    return path.empty() ? "diagram '" + definition->name + "'" : "subsystem '" + path + "'";
+  }
+  const PortDefinition* inport(const std::string& name) const {
+    return find(definition->inports, name);
+  }
+  const PortDefinition* outport(const std::string& name) const {
+    return find(definition->outports, name);
+  }
+  static const PortDefinition* find(const std::vector<PortDefinition>& ports,
+                                    const std::string& n) {
+    for (const PortDefinition& p : ports) {
+      if (p.name == n) return &p;
+    }
+    return nullptr;
+  }
+};
+
+std::string port_list(const std::vector<PortDefinition>& ports) {
+  std::vector<std::string> names;
+  for (const PortDefinition& p : ports) names.push_back(p.name);
+  return names.empty() ? "none" : join(names, ", ");
+}
+
+// The identifiers an expression uses (not the functions it calls).
+std::set<std::string> identifiers(const std::string& expression) {
+  std::set<std::string> out;
+  for (std::size_t i = 0; i < expression.size();) {
+    const unsigned char c = static_cast<unsigned char>(expression[i]);
+    if (std::isalpha(c) || c == '_') {
+      std::size_t j = i;
+      while (j < expression.size() &&
+             (std::isalnum(static_cast<unsigned char>(expression[j])) || expression[j] == '_')) {
+        ++j;
+      }
+      std::size_t k = j;
+      while (k < expression.size() && expression[k] == ' ') ++k;
+      if (k >= expression.size() || expression[k] != '(') out.insert(expression.substr(i, j - i));
+      i = j;
+    } else if (std::isdigit(c) || c == '.') {
+      // Skip a number with its exponent (1e-3 has no identifier 'e').
+      while (i < expression.size() &&
+             (std::isalnum(static_cast<unsigned char>(expression[i])) || expression[i] == '.')) {
+        ++i;
+      }
+    } else {
+      ++i;
+    }
+  }
+  return out;
+}
+
+class Flattener {
+ public:
+  explicit Flattener(const std::vector<std::pair<std::string, std::string>>& overrides) {
+    for (const auto& [path_and_name, expression] : overrides) {
+      const std::size_t dot = path_and_name.rfind('.');
+      const std::string path = dot == std::string::npos ? "" : path_and_name.substr(0, dot);
+      const std::string name =
+          dot == std::string::npos ? path_and_name : path_and_name.substr(dot + 1);
+      overrides_[path][name] = {expression, false};
+    }
+  }
+
+  FlatDiagram run(const DiagramDefinition& diagram) {
+    for (const PortDefinition& p : diagram.inports) {
+      throw DiagramError(p.where, "diagram '" + diagram.name + "' has an inport ('" + p.name +
+                                      "'): it is a subsystem; use it with <subsystem file=...>");
+    }
+    instances_.push_back({});
+    Instance& root = instances_[0];
+    root.definition = &diagram;
+    root.where = diagram.where;
+    root.scope = define_scope(0, nullptr, {});
+    out_.root_scope = root.scope;
+    expand(0, {canonical(diagram.where.file)}, 0);
+    resolve_pending();
+    check_overrides_used(diagram);
+    return std::move(out_);
+  }
+
+ private:
+  struct Override {
+    std::string expression;
+    bool used = false;
+  };
+  struct Pending {
+    Endpoint from;
+    std::string to;  // a block's input, by path
+    SourceLocation where;
+  };
+
+  // The scope of instance i: its parent's, then its own parameters, each from (first found)
+  // the command line, a <set>, or its default.
+  const ExpressionScope* define_scope(int i, const ExpressionScope* parent,
+                                      const std::vector<ParameterDefinition>& sets) {
+    const Instance& instance = instances_[i];
+    auto scope = std::make_unique<ExpressionScope>();
+    if (parent != nullptr) scope->define_all(*parent);
+    const std::vector<ParameterDefinition>& declared = instance.definition->parameters;
+    std::vector<std::string> names;
+    for (const ParameterDefinition& p : declared) names.push_back(p.name);
+    for (const ParameterDefinition& set : sets) {
+      if (std::find(names.begin(), names.end(), set.name) == names.end()) {
+        throw DiagramError(set.where, instance.title() + " has no parameter '" + set.name + "'" +
+                                          did_you_mean(set.name, names) +
+                                          (names.empty() ? "; it has none" : ""));
+      }
+    }
+    std::set<std::string> seen;
+    auto overridden = overrides_.find(instance.path);
+    for (const ParameterDefinition& p : declared) {
+      if (!seen.insert(p.name).second) {
+        throw DiagramError(p.where, "parameter '" + p.name + "' is defined twice");
+      }
+      try {
+        if (overridden != overrides_.end() && overridden->second.count(p.name)) {
+          Override& o = overridden->second[p.name];
+          o.used = true;
+          try {
+            scope->define(p.name, (parent ? *parent : *scope).scalar(o.expression));
+          } catch (const std::invalid_argument& e) {
+            throw DiagramError({"command line", 0},
+                               "--set " + instance.prefixed(p.name) + ": " + e.what());
+          }
+          continue;
+        }
+        const ParameterDefinition* set = nullptr;
+        for (const ParameterDefinition& s : sets) {
+          if (s.name == p.name) set = &s;
+        }
+        if (set != nullptr) {
+          try {
+            scope->define(p.name, parent->scalar(set->expression));
+          } catch (const std::invalid_argument& e) {
+            throw DiagramError(set->where, "<set> of parameter '" + p.name + "': " + e.what());
+          }
+          continue;
+        }
+        if (identifiers(p.expression).count(p.name)) {
+          throw DiagramError(
+              p.where, "parameter '" + p.name + "' depends on itself ('" + p.expression + "')");
+        }
+        scope->define(p.name, scope->scalar(p.expression));
+      } catch (const std::invalid_argument& e) {
+        throw DiagramError(p.where, "parameter '" + p.name + "': " + e.what());
+      }
+    }
+    out_.scopes.push_back(std::move(scope));
+    return out_.scopes.back().get();
+  }
+
+  void check_overrides_used(const DiagramDefinition& diagram) {
+    for (const auto& [path, names] : overrides_) {
+      for (const auto& [name, o] : names) {
+        if (o.used) continue;
+        const std::string full = path.empty() ? name : path + "." + name;
+        const Instance* instance = nullptr;
+        for (const Instance& i : instances_) {
+          if (i.path == path) instance = &i;
+        }
+        const SourceLocation command_line{"command line", 0};
+        if (instance == nullptr) {
+          std::vector<std::string> paths;
+          for (const Instance& i : instances_) {
+            if (!i.path.empty()) paths.push_back(i.path);
+          }
+          throw DiagramError(command_line, "--set " + full + ": diagram '" + diagram.name +
+                                               "' has no subsystem '" + path + "'" +
+                                               did_you_mean(path, paths));
+        }
+        std::vector<std::string> declared;
+        for (const ParameterDefinition& p : instance->definition->parameters) {
+          declared.push_back(p.name);
+        }
+        throw DiagramError(command_line, "--set " + full + ": " + instance->title() +
+                                             " has no parameter '" + name + "'" +
+                                             did_you_mean(name, declared));
+      }
+    }
+  }
+
+  // Reads a subsystem's file, relative to the file that names it.
+  std::shared_ptr<const DiagramDefinition> read(const SubsystemDefinition& s,
+                                                const std::vector<std::string>& files) {
+    namespace fs = std::filesystem;
+    const fs::path including = fs::path(s.where.file).parent_path();
+    const fs::path path = (including / s.file).lexically_normal();
+    const std::string key = canonical(path.string());
+    if (std::find(files.begin(), files.end(), key) != files.end()) {
+      std::string chain;
+      for (const std::string& f : files) chain += fs::path(f).filename().string() + " -> ";
+      throw DiagramError(s.where, "subsystem '" + s.name + "' includes '" + s.file +
+                                      "', which includes itself: " + chain +
+                                      path.filename().string());
+    }
+    auto cached = out_.files.find(key);
+    if (cached != out_.files.end()) return cached->second;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+      throw DiagramError(s.where, "subsystem '" + s.name + "': cannot open the file '" + s.file +
+                                      "' (looked for " + path.string() + ")");
+    }
+    auto loaded = std::make_shared<const DiagramDefinition>(load_diagram_file(path.string()));
+    out_.files.emplace(key, loaded);
+    return loaded;
+  }
+
+  static std::string canonical(const std::string& file) {
+    std::error_code ec;
+    const std::filesystem::path path = std::filesystem::weakly_canonical(file, ec);
+    return ec ? file : path.string();
+  }
+
+  // Flattens instance i: its blocks, its children, its connections and logs. `files`: the
+  // chain of files that include it, itself last (for cycles).
+  void expand(int i, const std::vector<std::string>& files, int depth) {
+    if (depth > kMaxDepth) {
+      throw DiagramError(instances_[i].where,
+                         "subsystems nested more than " + std::to_string(kMaxDepth) + " deep");
+    }
+    const DiagramDefinition& d = *instances_[i].definition;
+
+    std::map<std::string, int> names;  // -> the line that used it first
+    auto claim = [&](const std::string& name, const SourceLocation& where, const char* what) {
+      if (name.find('.') != std::string::npos) {
+        throw DiagramError(where, std::string(what) + " name '" + name +
+                                      "' contains '.', which separates the parts of a path");
+      }
+      auto [it, fresh] = names.emplace(name, where.line);
+      if (!fresh) {
+        throw DiagramError(where, "duplicate name '" + name + "' in " + instances_[i].title() +
+                                      " (first used at line " + std::to_string(it->second) + ")");
+      }
+    };
+    for (const PortDefinition& p : d.inports) claim(p.name, p.where, "inport");
+    for (const PortDefinition& p : d.outports) claim(p.name, p.where, "outport");
+    for (const BlockDefinition& b : d.blocks) {
+      claim(b.name, b.where, "block");
+      instances_[i].blocks.insert(b.name);
+      FlatBlock flat{b, instances_[i].scope};
+      flat.definition.name = instances_[i].prefixed(b.name);
+      out_.blocks.push_back(std::move(flat));
+    }
+    for (const SubsystemDefinition& s : d.subsystems) {
+      claim(s.name, s.where, "subsystem");
+      std::shared_ptr<const DiagramDefinition> body = s.file.empty() ? s.body : read(s, files);
+      Instance child;
+      child.path = instances_[i].prefixed(s.name);
+      child.definition = body.get();
+      child.where = s.where;
+      keep_alive_.push_back(body);
+      const int c = static_cast<int>(instances_.size());
+      instances_[i].children[s.name] = c;
+      instances_.push_back(std::move(child));
+      instances_[c].scope = define_scope(c, instances_[i].scope, s.sets);
+      std::vector<std::string> child_files = files;
+      if (!s.file.empty()) child_files.push_back(canonical(body->where.file));
+      expand(c, child_files, depth + 1);
+    }
+    for (const ConnectionDefinition& c : d.connections) connect(i, c);
+    for (const LogDefinition& log : d.logs) {
+      FlatLog flat{log, instances_[i].scope};
+      flat.definition.signal = resolve(signal(i, log.signal, log.where), log.where);
+      flat.definition.name = instances_[i].prefixed(log.name.empty() ? log.signal : log.name);
+      out_.logs.push_back(std::move(flat));
+    }
+  }
+
+  [[noreturn]] void unknown(int i, const std::string& head, const std::string& text,
+                            const SourceLocation& where) const {
+    const Instance& in = instances_[i];
+    std::vector<std::string> known(in.blocks.begin(), in.blocks.end());
+    for (const auto& [name, c] : in.children) known.push_back(name);
+    for (const PortDefinition& p : in.definition->inports) known.push_back(p.name);
+    throw DiagramError(where, "unknown block or subsystem '" + head + "' in '" + text + "'" +
+                                  did_you_mean(head, known));
+  }
+
+  // A signal source named inside instance i: a block's output, one of i's inports, or an
+  // outport of one of i's subsystems. `deep` lets a log reach further inside.
+  Endpoint signal(int i, const std::string& text, const SourceLocation& where, bool deep = true) {
+    const Instance& in = instances_[i];
+    if (in.blocks.count(text)) return {Endpoint::Kind::kBlock, 0, in.prefixed(text)};
+    if (in.inport(text)) return {Endpoint::Kind::kInport, i, text};
+    const std::size_t dot = text.find('.');
+    const std::string head = text.substr(0, dot);
+    if (in.blocks.count(head)) return {Endpoint::Kind::kBlock, 0, in.prefixed(text)};
+    auto child = in.children.find(head);
+    if (child == in.children.end() || dot == std::string::npos) {
+      if (child != in.children.end()) {
+        const Instance& sub = instances_[child->second];
+        throw DiagramError(where, "name an outport of subsystem '" + sub.path +
+                                      "': " + port_list(sub.definition->outports));
+      }
+      unknown(i, head, text, where);
+    }
+    const std::string rest = text.substr(dot + 1);
+    const Instance& sub = instances_[child->second];
+    if (sub.outport(rest)) return {Endpoint::Kind::kOutport, child->second, rest};
+    if (deep && rest.find('.') != std::string::npos) return signal(child->second, rest, where);
+    if (deep && sub.blocks.count(rest)) return signal(child->second, rest, where);
+    throw DiagramError(where, "subsystem '" + sub.path + "' has no outport '" + rest +
+                                  "'; its outports: " + port_list(sub.definition->outports));
+  }
+
+  void connect(int i, const ConnectionDefinition& c) {
+    const Endpoint from = signal(i, c.from, c.where, false);
+    Instance& in = instances_[i];
+    auto drive = [&](std::map<std::string, Endpoint>& drivers, const std::string& key,
+                     const std::string& port, const std::string& what) {
+      if (drivers.count(port)) {
+        throw DiagramError(c.where, what + " is driven twice (already connected at line " +
+                                        std::to_string(in.driven_at[key].line) + ")");
+      }
+      drivers[port] = from;
+      in.driven_at[key] = c.where;
+    };
+    if (in.blocks.count(c.to) || in.blocks.count(c.to.substr(0, c.to.find('.')))) {
+      pending_.push_back({from, in.prefixed(c.to), c.where});
+      return;
+    }
+    if (in.outport(c.to)) {
+      drive(in.outport_drivers, "out:" + c.to, c.to, "outport '" + c.to + "' of " + in.title());
+      return;
+    }
+    const std::size_t dot = c.to.find('.');
+    const std::string head = c.to.substr(0, dot);
+    auto child = in.children.find(head);
+    if (child == in.children.end()) unknown(i, head, c.to, c.where);
+    Instance& sub = instances_[child->second];
+    const std::string port = dot == std::string::npos ? "" : c.to.substr(dot + 1);
+    if (!sub.inport(port)) {
+      throw DiagramError(c.where, "subsystem '" + sub.path + "' has no inport '" + port +
+                                      "'; its inports: " + port_list(sub.definition->inports));
+    }
+    drive(sub.inport_drivers, "in:" + sub.path + "." + port, port,
+          "inport '" + port + "' of subsystem '" + sub.path + "'");
+  }
+
+  // Looks through subsystem ports to the block output behind them.
+  std::string resolve(Endpoint e, const SourceLocation& where) const {
+    for (std::size_t hops = 0; hops <= instances_.size() * 4 + 4; ++hops) {
+      if (e.kind == Endpoint::Kind::kBlock) return e.name;
+      const Instance& in = instances_[e.instance];
+      if (e.kind == Endpoint::Kind::kInport) {
+        auto d = in.inport_drivers.find(e.name);
+        if (d == in.inport_drivers.end()) {
+          throw DiagramError(in.where,
+                             "inport '" + e.name + "' of " + in.title() + " is not connected");
+        }
+        e = d->second;
+      } else {
+        auto d = in.outport_drivers.find(e.name);
+        if (d == in.outport_drivers.end()) {
+          throw DiagramError(in.outport(e.name)->where,
+                             "outport '" + e.name + "' of " + in.title() + " is not driven");
+        }
+        e = d->second;
+      }
+    }
+    throw DiagramError(where, "subsystem ports that feed each other with no block between");
+  }
+
+  void resolve_pending() {
+    for (const Pending& p : pending_) {
+      out_.connections.push_back({resolve(p.from, p.where), p.to, p.where});
+    }
+  }
+
+  std::map<std::string, std::map<std::string, Override>> overrides_;  // path -> name -> value
+  std::vector<Instance> instances_;
+  std::vector<Pending> pending_;
+  std::vector<std::shared_ptr<const DiagramDefinition>> keep_alive_;
+  FlatDiagram out_;
+};
+
+}  // namespace
+
+FlatDiagram flatten(const DiagramDefinition& diagram,
+                    const std::vector<std::pair<std::string, std::string>>& overrides) {
+  return Flattener(overrides).run(diagram);
+}
+
+}  // namespace blockflow::detail

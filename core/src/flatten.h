@@ -1,0 +1,41 @@
+// Compile step 0: subsystems flattened into one level of blocks with path names
+// ("plant.friction"), their ports resolved to the blocks behind them, their parameters
+// evaluated in nested scopes. Nothing of the hierarchy is left for the run.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "blockflow/diagram.h"
+#include "blockflow/expression.h"
+
+namespace blockflow::detail {
+
+struct FlatBlock {
+  BlockDefinition definition;  // named by its path
+  const ExpressionScope* scope;
+};
+
+struct FlatLog {
+  LogDefinition definition;  // signal: a block's output by path; name: the CSV column
+  const ExpressionScope* scope;
+};
+
+struct FlatDiagram {
+  std::vector<FlatBlock> blocks;
+  std::vector<ConnectionDefinition> connections;  // between blocks, by path
+  std::vector<FlatLog> logs;
+  const ExpressionScope* root_scope = nullptr;
+  std::vector<std::unique_ptr<ExpressionScope>> scopes;                   // one per instance
+  std::map<std::string, std::shared_ptr<const DiagramDefinition>> files;  // read once each
+};
+
+// `overrides`: NAME=EXPR for the diagram's parameters, PATH.NAME=EXPR for a subsystem's.
+// Throws DiagramError at the element at fault, in the file where it is.
+FlatDiagram flatten(const DiagramDefinition& diagram,
+                    const std::vector<std::pair<std::string, std::string>>& overrides);
+
+}  // namespace blockflow::detail
