@@ -53,7 +53,7 @@ LuGreFriction::LuGreFriction(const LuGreParameters& p) : p_(p) {
 
 void LuGreFriction::configure(Configuration& config) {
   config.set_continuous_state_size(1);
-  config.set_discrete_state_size(1);  // the direction of sliding, sign(v), as a mode
+  config.set_discrete_state_size(2);  // the direction of sliding sign(v) (a mode), and dz/dt
   config.set_zero_crossing_count(1);  // |v| has a kink at v = 0
 }
 
@@ -82,13 +82,12 @@ void LuGreFriction::output(Context& c) const {
   const double z = c.continuous_state()[0];
   const double zdot = bristle_rate(v, z, speed(c, v));
   c.output_value(0) = p_.sigma0 * z + p_.sigma1 * zdot + p_.sigma2 * v;  // (2)
+  c.discrete_state()[1] = zdot;
 }
 
+// derivatives() follows output() at the same time and state: dz/dt is already known.
 void LuGreFriction::derivatives(Context& c) const {
-  const double v = c.input_value(0);
-  const double direction = c.discrete_state()[0];
-  const double speed = c.hold_mode() && direction != 0 ? direction * v : std::abs(v);
-  c.derivatives()[0] = bristle_rate(v, c.continuous_state()[0], speed);
+  c.derivatives()[0] = c.discrete_state()[1];
 }
 
 void LuGreFriction::zero_crossings(Context& c, std::span<double> g) const {

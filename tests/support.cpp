@@ -120,16 +120,14 @@ double BlockHarness::value(int port, int element) const {
 }
 
 void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
-  Context::Pointers p;
+  Context::Slots p;
   p.signals = signals.data();
   p.inputs = inputs_.data();
   p.outputs = outputs_.data();
-  p.continuous_state = continuous_state.data();
-  p.derivatives = derivative.data();
   p.continuous_size = static_cast<int>(continuous_state.size());
   p.discrete_state = discrete_state.data();
   p.discrete_size = static_cast<int>(discrete_state.size());
-  Context context(t, p);
+  Context context(p, t, continuous_state.data(), derivative.data(), true, false);
   (block_.*method)(context);
 }
 

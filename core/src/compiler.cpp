@@ -70,6 +70,7 @@ class Compiler {
     resolve_logs();
     resolve_settings();
     derive_schedules();
+    select_minor_blocks();
     return std::move(model_);
   }
 
@@ -150,25 +151,32 @@ class Compiler {
     const int block = it->second;
     const Block& b = *model_.blocks[block].block;
     const std::vector<PortDeclaration>& ports = output ? b.outputs() : b.inputs();
+    // Found without building any list: a Sum may have thousands of inputs.
+    if (ports.size() == 1 && port_name.empty()) return {block, 0};
+    int number = 0;
+    auto [end, ec] = std::from_chars(port_name.data(), port_name.data() + port_name.size(), number);
+    const bool numeric =
+        !port_name.empty() && ec == std::errc() && end == port_name.data() + port_name.size();
+    if (numeric && number >= 1 && number <= static_cast<int>(ports.size()) &&
+        ports[number - 1].name == port_name) {
+      return {block, number - 1};  // ports named by their numbers (Sum, Mux)
+    }
+    for (std::size_t i = 0; i < ports.size(); ++i) {
+      if (!port_name.empty() && ports[i].name == port_name) return {block, static_cast<int>(i)};
+    }
+    if (numeric && number >= 1 && number <= static_cast<int>(ports.size())) {
+      return {block, number - 1};
+    }
     std::vector<std::string> names;
     for (const PortDeclaration& p : ports) names.push_back(p.name);
     auto list = [&names] { return join(names, ", "); };
     if (ports.empty()) throw DiagramError(where, describe(block) + " has no " + kind + "s");
     if (port_name.empty()) {
-      if (ports.size() != 1) {
-        throw DiagramError(where, describe(block) + " has " + std::to_string(ports.size()) + " " +
-                                      kind + "s (" + list() + "); name one, e.g. '" + block_name +
-                                      "." + names[0] + "'");
-      }
-      return {block, 0};
+      throw DiagramError(where, describe(block) + " has " + std::to_string(ports.size()) + " " +
+                                    kind + "s (" + list() + "); name one, e.g. '" + block_name +
+                                    "." + names[0] + "'");
     }
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (names[i] == port_name) return {block, static_cast<int>(i)};
-    }
-    int number = 0;
-    auto [end, ec] = std::from_chars(port_name.data(), port_name.data() + port_name.size(), number);
-    if (ec == std::errc() && end == port_name.data() + port_name.size()) {
-      if (number >= 1 && number <= static_cast<int>(ports.size())) return {block, number - 1};
+    if (numeric) {
       throw DiagramError(where, describe(block) + " has no " + kind + " " + port_name + "; its " +
                                     kind + "s are 1.." + std::to_string(ports.size()) + " (" +
                                     list() + ")");
@@ -284,6 +292,38 @@ class Compiler {
               "cannot infer the width of " + output_name(static_cast<int>(b), static_cast<int>(p)));
         }
       }
+    }
+  }
+
+  // The continuous blocks a solver stage must compute: those with state or zero crossings
+  // (which read all their inputs) and, back through direct feedthrough, whatever they read.
+  // A continuous source that only a discrete block samples is left to the major steps.
+  void select_minor_blocks() {
+    const std::size_t n = model_.blocks.size();
+    std::vector<char> needed(n, 0);
+    std::vector<int> stack;
+    auto need = [&](int b) {
+      if (!needed[b] && model_.blocks[b].rate == kContinuousRate) {
+        needed[b] = 1;
+        stack.push_back(b);
+      }
+    };
+    for (std::size_t b = 0; b < n; ++b) {
+      const CompiledBlock& cb = model_.blocks[b];
+      if (cb.continuous_size > 0 || cb.zero_crossing_count > 0) need(static_cast<int>(b));
+    }
+    while (!stack.empty()) {
+      const int b = stack.back();
+      stack.pop_back();
+      const CompiledBlock& cb = model_.blocks[b];
+      const bool reads_all = cb.continuous_size > 0 || cb.zero_crossing_count > 0;
+      const auto& inputs = cb.block->inputs();
+      for (std::size_t p = 0; p < inputs.size(); ++p) {
+        if (reads_all || inputs[p].feedthrough == Feedthrough::kDirect) need(drivers_[b][p].block);
+      }
+    }
+    for (int b : model_.continuous_blocks) {
+      if (needed[b]) model_.minor_blocks.push_back(b);
     }
   }
 
@@ -544,7 +584,7 @@ class Compiler {
       }
       model_.major_blocks.push_back(b);
       if (cb.rate == kContinuousRate) {
-        model_.minor_blocks.push_back(b);
+        model_.continuous_blocks.push_back(b);
         model_.has_continuous_part = true;
       }
       if (cb.continuous_size > 0) model_.derivative_blocks.push_back(b);

@@ -47,28 +47,35 @@ class Heun final : public Solver {
   Eigen::VectorXd k1_, k2_, stage_;
 };
 
-// The classical fourth-order Runge-Kutta method.
+// The classical fourth-order Runge-Kutta method. Plain loops: the states of a block diagram
+// are few, and this is the engine's innermost loop.
 class Rk4 final : public Solver {
  public:
   explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), stage_(n) {}
   std::string_view name() const override { return "rk4"; }
   double step(OdeSystem& f, double t, double h, std::span<double> x) override {
-    Map state(x.data(), static_cast<Eigen::Index>(x.size()));
+    const std::size_t n = x.size();
+    double* s = stage_.data();
+    const double* k1 = k1_.data();
+    const double* k2 = k2_.data();
+    const double* k3 = k3_.data();
+    const double* k4 = k4_.data();
+    const double half = h / 2, sixth = h / 6;
     f.derivatives(t, x.data(), k1_.data(), true);
-    stage_ = state + (h / 2) * k1_;
-    f.derivatives(t + h / 2, stage_.data(), k2_.data(), false);
-    stage_ = state + (h / 2) * k2_;
-    f.derivatives(t + h / 2, stage_.data(), k3_.data(), false);
-    stage_ = state + h * k3_;
-    f.derivatives(t + h, stage_.data(), k4_.data(), false);
-    state += (h / 6) * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
+    for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + half * k1[i];
+    f.derivatives(t + half, s, k2_.data(), false);
+    for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + half * k2[i];
+    f.derivatives(t + half, s, k3_.data(), false);
+    for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + h * k3[i];
+    f.derivatives(t + h, s, k4_.data(), false);
+    for (std::size_t i = 0; i < n; ++i) x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     stats_.evaluations += 4;
     stats_.accepted += 1;
     return h;
   }
 
  private:
-  Eigen::VectorXd k1_, k2_, k3_, k4_, stage_;
+  std::vector<double> k1_, k2_, k3_, k4_, stage_;
 };
 
 // Dormand-Prince 5(4). The last stage is f(t + h, x1) (first same as last): the error

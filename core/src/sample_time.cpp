@@ -8,15 +8,11 @@
 namespace blockflow {
 namespace {
 
-// When 1/step is an integer (1 ms, 0.1 s, ...), k / rate is the correctly rounded k*step:
-// hit times then print as written (0.003, not 0.0030000000000000001).
-double grid_point(std::int64_t k, double step) {
-  const double rate = 1.0 / step;
+double whole_rate(double period) {
+  if (!(period > 0)) return 0;
+  const double rate = 1.0 / period;
   const double rounded = std::round(rate);
-  if (rounded >= 1 && std::abs(rate - rounded) <= 1e-9 * rounded) {
-    return static_cast<double>(k) / rounded;
-  }
-  return static_cast<double>(k) * step;
+  return rounded >= 1 && std::abs(rate - rounded) <= 1e-9 * rounded ? rounded : 0.0;
 }
 
 std::string number(double v) {
@@ -54,13 +50,8 @@ SampleTime SampleTime::periodic(const Eigen::VectorXd& value) {
   return discrete(value[0], value.size() == 2 ? value[1] : 0.0);
 }
 
-double SampleTime::grid_time(std::int64_t k, double period, double offset) {
-  return grid_point(k, period) + offset;
-}
-
-double uniform_grid_time(std::int64_t k, double step) {
-  return grid_point(k, step);
-}
+SampleTime::SampleTime(Kind kind, double period, double offset)
+    : kind_(kind), period_(period), offset_(offset), divisor_(whole_rate(period)) {}
 
 std::int64_t SampleTime::first_hit_at_or_after(double t) const {
   std::int64_t k = static_cast<std::int64_t>(std::floor((t - offset_) / period_));

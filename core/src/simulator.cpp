@@ -25,7 +25,7 @@ class Simulation::Continuous final : public OdeSystem {
     }
     for (int b : s_.model_.derivative_blocks) {
       Context c = s_.context(b, t, state, dx, outputs_current);
-      s_.model_.blocks[b].block->derivatives(c);
+      s_.blocks_[b]->derivatives(c);
     }
   }
 
@@ -40,18 +40,37 @@ Simulation::Simulation(const CompiledModel& model)
       discrete_state_(static_cast<std::size_t>(model.discrete_state_size), 0.0),
       hit_(model.rates.size(), 0),
       continuous_(std::make_unique<Continuous>(*this)) {
-  pointers_.reserve(model.blocks.size());
+  slots_.reserve(model.blocks.size());
   rate_.reserve(model.blocks.size());
+  blocks_.reserve(model.blocks.size());
+  // Every block's port slices side by side, so a step reads them from one array.
+  std::size_t slices = 0;
+  for (const CompiledBlock& b : model.blocks) slices += b.inputs.size() + b.outputs.size();
+  ports_.reserve(slices);
   for (const CompiledBlock& b : model.blocks) {
-    Context::Pointers p;
+    Context::Slots p;
     p.signals = signals_.data();
-    p.inputs = b.inputs.data();
-    p.outputs = b.outputs.data();
+    p.inputs = ports_.data() + ports_.size();
+    ports_.insert(ports_.end(), b.inputs.begin(), b.inputs.end());
+    p.outputs = ports_.data() + ports_.size();
+    ports_.insert(ports_.end(), b.outputs.begin(), b.outputs.end());
+    p.continuous_offset = b.continuous_offset;
     p.continuous_size = b.continuous_size;
     p.discrete_state = discrete_state_.data() + b.discrete_offset;
     p.discrete_size = b.discrete_size;
-    pointers_.push_back(p);
+    slots_.push_back(p);
     rate_.push_back(b.rate);
+    blocks_.push_back(b.block.get());
+  }
+  for (int b : model.continuous_blocks) {
+    for (const SignalSlice& s : model.blocks[b].outputs) {
+      if (!continuous_outputs_.empty() &&
+          continuous_outputs_.back().offset + continuous_outputs_.back().width == s.offset) {
+        continuous_outputs_.back().width += s.width;  // neighbours: one range
+      } else {
+        continuous_outputs_.push_back(s);
+      }
+    }
   }
   const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
   crossings_start_.resize(crossings);
@@ -62,30 +81,20 @@ Simulation::Simulation(const CompiledModel& model)
 
 Simulation::~Simulation() = default;
 
-Context Simulation::context(int block, double t, double* x, double* dx, bool major) {
-  Context::Pointers p = pointers_[block];
-  const int offset = model_.blocks[block].continuous_offset;
-  p.continuous_state = x + offset;
-  p.derivatives = dx != nullptr ? dx + offset : nullptr;
-  p.major_step = major;
-  p.hold_mode = !major && hold_mode_;
-  return Context(t, p);
-}
-
 void Simulation::compute_outputs(const std::vector<int>& blocks, double t) {
   double* x = continuous_state_.data();
   for (int b : blocks) {
     const int rate = rate_[b];
     if (rate >= 0 && !hit_[rate]) continue;  // discrete and not hit: its output is held
     Context c = context(b, t, x, nullptr);
-    model_.blocks[b].block->output(c);
+    blocks_[b]->output(c);
   }
 }
 
 void Simulation::minor_outputs(double t, double* x) {
   for (int b : model_.minor_blocks) {
     Context c = context(b, t, x, nullptr, false);
-    model_.blocks[b].block->output(c);
+    blocks_[b]->output(c);
   }
 }
 
@@ -116,9 +125,15 @@ bool Simulation::sign_changed(double a, double b) {
   return (a < 0 && b >= 0) || (a > 0 && b <= 0);
 }
 
-void Simulation::check_finite(double t) const {
+void Simulation::check_finite(double t, bool everything) const {
   bool finite = true;
-  for (double v : signals_) finite &= std::isfinite(v);
+  if (everything) {
+    for (double v : signals_) finite &= std::isfinite(v);
+  } else {
+    for (const SignalSlice& s : continuous_outputs_) {
+      for (int i = 0; i < s.width; ++i) finite &= std::isfinite(signals_[s.offset + i]);
+    }
+  }
   if (finite) return;
   // In execution order the first non-finite output is where the fault started: every
   // block before it produced finite values.
@@ -242,7 +257,10 @@ void Simulation::log_inside_step(double t0, double h, double t1, CsvWriter& csv)
       hit_[r] = !model_.rate_runs_blocks[r] && same_time(next_hit_[r], next);
     }
     solver_->interpolate((next - t0) / h, interpolated_);
-    minor_outputs(next, interpolated_.data());
+    for (int b : model_.continuous_blocks) {  // all of them: any may be logged
+      Context c = context(b, next, interpolated_.data(), nullptr, false);
+      blocks_[b]->output(c);
+    }
     csv.begin_row(next);
     for (const LogColumn& column : model_.logs) {
       if (column.rate >= 0 && hit_[column.rate]) {
@@ -318,11 +336,11 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
   double* x = continuous_state_.data();
   for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
     Context c = context(static_cast<int>(b), start, x, nullptr);
-    model_.blocks[b].block->initialize(c);
+    blocks_[b]->initialize(c);
   }
   for (int b : model_.constant_blocks) {
     Context c = context(b, start, x, nullptr);
-    model_.blocks[b].block->output(c);
+    blocks_[b]->output(c);
   }
 
   const std::size_t rate_count = model_.rates.size();
@@ -340,20 +358,29 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
     csv->write_header(header);
   }
 
+  const SampleTime grid = SampleTime::discrete(model_.step);
   RunSummary summary;
   double t = start;
   for (;;) {
-    for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
-    compute_outputs(model_.major_blocks, t);
-    check_finite(t);
-    if (csv != nullptr) write_row(*csv, t);
-    for (int b : model_.update_blocks) {
-      if (!hit_[rate_[b]]) continue;
-      Context c = context(b, t, x, nullptr);
-      model_.blocks[b].block->update(c);
-    }
+    bool any_hit = false;
     for (std::size_t r = 0; r < rate_count; ++r) {
-      if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
+      hit_[r] = same_time(next_hit_[r], t);
+      any_hit |= hit_[r] != 0;
+    }
+    // Between hits only the continuous blocks change (most major steps of a plant that is
+    // integrated finer than it is controlled).
+    compute_outputs(any_hit ? model_.major_blocks : model_.continuous_blocks, t);
+    check_finite(t, any_hit);
+    if (csv != nullptr) write_row(*csv, t);
+    if (any_hit) {
+      for (int b : model_.update_blocks) {
+        if (!hit_[rate_[b]]) continue;
+        Context c = context(b, t, x, nullptr);
+        blocks_[b]->update(c);
+      }
+      for (std::size_t r = 0; r < rate_count; ++r) {
+        if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
+      }
     }
     ++summary.major_steps;
     if (progress && summary.major_steps % 4096 == 0) progress(t);
@@ -370,8 +397,8 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
     }
     for (std::size_t r = 0; r < rate_count; ++r) t_next = std::min(t_next, next_hit_[r]);
     if (model_.has_continuous_part) {
-      while (uniform_grid_time(grid_k, model_.step) <= t + time_tolerance(t)) ++grid_k;
-      t_next = std::min(t_next, uniform_grid_time(grid_k, model_.step));
+      while (grid.hit_time(grid_k) <= t + time_tolerance(t)) ++grid_k;
+      t_next = std::min(t_next, grid.hit_time(grid_k));
     }
     if (model_.continuous_state_size > 0) {
       const double h = solver_->step(*continuous_, t, t_next - t, continuous_state_);

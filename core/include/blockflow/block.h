@@ -56,17 +56,19 @@ class Context {
 
   double time() const { return time_; }
 
-  int input_width(int port) const { return inputs_[port].width; }
-  int output_width(int port) const { return outputs_[port].width; }
+  int input_width(int port) const { return slots_->inputs[port].width; }
+  int output_width(int port) const { return slots_->outputs[port].width; }
   ConstVector input(int port) const {
-    return ConstVector(signals_ + inputs_[port].offset, inputs_[port].width);
+    const SignalSlice& s = slots_->inputs[port];
+    return ConstVector(slots_->signals + s.offset, s.width);
   }
   Vector output(int port) const {
-    return Vector(signals_ + outputs_[port].offset, outputs_[port].width);
+    const SignalSlice& s = slots_->outputs[port];
+    return Vector(slots_->signals + s.offset, s.width);
   }
   // Scalar shortcuts for element 0.
-  double input_value(int port) const { return signals_[inputs_[port].offset]; }
-  double& output_value(int port) const { return signals_[outputs_[port].offset]; }
+  double input_value(int port) const { return slots_->signals[slots_->inputs[port].offset]; }
+  double& output_value(int port) const { return slots_->signals[slots_->outputs[port].offset]; }
 
   // True at major steps (the outputs the log and the discrete blocks see); false at the
   // solver's stages in between.
@@ -76,46 +78,41 @@ class Context {
   // that the solver integrates a smooth function and the engine finds the switch.
   bool hold_mode() const { return hold_mode_; }
 
-  Vector continuous_state() const { return Vector(continuous_state_, continuous_size_); }
-  Vector derivatives() const { return Vector(derivatives_, continuous_size_); }
-  Vector discrete_state() const { return Vector(discrete_state_, discrete_size_); }
+  Vector continuous_state() const {
+    return Vector(state_ + slots_->continuous_offset, slots_->continuous_size);
+  }
+  Vector derivatives() const {
+    return Vector(derivatives_ + slots_->continuous_offset, slots_->continuous_size);
+  }
+  Vector discrete_state() const { return Vector(slots_->discrete_state, slots_->discrete_size); }
 
-  // Engine side: a Context is assembled by the simulator for each call.
-  struct Pointers {
+  // Engine side: where one block's ports and states live in a run, fixed for the run.
+  struct Slots {
     double* signals = nullptr;
     const SignalSlice* inputs = nullptr;
     const SignalSlice* outputs = nullptr;
-    double* continuous_state = nullptr;
-    double* derivatives = nullptr;
+    int continuous_offset = 0;  // into the state vector the solver passes
     int continuous_size = 0;
     double* discrete_state = nullptr;
     int discrete_size = 0;
-    bool major_step = true;
-    bool hold_mode = false;
   };
-  Context(double time, const Pointers& p)
-      : time_(time),
-        signals_(p.signals),
-        inputs_(p.inputs),
-        outputs_(p.outputs),
-        continuous_state_(p.continuous_state),
-        derivatives_(p.derivatives),
-        continuous_size_(p.continuous_size),
-        discrete_state_(p.discrete_state),
-        discrete_size_(p.discrete_size),
-        major_step_(p.major_step),
-        hold_mode_(p.hold_mode) {}
+  // A Context is made by the simulator for each call: `state` and `derivatives` are the
+  // whole continuous state (and its derivative) the call sees (a solver stage's, or the
+  // run's); `derivatives` may be null outside derivative calls.
+  Context(const Slots& slots, double time, double* state, double* derivatives, bool major_step,
+          bool hold_mode)
+      : slots_(&slots),
+        time_(time),
+        state_(state),
+        derivatives_(derivatives),
+        major_step_(major_step),
+        hold_mode_(hold_mode) {}
 
  private:
+  const Slots* slots_;
   double time_;
-  double* signals_;
-  const SignalSlice* inputs_;
-  const SignalSlice* outputs_;
-  double* continuous_state_;
+  double* state_;
   double* derivatives_;
-  int continuous_size_;
-  double* discrete_state_;
-  int discrete_size_;
   bool major_step_;
   bool hold_mode_;
 };
@@ -176,7 +173,9 @@ class Block {
   virtual void output(Context& context) const = 0;
   // Discrete blocks: the state update at a hit, after every block's outputs.
   virtual void update(Context&) const {}
-  // Blocks with continuous state: writes dx/dt into context.derivatives().
+  // Blocks with continuous state: writes dx/dt into context.derivatives(). Called after
+  // output() at the same time and state, so output() may leave it an intermediate result
+  // in the discrete state.
   virtual void derivatives(Context&) const {}
   // Blocks that declared zero crossings: writes each function's value into g. A sign
   // change between two major steps makes the engine end the step where it happens.

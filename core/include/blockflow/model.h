@@ -65,7 +65,8 @@ struct CompiledModel {
   // Derived schedules, in execution order.
   std::vector<int> constant_blocks;    // computed once, at the start
   std::vector<int> major_blocks;       // continuous and discrete: computed at major steps
-  std::vector<int> minor_blocks;       // continuous: also computed at the solver's stages
+  std::vector<int> continuous_blocks;  // continuous: computed at every major step
+  std::vector<int> minor_blocks;       // those of them the solver's stages need
   std::vector<int> derivative_blocks;  // with continuous state
   std::vector<int> update_blocks;      // discrete, with discrete state
   std::vector<int> crossing_blocks;    // continuous, with zero crossings

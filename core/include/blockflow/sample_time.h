@@ -31,7 +31,10 @@ class SampleTime {
 
   // The time of hit k, computed from k (never accumulated) so that hit times are exact
   // to the last bit and equal hits of different rates compare equal.
-  double hit_time(std::int64_t k) const { return grid_time(k, period_, offset_); }
+  double hit_time(std::int64_t k) const {
+    return (divisor_ > 0 ? static_cast<double>(k) / divisor_ : static_cast<double>(k) * period_) +
+           offset_;
+  }
   // The first k whose hit is at or after t (within time_tolerance).
   std::int64_t first_hit_at_or_after(double t) const;
 
@@ -39,13 +42,15 @@ class SampleTime {
   bool operator==(const SampleTime&) const = default;
 
  private:
-  SampleTime(Kind kind, double period, double offset)
-      : kind_(kind), period_(period), offset_(offset) {}
-  static double grid_time(std::int64_t k, double period, double offset);
+  SampleTime(Kind kind, double period, double offset);
 
   Kind kind_;
   double period_;
   double offset_;
+  // 1/period when that is a whole number (1 ms, 0.1 s, ...), else 0. Then k / divisor is
+  // the correctly rounded k·period, and hit times print as written (0.003, not
+  // 0.0030000000000000001).
+  double divisor_;
 };
 
 // Two times closer than this are the same instant (hits of different rates, the stop time).
@@ -57,8 +62,5 @@ inline bool same_time(double a, double b) {
   const double d = a - b;
   return (d < 0 ? -d : d) <= time_tolerance(a);
 }
-
-// The k-th point of a uniform grid t = k * step (the fixed-step solver's major steps).
-double uniform_grid_time(std::int64_t k, double step);
 
 }  // namespace blockflow

@@ -60,9 +60,12 @@ class Simulation {
  private:
   class Continuous;
 
-  Context context(int block, double t, double* x, double* dx, bool major = true);
+  Context context(int block, double t, double* x, double* dx, bool major = true) const {
+    return Context(slots_[block], t, x, dx, major, !major && hold_mode_);
+  }
   void compute_outputs(const std::vector<int>& blocks, double t);
-  void check_finite(double t) const;
+  // Every signal, or (between hits) the continuous blocks' outputs only.
+  void check_finite(double t, bool everything) const;
   void write_row(CsvWriter& csv, double t);
   // Continuous blocks' outputs at a stage (t, x), holding their modes.
   void minor_outputs(double t, double* x);
@@ -81,9 +84,12 @@ class Simulation {
   std::vector<double> signals_;
   std::vector<double> continuous_state_;
   std::vector<double> discrete_state_;
-  std::vector<char> hit_;                    // per rate: hit at the current major step
-  std::vector<Context::Pointers> pointers_;  // per block: where its ports and states live
-  std::vector<int> rate_;                    // per block
+  std::vector<char> hit_;                        // per rate: hit at the current major step
+  std::vector<SignalSlice> ports_;               // every block's inputs and outputs, side by side
+  std::vector<Context::Slots> slots_;            // per block: where its ports and states live
+  std::vector<const Block*> blocks_;             // per block
+  std::vector<int> rate_;                        // per block
+  std::vector<SignalSlice> continuous_outputs_;  // the continuous blocks' outputs, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
   bool hold_mode_ = false;  // at stages: locating zero crossings
