@@ -6,6 +6,7 @@ target_include_directories(blockflow_twins PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Benchmarks (run by scripts/bench, not by ctest: wall times have no place in tests).
 add_executable(solvers_bench solvers_bench.cpp)
 target_link_libraries(solvers_bench PRIVATE blockflow::core blockflow::blocks)
+target_compile_definitions(solvers_bench PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(engine_bench engine_bench.cpp)
 target_link_libraries(engine_bench PRIVATE blockflow::core blockflow::blocks blockflow_twins)

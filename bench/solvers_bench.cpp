@@ -1,7 +1,8 @@
-// Solvers on the paper's servo: the LuGre plant driven open-loop by a torque that reverses
-// it 20 times in 2 s. For each error-controlled solver at rtol 1e-6: its steps, derivative
-// evaluations, wall time and error against a tight reference, next to rk4 at the largest
-// step (from a ladder) that is at least as accurate. Wall times: median of 5 runs.
+// Solvers on the paper's servo (diagrams/examples/servo_reversals.xml): the LuGre plant
+// driven open-loop by a torque that reverses it 20 times in 2 s. For each error-controlled solver
+// at rtol 1e-6: its steps, derivative evaluations, wall time and error against a tight reference,
+// next to rk4 at the largest step (from a ladder) that is at least as accurate. Wall times: median
+// of 5 runs.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,17 +19,6 @@ using namespace blockflow;
 
 namespace {
 
-const char* kServo = R"(<diagram name="servo" format="1">
-  <simulation stop="2"/>
-  <block type="Sine" name="torque" amplitude="0.5" frequency="5"/>
-  <block type="Sum" name="net" signs="+-"/>
-  <block type="Inertia" name="load" J="0.01"/>
-  <block type="LuGreFriction" name="friction"/>
-  <connect from="torque" to="net.1"/><connect from="friction" to="net.2"/>
-  <connect from="net" to="load"/><connect from="load.omega" to="friction"/>
-  <log signal="load.theta" name="theta" every="1e-3"/>
-</diagram>)";
-
 struct Result {
   RunSummary summary;
   std::vector<double> theta;  // at t = k ms
@@ -37,7 +27,9 @@ struct Result {
 
 Result run(const CompileOptions& options) {
   const BlockRegistry registry = builtin_registry();
-  const CompiledModel model = compile(load_diagram_text(kServo, "servo.xml"), registry, options);
+  const CompiledModel model = compile(load_diagram_file(std::string(BLOCKFLOW_SOURCE_DIR) +
+                                                        "/diagrams/examples/servo_reversals.xml"),
+                                      registry, options);
   Result result;
   std::vector<double> times;
   for (int repetition = 0; repetition < 5; ++repetition) {

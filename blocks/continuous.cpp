@@ -11,29 +11,15 @@ Integrator::Integrator(Eigen::VectorXd initial) : initial_(std::move(initial)) {
 }
 
 void Integrator::infer_output_widths(std::span<const int> in, std::span<int> out) const {
-  out[0] = initial_.size() > 1 ? static_cast<int>(initial_.size()) : in[0];
+  out[0] = initial_.width_or(in[0]);
 }
 
 void Integrator::configure(Configuration& config) {
-  const int w = config.output_width(0);
-  if (config.input_width(0) != w) {
-    throw BlockError("input 'u' has width " + std::to_string(config.input_width(0)) +
-                     ", output 'y' " + std::to_string(w));
-  }
-  if (initial_.size() != 1 && initial_.size() != w) {
-    throw BlockError("initial has " + std::to_string(initial_.size()) + " elements, the signal " +
-                     std::to_string(w));
-  }
-  config.set_continuous_state_size(w);
+  config.set_continuous_state_size(initial_.check(config));
 }
 
 void Integrator::initialize(Context& c) const {
-  auto x = c.continuous_state();
-  if (initial_.size() == 1) {
-    x.setConstant(initial_[0]);
-  } else {
-    x = initial_;
-  }
+  initial_.fill(c.continuous_state());
 }
 
 void register_continuous_blocks(BlockRegistry& registry) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "blockflow/registry.h"
+#include "state_initial.h"
 
 namespace blockflow::blocks {
 
@@ -17,7 +18,7 @@ class Integrator final : public Block {
   void derivatives(Context& c) const override { c.derivatives() = c.input(0); }
 
  private:
-  Eigen::VectorXd initial_;
+  InitialState initial_;
 };
 
 void register_continuous_blocks(BlockRegistry& registry);

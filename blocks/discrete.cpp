@@ -11,30 +11,15 @@ UnitDelay::UnitDelay(SampleTime sample_time, Eigen::VectorXd initial)
 }
 
 void UnitDelay::infer_output_widths(std::span<const int> in, std::span<int> out) const {
-  // A vector initial value fixes the width, which lets a delay start a feedback loop.
-  out[0] = initial_.size() > 1 ? static_cast<int>(initial_.size()) : in[0];
+  out[0] = initial_.width_or(in[0]);
 }
 
 void UnitDelay::configure(Configuration& config) {
-  const int w = config.output_width(0);
-  if (config.input_width(0) != w) {
-    throw BlockError("input 'u' has width " + std::to_string(config.input_width(0)) +
-                     ", output 'y' " + std::to_string(w));
-  }
-  if (initial_.size() != 1 && initial_.size() != w) {
-    throw BlockError("initial has " + std::to_string(initial_.size()) + " elements, the signal " +
-                     std::to_string(w));
-  }
-  config.set_discrete_state_size(w);
+  config.set_discrete_state_size(initial_.check(config));
 }
 
 void UnitDelay::initialize(Context& c) const {
-  auto x = c.discrete_state();
-  if (initial_.size() == 1) {
-    x.setConstant(initial_[0]);
-  } else {
-    x = initial_;
-  }
+  initial_.fill(c.discrete_state());
 }
 
 ZeroOrderHold::ZeroOrderHold(SampleTime sample_time) {

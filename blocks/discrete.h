@@ -4,6 +4,7 @@
 #pragma once
 
 #include "blockflow/registry.h"
+#include "state_initial.h"
 
 namespace blockflow::blocks {
 
@@ -18,7 +19,7 @@ class UnitDelay final : public Block {
   void update(Context& c) const override { c.discrete_state() = c.input(0); }
 
  private:
-  Eigen::VectorXd initial_;
+  InitialState initial_;
 };
 
 class ZeroOrderHold final : public Block {

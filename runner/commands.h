@@ -26,6 +26,8 @@ struct DiagramOptions {
 void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options);
 // Loads and compiles; throws DiagramError.
 CompiledModel load_and_compile(const DiagramOptions& options);
+// The same, printing a DiagramError as its one line; false then.
+bool load_and_compile(const DiagramOptions& options, CompiledModel& model);
 
 struct RunOptions {
   DiagramOptions diagram;

@@ -1,3 +1,5 @@
+#include <cstdio>
+
 #include "blockflow/diagram.h"
 #include "commands.h"
 #include "library.h"
@@ -33,6 +35,16 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
   if (!options.atol.empty()) compile_options.atol = options.atol;
   const BlockRegistry registry = builtin_registry();
   return compile(load_diagram_file(options.diagram), registry, compile_options);
+}
+
+bool load_and_compile(const DiagramOptions& options, CompiledModel& model) {
+  try {
+    model = load_and_compile(options);
+    return true;
+  } catch (const DiagramError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return false;
+  }
 }
 
 }  // namespace blockflow::runner

@@ -53,12 +53,7 @@ void setup_run(CLI::App& app, RunOptions& options) {
 int run_run(const RunOptions& options) {
   const Clock::time_point began = Clock::now();
   CompiledModel model;
-  try {
-    model = load_and_compile(options.diagram);
-  } catch (const DiagramError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kBadInput;
-  }
+  if (!load_and_compile(options.diagram, model)) return kBadInput;
 
   const bool to_stdout = options.out == "-";
   const std::string path = options.out.empty() ? model.name + ".csv" : options.out;

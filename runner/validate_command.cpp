@@ -15,12 +15,7 @@ void setup_validate(CLI::App& app, ValidateOptions& options) {
 
 int run_validate(const ValidateOptions& options) {
   CompiledModel model;
-  try {
-    model = load_and_compile(options.diagram);
-  } catch (const DiagramError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kBadInput;
-  }
+  if (!load_and_compile(options.diagram, model)) return kBadInput;
   std::size_t name_width = 5, type_width = 4;
   for (const CompiledBlock& b : model.blocks) {
     name_width = std::max(name_width, b.name.size());

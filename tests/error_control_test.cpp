@@ -71,17 +71,6 @@ const char* kVanDerPol = R"(
   <connect from="x1" to="force.2"/><connect from="force" to="x2"/>
   <log signal="x1" name="x1" every="100"/>)";
 
-// The servo of the paper driven open-loop by a torque that reverses it 20 times.
-const char* kServo = R"(
-  <block type="Sine" name="torque" amplitude="0.5" frequency="5"/>
-  <block type="Sum" name="net" signs="+-"/>
-  <block type="Inertia" name="load" J="0.01"/>
-  <block type="LuGreFriction" name="friction"/>
-  <connect from="torque" to="net.1"/><connect from="friction" to="net.2"/>
-  <connect from="net" to="load"/><connect from="load.omega" to="friction"/>
-  <log signal="load.theta" name="theta" every="1e-3"/>
-  <log signal="load.omega" name="omega" every="1e-3"/>)";
-
 Table run_with(const std::string& body, const std::string& simulation) {
   return run_text(diagram(body, simulation));
 }
@@ -171,11 +160,17 @@ TEST_CASE("Van der Pol, mu = 1000: the stiff solver needs far fewer steps", "[so
 
 TEST_CASE("the LuGre servo: dopri5, rk4 and rosenbrock23 agree through velocity reversals",
           "[solver][lugre]") {
-  const Table reference = run_with(kServo, R"(<simulation stop="2" solver="rk4" step="1e-6"/>)");
-  const Table dopri5 = run_with(kServo, R"(<simulation stop="2" solver="dopri5" rtol="1e-10"
-                                                       atol="1e-12"/>)");
-  const Table stiff = run_with(kServo, R"(<simulation stop="2" solver="rosenbrock23" rtol="1e-6"
-                                                      atol="1e-9"/>)");
+  auto servo = [](const char* solver, const char* rtol, const char* atol, const char* step) {
+    CompileOptions o;
+    o.solver = solver;
+    o.rtol = rtol;
+    o.atol = atol;
+    o.step = step;
+    return run(compile_file(source_path("diagrams/examples/servo_reversals.xml"), o));
+  };
+  const Table reference = servo("rk4", "1e-6", "1e-9", "1e-6");
+  const Table dopri5 = servo("dopri5", "1e-10", "1e-12", "1e-3");
+  const Table stiff = servo("rosenbrock23", "1e-6", "1e-9", "1e-3");
   auto worst = [&](const Table& t) {
     const std::vector<double> a = t.column("theta"), b = reference.column("theta");
     REQUIRE(a.size() == b.size());

@@ -1,0 +1,28 @@
+#include "state_initial.h"
+
+#include "blockflow/error.h"
+
+namespace blockflow::blocks {
+
+int InitialState::check(const Configuration& config) const {
+  const int w = config.output_width(0);
+  if (config.input_width(0) != w) {
+    throw BlockError("input 'u' has width " + std::to_string(config.input_width(0)) +
+                     ", output 'y' " + std::to_string(w));
+  }
+  if (initial_.size() != 1 && initial_.size() != w) {
+    throw BlockError("initial has " + std::to_string(initial_.size()) + " elements, the signal " +
+                     std::to_string(w));
+  }
+  return w;
+}
+
+void InitialState::fill(Context::Vector state) const {
+  if (initial_.size() == 1) {
+    state.setConstant(initial_[0]);
+  } else {
+    state = initial_;
+  }
+}
+
+}  // namespace blockflow::blocks
