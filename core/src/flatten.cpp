@@ -287,7 +287,6 @@ class Flattener {
       child.path = instances_[i].prefixed(s.name);
       child.definition = body.get();
       child.where = s.where;
-      keep_alive_.push_back(body);
       const int c = static_cast<int>(instances_.size());
       instances_[i].children[s.name] = c;
       instances_.push_back(std::move(child));
@@ -409,7 +408,6 @@ class Flattener {
   std::map<std::string, std::map<std::string, Override>> overrides_;  // path -> name -> value
   std::vector<Instance> instances_;
   std::vector<Pending> pending_;
-  std::vector<std::shared_ptr<const DiagramDefinition>> keep_alive_;
   FlatDiagram out_;
 };
 
