@@ -33,7 +33,8 @@ void RBFIdentifier::configure(Configuration& config) {
     throw BlockError("center0 needs 1, " + std::to_string(m) + " (one per neuron) or " +
                      std::to_string(m * n_) + " (neurons x inputs) values");
   }
-  config.set_discrete_state_size(static_cast<int>(2 * m * (2 + n_)));
+  // Parameters at k-1 and k-2, then the scratch of one step: w, b, c at k, h, |X - c|².
+  config.set_discrete_state_size(static_cast<int>(3 * m * (2 + n_) + 2 * m));
 }
 
 void RBFIdentifier::initialize(Context& c) const {
@@ -52,64 +53,74 @@ void RBFIdentifier::initialize(Context& c) const {
   }
 }
 
-RBFIdentifier::Step RBFIdentifier::learn(const Context& c, bool commit) const {
+// One learning step, in output(): its outputs, and the new parameters kept in the state's
+// scratch part for update() to take (it follows output() at the same hit).
+void RBFIdentifier::output(Context& c) const {
   const int m = p_.neurons, n = n_;
   const double eta = p_.eta, alpha = p_.alpha;
   const double* x = c.input(0).data();
   const double y = c.input_value(1);
-  double* w1 = c.discrete_state().data();  // w(k-1); w(k-2) follows, then b, then c
-  double* w2 = w1 + m;
-  double* b1 = w2 + m;
-  double* b2 = b1 + m;
-  double* c1 = b2 + m;
-  double* c2 = c1 + m * n;
+  const State s = state(c);
 
-  auto distance2 = [&](int j) {
+  double ym = 0;
+  for (int j = 0; j < m; ++j) {
     double d2 = 0;
-    for (int i = 0; i < n; ++i) d2 += (x[i] - c1[j * n + i]) * (x[i] - c1[j * n + i]);
-    return d2;
-  };
-  Step out;
-  for (int j = 0; j < m; ++j) {
-    out.ym += w1[j] * std::exp(-distance2(j) / (2 * b1[j] * b1[j]));  // (15), (16)
+    for (int i = 0; i < n; ++i) d2 += (x[i] - s.c1[j * n + i]) * (x[i] - s.c1[j * n + i]);
+    s.distance2[j] = d2;
+    s.h[j] = std::exp(-d2 / (2 * s.b1[j] * s.b1[j]));  // (15)
+    ym += s.w1[j] * s.h[j];                            // (16)
   }
-  const double err = y - out.ym;
+  const double err = y - ym;
 
-  // Each neuron's update reads only its own parameters, so it can be written in place.
+  double jacobian = 0;
   for (int j = 0; j < m; ++j) {
-    const double d2 = distance2(j);
-    const double h = std::exp(-d2 / (2 * b1[j] * b1[j]));
-    const double w = w1[j] + eta * err * h + alpha * (w1[j] - w2[j]);  // (18)
-    const double b = b1[j] + eta * err * w * h * d2 / (b1[j] * b1[j] * b1[j]) +
-                     alpha * (b1[j] - b2[j]);  // (19), (20)
-    const double first_centre = c1[j * n] + eta * err * w * h * (x[0] - c1[j * n]) / (b * b) +
-                                alpha * (c1[j * n] - c2[j * n]);  // (21), (22), i = 1
-    out.jacobian += w * h * (first_centre - x[0]) / (b * b);      // (23)
-    if (!commit) continue;
+    const double h = s.h[j], d2 = s.distance2[j];
+    const double w = s.w1[j] + eta * err * h + alpha * (s.w1[j] - s.w2[j]);  // (18)
+    const double b = s.b1[j] + eta * err * w * h * d2 / (s.b1[j] * s.b1[j] * s.b1[j]) +
+                     alpha * (s.b1[j] - s.b2[j]);  // (19), (20)
     for (int i = 0; i < n; ++i) {
       const int ij = j * n + i;
-      const double centre = i == 0 ? first_centre
-                                   : c1[ij] + eta * err * w * h * (x[i] - c1[ij]) / (b * b) +
-                                         alpha * (c1[ij] - c2[ij]);  // (21), (22)
-      c2[ij] = c1[ij];
-      c1[ij] = centre;
+      s.c_next[ij] = s.c1[ij] + eta * err * w * h * (x[i] - s.c1[ij]) / (b * b) +
+                     alpha * (s.c1[ij] - s.c2[ij]);  // (21), (22)
     }
-    w2[j] = w1[j];
-    w1[j] = w;
-    b2[j] = b1[j];
-    b1[j] = b;
+    jacobian += w * h * (s.c_next[j * n] - x[0]) / (b * b);  // (23)
+    s.w_next[j] = w;
+    s.b_next[j] = b;
   }
-  return out;
-}
-
-void RBFIdentifier::output(Context& c) const {
-  const Step s = learn(c, false);
-  c.output_value(0) = s.ym;
-  c.output_value(1) = s.jacobian;
+  c.output_value(0) = ym;
+  c.output_value(1) = jacobian;
 }
 
 void RBFIdentifier::update(Context& c) const {
-  learn(c, true);
+  const int m = p_.neurons, n = n_;
+  const State s = state(c);
+  for (int j = 0; j < m; ++j) {
+    s.w2[j] = s.w1[j];
+    s.w1[j] = s.w_next[j];
+    s.b2[j] = s.b1[j];
+    s.b1[j] = s.b_next[j];
+  }
+  for (int ij = 0; ij < m * n; ++ij) {
+    s.c2[ij] = s.c1[ij];
+    s.c1[ij] = s.c_next[ij];
+  }
+}
+
+RBFIdentifier::State RBFIdentifier::state(const Context& c) const {
+  const int m = p_.neurons, n = n_;
+  State s;
+  s.w1 = c.discrete_state().data();
+  s.w2 = s.w1 + m;
+  s.b1 = s.w2 + m;
+  s.b2 = s.b1 + m;
+  s.c1 = s.b2 + m;
+  s.c2 = s.c1 + m * n;
+  s.w_next = s.c2 + m * n;
+  s.b_next = s.w_next + m;
+  s.c_next = s.b_next + m;
+  s.h = s.c_next + m * n;
+  s.distance2 = s.h + m;
+  return s;
 }
 
 // --- PIDTuner ----------------------------------------------------------------------------

@@ -50,16 +50,16 @@ class RBFIdentifier final : public Block {
   void update(Context& c) const override;
 
   // Discrete state, in order: w(k-1), w(k-2), b(k-1), b(k-2) (m each), c(k-1), c(k-2)
-  // (m·n each, neuron-major).
+  // (m·n each, neuron-major); then the scratch of one step.
   int inputs() const { return n_; }
 
  private:
-  struct Step {
-    double ym = 0, jacobian = 0;
+  struct State {
+    double *w1, *w2, *b1, *b2, *c1, *c2;  // at k-1 and k-2
+    double *w_next, *b_next, *c_next;     // at k, from output(), for update()
+    double *h, *distance2;                // the forward pass
   };
-  // One learning step from the state in `c`: the outputs, and with `commit` the new
-  // w, b, c written into the state (output() and update() compute the same step).
-  Step learn(const Context& c, bool commit) const;
+  State state(const Context& c) const;
 
   RBFParameters p_;
   int n_ = 0;  // input width, known after configure

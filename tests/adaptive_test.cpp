@@ -47,7 +47,7 @@ TEST_CASE("one RBF learning step matches values computed by hand", "[blocks][rbf
   // Expected values from the equations (15)-(23) worked through independently.
   blocks::RBFIdentifier id(SampleTime::discrete(1e-3), two_neurons(0.25, 0.5));
   BlockHarness h(id, {2, 1});
-  REQUIRE(h.discrete_state.size() == 2 * 2 * (2 + 2));
+  REQUIRE(h.discrete_state.size() >= 2 * 2 * (2 + 2));  // the parameters come first
   h.initialize();
   auto state = [&](int first, int count) {
     return std::vector<double>(h.discrete_state.begin() + first,
