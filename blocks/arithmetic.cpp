@@ -19,7 +19,8 @@ std::string width_text(int w) {
 
 // --- Gain ------------------------------------------------------------------------------
 
-Gain::Gain(Eigen::MatrixXd gain, bool matrix) : gain_(std::move(gain)), matrix_(matrix) {
+Gain::Gain(Eigen::MatrixXd gain, bool matrix)
+    : scalar_(gain.size() == 1 ? gain(0, 0) : 0), matrix_(matrix), gain_(std::move(gain)) {
   declare_input("u");
   declare_output("y", matrix_ ? static_cast<int>(gain_.rows()) : kInheritedWidth);
   declare_sample_time(SampleTime::inherited());
@@ -48,7 +49,11 @@ void Gain::output(Context& c) const {
   if (matrix_) {
     y.noalias() = gain_ * u;
   } else if (gain_.size() == 1) {
-    y = gain_(0, 0) * u;
+    if (y.size() == 1) {
+      y[0] = scalar_ * u[0];
+    } else {
+      y = scalar_ * u;
+    }
   } else {
     for (int i = 0; i < y.size(); ++i) y[i] = gain_(i, 0) * at(u, i);
   }
@@ -66,6 +71,9 @@ Sum::Sum(const std::string& signs) {
     signs_.push_back(s == '+' ? 1.0 : -1.0);
   }
   if (signs_.empty()) throw BlockError("signs is empty; write one '+' or '-' per input");
+  for (std::size_t i = 0; i < signs_.size() && i < first_signs_.size(); ++i) {
+    first_signs_[i] = signs_[i];
+  }
   for (std::size_t i = 0; i < signs_.size(); ++i) declare_input(std::to_string(i + 1));
   declare_output("y");
   declare_sample_time(SampleTime::inherited());
@@ -90,9 +98,12 @@ void Sum::output(Context& c) const {
     return;
   }
   if (y.size() == 1) {  // the common scalar case, without the loop over elements
+    const std::size_t n = signs_.size();
     double v = 0;
-    for (std::size_t p = 0; p < signs_.size(); ++p)
-      v += signs_[p] * c.input_value(static_cast<int>(p));
+    for (std::size_t p = 0; p < n; ++p) {
+      v += (p < first_signs_.size() ? first_signs_[p] : signs_[p]) *
+           c.input_value(static_cast<int>(p));
+    }
     y[0] = v;
     return;
   }

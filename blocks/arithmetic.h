@@ -7,6 +7,7 @@
 // Element-wise on vectors; a scalar input expands against vector ones.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "blockflow/registry.h"
@@ -22,8 +23,9 @@ class Gain final : public Block {
   void output(Context& c) const override;
 
  private:
-  Eigen::MatrixXd gain_;
+  double scalar_;  // the gain when it is one number: read inline, not from the heap
   bool matrix_;
+  Eigen::MatrixXd gain_;
 };
 
 class Sum final : public Block {
@@ -35,6 +37,7 @@ class Sum final : public Block {
   void output(Context& c) const override;
 
  private:
+  std::array<double, 4> first_signs_{};  // inline: the scalar case reads only these
   std::vector<double> signs_;
 };
 

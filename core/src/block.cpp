@@ -7,20 +7,20 @@
 namespace blockflow {
 
 int Block::declare_input(std::string name, int width, Feedthrough feedthrough) {
-  inputs_.push_back({std::move(name), width, feedthrough});
-  return static_cast<int>(inputs_.size()) - 1;
+  declarations_->inputs.push_back({std::move(name), width, feedthrough});
+  return static_cast<int>(declarations_->inputs.size()) - 1;
 }
 
 int Block::declare_output(std::string name, int width) {
-  outputs_.push_back({std::move(name), width, Feedthrough::kDirect});
-  return static_cast<int>(outputs_.size()) - 1;
+  declarations_->outputs.push_back({std::move(name), width, Feedthrough::kDirect});
+  return static_cast<int>(declarations_->outputs.size()) - 1;
 }
 
 void Block::infer_output_widths(std::span<const int> inputs, std::span<int> outputs) const {
   int widest = inputs.empty() ? 1 : kInheritedWidth;
   for (int w : inputs) widest = std::max(widest, w);
   for (std::size_t i = 0; i < outputs.size(); ++i) {
-    if (outputs_[i].width == kInheritedWidth) outputs[i] = widest;
+    if (declarations_->outputs[i].width == kInheritedWidth) outputs[i] = widest;
   }
 }
 
@@ -29,7 +29,7 @@ void Block::configure(Configuration& config) {
   for (int i = 0; i < config.input_count(); ++i) {
     const int w = config.input_width(i);
     if (w != width && w != 1) {
-      throw BlockError("input '" + inputs_[i].name + "' has width " + std::to_string(w) +
+      throw BlockError("input '" + inputs()[i].name + "' has width " + std::to_string(w) +
                        ", expected " + std::to_string(width) + " or 1");
     }
   }

@@ -19,6 +19,7 @@
 // many runs, on several threads at once: the run-time methods are const.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -151,9 +152,9 @@ class Block {
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
 
-  const std::vector<PortDeclaration>& inputs() const { return inputs_; }
-  const std::vector<PortDeclaration>& outputs() const { return outputs_; }
-  const SampleTime& sample_time() const { return sample_time_; }
+  const std::vector<PortDeclaration>& inputs() const { return declarations_->inputs; }
+  const std::vector<PortDeclaration>& outputs() const { return declarations_->outputs; }
+  const SampleTime& sample_time() const { return declarations_->sample_time; }
 
   // --- Compile time --------------------------------------------------------------------
   // Fills the inherited (kInheritedWidth) entries of `outputs` from the input widths known
@@ -182,17 +183,22 @@ class Block {
   virtual void zero_crossings(Context&, std::span<double> /*g*/) const {}
 
  protected:
-  Block() = default;
+  Block() : declarations_(std::make_unique<Declarations>()) {}
   // Each returns the port's 0-based index.
   int declare_input(std::string name, int width = kInheritedWidth,
                     Feedthrough feedthrough = Feedthrough::kDirect);
   int declare_output(std::string name, int width = kInheritedWidth);
-  void declare_sample_time(SampleTime sample_time) { sample_time_ = sample_time; }
+  void declare_sample_time(SampleTime sample_time) { declarations_->sample_time = sample_time; }
 
  private:
-  std::vector<PortDeclaration> inputs_;
-  std::vector<PortDeclaration> outputs_;
-  SampleTime sample_time_ = SampleTime::inherited();
+  // Held apart, so that a block's own members share a cache line with its vtable pointer:
+  // the run reads those, never the declarations.
+  struct Declarations {
+    std::vector<PortDeclaration> inputs;
+    std::vector<PortDeclaration> outputs;
+    SampleTime sample_time = SampleTime::inherited();
+  };
+  std::unique_ptr<Declarations> declarations_;
 };
 
 }  // namespace blockflow
