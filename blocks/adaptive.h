@@ -51,7 +51,6 @@ class RBFIdentifier final : public Block {
 
   // Discrete state, in order: w(k-1), w(k-2), b(k-1), b(k-2) (m each), c(k-1), c(k-2)
   // (m·n each, neuron-major); then the scratch of one step.
-  int inputs() const { return n_; }
 
  private:
   struct State {

@@ -63,10 +63,6 @@ double LuGreFriction::bristle_rate(double v, double z, double speed) const {
   return v - p_.sigma0 * speed * z / sigma0_g;                                 // (3)
 }
 
-double LuGreFriction::bristle_rate(double v, double z) const {
-  return bristle_rate(v, z, std::abs(v));
-}
-
 // |v|, or while the engine locates a zero crossing, v times the direction held since the
 // last major step: smooth through v = 0 until the step is ended there.
 double LuGreFriction::speed(const Context& c, double v) const {

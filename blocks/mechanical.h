@@ -48,10 +48,8 @@ class LuGreFriction final : public Block {
   void derivatives(Context& c) const override;
   void zero_crossings(Context& c, std::span<double> g) const override;
 
-  // dz/dt at (v, z), eq (3) with (4).
-  double bristle_rate(double v, double z) const;
-
  private:
+  // dz/dt at (v, z), eq (3) with (4), with |v| given as `speed` (see speed()).
   double bristle_rate(double v, double z, double speed) const;
   double speed(const Context& c, double v) const;
 

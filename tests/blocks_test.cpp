@@ -130,7 +130,6 @@ TEST_CASE("UnitDelay and ZeroOrderHold", "[blocks]") {
 }
 
 TEST_CASE("feedthrough declarations", "[blocks]") {
-  const BlockRegistry registry = builtin_registry();
   auto make = [&](const std::string& type, const std::string& xml_params) {
     const CompiledModel m =
         compile_text(diagram(R"(<block type="Sine" name="src"/><block type=")" + type +

@@ -22,30 +22,29 @@ class Forced final : public OdeSystem {
   static double exact(double t) { return std::exp(std::sin(t)); }
 };
 
-// The error of one step of size h from x(0) = 1 (the tolerance is loose: it is accepted).
-double one_step_error(const std::string& solver, double h) {
+// One step of size h from x(0) = 1 (the tolerance is loose: it is accepted); x becomes x(h).
+std::unique_ptr<Solver> one_step(const std::string& solver, double h, double& x) {
   SolverSettings settings;
   settings.rtol = 0.5;
   settings.atol = {1.0};
   settings.initial_step = h;
   std::unique_ptr<Solver> s = make_solver(solver, 1, settings);
   Forced f;
-  double x = 1;
+  x = 1;
   REQUIRE(s->step(f, 0, h, std::span<double>(&x, 1)) == h);
+  return s;
+}
+
+double one_step_error(const std::string& solver, double h) {
+  double x = 0;
+  one_step(solver, h, x);
   return std::abs(x - Forced::exact(h));
 }
 
 // The error of the dense output at the middle of one step of size h.
 double dense_error(const std::string& solver, double h) {
-  SolverSettings settings;
-  settings.rtol = 0.5;
-  settings.atol = {1.0};
-  settings.initial_step = h;
-  std::unique_ptr<Solver> s = make_solver(solver, 1, settings);
-  Forced f;
-  double x = 1, middle = 0;
-  s->step(f, 0, h, std::span<double>(&x, 1));
-  s->interpolate(0.5, std::span<double>(&middle, 1));
+  double x = 0, middle = 0;
+  one_step(solver, h, x)->interpolate(0.5, std::span<double>(&middle, 1));
   return std::abs(middle - Forced::exact(h / 2));
 }
 

@@ -13,6 +13,7 @@
 #include <deque>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "blockflow/expression.h"
 #include "blockflow/solver.h"
@@ -451,7 +452,7 @@ class Compiler {
   }
 
   void resolve_logs() {
-    std::vector<std::string> columns{"time"};
+    std::unordered_set<std::string> columns{"time"};
     for (const detail::FlatLog& flat : flat_.logs) {
       const LogDefinition& log = flat.definition;
       const PortRef source = resolve_port(log.signal, true, log.where);
@@ -473,10 +474,9 @@ class Compiler {
       const std::string name = log.name.empty() ? log.signal : log.name;
       for (int i = 0; i < slice.width; ++i) {
         const std::string column = slice.width == 1 ? name : name + "[" + std::to_string(i) + "]";
-        if (std::find(columns.begin(), columns.end(), column) != columns.end()) {
+        if (!columns.insert(column).second) {
           throw DiagramError(log.where, "log column '" + column + "' is used twice");
         }
-        columns.push_back(column);
         model_.logs.push_back({column, slice.offset + i, rate, source.block});
       }
     }

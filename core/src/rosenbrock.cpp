@@ -66,17 +66,14 @@ class Rosenbrock23 final : public Solver {
       eval(t + h, x1_.data(), f2_.data());
       k3_ = lu.solve(f2_ - e32 * (k2_ - f1_) - 2 * (k1_ - f0_) + (h * d) * T_);
       err_ = (h / 6) * (k1_ - 2 * k2_ + k3_);
-      const double error = control_.norm(err_, x, x1_);
-      if (error <= 1) {
+      if (control_.judge(t, h, h_max, err_, x, x1_)) {
         x0_ = state;
         h_ = h;
         state = x1_;
-        control_.accepted(h, error, h >= h_max);
         ++stats_.accepted;
         return h;
       }
       ++stats_.rejected;
-      h = control_.rejected(t, h, error, control_.worst(err_, x, x1_));
     }
   }
 

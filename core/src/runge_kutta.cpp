@@ -151,18 +151,14 @@ class EmbeddedRungeKutta final : public Solver {
       }
       err_.setZero();
       for (int j = 0; j < Tableau::kStages; ++j) err_ += (h * Tableau::e[j]) * k_[j];
-      const double error = control_.norm(err_, x, x1_);
-      if (error <= 1) {
+      if (control_.judge(t, h, h_max, err_, x, x1_)) {
         x0_ = state;
-        t0_ = t;
         h_ = h;
         state = x1_;
-        control_.accepted(h, error, h >= h_max);
         ++stats_.accepted;
         return h;
       }
       ++stats_.rejected;
-      h = control_.rejected(t, h, error, control_.worst(err_, x, x1_));
     }
   }
 
@@ -173,7 +169,7 @@ class EmbeddedRungeKutta final : public Solver {
   StepControl control_;
   std::array<Eigen::VectorXd, Tableau::kStages> k_;
   Eigen::VectorXd x0_, x1_, err_, stage_;
-  double t0_ = 0, h_ = 0;
+  double h_ = 0;  // the last accepted step, for the dense output
 };
 
 // Dormand and Prince's continuous extension of order 4 (Hairer, Nørsett and Wanner).

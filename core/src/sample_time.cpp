@@ -34,15 +34,6 @@ SampleTime SampleTime::discrete(double period, double offset) {
   return SampleTime(Kind::kDiscrete, period, offset);
 }
 
-SampleTime SampleTime::from_parameter(const Eigen::VectorXd& value) {
-  if (value.size() < 1 || value.size() > 2) {
-    throw BlockError("sample time is PERIOD or PERIOD, OFFSET");
-  }
-  if (value.size() == 1 && value[0] == -1) return inherited();
-  if (value.size() == 1 && value[0] == 0) return continuous();
-  return discrete(value[0], value.size() == 2 ? value[1] : 0.0);
-}
-
 SampleTime SampleTime::periodic(const Eigen::VectorXd& value) {
   if (value.size() < 1 || value.size() > 2 || !(value[0] > 0)) {
     throw BlockError("sample_time must be a positive period, or PERIOD, OFFSET");

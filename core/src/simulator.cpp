@@ -76,6 +76,8 @@ Simulation::Simulation(const CompiledModel& model)
   crossings_start_.resize(crossings);
   crossings_end_.resize(crossings);
   crossings_trial_.resize(crossings);
+  crossings_lo_.resize(crossings);
+  crossings_hi_.resize(crossings);
   interpolated_.resize(continuous_state_.size());
 }
 
@@ -200,7 +202,11 @@ double Simulation::locate_crossing(double t, double h, double hi) {
   // would leave the block in its old mode.
   auto past = [](double a, double b) { return (a < 0 && b > 0) || (a > 0 && b < 0); };
   double lo = 0;
-  std::vector<double> g_lo = crossings_start_, g_hi = crossings_end_;
+  // The bracket's ends, in members sized once: no allocation per crossing.
+  std::vector<double>& g_lo = crossings_lo_;
+  std::vector<double>& g_hi = crossings_hi_;
+  g_lo = crossings_start_;
+  g_hi = crossings_end_;
   bool any_past = false;
   for (std::size_t i = 0; i < g_lo.size(); ++i) any_past |= past(g_lo[i], g_hi[i]);
   if (!any_past) return hi;  // touching zero at the end: stop there

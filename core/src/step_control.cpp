@@ -37,6 +37,17 @@ int StepControl::worst(const Eigen::VectorXd& err, std::span<const double> x0,
   return worst;
 }
 
+bool StepControl::judge(double t, double& h, double h_max, const Eigen::VectorXd& err,
+                        std::span<const double> x0, const Eigen::VectorXd& x1) {
+  const double error = norm(err, x0, x1);
+  if (error <= 1) {
+    accepted(h, error, h >= h_max);
+    return true;
+  }
+  h = rejected(t, h, error, worst(err, x0, x1));
+  return false;
+}
+
 void StepControl::accepted(double h, double error, bool clipped) {
   rejections_in_a_row_ = 0;
   const double alpha = 0.7 / order_, beta = 0.4 / order_;

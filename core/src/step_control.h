@@ -35,10 +35,11 @@ class StepControl {
     }
     return std::min({proposal_, h_max, settings_.max_step});
   }
-  // After an accepted step of h: the next proposal (a PI controller, Gustafsson's gains).
-  void accepted(double h, double error, bool clipped);
-  // After a rejected step of h: the step to retry with. Throws SolverFailure.
-  double rejected(double t, double h, double error, int worst_state);
+  // Judges an attempt of h from (t, x0) to x1 with error estimate err: true if accepted
+  // (the next proposal then follows from a PI controller, Gustafsson's gains); else h becomes
+  // the step to retry with. Throws SolverFailure when no step will do.
+  bool judge(double t, double& h, double h_max, const Eigen::VectorXd& err,
+             std::span<const double> x0, const Eigen::VectorXd& x1);
 
   // The weight atol_i + rtol·|x_i| (for the automatic first step).
   double scale(int i, double x) const {
@@ -47,6 +48,9 @@ class StepControl {
   }
 
  private:
+  void accepted(double h, double error, bool clipped);
+  double rejected(double t, double h, double error, int worst_state);
+
   SolverSettings settings_;
   int order_;
   double proposal_ = 0;

@@ -18,8 +18,6 @@ class SampleTime {
   // Hits at t = k * period + offset, k = 0, 1, ...; period > 0 and 0 <= offset < period,
   // else BlockError.
   static SampleTime discrete(double period, double offset = 0);
-  // The usual parameter convention: "-1" inherited, "0" continuous, "P" or "P, OFFSET".
-  static SampleTime from_parameter(const Eigen::VectorXd& value);
   // A discrete block's `sample_time` parameter: "PERIOD" or "PERIOD, OFFSET", period > 0.
   static SampleTime periodic(const Eigen::VectorXd& value);
 

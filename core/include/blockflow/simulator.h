@@ -54,9 +54,6 @@ class Simulation {
   // null). On a non-finite signal it throws SimulationError after writing the rows so far.
   RunSummary run(CsvWriter* csv, const Progress& progress = {});
 
-  // The signal buffer after the last computed outputs (for tests and tools).
-  const std::vector<double>& signals() const { return signals_; }
-
  private:
   class Continuous;
 
@@ -94,6 +91,7 @@ class Simulation {
   std::unique_ptr<Continuous> continuous_;
   bool hold_mode_ = false;  // at stages: locating zero crossings
   std::vector<double> crossings_start_, crossings_end_, crossings_trial_;
+  std::vector<double> crossings_lo_, crossings_hi_;  // the bracket while locating
   std::vector<double> interpolated_;
   double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
   std::vector<std::int64_t> next_k_;
