@@ -16,6 +16,10 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(BLOCKFLOW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKFLOW_BUILD_TESTS "Build the test suite" ON)
 
+include(GNUInstallDirs)
+# The installed runner finds the installed core library next to it.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(BLOCKFLOW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -32,6 +36,19 @@ add_subdirectory(core)
 add_subdirectory(blocks)
 add_subdirectory(runner)
 add_subdirectory(bench)
+
+# The package a plugin finds with find_package(blockflow): blockflow::core and the headers.
+include(CMakePackageConfigHelpers)
+set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/blockflow)
+install(EXPORT blockflowTargets NAMESPACE blockflow:: DESTINATION ${config_dir})
+configure_package_config_file(cmake/blockflowConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/blockflowConfig.cmake INSTALL_DESTINATION ${config_dir}
+  PATH_VARS CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/blockflowConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/blockflowConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/blockflowConfigVersion.cmake
+        DESTINATION ${config_dir})
 
 if(BLOCKFLOW_BUILD_TESTS)
   enable_testing()

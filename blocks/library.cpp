@@ -2,6 +2,7 @@
 
 #include "adaptive.h"
 #include "arithmetic.h"
+#include "blockflow/plugin_loader.h"
 #include "continuous.h"
 #include "discrete.h"
 #include "mechanical.h"
@@ -22,7 +23,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
 
 BlockRegistry builtin_registry() {
   BlockRegistry registry;
-  register_builtin_blocks(registry);
+  register_blocks(registry, {"built-in", ""}, register_builtin_blocks);
   return registry;
 }
 

@@ -1,5 +1,6 @@
-# The engine: knows no block type.
-add_library(blockflow_core
+# The engine: knows no block type. A shared library, so that the runner, the built-in blocks
+# and every plugin loaded at run time share one copy of it.
+add_library(blockflow_core SHARED
   src/block.cpp
   src/compiler.cpp
   src/csv_writer.cpp
@@ -9,6 +10,7 @@ add_library(blockflow_core
   src/loader.cpp
   src/parameter_evaluation.cpp
   src/parameters.cpp
+  src/plugin_loader.cpp
   src/registry.cpp
   src/sample_time.cpp
   src/simulator.cpp
@@ -20,8 +22,20 @@ add_library(blockflow_core
 )
 add_library(blockflow::core ALIAS blockflow_core)
 target_include_directories(blockflow_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(blockflow_core
   PUBLIC Eigen3::Eigen
-  PRIVATE Boost::graph tinyxml2::tinyxml2 muparser::muparser)
-set_target_properties(blockflow_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  PRIVATE Boost::graph tinyxml2::tinyxml2 muparser::muparser ${CMAKE_DL_LIBS})
+set_target_properties(blockflow_core PROPERTIES
+  OUTPUT_NAME blockflow
+  EXPORT_NAME core
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+# Calls inside the library bind inside it, as in a static one: no interposition to allow
+# for, so the compiler may inline across the engine's own functions.
+target_compile_options(blockflow_core PRIVATE -fno-semantic-interposition)
+
+install(TARGETS blockflow_core EXPORT blockflowTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/blockflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -7,3 +7,4 @@ add_executable(blockflow
   validate_command.cpp
 )
 target_link_libraries(blockflow PRIVATE blockflow::core blockflow::blocks CLI11::CLI11)
+install(TARGETS blockflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

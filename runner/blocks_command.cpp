@@ -2,7 +2,6 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "library.h"
 
 namespace blockflow::runner {
 namespace {
@@ -22,7 +21,7 @@ const char* kind_name(ParameterKind kind) {
 }
 
 void print_type(const BlockType& t) {
-  std::printf("%s — %s  [%s]\n", t.name.c_str(), t.summary.c_str(), t.origin.c_str());
+  std::printf("%s — %s  [%s]\n", t.name.c_str(), t.summary.c_str(), t.origin.to_string().c_str());
   std::printf("  inputs:\n");
   if (t.inputs.empty()) std::printf("    (none)\n");
   for (const PortDoc& p : t.inputs) std::printf("    %-12s %s\n", p.name.c_str(), p.doc.c_str());
@@ -42,13 +41,25 @@ void print_type(const BlockType& t) {
 void setup_blocks(CLI::App& app, BlocksOptions& options) {
   CLI::App* command = app.add_subcommand("blocks", "list the block types, or describe one");
   command->add_option("type", options.type, "a block type");
+  add_plugin_option(*command, options.plugins);
 }
 
 int run_blocks(const BlocksOptions& options) {
-  const BlockRegistry registry = builtin_registry();
+  BlockRegistry registry;
+  try {
+    registry = make_registry(options.plugins);
+  } catch (const DiagramError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kBadInput;
+  }
   if (options.type.empty()) {
-    for (const BlockType* t : registry.types()) {
-      std::printf("%-16s %s\n", t->name.c_str(), t->summary.c_str());
+    // By library, so that a plugin's types are seen as its.
+    for (const BlockOrigin& origin : registry.origins()) {
+      std::printf("%s:\n", origin.to_string().c_str());
+      for (const BlockType* t : registry.types()) {
+        if (t->origin.name != origin.name) continue;
+        std::printf("  %-22s %s\n", t->name.c_str(), t->summary.c_str());
+      }
     }
     return kSuccess;
   }

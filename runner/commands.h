@@ -9,6 +9,7 @@
 
 #include "blockflow/compiler.h"
 #include "blockflow/model.h"
+#include "blockflow/registry.h"
 
 namespace blockflow::runner {
 
@@ -17,9 +18,16 @@ inline constexpr int kSuccess = 0;
 inline constexpr int kSimulationFailed = 1;
 inline constexpr int kBadInput = 2;
 
+// --plugin FILE (repeatable), for every command that needs block types.
+void add_plugin_option(CLI::App& command, std::vector<std::string>& plugins);
+// The built-in blocks, then every plugin on BLOCKFLOW_PLUGIN_PATH, then `plugins`. Throws
+// DiagramError naming the plugin file at fault.
+BlockRegistry make_registry(const std::vector<std::string>& plugins);
+
 // Options shared by the commands that compile a diagram.
 struct DiagramOptions {
   std::string diagram;
+  std::vector<std::string> plugins;            // shared libraries to load
   std::vector<std::string> sets;               // NAME=EXPR
   std::string stop, solver, step, rtol, atol;  // empty: as the diagram says
 };
@@ -46,6 +54,7 @@ int run_validate(const ValidateOptions& options);
 
 struct BlocksOptions {
   std::string type;  // empty: list them all
+  std::vector<std::string> plugins;
 };
 void setup_blocks(CLI::App& app, BlocksOptions& options);
 int run_blocks(const BlocksOptions& options);

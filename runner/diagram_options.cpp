@@ -1,13 +1,31 @@
 #include <cstdio>
+#include <cstdlib>
 
 #include "blockflow/diagram.h"
+#include "blockflow/plugin_loader.h"
 #include "commands.h"
 #include "library.h"
 
 namespace blockflow::runner {
 
+void add_plugin_option(CLI::App& command, std::vector<std::string>& plugins) {
+  command.add_option("--plugin", plugins,
+                     "load block types from a shared library (repeatable; also every *.so in "
+                     "the directories of BLOCKFLOW_PLUGIN_PATH)");
+}
+
+BlockRegistry make_registry(const std::vector<std::string>& plugins) {
+  BlockRegistry registry = builtin_registry();
+  if (const char* path = std::getenv("BLOCKFLOW_PLUGIN_PATH")) {
+    for (const std::string& file : plugins_on_path(path)) load_plugin(registry, file);
+  }
+  for (const std::string& file : plugins) load_plugin(registry, file);
+  return registry;
+}
+
 void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options) {
   command.add_option("diagram", options.diagram, "the diagram file (XML)")->required();
+  add_plugin_option(command, options.plugins);
   command.add_option("--set", options.sets, "override a diagram parameter: NAME=EXPR");
   if (simulation_options) {
     command.add_option("--stop", options.stop, "stop time [s] (expression)");
@@ -33,7 +51,7 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
   if (!options.step.empty()) compile_options.step = options.step;
   if (!options.rtol.empty()) compile_options.rtol = options.rtol;
   if (!options.atol.empty()) compile_options.atol = options.atol;
-  const BlockRegistry registry = builtin_registry();
+  const BlockRegistry registry = make_registry(options.plugins);
   return compile(load_diagram_file(options.diagram), registry, compile_options);
 }
 

@@ -27,7 +27,7 @@ add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:
 # Every shipped diagram validates against the format's schema.
 find_program(XMLLINT xmllint REQUIRED)
 file(GLOB_RECURSE shipped_diagrams ${PROJECT_SOURCE_DIR}/diagrams/*.xml
-     ${PROJECT_SOURCE_DIR}/tests/data/*.xml)
+     ${PROJECT_SOURCE_DIR}/examples/*.xml ${PROJECT_SOURCE_DIR}/tests/data/*.xml)
 list(FILTER shipped_diagrams EXCLUDE REGEX "/invalid/")
 foreach(diagram ${shipped_diagrams})
   file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR} ${diagram})
@@ -44,3 +44,12 @@ if(BLOCKFLOW_SANITIZE)
   # Catch2) when sanitizers are on; our own code keeps the warning.
   target_compile_options(blockflow_tests PRIVATE -Wno-maybe-uninitialized)
 endif()
+
+# The plugin boundary, with the small plugins of tests/plugins/.
+add_subdirectory(plugins)
+add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:blockflow>
+         ${CMAKE_BINARY_DIR}/test_plugins)
+
+# Install, then build examples/plugins/ out of tree against the installed package.
+add_test(NAME install_and_build_example_plugin
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

@@ -62,6 +62,7 @@ class Compiler {
     model_.file = diagram_.where.file;
     flat_ = detail::flatten(diagram_, options_.parameter_overrides);
     scope_ = flat_.root_scope;
+    check_requirements();
     build_blocks();
     resolve_connections();
     sort_blocks();
@@ -88,6 +89,29 @@ class Compiler {
   [[noreturn]] void fail_at_block(int block, const std::string& message) const {
     throw DiagramError(definition(block).where, message);
   }
+  // Runs one of a block's compile-time calls. A BlockError is the block's verdict and goes
+  // on; anything else is a fault in the block's code, and the message names whose code.
+  template <typename Call>
+  void guarded(int block, const char* what, Call&& call) const {
+    try {
+      call();
+    } catch (const BlockError&) {
+      throw;
+    } catch (...) {
+      fail_at_block(block, describe(block) + ": " + what + " of " + model_.blocks[block].origin +
+                               " failed: " + describe_exception());
+    }
+  }
+
+  // Before the blocks: a missing plugin explains the unknown block types that follow from it.
+  void check_requirements() const {
+    for (const PluginRequirement& r : flat_.requirements) {
+      if (registry_.find_origin(r.plugin) == nullptr) {
+        throw DiagramError(r.where, "diagram needs plugin " + r.plugin +
+                                        "; load it with --plugin or BLOCKFLOW_PLUGIN_PATH");
+      }
+    }
+  }
 
   void build_blocks() {
     std::vector<std::string> type_names;
@@ -107,13 +131,18 @@ class Compiler {
       }
       ParameterValues values = detail::evaluate_block_parameters(def, *type, *flat.scope);
       CompiledBlock b;
+      b.origin = type->origin.to_string();
       try {
         b.block = type->factory(values);
       } catch (const BlockError& e) {
         throw DiagramError(def.where, detail::describe(def) + ": " + e.what());
-      } catch (const std::exception& e) {
-        throw DiagramError(def.where,
-                           detail::describe(def) + ": the block's factory failed: " + e.what());
+      } catch (...) {
+        throw DiagramError(def.where, detail::describe(def) + ": the factory of " + b.origin +
+                                          " failed: " + describe_exception());
+      }
+      if (b.block == nullptr) {
+        throw DiagramError(
+            def.where, detail::describe(def) + ": the factory of " + b.origin + " made no block");
       }
       b.name = def.name;
       b.type = def.type;
@@ -269,7 +298,8 @@ class Compiler {
         if (--budget < 0) fail_at_block(b, "port widths do not settle around " + describe(b));
         input_widths(b, in);
         out = widths_[b];
-        model_.blocks[b].block->infer_output_widths(in, out);
+        guarded(b, "infer_output_widths()",
+                [&] { model_.blocks[b].block->infer_output_widths(in, out); });
         for (std::size_t p = 0; p < out.size(); ++p) {
           if (out[p] == kInheritedWidth) out[p] = widths_[b][p];  // known widths stay known
         }
@@ -376,7 +406,7 @@ class Compiler {
       input_widths(static_cast<int>(b), in);
       Configuration config(in, widths_[b]);
       try {
-        cb.block->configure(config);
+        guarded(static_cast<int>(b), "configure()", [&] { cb.block->configure(config); });
       } catch (const BlockError& e) {
         fail_at_block(static_cast<int>(b),
                       "width mismatch in " + describe(static_cast<int>(b)) + ": " + e.what());

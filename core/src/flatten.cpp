@@ -258,6 +258,7 @@ class Flattener {
                          "subsystems nested more than " + std::to_string(kMaxDepth) + " deep");
     }
     const DiagramDefinition& d = *instances_[i].definition;
+    out_.requirements.insert(out_.requirements.end(), d.requirements.begin(), d.requirements.end());
 
     std::map<std::string, int> names;  // -> the line that used it first
     auto claim = [&](const std::string& name, const SourceLocation& where, const char* what) {

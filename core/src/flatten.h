@@ -28,6 +28,7 @@ struct FlatDiagram {
   std::vector<FlatBlock> blocks;
   std::vector<ConnectionDefinition> connections;  // between blocks, by path
   std::vector<FlatLog> logs;
+  std::vector<PluginRequirement> requirements;  // of every file and inline subsystem
   const ExpressionScope* root_scope = nullptr;
   std::vector<std::unique_ptr<ExpressionScope>> scopes;                   // one per instance
   std::map<std::string, std::shared_ptr<const DiagramDefinition>> files;  // read once each

@@ -94,13 +94,17 @@ class Loader {
 
   // The elements of a diagram or of an inline subsystem.
   void contents(const XMLElement* parent, DiagramDefinition& d, bool is_diagram) {
-    std::vector<std::string> elements = {"parameters", "block",   "subsystem", "inport",
-                                         "outport",    "connect", "log"};
+    std::vector<std::string> elements = {"requires", "parameters", "block",   "subsystem",
+                                         "inport",   "outport",    "connect", "log"};
     if (is_diagram) elements.push_back("simulation");
     bool seen_simulation = false;
     for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string name = e->Name();
-      if (name == "parameters") {
+      if (name == "requires") {
+        check_attributes(e, {"plugin"});
+        no_children(e);
+        d.requirements.push_back({required(e, "plugin"), where(e)});
+      } else if (name == "parameters") {
         parameters(e, d);
       } else if (name == "simulation" && is_diagram) {
         if (seen_simulation) fail(e, "a second <simulation> element");

@@ -8,7 +8,7 @@ namespace blockflow {
 void BlockRegistry::add(BlockType type) {
   if (const BlockType* existing = find(type.name)) {
     throw std::invalid_argument("block type '" + type.name + "' is already registered (by " +
-                                existing->origin + ")");
+                                existing->origin.to_string() + ")");
   }
   types_.push_back(std::move(type));
 }
@@ -26,6 +26,13 @@ std::vector<const BlockType*> BlockRegistry::types() const {
   std::sort(out.begin(), out.end(),
             [](const BlockType* a, const BlockType* b) { return a->name < b->name; });
   return out;
+}
+
+const BlockOrigin* BlockRegistry::find_origin(std::string_view name) const {
+  for (const BlockOrigin& o : origins_) {
+    if (o.name == name) return &o;
+  }
+  return nullptr;
 }
 
 }  // namespace blockflow

@@ -8,6 +8,17 @@
 #include "blockflow/error.h"
 
 namespace blockflow {
+namespace {
+
+// A time in a message: every digit, so the user can restart or plot exactly there.
+std::string time_text(double t) {
+  std::ostringstream text;
+  text.precision(17);
+  text << t;
+  return text.str();
+}
+
+}  // namespace
 
 // The continuous part as the solver sees it: at each stage, the continuous blocks' outputs
 // and then the derivatives of the blocks with continuous state.
@@ -330,6 +341,24 @@ double Simulation::integrate_adaptive(double t, double t_limit, CsvWriter* csv,
 }
 
 RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
+  calling_block_ = -1;
+  try {
+    return run_steps(csv, progress);
+  } catch (const SimulationError&) {
+    throw;
+  } catch (...) {
+    // Not a verdict of the engine's: a block's code threw (a plugin's, most likely).
+    if (calling_block_ < 0) throw;
+    const CompiledBlock& b = model_.blocks[calling_block_];
+    std::ostringstream message;
+    message.precision(17);
+    message << "block '" << b.name << "' (" << b.type << ", " << b.origin
+            << ") threw at t = " << calling_time_ << ": " << describe_exception();
+    throw SimulationError(b.where, message.str(), calling_time_);
+  }
+}
+
+RunSummary Simulation::run_steps(CsvWriter* csv, const Progress& progress) {
   std::fill(signals_.begin(), signals_.end(), 0.0);
   std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
   std::fill(discrete_state_.begin(), discrete_state_.end(), 0.0);
@@ -391,6 +420,10 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
     ++summary.major_steps;
     if (progress && summary.major_steps % 4096 == 0) progress(t);
     if (t >= stop || same_time(t, stop)) break;
+    if (stop_requested_.load(std::memory_order_relaxed)) {
+      calling_block_ = -1;
+      throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
+    }
 
     double t_next = stop;
     if (adaptive) {

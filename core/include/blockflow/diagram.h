@@ -52,6 +52,13 @@ struct SimulationDefinition {
   SourceLocation where;
 };
 
+// <requires plugin="NAME"/>: the diagram uses block types of plugin NAME. Only checked:
+// a diagram never loads code; the user names the plugins to load.
+struct PluginRequirement {
+  std::string plugin;
+  SourceLocation where;
+};
+
 struct PortDefinition {
   std::string name;
   SourceLocation where;
@@ -72,6 +79,7 @@ struct SubsystemDefinition {
 struct DiagramDefinition {
   std::string name;
   SourceLocation where;
+  std::vector<PluginRequirement> requirements;
   std::vector<ParameterDefinition> parameters;  // a subsystem's: its interface, with defaults
   SimulationDefinition simulation;              // ignored when used as a subsystem
   std::vector<PortDefinition> inports;          // a subsystem's ports

@@ -43,11 +43,29 @@ class SimulationError : public std::runtime_error {
   double time_;
 };
 
+// The simulation stopped because Simulation::request_stop() was called (say on SIGTERM).
+class SimulationStopped : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
+};
+
 // Thrown by a block (from its constructor or configure()) about its own parameters or
 // ports. The compiler adds the block's name, type and location.
 class BlockError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Inside a catch handler: the message of the exception being handled, whatever its type
+// (code from a plugin may throw anything).
+inline std::string describe_exception() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
 
 }  // namespace blockflow

@@ -22,6 +22,7 @@ struct CompiledBlock {
   std::unique_ptr<Block> block;
   std::string name;
   std::string type;
+  std::string origin;  // whose code it runs: "built-in" or "plugin NAME (FILE)"
   SourceLocation where;
   std::vector<SignalSlice> inputs;                   // the slice of the output driving each input
   std::vector<SignalSlice> outputs;                  // this block's own outputs

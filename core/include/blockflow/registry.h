@@ -1,4 +1,5 @@
-// Block types by name. Built-in blocks and plugins register through the same add() call.
+// Block types by name. Built-in blocks and plugins register through the same add() call,
+// made from a registration function (see plugin.h).
 #pragma once
 
 #include <functional>
@@ -18,6 +19,17 @@ struct PortDoc {
   std::string doc;
 };
 
+// Where block types came from: the built-in library or a plugin's shared library.
+struct BlockOrigin {
+  std::string name;  // "built-in", or the plugin's own name
+  std::string file;  // the shared library; empty for the built-in library
+
+  // "built-in" or "plugin NAME (FILE)": for messages that must say whose code failed.
+  std::string to_string() const {
+    return file.empty() ? name : "plugin " + name + " (" + file + ")";
+  }
+};
+
 struct BlockType {
   using Factory = std::function<std::unique_ptr<Block>(const ParameterValues&)>;
 
@@ -27,7 +39,8 @@ struct BlockType {
   std::vector<PortDoc> inputs;  // the spec sheet shown by `blockflow blocks`
   std::vector<PortDoc> outputs;
   Factory factory;  // throws BlockError on bad parameter values
-  std::string origin = "built-in";
+  // Set by register_blocks() (plugin_loader.h), not by the block's author.
+  BlockOrigin origin{"built-in", ""};
 };
 
 class BlockRegistry {
@@ -37,9 +50,16 @@ class BlockRegistry {
   const BlockType* find(std::string_view name) const;
   // Sorted by name.
   std::vector<const BlockType*> types() const;
+  // The libraries registered so far (register_blocks() records them), in order.
+  const std::vector<BlockOrigin>& origins() const { return origins_; }
+  const BlockOrigin* find_origin(std::string_view name) const;
+  void add_origin(BlockOrigin origin) { origins_.push_back(std::move(origin)); }
+  // Empties the registry, handing its types over.
+  std::vector<BlockType> release_types() { return std::move(types_); }
 
  private:
   std::vector<BlockType> types_;
+  std::vector<BlockOrigin> origins_;
 };
 
 }  // namespace blockflow

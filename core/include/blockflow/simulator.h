@@ -23,6 +23,7 @@
 // accumulated. All run-time state lives here; the model is only read.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -51,15 +52,24 @@ class Simulation {
   using Progress = std::function<void(double time)>;
 
   // Runs from the model's start to its stop time, writing the logged rows to `csv` (may be
-  // null). On a non-finite signal it throws SimulationError after writing the rows so far.
+  // null). On a non-finite signal, a solver failure or an exception from a block's code it
+  // throws SimulationError (naming the block) after writing the rows so far.
   RunSummary run(CsvWriter* csv, const Progress& progress = {});
+
+  // Makes run() stop at its next major step with SimulationStopped, the rows so far written.
+  // Async-signal-safe: a signal handler may call it while run() is running.
+  void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
 
  private:
   class Continuous;
 
-  Context context(int block, double t, double* x, double* dx, bool major = true) const {
+  // Every call of a block's code goes through here, so a fault can name the block.
+  Context context(int block, double t, double* x, double* dx, bool major = true) {
+    calling_block_ = block;
+    calling_time_ = t;
     return Context(slots_[block], t, x, dx, major, !major && hold_mode_);
   }
+  RunSummary run_steps(CsvWriter* csv, const Progress& progress);
   void compute_outputs(const std::vector<int>& blocks, double t);
   // Every signal, or (between hits) the continuous blocks' outputs only.
   void check_finite(double t, bool everything) const;
@@ -94,6 +104,10 @@ class Simulation {
   std::vector<double> crossings_lo_, crossings_hi_;  // the bracket while locating
   std::vector<double> interpolated_;
   double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
+  std::atomic<bool> stop_requested_{false};
+  static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be signal-safe");
+  int calling_block_ = -1;     // the block whose code runs, and at what time
+  double calling_time_ = 0;
   std::vector<std::int64_t> next_k_;
   std::vector<double> next_hit_;
 };
