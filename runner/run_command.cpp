@@ -1,8 +1,13 @@
 // blockflow run DIAGRAM [--out FILE] [--stop T] [--solver NAME] [--step H] [--set N=E]...
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <string>
 
 #include "blockflow/simulator.h"
 #include "commands.h"
@@ -40,13 +45,107 @@ class ProgressBar {
   bool shown_ = false;
 };
 
+std::string time_text(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", t);
+  return text;
+}
+
+// The CSV of a run: written as FILE.partial and renamed to FILE only once the run has
+// finished, so that FILE is never a truncated result. "-" is standard output.
+class CsvFile {
+ public:
+  CsvFile() = default;
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+  ~CsvFile() {
+    if (file_ != nullptr && file_ != stdout) std::fclose(file_);
+  }
+
+  bool open(const std::string& path) {
+    if (path == "-") {
+      file_ = stdout;
+      name_ = "standard output";
+      return true;
+    }
+    path_ = path;
+    name_ = path + ".partial";
+    file_ = std::fopen(name_.c_str(), "w");
+    return file_ != nullptr;
+  }
+  std::FILE* stream() const { return file_; }
+  // Where the rows are now: FILE.partial, or standard output.
+  const std::string& name() const { return name_; }
+  bool is_file() const { return file_ != stdout; }
+
+  // The run finished: FILE.partial becomes FILE.
+  bool commit() {
+    if (!is_file()) return std::fflush(stdout) == 0;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!closed || std::rename(name_.c_str(), path_.c_str()) != 0) return false;
+    name_ = path_;
+    return true;
+  }
+  // The run did not finish: a last line says why, and FILE.partial stays.
+  void abandon(const std::string& why) {
+    std::fprintf(file_, "# blockflow: incomplete: %s\n", why.c_str());
+    std::fflush(file_);
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::string name_;
+};
+
+// While in scope, SIGINT and SIGTERM stop the simulation at its next major step (with
+// SimulationStopped) instead of killing the process, so the rows so far are kept.
+class StopOnSignals {
+ public:
+  explicit StopOnSignals(Simulation& simulation) {
+    running_.store(&simulation);
+    struct sigaction action {};
+    action.sa_handler = &StopOnSignals::handle;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopOnSignals() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+    running_.store(nullptr);
+  }
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+  // The signal that stopped the run, or 0.
+  static int received() { return received_; }
+
+ private:
+  static void handle(int signal) {
+    received_ = signal;
+    if (Simulation* s = running_.load()) s->request_stop();
+  }
+
+  static inline std::atomic<Simulation*> running_{nullptr};
+  static inline volatile std::sig_atomic_t received_ = 0;
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
+
+const char* signal_name(int signal) {
+  return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a request to stop";
+}
+
 }  // namespace
 
 void setup_run(CLI::App& app, RunOptions& options) {
   CLI::App* command = app.add_subcommand("run", "simulate a diagram and write its logs as CSV");
   add_diagram_options(*command, options.diagram, true);
   command->add_option("--out,-o", options.out,
-                      "the CSV file ('-': standard output; default: <diagram name>.csv)");
+                      "the CSV file ('-': standard output; default: <diagram name>.csv); "
+                      "written as FILE.partial, renamed to FILE when the run finishes");
   command->add_flag("--quiet,-q", options.quiet, "no summary line");
 }
 
@@ -55,40 +154,50 @@ int run_run(const RunOptions& options) {
   CompiledModel model;
   if (!load_and_compile(options.diagram, model)) return kBadInput;
 
-  const bool to_stdout = options.out == "-";
   const std::string path = options.out.empty() ? model.name + ".csv" : options.out;
-  std::FILE* file = to_stdout ? stdout : std::fopen(path.c_str(), "w");
-  if (file == nullptr) {
-    std::fprintf(stderr, "%s: error: cannot write the CSV file\n", path.c_str());
+  CsvFile out;
+  if (!out.open(path)) {
+    std::fprintf(stderr, "%s: error: cannot write the CSV file: %s\n", out.name().c_str(),
+                 std::strerror(errno));
     return kBadInput;
   }
-  const char* shown_path = to_stdout ? "standard output" : path.c_str();
 
   int status = kSuccess;
+  std::string why;  // the run did not finish: why, for the last line of the .partial
   RunSummary summary;
   {
-    CsvWriter csv(file);
+    CsvWriter csv(out.stream());
     Simulation simulation(model);
     ProgressBar progress(model.start_time, model.stop_time, began);
     try {
+      const StopOnSignals signals(simulation);
       summary = simulation.run(&csv, std::ref(progress));
+    } catch (const SimulationStopped& e) {
+      const int signal = StopOnSignals::received();
+      why = std::string("interrupted by ") + signal_name(signal) + " at t = " + time_text(e.time());
+      status = 128 + signal;
     } catch (const SimulationError& e) {
-      csv.flush();
       std::fprintf(stderr, "%s\n", e.what());
-      std::fprintf(stderr,
-                   "blockflow: the simulation stopped at t = %.17g; %s holds the %ld rows "
-                   "before it and is incomplete\n",
-                   e.time(), shown_path, csv.rows());
+      why = std::string(e.what()) + " (the run stopped at t = " + time_text(e.time()) + ")";
       status = kSimulationFailed;
     }
     if (!csv.flush()) {
-      std::fprintf(stderr, "%s: error: writing the CSV failed\n", shown_path);
-      status = kSimulationFailed;
+      std::fprintf(stderr, "%s: error: writing the CSV failed\n", out.name().c_str());
+      if (why.empty()) why = "writing the CSV failed";
+      status = status == kSuccess ? kSimulationFailed : status;
+    }
+    if (!why.empty()) {
+      out.abandon(why);
+      std::fprintf(stderr, "blockflow: %s; %s holds the %ld rows before it%s\n",
+                   status > 128 ? why.c_str() : "the simulation did not finish", out.name().c_str(),
+                   csv.rows(), out.is_file() ? (" and " + path + " was not written").c_str() : "");
+      return status;
     }
   }
-  if (!to_stdout && std::fclose(file) != 0 && status == kSuccess) {
-    std::fprintf(stderr, "%s: error: writing the CSV failed\n", shown_path);
-    status = kSimulationFailed;
+  if (!out.commit()) {
+    std::fprintf(stderr, "%s: error: writing the CSV failed: %s\n", out.name().c_str(),
+                 std::strerror(errno));
+    return kSimulationFailed;
   }
   if (status == kSuccess && !options.quiet) {
     const SolverStats& st = summary.solver;
@@ -107,7 +216,7 @@ int run_run(const RunOptions& options) {
                  "%s: simulated %g s to %g s in %ld major steps (%s) in %.3f s; wrote %ld rows "
                  "to %s\n",
                  model.name.c_str(), model.start_time, summary.end_time, summary.major_steps,
-                 solver.c_str(), seconds_since(began), summary.rows, shown_path);
+                 solver.c_str(), seconds_since(began), summary.rows, out.name().c_str());
   }
   return status;
 }

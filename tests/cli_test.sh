@@ -58,12 +58,40 @@ check "a bad option exits 2" test "$(status_of "$blockflow" run "$first" --stpo 
 check "a bad --set exits 2" test "$(status_of "$blockflow" run "$first" --set nothing)" = 2
 check "unknown --set names the parameter" grep -q "^command line: error: --set expects NAME=EXPR" err.txt
 
-# A non-finite signal: exit 1, the block, port and time named, the rows before it kept.
+# A non-finite signal (a division by zero in a Product): exit 1, the block, port and time
+# named, the rows before it kept in FILE.partial with a last line saying why; no FILE.
 check "a NaN/Inf run exits 1" test "$(status_of "$blockflow" run "$src/tests/data/divide_by_zero.xml" -o inf.csv)" = 1
 check "naming block, port and time" \
   grep -q "divide_by_zero.xml:8: error: output 'y' of block 'ratio' (Product) is +Inf at t = 1$" err.txt
-check "saying the CSV is incomplete" grep -q "is incomplete" err.txt
-check "keeping the rows before the fault" test "$(wc -l <inf.csv)" = 5
+check "saying where the rows are" \
+  grep -q "^blockflow: the simulation did not finish; inf.csv.partial holds the 4 rows before it and inf.csv was not written$" err.txt
+check "no inf.csv" test ! -e inf.csv
+check "keeping the rows before the fault" test "$(grep -vc '^#' inf.csv.partial)" = 5
+check "the last line says why and when" \
+  bash -c "tail -1 inf.csv.partial | grep -q '^# blockflow: incomplete: .*is +Inf at t = 1 (the run stopped at t = 1)$'"
+check "a finished run leaves no .partial" test ! -e first_order.csv.partial
+
+# SIGTERM and SIGINT stop a long run at its next step: exit 143 or 130, the rows kept.
+for signal in TERM INT; do
+  rm -f long.csv long.csv.partial
+  "$blockflow" run "$src/diagrams/pid_lugre.xml" --stop 1e5 -o long.csv 2>long_err.txt &
+  pid=$!
+  for _ in $(seq 100); do  # until it has written something (at most 10 s)
+    [ -s long.csv.partial ] && break
+    sleep 0.1
+  done
+  kill -"$signal" "$pid"
+  wait "$pid"
+  code=$?
+  expected=$([ "$signal" = TERM ] && echo 143 || echo 130)
+  check "SIG$signal exits $expected" test "$code" = "$expected"
+  check "SIG$signal: no long.csv" test ! -e long.csv
+  check "SIG$signal: the .partial ends saying so" \
+    bash -c "tail -1 long.csv.partial | grep -q '^# blockflow: incomplete: interrupted by SIG$signal at t = [0-9.e+-]*$'"
+  check "SIG$signal: the rows before it are whole" \
+    bash -c "tail -2 long.csv.partial | head -1 | grep -Eq '^[0-9.e+-]+(,[0-9.e+-]*)+$'"
+  check "SIG$signal: said on stderr" grep -q "^blockflow: interrupted by SIG$signal at t = .*; long.csv.partial holds the [0-9]* rows before it and long.csv was not written$" long_err.txt
+done
 
 # An error-controlled solver reports its steps; one that cannot go on exits 1.
 status_of "$blockflow" run "$src/diagrams/examples/mass_spring_damper.xml" -o msd.csv --solver dopri5 --rtol 1e-8 >/dev/null
@@ -81,7 +109,7 @@ cat >blowup.xml <<'XML'
 XML
 check "a solver failure exits 1" test "$(status_of "$blockflow" run blowup.xml)" = 1
 check "naming the state's block" grep -q "^blowup.xml:3: error: dopri5 failed: .* of block 'x' (Integrator)" err.txt
-check "and keeping the CSV" test "$(wc -l <blowup.csv)" -gt 10
+check "and keeping the rows in blowup.csv.partial" test "$(wc -l <blowup.csv.partial)" -gt 10
 
 # validate and blocks.
 check "validate exits 0" test "$(status_of "$blockflow" validate --verbose "$first")" = 0

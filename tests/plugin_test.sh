@@ -87,7 +87,7 @@ diagram output.xml ThrowingOutput
 check "a block throwing at run time exits 1" test "$(status_of "$blockflow" run output.xml $throwing -o output.csv)" = 1
 check "... naming block, plugin file, time and what" \
   grep -q "^output.xml:5: error: block 'probe' (ThrowingOutput, plugin throwing_blocks (.*throwing_blocks.so)) threw at t = 0.5: output() is out of its depth$" err.txt
-check "... keeping the rows before it" test "$(tail -1 output.csv)" = "0.4,0.4"
+check "... keeping the rows before it" test "$(tail -2 output.csv.partial | head -1)" = "0.4,0.4"
 diagram integer.xml ThrowingInteger
 check "a block throwing a non-exception exits 1" test "$(status_of "$blockflow" run integer.xml $throwing -o integer.csv)" = 1
 check "... and says so" grep -q "threw at t = 0: an exception that is not a std::exception" err.txt

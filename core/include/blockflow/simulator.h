@@ -106,7 +106,7 @@ class Simulation {
   double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
   std::atomic<bool> stop_requested_{false};
   static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be signal-safe");
-  int calling_block_ = -1;     // the block whose code runs, and at what time
+  int calling_block_ = -1;  // the block whose code runs, and at what time
   double calling_time_ = 0;
   std::vector<std::int64_t> next_k_;
   std::vector<double> next_hit_;
