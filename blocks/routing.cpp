@@ -13,12 +13,14 @@ Mux::Mux(int inputs) {
 }
 
 void Mux::infer_output_widths(std::span<const int> in, std::span<int> out) const {
-  int total = 0;
+  std::int64_t total = 0;
   for (int w : in) {
     if (w == kInheritedWidth) return;  // known only once every input is
     total += w;
   }
-  out[0] = total;
+  if (total > kMaxWidth)
+    throw BlockError("the inputs together are wider than " + std::to_string(kMaxWidth));
+  out[0] = static_cast<int>(total);
 }
 
 void Mux::output(Context& c) const {

@@ -34,6 +34,7 @@ void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simula
     command.add_option("--step", options.step, "the fixed-step solvers' step [s] (expression)");
     command.add_option("--rtol", options.rtol, "relative tolerance of error-controlled solvers");
     command.add_option("--atol", options.atol, "absolute tolerance (one, or one per state)");
+    command.add_flag("--force", options.force, "run even when it would take over 1e9 steps");
   }
 }
 
@@ -51,6 +52,7 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
   if (!options.step.empty()) compile_options.step = options.step;
   if (!options.rtol.empty()) compile_options.rtol = options.rtol;
   if (!options.atol.empty()) compile_options.atol = options.atol;
+  compile_options.force = options.force;
   const BlockRegistry registry = make_registry(options.plugins);
   return compile(load_diagram_file(options.diagram), registry, compile_options);
 }

@@ -8,6 +8,7 @@ add_executable(blockflow_tests
   engine_test.cpp
   error_control_test.cpp
   errors_test.cpp
+  hostile_input_test.cpp
   hierarchy_test.cpp
   main.cpp
   mechanical_test.cpp

@@ -74,7 +74,7 @@ check "a finished run leaves no .partial" test ! -e first_order.csv.partial
 # SIGTERM and SIGINT stop a long run at its next step: exit 143 or 130, the rows kept.
 for signal in TERM INT; do
   rm -f long.csv long.csv.partial
-  "$blockflow" run "$src/diagrams/pid_lugre.xml" --stop 1e5 -o long.csv 2>long_err.txt &
+  "$blockflow" run "$src/diagrams/pid_lugre.xml" --stop 1e4 -o long.csv 2>long_err.txt &
   pid=$!
   for _ in $(seq 100); do  # until it has written something (at most 10 s)
     [ -s long.csv.partial ] && break

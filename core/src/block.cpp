@@ -6,12 +6,28 @@
 
 namespace blockflow {
 
+namespace {
+
+void check_port(const char* what, std::size_t count, int width) {
+  if (count >= static_cast<std::size_t>(kMaxPorts)) {
+    throw BlockError(std::string("more than ") + std::to_string(kMaxPorts) + " " + what);
+  }
+  if (width != kInheritedWidth && (width < 0 || width > kMaxWidth)) {
+    throw BlockError(std::string("a port width of ") + std::to_string(width) + " (" + what +
+                     " are 0 to " + std::to_string(kMaxWidth) + " wide)");
+  }
+}
+
+}  // namespace
+
 int Block::declare_input(std::string name, int width, Feedthrough feedthrough) {
+  check_port("inputs", declarations_->inputs.size(), width);
   declarations_->inputs.push_back({std::move(name), width, feedthrough});
   return static_cast<int>(declarations_->inputs.size()) - 1;
 }
 
 int Block::declare_output(std::string name, int width) {
+  check_port("outputs", declarations_->outputs.size(), width);
   declarations_->outputs.push_back({std::move(name), width, Feedthrough::kDirect});
   return static_cast<int>(declarations_->outputs.size()) - 1;
 }

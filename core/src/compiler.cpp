@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <deque>
 #include <stdexcept>
 #include <unordered_map>
@@ -22,6 +24,8 @@
 
 namespace blockflow {
 namespace {
+
+constexpr double kMaxMajorSteps = 1e9;
 
 struct PortRef {
   int block = -1;
@@ -73,6 +77,7 @@ class Compiler {
     resolve_settings();
     derive_schedules();
     select_minor_blocks();
+    check_run_length();
     return std::move(model_);
   }
 
@@ -302,6 +307,11 @@ class Compiler {
                 [&] { model_.blocks[b].block->infer_output_widths(in, out); });
         for (std::size_t p = 0; p < out.size(); ++p) {
           if (out[p] == kInheritedWidth) out[p] = widths_[b][p];  // known widths stay known
+          if (out[p] < kInheritedWidth || out[p] > kMaxWidth) {
+            fail_at_block(b, output_name(b, static_cast<int>(p)) + " would be " +
+                                 std::to_string(out[p]) + " wide (at most " +
+                                 std::to_string(kMaxWidth) + ")");
+          }
         }
         if (out != widths_[b]) {
           widths_[b] = out;
@@ -380,14 +390,19 @@ class Compiler {
 
   void lay_out_signals() {
     // Outputs in execution order, so a step walks the buffer forwards.
-    int offset = 0;
+    std::int64_t offset = 0;
     for (int b : model_.execution_order) {
       for (std::size_t p = 0; p < widths_[b].size(); ++p) {
-        model_.blocks[b].outputs[p] = {offset, widths_[b][p]};
+        if (offset + widths_[b][p] > kMaxSignalElements) {
+          fail_at_block(b, "the signals reach " + std::to_string(offset + widths_[b][p]) +
+                               " elements at " + output_name(b, static_cast<int>(p)) +
+                               " (at most " + std::to_string(kMaxSignalElements) + ")");
+        }
+        model_.blocks[b].outputs[p] = {static_cast<int>(offset), widths_[b][p]};
         offset += widths_[b][p];
       }
     }
-    model_.signal_size = offset;
+    model_.signal_size = static_cast<int>(offset);
     std::vector<int> in;
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
       CompiledBlock& cb = model_.blocks[b];
@@ -595,6 +610,25 @@ class Compiler {
                          "zero_crossings is 'on' or 'off', not '" + *sim.zero_crossings + "'");
     }
     model_.zero_crossings = sim.zero_crossings.value_or("on") == "on";
+  }
+
+  // A fixed-step run, or a fast rate, can ask for more steps than anyone means to wait for
+  // (stop="1e12"): refused unless forced. Error-controlled steps cannot be counted ahead.
+  void check_run_length() const {
+    const double span = model_.stop_time - model_.start_time;
+    double steps = 0;
+    if (model_.has_continuous_part && !is_error_controlled(model_.solver)) {
+      steps += span / model_.step;
+    }
+    for (const SampleTime& r : model_.rates) steps += span / r.period();
+    if (steps > kMaxMajorSteps && !options_.force) {
+      char count[32];
+      std::snprintf(count, sizeof count, "%.3g", steps);
+      throw DiagramError(
+          diagram_.simulation.where.file.empty() ? diagram_.where : diagram_.simulation.where,
+          std::string("the run would take about ") + count +
+              " major steps (more than 1e9); shorten it, or pass --force");
+    }
   }
 
   void derive_schedules() {

@@ -1,5 +1,6 @@
 // XML diagram format 1 -> DiagramDefinition. tinyxml2 stays inside this file.
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -13,6 +14,9 @@
 
 namespace blockflow {
 namespace {
+
+// A diagram of 100 000 blocks is about 8 MiB.
+constexpr std::uintmax_t kMaxDiagramBytes = std::uintmax_t{64} << 20;
 
 using tinyxml2::XMLAttribute;
 using tinyxml2::XMLDocument;
@@ -216,10 +220,20 @@ class Loader {
 }  // namespace
 
 DiagramDefinition load_diagram_text(const std::string& text, const std::string& file_name) {
+  if (text.size() > kMaxDiagramBytes) {
+    throw DiagramError({file_name, 0}, "the diagram is larger than " +
+                                           std::to_string(kMaxDiagramBytes >> 20) + " MiB");
+  }
   return Loader(file_name).load(text);
 }
 
 DiagramDefinition load_diagram_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec) &&
+      std::filesystem::file_size(path, ec) > kMaxDiagramBytes) {
+    throw DiagramError({path, 0}, "the diagram file is larger than " +
+                                      std::to_string(kMaxDiagramBytes >> 20) + " MiB");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DiagramError({path, 0}, "cannot open the diagram file");
   std::ostringstream text;

@@ -19,6 +19,7 @@
 // many runs, on several threads at once: the run-time methods are const.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -31,6 +32,12 @@
 namespace blockflow {
 
 inline constexpr int kInheritedWidth = -1;
+
+// Caps on what a diagram may ask for, so that a hostile or mistyped file gets an error
+// instead of exhausting memory: ports per block, elements per signal and in all signals.
+inline constexpr int kMaxPorts = 1 << 16;
+inline constexpr int kMaxWidth = 1 << 26;
+inline constexpr std::int64_t kMaxSignalElements = std::int64_t{1} << 27;  // 1 GiB of doubles
 
 enum class Feedthrough {
   kDirect,  // the input's current value is used to compute the outputs (Gain, Sum)

@@ -21,6 +21,7 @@ struct CompileOptions {
   std::optional<std::string> step;
   std::optional<std::string> rtol;
   std::optional<std::string> atol;
+  bool force = false;  // run even when the run would take more than 1e9 major steps
 };
 
 // Throws DiagramError at the first fault, with the file and line of the element at fault.
