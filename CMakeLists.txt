@@ -15,12 +15,20 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(BLOCKFLOW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKFLOW_BUILD_TESTS "Build the test suite" ON)
+option(BLOCKFLOW_FUZZ "Build the libFuzzer targets (clang; see scripts/fuzz)" OFF)
 
 include(GNUInstallDirs)
 # The installed runner finds the installed core library next to it.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(BLOCKFLOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BLOCKFLOW_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(BLOCKFLOW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -35,7 +43,9 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(blocks)
 add_subdirectory(runner)
-add_subdirectory(bench)
+if(NOT BLOCKFLOW_FUZZ)
+  add_subdirectory(bench)
+endif()
 
 # The package a plugin finds with find_package(blockflow): blockflow::core and the headers.
 include(CMakePackageConfigHelpers)
@@ -50,7 +60,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/blockflowConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/blockflowConfigVersion.cmake
         DESTINATION ${config_dir})
 
-if(BLOCKFLOW_BUILD_TESTS)
+if(BLOCKFLOW_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(BLOCKFLOW_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)
   add_subdirectory(tests)

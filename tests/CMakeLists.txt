@@ -46,6 +46,9 @@ if(BLOCKFLOW_SANITIZE)
   target_compile_options(blockflow_tests PRIVATE -Wno-maybe-uninitialized)
 endif()
 
+# The fuzz targets, replaying their seeds and regressions.
+add_subdirectory(fuzz)
+
 # The plugin boundary, with the small plugins of tests/plugins/.
 add_subdirectory(plugins)
 add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:blockflow>
@@ -54,3 +57,10 @@ add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGE
 # Install, then build examples/plugins/ out of tree against the installed package.
 add_test(NAME install_and_build_example_plugin
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# Soak: 10^7 steps of Figure 1 without memory growth. Label "soak": scripts/test leaves it
+# out, .ci/run runs it.
+add_executable(soak_test soak_test.cpp)
+target_link_libraries(soak_test PRIVATE blockflow::core blockflow::blocks)
+add_test(NAME soak COMMAND soak_test ${PROJECT_SOURCE_DIR}/diagrams/rbf_pid_lugre.xml 1e7)
+set_tests_properties(soak PROPERTIES LABELS soak)

@@ -1,5 +1,7 @@
 #include "blockflow/expression.h"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -21,9 +23,24 @@ ExpressionScope::ExpressionScope() : parser_(std::make_unique<Parser>()) {
 ExpressionScope::~ExpressionScope() = default;
 
 void ExpressionScope::define(const std::string& name, double value) {
+  const bool identifier =
+      !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+      std::all_of(name.begin(), name.end(),
+                  [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  if (!identifier) {
+    throw std::invalid_argument("'" + name +
+                                "' is not a name: letters, digits and '_', not starting with a "
+                                "digit");
+  }
   auto [it, inserted] = values_.insert_or_assign(name, value);
-  // The map's nodes never move, so muParser may keep pointing at them.
-  if (inserted) parser_->parser.DefineVar(name, &it->second);
+  if (!inserted) return;
+  try {
+    // The map's nodes never move, so muParser may keep pointing at them.
+    parser_->parser.DefineVar(name, &it->second);
+  } catch (const mu::ParserError& e) {
+    values_.erase(it);
+    throw std::invalid_argument("cannot define '" + name + "': " + e.GetMsg());
+  }
 }
 
 void ExpressionScope::define_all(const ExpressionScope& other) {
@@ -118,7 +135,12 @@ Eigen::MatrixXd ExpressionScope::matrix(const std::string& expression, bool* has
   if (has_rows) *has_rows = written_with_rows;
   if (rows.size() > 1 && rows.back().empty()) rows.pop_back();  // "1, 2;" is one row
   std::vector<Eigen::VectorXd> values;
-  for (const std::string& row : rows) values.push_back(vector(row));
+  for (const std::string& row : rows) {
+    values.push_back(vector(row));
+    if (written_with_rows && values.back().size() == 0) {
+      throw std::invalid_argument("an empty row in the matrix '" + expression + "'");
+    }
+  }
   const Eigen::Index cols = values.front().size();
   for (const Eigen::VectorXd& row : values) {
     if (row.size() != cols) {
