@@ -93,9 +93,7 @@ struct Dopri5Tableau {
       {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
       {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84},
   }};
-  // x1 = x + h Σ b_i k_i: the last row of a (b_7 = 0).
-  static constexpr std::array<double, 7> b{35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784,
-                                           11.0 / 84,  0};
+  // x1 = x + h Σ b_i k_i with b the last row of a (b_7 = 0): first same as last.
   // The error estimate h Σ e_i k_i, e = b - b̂.
   static constexpr std::array<double, 7> e{
       71.0 / 57600, 0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
@@ -112,7 +110,7 @@ struct Bs23Tableau {
       {0, 3.0 / 4},
       {2.0 / 9, 1.0 / 3, 4.0 / 9},
   }};
-  static constexpr std::array<double, 4> b{2.0 / 9, 1.0 / 3, 4.0 / 9, 0};
+  // b is the last row of a (b_4 = 0).
   static constexpr std::array<double, 4> e{2.0 / 9 - 7.0 / 24, 1.0 / 3 - 1.0 / 4, 4.0 / 9 - 1.0 / 3,
                                            -1.0 / 8};
 };
