@@ -6,14 +6,8 @@ blockflow=$1
 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/check.sh"
 cd "$work"
-failures=0
-check() {  # check DESCRIPTION COMMAND...: the command must succeed
-  local what=$1
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAILED: $what"; failures=$((failures + 1)); fi
-}
-status_of() { "$@" >out.txt 2>err.txt; echo $?; }
 
 first=$src/diagrams/examples/first_order.xml
 

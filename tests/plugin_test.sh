@@ -7,15 +7,9 @@ blockflow=$1
 plugins=$2
 work=$(mktemp -d)
 trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/check.sh"
 cd "$work"
 unset BLOCKFLOW_PLUGIN_PATH
-failures=0
-check() {  # check DESCRIPTION COMMAND...: the command must succeed
-  local what=$1
-  shift
-  if "$@"; then echo "ok: $what"; else echo "FAILED: $what"; failures=$((failures + 1)); fi
-}
-status_of() { "$@" >out.txt 2>err.txt; echo $?; }
 one_line() { test "$(wc -l <err.txt)" = 1; }  # the error is one line
 
 diagram() {  # diagram FILE TYPE [REQUIRES]: a clock through one block of TYPE, logged
