@@ -39,6 +39,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS graph)
 find_package(tinyxml2 REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(blocks)

@@ -2,7 +2,8 @@
 // that the peak RSS printed is the workload's own:
 //   engine_bench w1 | w2 | w4 | lags N | scale chain|fan N
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
-// Times are medians of 5 repetitions; "check" is the agreement the run was checked to.
+// Times are medians of 7 repetitions (3 for the largest scale runs), a ratio the median of
+// the ratios of runs made in turns; "check" is the agreement the run was checked to.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "blockflow/compiler.h"
+#include "blockflow/csv_writer.h"
 #include "blockflow/diagram.h"
 #include "blockflow/simulator.h"
 #include "library.h"
@@ -25,16 +27,39 @@ using namespace blockflow;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int kRepetitions = 7;
+
+double seconds_of(const std::function<void()>& work) {
+  const auto began = Clock::now();
+  work();
+  return std::chrono::duration<double>(Clock::now() - began).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
 
 double median_seconds(int repetitions, const std::function<void()>& work) {
   std::vector<double> times;
+  for (int i = 0; i < repetitions; ++i) times.push_back(seconds_of(work));
+  return median(times);
+}
+
+// Two pieces of work timed in turns, so that a slow spell of a shared machine falls on
+// both: the median of each, and the median of the ratios of the pairs.
+struct Comparison {
+  double first, second, ratio;
+};
+Comparison compare(int repetitions, const std::function<void()>& first,
+                   const std::function<void()>& second) {
+  std::vector<double> a, b, ratios;
   for (int i = 0; i < repetitions; ++i) {
-    const auto began = Clock::now();
-    work();
-    times.push_back(std::chrono::duration<double>(Clock::now() - began).count());
+    a.push_back(seconds_of(first));
+    b.push_back(seconds_of(second));
+    ratios.push_back(a.back() / b.back());
   }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  return {median(a), median(b), median(ratios)};
 }
 
 double peak_rss_mib() {
@@ -70,59 +95,57 @@ std::string run_to_memory(const CompiledModel& model, RunSummary* summary = null
   return text;
 }
 
-// max |column| of a CSV, over its rows with a value.
-double max_abs(const std::string& csv, const std::string& column) {
-  std::size_t end = csv.find('\n');
-  std::vector<std::string> header;
-  for (std::size_t b = 0, e; b < end; b = e + 1) {
-    e = std::min(csv.find(',', b), end);
-    header.push_back(csv.substr(b, e - b));
-  }
-  const std::size_t c = std::find(header.begin(), header.end(), column) - header.begin();
+// max |column| over the rows with a value.
+double max_abs(const SignalTable& table, const std::string& column) {
+  const int c = table.find(column);
   double worst = 0;
-  for (std::size_t line = end + 1; line < csv.size();) {
-    const std::size_t next = csv.find('\n', line);
-    std::size_t b = line;
-    for (std::size_t k = 0; k < c; ++k) b = csv.find(',', b) + 1;
-    const std::size_t e = std::min(csv.find(',', b), next);
-    if (e > b) worst = std::max(worst, std::abs(std::strtod(csv.c_str() + b, nullptr)));
-    line = next + 1;
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    if (!std::isnan(table.at(r, c))) worst = std::max(worst, std::abs(table.at(r, c)));
   }
   return worst;
 }
 
-void report(const std::string& workload, double engine, double twin, double steps,
+// `ratio`: of the engine to the twin, 0 for a workload without one.
+void report(const std::string& workload, double engine, double twin, double ratio, double steps,
             const std::string& check) {
-  std::printf("%s,%.4f,%s,%s,%.4g,%.1f,%s\n", workload.c_str(), engine,
-              twin > 0 ? std::to_string(twin).c_str() : "",
-              twin > 0 ? std::to_string(engine / twin).c_str() : "", steps / engine, peak_rss_mib(),
-              check.c_str());
+  char twin_text[32] = "", ratio_text[32] = "";
+  if (twin > 0) std::snprintf(twin_text, sizeof twin_text, "%.4f", twin);
+  if (ratio > 0) std::snprintf(ratio_text, sizeof ratio_text, "%.3f", ratio);
+  std::printf("%s,%.4f,%s,%s,%.4g,%.1f,%s\n", workload.c_str(), engine, twin_text, ratio_text,
+              steps / engine, peak_rss_mib(), check.c_str());
 }
 
 // W1 / W2: a paper diagram over 100 s against its twin; both must give the same max |e|.
+// Both keep their samples in memory (formatting text is W4's subject).
 int paper(const std::string& workload, const std::string& diagram, bool rbf) {
   CompileOptions options;
   options.stop = "100";
   const CompiledModel model = compile_file(std::string(BLOCKFLOW_SOURCE_DIR) + diagram, options);
   twins::Experiment x;
   x.stop = 100;
-  std::string csv;
+  SignalTable table;
   std::vector<twins::Sample> twin;
   RunSummary summary;
-  const double engine = median_seconds(5, [&] { csv = run_to_memory(model, &summary); });
-  const double hand =
-      median_seconds(5, [&] { twin = rbf ? twins::rbf_pid(x) : twins::fixed_pid(x); });
+  const Comparison timing = compare(
+      kRepetitions,
+      [&] {
+        Simulation simulation(model);
+        summary = simulation.run(&table);
+      },
+      [&] { twin = rbf ? twins::rbf_pid(x) : twins::fixed_pid(x); });
   double twin_max = 0;
   for (const twins::Sample& s : twin) twin_max = std::max(twin_max, std::abs(s.e));
-  const double engine_max = max_abs(csv, "e");
+  const double engine_max = max_abs(table, "e");
   const double difference = std::abs(engine_max - twin_max);
   char check[96];
   std::snprintf(check, sizeof check, "max|e| %.12f vs twin: diff %.1e", engine_max, difference);
-  report(workload, engine, hand, static_cast<double>(summary.major_steps), check);
+  report(workload, timing.first, timing.second, timing.ratio,
+         static_cast<double>(summary.major_steps), check);
   return difference <= 1e-12 ? 0 : 1;
 }
 
-// W4: W1 logging theta, omega, u and e at every plant step (1 000 000 rows) to a file.
+// W4: W1 logging theta, omega, u and e at every plant step (1 000 000 rows) to a file,
+// against W1 without any log.
 int logging() {
   CompileOptions options;
   options.stop = "100";
@@ -136,27 +159,31 @@ int logging() {
             {"e", "e", "", d.where}};
   const CompiledModel logged = compile(d, registry, options);
   RunSummary summary;
-  const double without = median_seconds(5, [&] {
-    Simulation s(quiet);
-    summary = s.run(nullptr);
-  });
-  const char* out = "/tmp/blockflow_bench_w4.csv";
+  // A new file each time: truncating the last one could wait for its write-back.
+  std::vector<std::string> files;
   long rows = 0;
-  const double with = median_seconds(5, [&] {
-    std::FILE* f = std::fopen(out, "w");
-    {
-      CsvWriter csv(f);
-      Simulation s(logged);
-      rows = s.run(&csv).rows;
-    }
-    std::fclose(f);
-  });
-  std::remove(out);
+  const Comparison timing = compare(
+      kRepetitions,
+      [&] {
+        files.push_back("/tmp/blockflow_bench_w4_" + std::to_string(files.size()) + ".csv");
+        std::FILE* f = std::fopen(files.back().c_str(), "w");
+        {
+          CsvWriter csv(f);
+          Simulation s(logged);
+          rows = s.run(&csv).rows;
+        }
+        std::fclose(f);
+      },
+      [&] {
+        Simulation s(quiet);
+        summary = s.run(nullptr);
+      });
+  for (const std::string& file : files) std::remove(file.c_str());
   char check[96];
   std::snprintf(check, sizeof check, "%ld rows; logging costs %.0f%% on top of W1 without logs",
-                rows, 100 * (with / without - 1));
-  report("W4 logging every plant step", with, without, static_cast<double>(summary.major_steps),
-         check);
+                rows, 100 * (timing.ratio - 1));
+  report("W4 logging every plant step", timing.first, timing.second, timing.ratio,
+         static_cast<double>(summary.major_steps), check);
   return rows == 1000001 ? 0 : 1;
 }
 
@@ -182,20 +209,21 @@ std::string lag_chain(int n) {
 int lags(int n) {
   const std::string xml = lag_chain(n);
   std::string csv;
-  const double seconds = median_seconds(5, [&] { csv = run_to_memory(compile_text(xml)); });
+  const double seconds =
+      median_seconds(kRepetitions, [&] { csv = run_to_memory(compile_text(xml)); });
   // y at t = 9.9 s: hit times are k/10, written as 9.9.
   const std::size_t at = csv.find("\n9.9,");
   const double y = at == std::string::npos ? NAN : std::strtod(csv.c_str() + at + 5, nullptr);
   char check[64];
   std::snprintf(check, sizeof check, "y(9.9) = %.6f", y);
-  report("lag chain N=" + std::to_string(n) + " (end to end)", seconds, 0, 10000.0 * (3 * n + 1),
+  report("lag chain N=" + std::to_string(n) + " (end to end)", seconds, 0, 0, 10000.0 * (3 * n + 1),
          check);
   const double expected = n == 1000 ? 0.200818 : n == 100 ? 0.293210 : y;
   return std::abs(y - expected) < 5e-7 ? 0 : 1;
 }
 
-// W3: N blocks as a chain of (Gain, Sum, UnitDelay, Integrator) units, or a fan-out of N
-// gains into one N-input Sum; 1000 rk4 steps of 1 ms.
+// W3: N blocks as a chain of (Gain, Sum, UnitDelay, Integrator) units, or a fan-out of
+// about N gains summed back into one signal; 1000 rk4 steps of 1 ms.
 std::string scale_diagram(const std::string& shape, int n) {
   std::string x =
       "<diagram name=\"scale\" format=\"1\"><simulation stop=\"1\" step=\"1e-3\"/>\n"
@@ -215,14 +243,27 @@ std::string scale_diagram(const std::string& shape, int n) {
     }
     return x + "<log signal=\"" + previous + "\" name=\"y\" every=\"0.5\"/></diagram>\n";
   }
-  const int fan = std::max(1, n - 3);
-  x += "<block type=\"Sum\" name=\"all\" signs=\"" + std::string(fan, '+') +
+  // u -> gains -> partial sums of kGroup gains each -> one sum -> integrator: the sums'
+  // inputs stay well under the cap on ports per block.
+  constexpr int kGroup = 256;
+  const int groups = std::max(1, (n - 3) / (kGroup + 1));
+  const int fan = std::max(1, n - 3 - groups);
+  x += "<block type=\"Sum\" name=\"all\" signs=\"" + std::string(groups, '+') +
        "\"/><block type=\"Integrator\" name=\"x\"/><connect from=\"all\" to=\"x\"/>\n";
+  std::vector<int> group_size(groups, 0);
+  for (int i = 0; i < fan; ++i) ++group_size[i * groups / fan];
+  for (int g = 0; g < groups; ++g) {
+    x += "<block type=\"Sum\" name=\"p" + std::to_string(g) + "\" signs=\"" +
+         std::string(group_size[g], '+') + "\"/><connect from=\"p" + std::to_string(g) +
+         "\" to=\"all." + std::to_string(g + 1) + "\"/>\n";
+  }
+  std::vector<int> filled(groups, 0);
   for (int i = 0; i < fan; ++i) {
     const std::string k = std::to_string(i);
+    const int g = i * groups / fan;  // neighbours share a sum, as a person would draw it
     x += "<block type=\"Gain\" name=\"g" + k + "\" gain=\"" + std::to_string(1.0 / fan) +
-         "\"/><connect from=\"u\" to=\"g" + k + "\"/><connect from=\"g" + k + "\" to=\"all." +
-         std::to_string(i + 1) + "\"/>\n";
+         "\"/><connect from=\"u\" to=\"g" + k + "\"/><connect from=\"g" + k + "\" to=\"p" +
+         std::to_string(g) + "." + std::to_string(++filled[g]) + "\"/>\n";
   }
   return x + "<log signal=\"x\" name=\"y\" every=\"0.5\"/></diagram>\n";
 }
@@ -237,7 +278,7 @@ int scale(const std::string& shape, int n) {
   char check[128];
   std::snprintf(check, sizeof check, "%zu blocks; compile %.3f s; %.1f ns per block-step",
                 model.blocks.size(), compile_seconds, per_block_step * 1e9);
-  report("W3 " + shape + " N=" + std::to_string(n), run_seconds, 0,
+  report("W3 " + shape + " N=" + std::to_string(n), run_seconds, 0, 0,
          static_cast<double>(model.blocks.size()) * 1000, check);
   return 0;
 }

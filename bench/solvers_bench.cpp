@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "blockflow/compiler.h"
+#include "blockflow/csv_writer.h"
 #include "blockflow/diagram.h"
 #include "blockflow/simulator.h"
 #include "library.h"

@@ -2,8 +2,10 @@
 # and every plugin loaded at run time share one copy of it.
 add_library(blockflow_core SHARED
   src/block.cpp
+  src/block_arena.cpp
   src/compiler.cpp
   src/csv_writer.cpp
+  src/log_sink.cpp
   src/execution_order.cpp
   src/expression.cpp
   src/flatten.cpp
@@ -26,7 +28,7 @@ target_include_directories(blockflow_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(blockflow_core
   PUBLIC Eigen3::Eigen
-  PRIVATE Boost::graph tinyxml2::tinyxml2 muparser::muparser ${CMAKE_DL_LIBS})
+  PRIVATE Boost::graph tinyxml2::tinyxml2 muparser::muparser Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(blockflow_core PROPERTIES
   OUTPUT_NAME blockflow
   EXPORT_NAME core

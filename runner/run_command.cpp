@@ -9,6 +9,7 @@
 #include <cstring>
 #include <string>
 
+#include "blockflow/csv_writer.h"
 #include "blockflow/simulator.h"
 #include "commands.h"
 

@@ -13,6 +13,7 @@ add_executable(blockflow_tests
   main.cpp
   mechanical_test.cpp
   paper_test.cpp
+  run_layout_test.cpp
   solver_test.cpp
   support.cpp
 )

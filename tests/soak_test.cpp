@@ -9,6 +9,7 @@
 
 #include "blockflow/compiler.h"
 #include "blockflow/diagram.h"
+#include "blockflow/csv_writer.h"
 #include "blockflow/simulator.h"
 #include "library.h"
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "blockflow/csv_writer.h"
 #include "blockflow/diagram.h"
 #include "library.h"
 
@@ -120,14 +121,13 @@ double BlockHarness::value(int port, int element) const {
 }
 
 void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
-  Context::Slots p;
-  p.signals = signals.data();
-  p.inputs = inputs_.data();
-  p.outputs = outputs_.data();
-  p.continuous_size = static_cast<int>(continuous_state.size());
-  p.discrete_state = discrete_state.data();
-  p.discrete_size = static_cast<int>(discrete_state.size());
-  Context context(p, t, continuous_state.data(), derivative.data(), true, false);
+  // Built per call: the vectors may have been reassigned by the test since the last one.
+  std::vector<Context::Port> inputs, outputs;
+  for (const SignalSlice& s : inputs_) inputs.push_back({signals.data() + s.offset, s.width});
+  for (const SignalSlice& s : outputs_) outputs.push_back({signals.data() + s.offset, s.width});
+  const Context::Evaluation evaluation{t, continuous_state.data(), derivative.data(), true, false};
+  Context context(inputs.data(), outputs.data(), 0, static_cast<int>(continuous_state.size()),
+                  discrete_state.data(), static_cast<int>(discrete_state.size()), &evaluation);
   (block_.*method)(context);
 }
 

@@ -77,6 +77,7 @@ class Compiler {
     resolve_settings();
     derive_schedules();
     select_minor_blocks();
+    select_every_step_blocks();
     check_run_length();
     return std::move(model_);
   }
@@ -138,6 +139,7 @@ class Compiler {
       CompiledBlock b;
       b.origin = type->origin.to_string();
       try {
+        const BlockArena::Scope in_arena(model_.arena.get());
         b.block = type->factory(values);
       } catch (const BlockError& e) {
         throw DiagramError(def.where, detail::describe(def) + ": " + e.what());
@@ -365,6 +367,41 @@ class Compiler {
     }
     for (int b : model_.continuous_blocks) {
       if (needed[b]) model_.minor_blocks.push_back(b);
+    }
+  }
+
+  // The continuous blocks a major step without any hit must compute: what the solver's
+  // stages need, what is logged at every step, blocks with modes or without outputs (they
+  // run for their effect), and whatever those read. The rest (a reference signal that only
+  // a sample-and-hold reads) is read only at hits, so it is computed only then.
+  void select_every_step_blocks() {
+    const std::size_t n = model_.blocks.size();
+    std::vector<char> needed(n, 0);
+    std::vector<int> stack;
+    auto need = [&](int b) {
+      if (!needed[b] && model_.blocks[b].rate == kContinuousRate) {
+        needed[b] = 1;
+        stack.push_back(b);
+      }
+    };
+    for (int b : model_.minor_blocks) need(b);
+    for (int b : model_.continuous_blocks) {
+      const CompiledBlock& cb = model_.blocks[b];
+      if (cb.discrete_size > 0 || cb.outputs.empty()) need(b);
+    }
+    for (const LogColumn& column : model_.logs) {
+      if (column.rate == kContinuousRate) need(column.block);
+    }
+    while (!stack.empty()) {
+      const int b = stack.back();
+      stack.pop_back();
+      const auto& inputs = model_.blocks[b].block->inputs();
+      for (std::size_t p = 0; p < inputs.size(); ++p) {
+        if (inputs[p].feedthrough == Feedthrough::kDirect) need(drivers_[b][p].block);
+      }
+    }
+    for (int b : model_.continuous_blocks) {
+      if (needed[b]) model_.every_step_blocks.push_back(b);
     }
   }
 

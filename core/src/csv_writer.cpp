@@ -1,74 +1,119 @@
 #include "blockflow/csv_writer.h"
 
 #include <charconv>
-#include <cstring>
+#include <cmath>
 
 namespace blockflow {
 
 namespace {
-constexpr std::size_t kFlushAt = 1 << 16;
-}
+// Numbers per batch: large enough that the hand-offs cost nothing per row. Up to
+// kQueuedBatches (4 MiB) wait for the formatter, so that a spell in which its core is busy
+// elsewhere does not stop the run; past that the run waits.
+constexpr std::size_t kBatchNumbers = 1 << 14;
+constexpr std::size_t kQueuedBatches = 32;
+}  // namespace
 
-CsvWriter::CsvWriter(std::FILE* out) : out_(out), buffer_(kFlushAt + 4096) {}
+CsvWriter::CsvWriter(std::FILE* out) : out_(out), formatter_(&CsvWriter::format_loop, this) {
+  filling_.reserve(kBatchNumbers);
+}
 
 CsvWriter::~CsvWriter() {
   flush();
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_one();
+  formatter_.join();
 }
 
-void CsvWriter::reserve(std::size_t n) {
-  if (used_ + n > buffer_.size()) {
-    flush();
-    if (n > buffer_.size()) buffer_.resize(n);
+void CsvWriter::columns(const std::vector<std::string>& names) {
+  flush();  // the formatter is idle: the header goes straight to the file
+  row_size_ = names.size() + 1;
+  std::string header = "time";
+  for (const std::string& name : names) header += "," + name;
+  header += '\n';
+  if (out_ != nullptr && std::fwrite(header.data(), 1, header.size(), out_) != header.size()) {
+    const std::lock_guard lock(mutex_);
+    ok_ = false;
   }
 }
 
-void CsvWriter::write_header(const std::vector<std::string>& columns) {
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    reserve(columns[i].size() + 1);
-    if (i > 0) buffer_[used_++] = ',';
-    std::memcpy(buffer_.data() + used_, columns[i].data(), columns[i].size());
-    used_ += columns[i].size();
-  }
-  reserve(1);
-  buffer_[used_++] = '\n';
-}
-
-void CsvWriter::put_number(double v) {
-  // Shortest text that reads back as the same double.
-  auto [end, ec] = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), v);
-  used_ = static_cast<std::size_t>(end - buffer_.data());
-}
-
-void CsvWriter::begin_row(double time) {
-  reserve(32);
-  put_number(time);
-}
-
-void CsvWriter::value(double v) {
-  reserve(33);
-  buffer_[used_++] = ',';
-  put_number(v);
-}
-
-void CsvWriter::empty() {
-  reserve(1);
-  buffer_[used_++] = ',';
-}
-
-void CsvWriter::end_row() {
-  reserve(1);
-  buffer_[used_++] = '\n';
+void CsvWriter::row(double time, std::span<const double> values) {
+  filling_.push_back(time);
+  filling_.insert(filling_.end(), values.begin(), values.end());
   ++rows_;
-  if (used_ >= kFlushAt) flush();
+  if (filling_.size() >= kBatchNumbers) hand_off();
+}
+
+void CsvWriter::hand_off() {
+  std::unique_lock lock(mutex_);
+  idle_.wait(lock, [this] { return pending_.size() < kQueuedBatches; });
+  pending_.push_back(std::move(filling_));
+  if (spare_.empty()) {
+    filling_ = {};
+  } else {
+    filling_ = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  lock.unlock();
+  wake_.notify_one();
+  filling_.clear();
+  filling_.reserve(kBatchNumbers);
 }
 
 bool CsvWriter::flush() {
-  if (used_ > 0 && out_ != nullptr) {
-    if (std::fwrite(buffer_.data(), 1, used_, out_) != used_) ok_ = false;
-  }
-  used_ = 0;
+  if (!filling_.empty()) hand_off();
+  std::unique_lock lock(mutex_);
+  idle_.wait(lock, [this] { return pending_.empty() && !formatting_; });
   if (out_ != nullptr && std::fflush(out_) != 0) ok_ = false;
   return ok_;
+}
+
+void CsvWriter::format_loop() {
+  std::vector<double> numbers;
+  std::vector<char> text;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [this] { return !pending_.empty() || stopping_; });
+    if (pending_.empty()) return;  // stopping, and everything written
+    numbers = std::move(pending_.front());
+    pending_.pop_front();
+    formatting_ = true;
+    lock.unlock();
+    idle_.notify_all();  // room for the next batch
+    write(numbers, text);
+    lock.lock();
+    formatting_ = false;
+    spare_.push_back(std::move(numbers));
+    numbers = {};
+    idle_.notify_all();
+  }
+}
+
+void CsvWriter::write(const std::vector<double>& numbers, std::vector<char>& text) {
+  // At most 24 characters a number (shortest round trip) and its separator.
+  text.resize(numbers.size() * 25);
+  char* end = text.data();
+  char* const limit = text.data() + text.size();
+  // A local copy: the stores through `end` may alias any member, which would reload it
+  // from a cache line the run's thread writes at every row.
+  const std::size_t row_size = row_size_;
+  std::size_t column = 0;
+  for (double v : numbers) {
+    if (!std::isnan(v)) end = std::to_chars(end, limit, v).ptr;
+    if (++column == row_size) {
+      *end++ = '\n';
+      column = 0;
+    } else {
+      *end++ = ',';
+    }
+  }
+  const std::size_t size = static_cast<std::size_t>(end - text.data());
+  if (out_ != nullptr && std::fwrite(text.data(), 1, size, out_) != size) {
+    const std::lock_guard lock(mutex_);
+    ok_ = false;
+  }
 }
 
 }  // namespace blockflow

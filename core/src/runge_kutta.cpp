@@ -53,7 +53,8 @@ class Rk4 final : public Solver {
  public:
   explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), stage_(n) {}
   std::string_view name() const override { return "rk4"; }
-  double step(OdeSystem& f, double t, double h, std::span<double> x) override {
+  [[gnu::optimize("no-tree-vectorize")]] double step(OdeSystem& f, double t, double h,
+                                                     std::span<double> x) override {
     const std::size_t n = x.size();
     double* s = stage_.data();
     const double* k1 = k1_.data();

@@ -34,10 +34,8 @@ class Simulation::Continuous final : public OdeSystem {
       s_.minor_outputs(t, state);
       if (s_.hold_mode_) s_.watch_stage(t, state);
     }
-    for (int b : s_.model_.derivative_blocks) {
-      Context c = s_.context(b, t, state, dx, outputs_current);
-      s_.blocks_[b]->derivatives(c);
-    }
+    s_.begin_evaluation(t, state, dx, outputs_current);
+    s_.call_each(s_.derivative_calls_, &Block::derivatives);
   }
 
  private:
@@ -51,28 +49,31 @@ Simulation::Simulation(const CompiledModel& model)
       discrete_state_(static_cast<std::size_t>(model.discrete_state_size), 0.0),
       hit_(model.rates.size(), 0),
       continuous_(std::make_unique<Continuous>(*this)) {
-  slots_.reserve(model.blocks.size());
-  rate_.reserve(model.blocks.size());
-  blocks_.reserve(model.blocks.size());
-  // Every block's port slices side by side, so a step reads them from one array.
-  std::size_t slices = 0;
-  for (const CompiledBlock& b : model.blocks) slices += b.inputs.size() + b.outputs.size();
-  ports_.reserve(slices);
-  for (const CompiledBlock& b : model.blocks) {
-    Context::Slots p;
-    p.signals = signals_.data();
-    p.inputs = ports_.data() + ports_.size();
-    ports_.insert(ports_.end(), b.inputs.begin(), b.inputs.end());
-    p.outputs = ports_.data() + ports_.size();
-    ports_.insert(ports_.end(), b.outputs.begin(), b.outputs.end());
-    p.continuous_offset = b.continuous_offset;
-    p.continuous_size = b.continuous_size;
-    p.discrete_state = discrete_state_.data() + b.discrete_offset;
-    p.discrete_size = b.discrete_size;
-    slots_.push_back(p);
-    rate_.push_back(b.rate);
-    blocks_.push_back(b.block.get());
+  // Every block's ports side by side, so that the Contexts can point into one array.
+  std::size_t ports = 0;
+  for (const CompiledBlock& b : model.blocks) ports += b.inputs.size() + b.outputs.size();
+  ports_.reserve(ports);
+  calls_.reserve(model.blocks.size());
+  for (std::size_t i = 0; i < model.blocks.size(); ++i) {
+    const CompiledBlock& b = model.blocks[i];
+    const Context::Port* inputs = ports_.data() + ports_.size();
+    for (const SignalSlice& s : b.inputs) ports_.push_back({signals_.data() + s.offset, s.width});
+    const Context::Port* outputs = ports_.data() + ports_.size();
+    for (const SignalSlice& s : b.outputs) ports_.push_back({signals_.data() + s.offset, s.width});
+    calls_.push_back(
+        {b.block.get(),
+         Context(inputs, outputs, b.continuous_offset, b.continuous_size,
+                 discrete_state_.data() + b.discrete_offset, b.discrete_size, &evaluation_),
+         static_cast<int>(i), b.rate});
   }
+  constant_calls_ = schedule(model.constant_blocks);
+  major_calls_ = schedule(model.major_blocks);
+  continuous_calls_ = schedule(model.continuous_blocks);
+  every_step_calls_ = schedule(model.every_step_blocks);
+  minor_calls_ = schedule(model.minor_blocks);
+  derivative_calls_ = schedule(model.derivative_blocks);
+  update_calls_ = schedule(model.update_blocks);
+  crossing_calls_ = schedule(model.crossing_blocks);
   for (int b : model.continuous_blocks) {
     for (const SignalSlice& s : model.blocks[b].outputs) {
       if (!continuous_outputs_.empty() &&
@@ -94,30 +95,34 @@ Simulation::Simulation(const CompiledModel& model)
 
 Simulation::~Simulation() = default;
 
-void Simulation::compute_outputs(const std::vector<int>& blocks, double t) {
-  double* x = continuous_state_.data();
-  for (int b : blocks) {
-    const int rate = rate_[b];
-    if (rate >= 0 && !hit_[rate]) continue;  // discrete and not hit: its output is held
-    Context c = context(b, t, x, nullptr);
-    blocks_[b]->output(c);
+Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks) const {
+  Schedule calls;
+  calls.reserve(blocks.size());
+  for (int b : blocks) calls.push_back(calls_[b]);
+  return calls;
+}
+
+void Simulation::compute_outputs(Schedule& blocks, double t) {
+  begin_evaluation(t, continuous_state_.data(), nullptr, true);
+  for (BlockCall& c : blocks) {
+    if (c.rate >= 0 && !hit_[c.rate]) continue;  // discrete and not hit: its output is held
+    call(c, &Block::output);
   }
 }
 
 void Simulation::minor_outputs(double t, double* x) {
-  for (int b : model_.minor_blocks) {
-    Context c = context(b, t, x, nullptr, false);
-    blocks_[b]->output(c);
-  }
+  begin_evaluation(t, x, nullptr, false);
+  call_each(minor_calls_, &Block::output);
 }
 
 void Simulation::evaluate_crossings(double t, double* x, std::vector<double>& g) {
-  for (int b : model_.crossing_blocks) {
-    const CompiledBlock& cb = model_.blocks[b];
-    Context c = context(b, t, x, nullptr, false);
-    cb.block->zero_crossings(c,
-                             std::span<double>(g.data() + cb.zero_crossing_offset,
-                                               static_cast<std::size_t>(cb.zero_crossing_count)));
+  begin_evaluation(t, x, nullptr, false);
+  for (BlockCall& c : crossing_calls_) {
+    const CompiledBlock& cb = model_.blocks[c.index];
+    calling_block_ = c.index;
+    c.block->zero_crossings(c.context,
+                            std::span<double>(g.data() + cb.zero_crossing_offset,
+                                              static_cast<std::size_t>(cb.zero_crossing_count)));
   }
 }
 
@@ -188,21 +193,17 @@ void Simulation::solver_failed(const SolverFailure& failure, double t) const {
   throw SimulationError(where, message, t);
 }
 
-void Simulation::write_row(CsvWriter& csv, double t) {
+void Simulation::write_row(LogSink& log, double t) {
   bool due = false;
-  for (const LogColumn& column : model_.logs) {
-    due = due || column.rate == kContinuousRate || hit_[column.rate];
+  for (std::size_t i = 0; i < model_.logs.size(); ++i) {
+    const LogColumn& column = model_.logs[i];
+    const bool now = column.rate == kContinuousRate || hit_[column.rate];
+    row_[i] = now ? signals_[column.offset] : kNotDue;
+    due |= now;
   }
   if (!due) return;
-  csv.begin_row(t);
-  for (const LogColumn& column : model_.logs) {
-    if (column.rate == kContinuousRate || hit_[column.rate]) {
-      csv.value(signals_[column.offset]);
-    } else {
-      csv.empty();
-    }
-  }
-  csv.end_row();
+  log.row(t, row_);
+  ++rows_;
 }
 
 // Multi-function Illinois on the dense output: the earliest sign change in (t, t + h].
@@ -261,7 +262,7 @@ double Simulation::locate_crossing(double t, double h, double hi) {
   return hi;
 }
 
-void Simulation::log_inside_step(double t0, double h, double t1, CsvWriter& csv) {
+void Simulation::log_inside_step(double t0, double h, double t1, LogSink& log) {
   // `every` logs whose rate runs no block: their rows inside (t0, t1) come from the dense
   // output, so logging does not shorten the solver's steps.
   for (;;) {
@@ -274,27 +275,21 @@ void Simulation::log_inside_step(double t0, double h, double t1, CsvWriter& csv)
       hit_[r] = !model_.rate_runs_blocks[r] && same_time(next_hit_[r], next);
     }
     solver_->interpolate((next - t0) / h, interpolated_);
-    for (int b : model_.continuous_blocks) {  // all of them: any may be logged
-      Context c = context(b, next, interpolated_.data(), nullptr, false);
-      blocks_[b]->output(c);
+    begin_evaluation(next, interpolated_.data(), nullptr, false);
+    call_each(continuous_calls_, &Block::output);  // all of them: any may be logged
+    for (std::size_t i = 0; i < model_.logs.size(); ++i) {
+      const LogColumn& column = model_.logs[i];
+      row_[i] = column.rate >= 0 && hit_[column.rate] ? signals_[column.offset] : kNotDue;
     }
-    csv.begin_row(next);
-    for (const LogColumn& column : model_.logs) {
-      if (column.rate >= 0 && hit_[column.rate]) {
-        csv.value(signals_[column.offset]);
-      } else {
-        csv.empty();
-      }
-    }
-    csv.end_row();
+    log.row(next, row_);
+    ++rows_;
     for (std::size_t r = 0; r < model_.rates.size(); ++r) {
       if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
     }
   }
 }
 
-double Simulation::integrate_adaptive(double t, double t_limit, CsvWriter* csv,
-                                      RunSummary& summary) {
+double Simulation::integrate_adaptive(double t, double t_limit, LogSink* log, RunSummary& summary) {
   const bool locate = hold_mode_;
   stage_crossing_ = std::numeric_limits<double>::infinity();
   double h = 0;
@@ -336,14 +331,14 @@ double Simulation::integrate_adaptive(double t, double t_limit, CsvWriter* csv,
       ++summary.zero_crossings;
     }
   }
-  if (csv != nullptr) log_inside_step(t, h, t1, *csv);
+  if (log != nullptr) log_inside_step(t, h, t1, *log);
   return t1;
 }
 
-RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
+RunSummary Simulation::run(LogSink* log, const Progress& progress) {
   calling_block_ = -1;
   try {
-    return run_steps(csv, progress);
+    return run_steps(log, progress);
   } catch (const SimulationError&) {
     throw;
   } catch (...) {
@@ -353,12 +348,12 @@ RunSummary Simulation::run(CsvWriter* csv, const Progress& progress) {
     std::ostringstream message;
     message.precision(17);
     message << "block '" << b.name << "' (" << b.type << ", " << b.origin
-            << ") threw at t = " << calling_time_ << ": " << describe_exception();
-    throw SimulationError(b.where, message.str(), calling_time_);
+            << ") threw at t = " << evaluation_.time << ": " << describe_exception();
+    throw SimulationError(b.where, message.str(), evaluation_.time);
   }
 }
 
-RunSummary Simulation::run_steps(CsvWriter* csv, const Progress& progress) {
+RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   std::fill(signals_.begin(), signals_.end(), 0.0);
   std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
   std::fill(discrete_state_.begin(), discrete_state_.end(), 0.0);
@@ -369,14 +364,9 @@ RunSummary Simulation::run_steps(CsvWriter* csv, const Progress& progress) {
   const double start = model_.start_time;
   const double stop = model_.stop_time;
   double* x = continuous_state_.data();
-  for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
-    Context c = context(static_cast<int>(b), start, x, nullptr);
-    blocks_[b]->initialize(c);
-  }
-  for (int b : model_.constant_blocks) {
-    Context c = context(b, start, x, nullptr);
-    blocks_[b]->output(c);
-  }
+  begin_evaluation(start, x, nullptr, true);
+  call_each(calls_, &Block::initialize);
+  call_each(constant_calls_, &Block::output);
 
   const std::size_t rate_count = model_.rates.size();
   next_k_.assign(rate_count, 0);
@@ -387,10 +377,12 @@ RunSummary Simulation::run_steps(CsvWriter* csv, const Progress& progress) {
   }
   std::int64_t grid_k = static_cast<std::int64_t>(std::floor(start / model_.step));
 
-  if (csv != nullptr) {
-    std::vector<std::string> header{"time"};
-    for (const LogColumn& column : model_.logs) header.push_back(column.name);
-    csv->write_header(header);
+  rows_ = 0;
+  row_.assign(model_.logs.size(), kNotDue);
+  if (log != nullptr) {
+    std::vector<std::string> names;
+    for (const LogColumn& column : model_.logs) names.push_back(column.name);
+    log->columns(names);
   }
 
   const SampleTime grid = SampleTime::discrete(model_.step);
@@ -404,14 +396,13 @@ RunSummary Simulation::run_steps(CsvWriter* csv, const Progress& progress) {
     }
     // Between hits only the continuous blocks change (most major steps of a plant that is
     // integrated finer than it is controlled).
-    compute_outputs(any_hit ? model_.major_blocks : model_.continuous_blocks, t);
+    compute_outputs(any_hit ? major_calls_ : every_step_calls_, t);
     check_finite(t, any_hit);
-    if (csv != nullptr) write_row(*csv, t);
+    if (log != nullptr) write_row(*log, t);
     if (any_hit) {
-      for (int b : model_.update_blocks) {
-        if (!hit_[rate_[b]]) continue;
-        Context c = context(b, t, x, nullptr);
-        blocks_[b]->update(c);
+      begin_evaluation(t, x, nullptr, true);
+      for (BlockCall& c : update_calls_) {
+        if (hit_[c.rate]) call(c, &Block::update);
       }
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
@@ -431,7 +422,7 @@ RunSummary Simulation::run_steps(CsvWriter* csv, const Progress& progress) {
         if (model_.rate_runs_blocks[r]) t_next = std::min(t_next, next_hit_[r]);
       }
       if (hold_mode_) evaluate_crossings(t, x, crossings_start_);
-      t = integrate_adaptive(t, t_next, csv, summary);
+      t = integrate_adaptive(t, t_next, log, summary);
       continue;
     }
     for (std::size_t r = 0; r < rate_count; ++r) t_next = std::min(t_next, next_hit_[r]);
@@ -447,7 +438,7 @@ RunSummary Simulation::run_steps(CsvWriter* csv, const Progress& progress) {
     }
   }
   summary.end_time = t;
-  summary.rows = csv != nullptr ? csv->rows() : 0;
+  summary.rows = rows_;
   summary.solver = solver_->stats();
   return summary;
 }

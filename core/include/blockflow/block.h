@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <new>
 #include <span>
 #include <string>
 #include <vector>
@@ -62,67 +63,69 @@ class Context {
   using ConstVector = Eigen::Map<const Eigen::VectorXd>;
   using Vector = Eigen::Map<Eigen::VectorXd>;
 
-  double time() const { return time_; }
+  double time() const { return evaluation_->time; }
 
-  int input_width(int port) const { return slots_->inputs[port].width; }
-  int output_width(int port) const { return slots_->outputs[port].width; }
-  ConstVector input(int port) const {
-    const SignalSlice& s = slots_->inputs[port];
-    return ConstVector(slots_->signals + s.offset, s.width);
-  }
-  Vector output(int port) const {
-    const SignalSlice& s = slots_->outputs[port];
-    return Vector(slots_->signals + s.offset, s.width);
-  }
+  int input_width(int port) const { return inputs_[port].width; }
+  int output_width(int port) const { return outputs_[port].width; }
+  ConstVector input(int port) const { return ConstVector(inputs_[port].data, inputs_[port].width); }
+  Vector output(int port) const { return Vector(outputs_[port].data, outputs_[port].width); }
   // Scalar shortcuts for element 0.
-  double input_value(int port) const { return slots_->signals[slots_->inputs[port].offset]; }
-  double& output_value(int port) const { return slots_->signals[slots_->outputs[port].offset]; }
+  double input_value(int port) const { return *inputs_[port].data; }
+  double& output_value(int port) const { return *outputs_[port].data; }
 
   // True at major steps (the outputs the log and the discrete blocks see); false at the
   // solver's stages in between.
-  bool major_step() const { return major_step_; }
+  bool major_step() const { return evaluation_->major_step; }
   // True at the stages of a solver that locates zero crossings: a block with modes (a
   // saturation's limits, a sign) must keep the mode it chose at the last major step, so
   // that the solver integrates a smooth function and the engine finds the switch.
-  bool hold_mode() const { return hold_mode_; }
+  bool hold_mode() const { return evaluation_->hold_mode; }
 
   Vector continuous_state() const {
-    return Vector(state_ + slots_->continuous_offset, slots_->continuous_size);
+    return Vector(evaluation_->state + continuous_offset_, continuous_size_);
   }
   Vector derivatives() const {
-    return Vector(derivatives_ + slots_->continuous_offset, slots_->continuous_size);
+    return Vector(evaluation_->derivatives + continuous_offset_, continuous_size_);
   }
-  Vector discrete_state() const { return Vector(slots_->discrete_state, slots_->discrete_size); }
+  Vector discrete_state() const { return Vector(discrete_state_, discrete_size_); }
 
-  // Engine side: where one block's ports and states live in a run, fixed for the run.
-  struct Slots {
-    double* signals = nullptr;
-    const SignalSlice* inputs = nullptr;
-    const SignalSlice* outputs = nullptr;
-    int continuous_offset = 0;  // into the state vector the solver passes
-    int continuous_size = 0;
-    double* discrete_state = nullptr;
-    int discrete_size = 0;
+  // --- Engine side ---------------------------------------------------------------------
+  // One port's values in the run's signal buffer.
+  struct Port {
+    double* data = nullptr;
+    int width = 0;
   };
-  // A Context is made by the simulator for each call: `state` and `derivatives` are the
-  // whole continuous state (and its derivative) the call sees (a solver stage's, or the
-  // run's); `derivatives` may be null outside derivative calls.
-  Context(const Slots& slots, double time, double* state, double* derivatives, bool major_step,
-          bool hold_mode)
-      : slots_(&slots),
-        time_(time),
-        state_(state),
-        derivatives_(derivatives),
-        major_step_(major_step),
-        hold_mode_(hold_mode) {}
+  // What changes from one evaluation to the next, shared by the Contexts of every block
+  // called in it: `state` and `derivatives` are the whole continuous state (and its
+  // derivative) the call sees (a solver stage's, or the run's); `derivatives` may be null
+  // outside derivative calls.
+  struct Evaluation {
+    double time = 0;
+    double* state = nullptr;
+    double* derivatives = nullptr;
+    bool major_step = true;
+    bool hold_mode = false;
+  };
+  // Built once per block for a run: the ports and the discrete state never move, and the
+  // rest is read through `evaluation`, so a call costs no construction.
+  Context(const Port* inputs, const Port* outputs, int continuous_offset, int continuous_size,
+          double* discrete_state, int discrete_size, const Evaluation* evaluation)
+      : inputs_(inputs),
+        outputs_(outputs),
+        evaluation_(evaluation),
+        discrete_state_(discrete_state),
+        continuous_offset_(continuous_offset),
+        continuous_size_(continuous_size),
+        discrete_size_(discrete_size) {}
 
  private:
-  const Slots* slots_;
-  double time_;
-  double* state_;
-  double* derivatives_;
-  bool major_step_;
-  bool hold_mode_;
+  const Port* inputs_;
+  const Port* outputs_;
+  const Evaluation* evaluation_;
+  double* discrete_state_;
+  int continuous_offset_;
+  int continuous_size_;
+  int discrete_size_;
 };
 
 // What configure() sees and declares once every port width is known.
@@ -158,6 +161,11 @@ class Block {
   virtual ~Block() = default;
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
+  // A compiled model's blocks are placed side by side (see block_arena.h).
+  static void* operator new(std::size_t size);
+  static void* operator new(std::size_t size, std::align_val_t alignment);
+  static void operator delete(void* object) noexcept;
+  static void operator delete(void* object, std::align_val_t alignment) noexcept;
 
   const std::vector<PortDeclaration>& inputs() const { return declarations_->inputs; }
   const std::vector<PortDeclaration>& outputs() const { return declarations_->outputs; }

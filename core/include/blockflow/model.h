@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "blockflow/block.h"
+#include "blockflow/block_arena.h"
 #include "blockflow/error.h"
 #include "blockflow/sample_time.h"
 #include "blockflow/solver.h"
@@ -46,6 +47,7 @@ struct LogColumn {
 struct CompiledModel {
   std::string name;
   std::string file;
+  BlockArena::Handle arena;            // where the blocks live
   std::vector<CompiledBlock> blocks;   // as declared
   std::vector<int> execution_order;    // all blocks, sorted by direct feedthrough
   std::vector<SampleTime> rates;       // the distinct discrete rates, fastest first
@@ -66,7 +68,8 @@ struct CompiledModel {
   // Derived schedules, in execution order.
   std::vector<int> constant_blocks;    // computed once, at the start
   std::vector<int> major_blocks;       // continuous and discrete: computed at major steps
-  std::vector<int> continuous_blocks;  // continuous: computed at every major step
+  std::vector<int> continuous_blocks;  // continuous: computed at major steps with a hit
+  std::vector<int> every_step_blocks;  // those of them needed at every major step
   std::vector<int> minor_blocks;       // those of them the solver's stages need
   std::vector<int> derivative_blocks;  // with continuous state
   std::vector<int> update_blocks;      // discrete, with discrete state

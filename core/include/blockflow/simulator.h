@@ -2,7 +2,8 @@
 //
 //   t = start
 //   loop:
-//     outputs of every block due at t, in execution order   (continuous ones always)
+//     outputs of every block due at t, in execution order   (continuous ones always,
+//                                                             but for those read only at hits)
 //     check every signal is finite                           (else SimulationError)
 //     log the columns due at t
 //     discrete updates of the blocks hit at t
@@ -26,10 +27,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
-#include "blockflow/csv_writer.h"
+#include "blockflow/log_sink.h"
 #include "blockflow/model.h"
 #include "blockflow/solver.h"
 
@@ -47,14 +49,17 @@ class Simulation {
  public:
   explicit Simulation(const CompiledModel& model);
   ~Simulation();
+  // The blocks' Contexts point into this object.
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   // Called about every few thousand major steps with the current time.
   using Progress = std::function<void(double time)>;
 
-  // Runs from the model's start to its stop time, writing the logged rows to `csv` (may be
+  // Runs from the model's start to its stop time, writing the logged rows to `log` (may be
   // null). On a non-finite signal, a solver failure or an exception from a block's code it
   // throws SimulationError (naming the block) after writing the rows so far.
-  RunSummary run(CsvWriter* csv, const Progress& progress = {});
+  RunSummary run(LogSink* log, const Progress& progress = {});
 
   // Makes run() stop at its next major step with SimulationStopped, the rows so far written.
   // Async-signal-safe: a signal handler may call it while run() is running.
@@ -63,39 +68,61 @@ class Simulation {
  private:
   class Continuous;
 
-  // Every call of a block's code goes through here, so a fault can name the block.
-  Context context(int block, double t, double* x, double* dx, bool major = true) {
-    calling_block_ = block;
-    calling_time_ = t;
-    return Context(slots_[block], t, x, dx, major, !major && hold_mode_);
+  // One block's call: its code and its view of the run, side by side in a schedule's
+  // array, so that a pass over a schedule reads memory in order and builds nothing.
+  struct BlockCall {
+    const Block* block;
+    Context context;
+    int index;  // in model.blocks
+    int rate;
+  };
+  using Schedule = std::vector<BlockCall>;
+
+  // Sets what every Context of the next calls reads: the time and the states.
+  void begin_evaluation(double t, double* x, double* dx, bool major) {
+    evaluation_ = {t, x, dx, major, !major && hold_mode_};
   }
-  RunSummary run_steps(CsvWriter* csv, const Progress& progress);
-  void compute_outputs(const std::vector<int>& blocks, double t);
+  // Every call of a block's code goes through one of these, so a fault can name the block.
+  template <typename Method>
+  void call(BlockCall& call, Method method) {
+    calling_block_ = call.index;
+    (call.block->*method)(call.context);
+  }
+  template <typename Method>
+  void call_each(Schedule& schedule, Method method) {
+    for (BlockCall& c : schedule) call(c, method);
+  }
+  Schedule schedule(const std::vector<int>& blocks) const;
+  RunSummary run_steps(LogSink* log, const Progress& progress);
+  // The outputs of a schedule's blocks due at t (a discrete block not hit holds its own).
+  void compute_outputs(Schedule& blocks, double t);
   // Every signal, or (between hits) the continuous blocks' outputs only.
   void check_finite(double t, bool everything) const;
-  void write_row(CsvWriter& csv, double t);
+  void write_row(LogSink& log, double t);
   // Continuous blocks' outputs at a stage (t, x), holding their modes.
   void minor_outputs(double t, double* x);
   void evaluate_crossings(double t, double* x, std::vector<double>& g);
   // Error-controlled integration from t to at most t_limit; returns the time reached.
-  double integrate_adaptive(double t, double t_limit, CsvWriter* csv, RunSummary& summary);
+  double integrate_adaptive(double t, double t_limit, LogSink* log, RunSummary& summary);
   // The fraction of the step (t, h) just past the earliest crossing in (0, hi]; the
   // crossing functions at hi are in crossings_end_.
   double locate_crossing(double t, double h, double hi);
   void watch_stage(double t, double* x);
   static bool sign_changed(double a, double b);
-  void log_inside_step(double t0, double h, double t1, CsvWriter& csv);
+  void log_inside_step(double t0, double h, double t1, LogSink& log);
   [[noreturn]] void solver_failed(const SolverFailure& failure, double t) const;
 
   const CompiledModel& model_;
   std::vector<double> signals_;
   std::vector<double> continuous_state_;
   std::vector<double> discrete_state_;
-  std::vector<char> hit_;                        // per rate: hit at the current major step
-  std::vector<SignalSlice> ports_;               // every block's inputs and outputs, side by side
-  std::vector<Context::Slots> slots_;            // per block: where its ports and states live
-  std::vector<const Block*> blocks_;             // per block
-  std::vector<int> rate_;                        // per block
+  std::vector<char> hit_;             // per rate: hit at the current major step
+  std::vector<Context::Port> ports_;  // every block's inputs and outputs, side by side
+  Context::Evaluation evaluation_;
+  std::vector<BlockCall> calls_;  // per block, in model order
+  // The model's schedules (see CompiledModel), as calls.
+  Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
+      derivative_calls_, update_calls_, crossing_calls_;
   std::vector<SignalSlice> continuous_outputs_;  // the continuous blocks' outputs, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
@@ -103,11 +130,13 @@ class Simulation {
   std::vector<double> crossings_start_, crossings_end_, crossings_trial_;
   std::vector<double> crossings_lo_, crossings_hi_;  // the bracket while locating
   std::vector<double> interpolated_;
+  static constexpr double kNotDue = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> row_;  // the row being logged
+  long rows_ = 0;
   double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
   std::atomic<bool> stop_requested_{false};
   static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be signal-safe");
-  int calling_block_ = -1;  // the block whose code runs, and at what time
-  double calling_time_ = 0;
+  int calling_block_ = -1;  // the block whose code runs (at evaluation_.time)
   std::vector<std::int64_t> next_k_;
   std::vector<double> next_hit_;
 };

@@ -1,0 +1,188 @@
+// How a run is laid out for speed, checked for correctness: blocks side by side in an
+// arena, logs handed to sinks (in memory, or CSV formatted on a thread of its own), and
+// outputs nobody reads between hits left uncomputed.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+
+#include "blockflow/block_arena.h"
+#include "blockflow/csv_writer.h"
+#include "blockflow/log_sink.h"
+#include "support.h"
+
+using namespace blockflow;
+using namespace blockflow::testing;
+
+namespace {
+
+class Wide final : public Block {
+ public:
+  Wide() {
+    declare_output("y", 1);
+    declare_sample_time(SampleTime::constant());
+  }
+  void output(Context& c) const override { c.output_value(0) = weights_[0]; }
+  alignas(64) double weights_[8] = {};
+};
+
+std::string written(const std::function<void(CsvWriter&)>& fill) {
+  char* buffer = nullptr;
+  std::size_t size = 0;
+  std::FILE* memory = open_memstream(&buffer, &size);
+  {
+    CsvWriter csv(memory);
+    fill(csv);
+  }
+  std::fclose(memory);
+  std::string text(buffer, size);
+  std::free(buffer);
+  return text;
+}
+
+constexpr int kRows = 50000;  // several batches for the CSV formatter thread
+
+}  // namespace
+
+TEST_CASE("a compiled model's blocks lie side by side in its arena", "[layout][arena]") {
+  const CompiledModel model = compile_text(diagram(R"(
+    <block type="Constant" name="a" value="1"/>
+    <block type="Gain" name="b" gain="2"/>
+    <block type="Gain" name="c" gain="3"/>
+    <connect from="a" to="b"/><connect from="b" to="c"/>
+    <log signal="c" name="c"/>)"));
+  REQUIRE(model.blocks.size() == 3);
+  const auto address = [&](int i) {
+    return reinterpret_cast<std::uintptr_t>(model.blocks[i].block.get());
+  };
+  // Consecutive, a few dozen bytes apart (a Gain is about 64 bytes and a header).
+  CHECK(address(1) > address(0));
+  CHECK(address(2) - address(1) < 256);
+  CHECK(run(model).column("c").back() == 6);
+}
+
+TEST_CASE("blocks outlive nothing they need: arena or heap, over-aligned or not",
+          "[layout][arena]") {
+  std::unique_ptr<Block> in_arena, on_heap;
+  {
+    BlockArena::Handle arena;
+    {
+      const BlockArena::Scope scope(arena.get());
+      in_arena = std::make_unique<Wide>();
+    }
+    on_heap = std::make_unique<Wide>();
+  }  // the handle goes first: the arena stays while its block lives
+  CHECK(reinterpret_cast<std::uintptr_t>(&static_cast<Wide&>(*in_arena).weights_) % 64 == 0);
+  CHECK(reinterpret_cast<std::uintptr_t>(&static_cast<Wide&>(*on_heap).weights_) % 64 == 0);
+  static_cast<Wide&>(*in_arena).weights_[7] = 1;  // writable, not freed (ASan checks)
+  in_arena.reset();
+  on_heap.reset();
+}
+
+TEST_CASE("a run logs into memory exactly what it writes as CSV", "[layout][log]") {
+  const CompiledModel model = compile_file(source_path("diagrams/examples/multirate.xml"));
+  const Table csv = run(model);
+  SignalTable table;
+  Simulation simulation(model);
+  const RunSummary summary = simulation.run(&table);
+  REQUIRE(summary.rows == static_cast<long>(table.rows()));
+  REQUIRE(table.rows() == csv.rows.size());
+  REQUIRE(table.names().size() + 1 == csv.header.size());
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    REQUIRE(table.times()[r] == csv.rows[r][0]);
+    for (std::size_t c = 0; c < table.names().size(); ++c) {
+      const double v = table.at(r, static_cast<int>(c)), text = csv.rows[r][c + 1];
+      REQUIRE((std::isnan(v) ? std::isnan(text) : v == text));  // NaN: an empty field
+    }
+  }
+  CHECK(table.find("slow") >= 0);
+  CHECK(table.find("no such column") == -1);
+}
+
+TEST_CASE("CSV rows come out whole and in order across many batches", "[layout][csv]") {
+  const std::string text = written([](CsvWriter& csv) {
+    csv.columns({"a", "b"});
+    for (int k = 0; k < kRows; ++k) {
+      const double row[2] = {k * 0.5, k % 3 == 0 ? std::nan("") : -k / 7.0};
+      csv.row(k * 1e-3, row);
+    }
+    CHECK(csv.rows() == kRows);
+  });
+  std::string expected = "time,a,b\n";
+  char line[96];
+  for (int k = 0; k < kRows; ++k) {
+    char b[32] = "";
+    if (k % 3 != 0) std::snprintf(b, sizeof b, "%.17g", -k / 7.0);
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%s\n", k * 1e-3, k * 0.5, b);
+    expected += line;
+  }
+  // The shortest round trip and %.17g read back as the same doubles: compare values.
+  std::size_t at = text.find('\n') + 1, at_expected = expected.find('\n') + 1;
+  REQUIRE(text.substr(0, at) == "time,a,b\n");
+  int rows = 0;
+  while (at < text.size()) {
+    const std::size_t end = text.find('\n', at), end_expected = expected.find('\n', at_expected);
+    const std::string got = text.substr(at, end - at),
+                      want = expected.substr(at_expected, end_expected - at_expected);
+    double g[3], w[3];
+    const int n = std::sscanf(got.c_str(), "%lf,%lf,%lf", &g[0], &g[1], &g[2]);
+    const int m = std::sscanf(want.c_str(), "%lf,%lf,%lf", &w[0], &w[1], &w[2]);
+    REQUIRE(n == m);
+    for (int i = 0; i < n; ++i) REQUIRE(g[i] == w[i]);
+    REQUIRE((got.back() == ',') == (want.back() == ','));
+    at = end + 1;
+    at_expected = end_expected + 1;
+    ++rows;
+  }
+  CHECK(rows == kRows);
+}
+
+TEST_CASE("a failed CSV write is reported by flush()", "[layout][csv]") {
+  std::FILE* full = std::fopen("/dev/full", "w");
+  if (full == nullptr) {
+    WARN("no /dev/full here");
+    return;
+  }
+  {
+    CsvWriter csv(full);
+    csv.columns({"x"});
+    for (int k = 0; k < 100000; ++k) {
+      const double x[1] = {static_cast<double>(k)};
+      csv.row(k, x);
+    }
+    CHECK_FALSE(csv.flush());
+  }
+  std::fclose(full);
+}
+
+TEST_CASE("an output read only at hits is computed only at hits", "[layout][schedule]") {
+  const std::string body = R"(
+    <block type="Sine" name="reference" frequency="1"/>
+    <block type="ZeroOrderHold" name="sampled" sample_time="0.1"/>
+    <block type="Integrator" name="plant"/>
+    <connect from="reference" to="sampled"/>
+    <connect from="sampled" to="plant"/>
+    <log signal="plant" name="x"/>)";
+  auto every_step = [](const CompiledModel& m) {
+    std::vector<std::string> names;
+    for (int b : m.every_step_blocks) names.push_back(m.blocks[b].name);
+    return names;
+  };
+  const CompiledModel sampled = compile_text(diagram(body));
+  CHECK(every_step(sampled) == std::vector<std::string>{"plant"});
+  // Logged at every step, the reference must be computed at every step.
+  const CompiledModel logged =
+      compile_text(diagram(body + R"(<log signal="reference" name="r"/>)"));
+  CHECK(every_step(logged) == std::vector<std::string>{"plant", "reference"});  // in order
+  const Table t = run(logged);
+  const std::vector<double> time = t.times(), r = t.column("r");
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    REQUIRE(r[i] == Approx(std::sin(2 * M_PI * time[i])).margin(1e-15));
+  }
+  // Sampled at 0.1 s, the plant integrates the same staircase either way.
+  CHECK(run(sampled).column("x") == t.column("x"));
+}
