@@ -18,7 +18,9 @@ struct Rates {
 
 Rates plant_rates(const Experiment& x, const Plant& p, double u) {
   const double v = p.omega;
-  const double stribeck = x.Fc + (x.Fs - x.Fc) * std::exp(-(v / x.vs) * (v / x.vs));
+  const double s = (v / x.vs) * (v / x.vs);
+  // exp(-s) underflows to exactly 0 past 746; skip libm's slow underflow path there.
+  const double stribeck = x.Fc + (x.Fs - x.Fc) * (s > 746 ? 0.0 : std::exp(-s));
   const double zdot = v - x.sigma0 * std::abs(v) * p.z / stribeck;
   const double friction = x.sigma0 * p.z + x.sigma1 * zdot + x.sigma2 * v;
   return {v, (u - friction) / x.J, zdot};

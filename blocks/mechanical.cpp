@@ -57,10 +57,19 @@ void LuGreFriction::configure(Configuration& config) {
   config.set_zero_crossing_count(1);  // |v| has a kink at v = 0
 }
 
+namespace {
+// exp(-s), with the value libm gives but without its underflow path (the slowest part of a
+// step once the servo slides): for s > 746 the result is below half the least subnormal,
+// so exactly 0.
+double decay(double s) {
+  return s > 746 ? 0.0 : std::exp(-s);
+}
+}  // namespace
+
 double LuGreFriction::bristle_rate(double v, double z, double speed) const {
   const double ratio = v / p_.vs;
-  const double sigma0_g = p_.Fc + (p_.Fs - p_.Fc) * std::exp(-ratio * ratio);  // (4)
-  return v - p_.sigma0 * speed * z / sigma0_g;                                 // (3)
+  const double sigma0_g = p_.Fc + (p_.Fs - p_.Fc) * decay(ratio * ratio);  // (4)
+  return v - p_.sigma0 * speed * z / sigma0_g;                             // (3)
 }
 
 // |v|, or while the engine locates a zero crossing, v times the direction held since the

@@ -6,6 +6,7 @@ add_library(blockflow_core SHARED
   src/compiler.cpp
   src/csv_writer.cpp
   src/log_sink.cpp
+  src/metrics.cpp
   src/execution_order.cpp
   src/expression.cpp
   src/flatten.cpp

@@ -60,4 +60,16 @@
   <log signal="y" name="y" every="Ts"/>
   <log signal="e" name="e" every="Ts"/>
   <log signal="u" name="u" every="Ts"/>
+
+  <!-- the figures of merit of docs/paper.md: t >= 10 s is after the transient -->
+  <metric name="max_abs_e" signal="e" reduce="max_abs"/>
+  <metric name="ss_max_abs_e" signal="e" reduce="max_abs" from="10"/>
+  <metric name="ss_rms_e" signal="e" reduce="rms" from="10"/>
+  <metric name="ise" signal="e" reduce="ise"/>
+  <metric name="max_abs_u" signal="u" reduce="max_abs"/>
+
+  <figure name="tracking" file="pid_tracking.png" title="Fixed PID: position and error">
+    <plot signals="yd, y" ylabel="theta [rad]"/>
+    <plot signals="e" ylabel="e [rad]"/>
+  </figure>
 </diagram>

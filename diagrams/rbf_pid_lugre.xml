@@ -66,4 +66,22 @@
   <log signal="pid.kd" name="kd" every="Ts"/>
   <log signal="identifier.jacobian" name="jacobian" every="Ts"/>
   <log signal="identifier.ym" name="ym" every="Ts"/>
+
+  <!-- the figures of merit of docs/paper.md: t >= 10 s is after the transient -->
+  <metric name="max_abs_e" signal="e" reduce="max_abs"/>
+  <metric name="ss_max_abs_e" signal="e" reduce="max_abs" from="10"/>
+  <metric name="ss_rms_e" signal="e" reduce="rms" from="10"/>
+  <metric name="ise" signal="e" reduce="ise"/>
+  <metric name="max_abs_u" signal="pid.u" reduce="max_abs"/>
+
+  <!-- the paper's Figure 3; Figures 4 and 5 compare both controllers (scripts/demo) -->
+  <figure name="gains" file="fig3_gains.png" title="Figure 3: PID gains tuned by the RBF network">
+    <plot signals="kp" ylabel="kp"/>
+    <plot signals="ki" ylabel="ki"/>
+    <plot signals="kd" ylabel="kd"/>
+  </figure>
+  <figure name="tracking" file="rbf_pid_tracking.png" title="RBF-PID: position and error">
+    <plot signals="yd, y" ylabel="theta [rad]"/>
+    <plot signals="e" ylabel="e [rad]"/>
+  </figure>
 </diagram>

@@ -3,6 +3,8 @@ add_executable(blockflow
   blocks_command.cpp
   diagram_options.cpp
   main.cpp
+  plot.cpp
+  plot_command.cpp
   run_command.cpp
   validate_command.cpp
 )

@@ -2,6 +2,7 @@
 // command-line options and a run_* that does the work and returns the exit status.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -42,9 +43,17 @@ struct RunOptions {
   DiagramOptions diagram;
   std::string out;  // empty: <diagram name>.csv; "-": standard output
   bool quiet = false;
+  std::string plot;          // draw every logged signal into this picture
+  bool no_figures = false;   // skip the diagram's <figure>s
+  std::string metrics_json;  // write the metrics here
 };
 void setup_run(CLI::App& app, RunOptions& options);
 int run_run(const RunOptions& options);
+// A run's metrics as a two-column table; nothing when there are none.
+void print_metrics(std::FILE* out, const std::vector<MetricValue>& metrics);
+// {"diagram": NAME, "metrics": {"a": 1.5, "b": null}}; false (and a message) on failure.
+bool write_metrics_json(const std::string& path, const std::string& diagram,
+                        const std::vector<MetricValue>& metrics);
 
 struct ValidateOptions {
   DiagramOptions diagram;
@@ -52,6 +61,15 @@ struct ValidateOptions {
 };
 void setup_validate(CLI::App& app, ValidateOptions& options);
 int run_validate(const ValidateOptions& options);
+
+struct PlotOptions {
+  std::vector<std::string> csv_files;
+  std::vector<std::string> panels;  // each "a,b": one panel
+  std::string out, title, ylabel;
+  int width = 1000, height = 0;
+};
+void setup_plot(CLI::App& app, PlotOptions& options);
+int run_plot(const PlotOptions& options);
 
 struct BlocksOptions {
   std::string type;  // empty: list them all

@@ -1,4 +1,4 @@
-// blockflow: validate, run and list block diagrams.
+// blockflow: validate, run, plot and list block diagrams.
 #include <cstdio>
 #include <exception>
 
@@ -11,9 +11,11 @@ int main(int argc, char** argv) {
   RunOptions run;
   ValidateOptions validate;
   BlocksOptions blocks;
+  PlotOptions plot;
   setup_run(app, run);
   setup_validate(app, validate);
   setup_blocks(app, blocks);
+  setup_plot(app, plot);
 
   try {
     app.parse(argc, argv);
@@ -26,6 +28,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("run")) return run_run(run);
     if (app.got_subcommand("validate")) return run_validate(validate);
     if (app.got_subcommand("blocks")) return run_blocks(blocks);
+    if (app.got_subcommand("plot")) return run_plot(plot);
   } catch (const std::exception& e) {
     // A fault of blockflow itself, not of the diagram: say so plainly.
     std::fprintf(stderr, "blockflow: internal error: %s\n", e.what());

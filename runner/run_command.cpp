@@ -1,9 +1,11 @@
 // blockflow run DIAGRAM [--out FILE] [--stop T] [--solver NAME] [--step H] [--set N=E]...
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -11,7 +13,9 @@
 
 #include "blockflow/csv_writer.h"
 #include "blockflow/simulator.h"
+#include "blockflow/text.h"
 #include "commands.h"
+#include "plot.h"
 
 namespace blockflow::runner {
 namespace {
@@ -139,7 +143,89 @@ const char* signal_name(int signal) {
   return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a request to stop";
 }
 
+// The diagram's figures and --plot, from the CSV just written.
+int draw_pictures(const RunOptions& options, const CompiledModel& model, const std::string& csv) {
+  if (csv == "-") {
+    if (!options.plot.empty() || (!model.figures.empty() && !options.no_figures)) {
+      std::fprintf(stderr, "blockflow: note: no pictures drawn: the CSV went to standard output\n");
+    }
+    return kSuccess;
+  }
+  const std::size_t slash = csv.rfind('/');
+  const std::string directory = slash == std::string::npos ? "" : csv.substr(0, slash);
+  std::vector<PlotRequest> requests;
+  if (!options.no_figures) {
+    for (const FigureDefinition& figure : model.figures) {
+      requests.push_back(figure_request(figure, csv, directory));
+    }
+  }
+  if (!options.plot.empty()) {
+    PlotRequest all;
+    all.csv_files = {csv};
+    all.panels = {Panel{}};
+    all.out = options.plot;
+    all.title = model.name;
+    requests.push_back(std::move(all));
+  }
+  for (const PlotRequest& request : requests) {
+    try {
+      draw(request);
+      if (!options.quiet) std::fprintf(stderr, "drew %s\n", request.out.c_str());
+    } catch (const PlotError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kSimulationFailed;
+    }
+  }
+  return kSuccess;
+}
+
 }  // namespace
+
+void print_metrics(std::FILE* out, const std::vector<MetricValue>& metrics) {
+  std::size_t width = 6;
+  for (const MetricValue& m : metrics) width = std::max(width, m.name.size());
+  if (metrics.empty()) return;
+  std::fprintf(out, "%-*s  %s\n", static_cast<int>(width), "metric", "value");
+  for (const MetricValue& m : metrics) {
+    std::fprintf(
+        out, "%-*s  %s\n", static_cast<int>(width), m.name.c_str(),
+        std::isnan(m.value) ? "n/a (no sample in its window)" : number_text(m.value).c_str());
+  }
+}
+
+bool write_metrics_json(const std::string& path, const std::string& diagram,
+                        const std::vector<MetricValue>& metrics) {
+  auto string = [](const std::string& text) {
+    std::string out = "\"";
+    for (char c : text) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        char escape[8];
+        std::snprintf(escape, sizeof escape, "\\u%04x", c);
+        out += escape;
+      } else {
+        out += c;
+      }
+    }
+    return out + "\"";
+  };
+  std::string json = "{\"diagram\": " + string(diagram) + ", \"metrics\": {";
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    if (i > 0) json += ", ";
+    json += string(metrics[i].name) + ": " +
+            (std::isnan(metrics[i].value) ? std::string("null") : number_text(metrics[i].value));
+  }
+  json += "}}\n";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  const bool ok = f != nullptr && std::fwrite(json.data(), 1, json.size(), f) == json.size();
+  if (f != nullptr && std::fclose(f) != 0) return false;
+  if (!ok)
+    std::fprintf(stderr, "%s: error: cannot write the metrics: %s\n", path.c_str(),
+                 std::strerror(errno));
+  return ok;
+}
 
 void setup_run(CLI::App& app, RunOptions& options) {
   CLI::App* command = app.add_subcommand("run", "simulate a diagram and write its logs as CSV");
@@ -147,7 +233,13 @@ void setup_run(CLI::App& app, RunOptions& options) {
   command->add_option("--out,-o", options.out,
                       "the CSV file ('-': standard output; default: <diagram name>.csv); "
                       "written as FILE.partial, renamed to FILE when the run finishes");
-  command->add_flag("--quiet,-q", options.quiet, "no summary line");
+  command->add_flag("--quiet,-q", options.quiet, "print nothing but errors");
+  command->add_option("--plot", options.plot,
+                      "also draw every logged signal into FILE.png, .svg or .pdf (gnuplot)");
+  command->add_flag("--no-figures", options.no_figures,
+                    "do not draw the diagram's <figure>s (drawn next to the CSV by default)");
+  command->add_option("--metrics-json", options.metrics_json,
+                      "write the diagram's metrics to FILE as JSON");
 }
 
 int run_run(const RunOptions& options) {
@@ -200,7 +292,7 @@ int run_run(const RunOptions& options) {
                  std::strerror(errno));
     return kSimulationFailed;
   }
-  if (status == kSuccess && !options.quiet) {
+  if (!options.quiet) {
     const SolverStats& st = summary.solver;
     std::string solver = "solver " + model.solver + ": " + std::to_string(st.evaluations) +
                          " derivative evaluations";
@@ -218,8 +310,14 @@ int run_run(const RunOptions& options) {
                  "to %s\n",
                  model.name.c_str(), model.start_time, summary.end_time, summary.major_steps,
                  solver.c_str(), seconds_since(began), summary.rows, out.name().c_str());
+    // The metrics are results: on standard output, unless the CSV is there.
+    print_metrics(path == "-" ? stderr : stdout, summary.metrics);
   }
-  return status;
+  if (!options.metrics_json.empty() &&
+      !write_metrics_json(options.metrics_json, model.name, summary.metrics)) {
+    return kSimulationFailed;
+  }
+  return draw_pictures(options, model, path);
 }
 
 }  // namespace blockflow::runner

@@ -12,6 +12,7 @@ add_executable(blockflow_tests
   hierarchy_test.cpp
   main.cpp
   mechanical_test.cpp
+  metrics_test.cpp
   paper_test.cpp
   run_layout_test.cpp
   solver_test.cpp

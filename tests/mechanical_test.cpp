@@ -39,6 +39,31 @@ TEST_CASE("LuGre at constant velocity settles on the Stribeck curve", "[blocks][
   }
 }
 
+TEST_CASE("the Stribeck decay skips exp only where exp gives exactly 0", "[blocks][lugre]") {
+  // LuGreFriction computes exp(-s) as 0 for s > 746 without calling it.
+  for (double s = 745.0; s < 760.0; s += 1.0 / 1024) {
+    INFO("s = " << s);
+    if (s > 746) REQUIRE(std::exp(-s) == 0.0);
+  }
+  CHECK(std::exp(-745.0) > 0.0);  // the cut is not too early to matter
+  // And the block agrees with the formula on both sides of the cut: v/vs = sqrt(s).
+  for (double s : {740.0, 745.5, 746.5, 800.0}) {
+    const double v = std::sqrt(s) * kPaper.vs;
+    CompileOptions options;
+    options.parameter_overrides = {{"v", std::to_string(v)}};
+    const Table t = run_text(diagram(R"(
+      <parameters><parameter name="v" value="0"/></parameters>
+      <block type="Constant" name="velocity" value="v"/>
+      <block type="LuGreFriction" name="friction"/>
+      <connect from="velocity" to="friction"/>
+      <log signal="friction" name="F"/>)",
+                                     R"(<simulation stop="20" step="1e-3"/>)"),
+                             options);
+    INFO("s = " << s);
+    CHECK(t.column("F").back() == Approx(stribeck(std::stod(std::to_string(v)))).epsilon(1e-9));
+  }
+}
+
 TEST_CASE("LuGre pre-sliding: a small displacement meets a spring of stiffness sigma0",
           "[blocks][lugre]") {
   // x(t) = A sin(2 pi t), far below the break-away displacement Fs/sigma0 = 1.3e-3 rad:

@@ -75,6 +75,8 @@ class Compiler {
     propagate_sample_times();
     resolve_logs();
     resolve_settings();
+    resolve_metrics();
+    check_figures();
     derive_schedules();
     select_minor_blocks();
     select_every_step_blocks();
@@ -392,6 +394,7 @@ class Compiler {
     for (const LogColumn& column : model_.logs) {
       if (column.rate == kContinuousRate) need(column.block);
     }
+    for (const CompiledMetric& metric : model_.metrics) need(metric.block);
     while (!stack.empty()) {
       const int b = stack.back();
       stack.pop_back();
@@ -564,6 +567,82 @@ class Compiler {
     }
   }
 
+  // After resolve_settings: a window defaults to the run's start and stop.
+  void resolve_metrics() {
+    std::unordered_set<std::string> names;
+    for (const MetricDefinition& m : diagram_.metrics) {
+      const std::string what = "metric '" + m.name + "'";
+      if (!names.insert(m.name).second) throw DiagramError(m.where, what + " is defined twice");
+      const std::optional<Reduction> reduction = parse_reduction(m.reduce);
+      if (!reduction) {
+        throw DiagramError(m.where, what + ": unknown reduce '" + m.reduce + "'" +
+                                        did_you_mean(m.reduce, all_reductions()) +
+                                        " (reductions: " + reduction_names() + ")");
+      }
+      const PortRef source = resolve_port(m.signal, true, m.where);
+      const SignalSlice slice = model_.blocks[source.block].outputs[source.port];
+      if (slice.width != 1) {
+        throw DiagramError(m.where, what + ": signal '" + m.signal + "' is " +
+                                        std::to_string(slice.width) +
+                                        " wide; a metric reads a scalar signal");
+      }
+      auto bound = [&](const std::string& text, const char* name, double fallback) {
+        if (text.empty()) return fallback;
+        try {
+          return scope_->scalar(text);
+        } catch (const std::invalid_argument& e) {
+          throw DiagramError(m.where, what + ", " + name + ": " + e.what());
+        }
+      };
+      CompiledMetric c;
+      c.name = m.name;
+      c.reduction = *reduction;
+      c.offset = slice.offset;
+      c.block = source.block;
+      c.held = !model_.blocks[source.block].sample_time.is_continuous();
+      c.from = bound(m.from, "from", model_.start_time);
+      c.to = bound(m.to, "to", model_.stop_time);
+      c.where = m.where;
+      if (!(c.from <= c.to) || c.to < model_.start_time || c.from > model_.stop_time) {
+        throw DiagramError(m.where, what + ": the window [" + number_text(c.from) + ", " +
+                                        number_text(c.to) + "] holds no time of the run [" +
+                                        number_text(model_.start_time) + ", " +
+                                        number_text(model_.stop_time) + "]");
+      }
+      model_.metrics.push_back(std::move(c));
+    }
+  }
+
+  static std::vector<std::string> all_reductions() {
+    std::vector<std::string> names;
+    for (auto r :
+         {Reduction::kMax, Reduction::kMin, Reduction::kMaxAbs, Reduction::kMean, Reduction::kRms,
+          Reduction::kFinal, Reduction::kIae, Reduction::kIse, Reduction::kItae}) {
+      names.emplace_back(reduction_name(r));
+    }
+    return names;
+  }
+
+  void check_figures() {
+    std::unordered_set<std::string> columns;
+    for (const LogColumn& column : model_.logs) columns.insert(column.name);
+    for (const FigureDefinition& f : diagram_.figures) {
+      for (const PlotDefinition& plot : f.plots) {
+        for (const std::string& signal : plot.signals) {
+          if (columns.count(signal) == 0) {
+            std::vector<std::string> names;
+            for (const LogColumn& column : model_.logs) names.push_back(column.name);
+            throw DiagramError(plot.where, "figure '" + f.name + "': '" + signal +
+                                               "' is not a logged column" +
+                                               did_you_mean(signal, names) +
+                                               "; plots draw the diagram's <log> columns");
+          }
+        }
+      }
+      model_.figures.push_back(f);
+    }
+  }
+
   double setting(const std::optional<std::string>& option, const std::optional<std::string>& file,
                  const char* name, double fallback) const {
     const SourceLocation where =
@@ -695,6 +774,7 @@ class Compiler {
       }
       if (cb.rate >= 0) model_.rate_runs_blocks[cb.rate] = 1;
     }
+    for (CompiledMetric& metric : model_.metrics) metric.rate = model_.blocks[metric.block].rate;
   }
 
   const DiagramDefinition& diagram_;

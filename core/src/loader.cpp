@@ -100,7 +100,7 @@ class Loader {
   void contents(const XMLElement* parent, DiagramDefinition& d, bool is_diagram) {
     std::vector<std::string> elements = {"requires", "parameters", "block",   "subsystem",
                                          "inport",   "outport",    "connect", "log"};
-    if (is_diagram) elements.push_back("simulation");
+    if (is_diagram) elements.insert(elements.end(), {"simulation", "metric", "figure"});
     bool seen_simulation = false;
     for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string name = e->Name();
@@ -129,11 +129,61 @@ class Loader {
         check_attributes(e, {"signal", "name", "every"});
         d.logs.push_back({required(e, "signal"), optional(e, "name").value_or(""),
                           optional(e, "every").value_or(""), where(e)});
+      } else if (name == "metric" && is_diagram) {
+        check_attributes(e, {"name", "signal", "reduce", "from", "to"});
+        no_children(e);
+        d.metrics.push_back({required(e, "name"), required(e, "signal"), required(e, "reduce"),
+                             optional(e, "from").value_or(""), optional(e, "to").value_or(""),
+                             where(e)});
+      } else if (name == "figure" && is_diagram) {
+        figure(e, d);
       } else if (!(name == "set" && !is_diagram)) {
         fail(e, "unknown element <" + name + "> in <" + parent->Name() + ">" +
                     did_you_mean(name, elements));
       }
     }
+  }
+
+  void figure(const XMLElement* e, DiagramDefinition& d) {
+    check_attributes(e, {"name", "file", "title"});
+    FigureDefinition f;
+    f.name = required(e, "name");
+    f.file = required(e, "file");
+    f.title = optional(e, "title").value_or("");
+    f.where = where(e);
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      if (std::string(c->Name()) != "plot") {
+        fail(c, "unknown element <" + std::string(c->Name()) + "> in <figure>" +
+                    did_you_mean(c->Name(), {"plot"}));
+      }
+      check_attributes(c, {"signals", "ylabel", "title"});
+      no_children(c);
+      PlotDefinition plot;
+      plot.signals = split_list(required(c, "signals"));
+      if (plot.signals.empty()) fail(c, "attribute 'signals' of <plot> names no signal");
+      plot.ylabel = optional(c, "ylabel").value_or("");
+      plot.title = optional(c, "title").value_or("");
+      plot.where = where(c);
+      f.plots.push_back(std::move(plot));
+    }
+    if (f.plots.empty()) fail(e, "<figure> '" + f.name + "' has no <plot>");
+    d.figures.push_back(std::move(f));
+  }
+
+  // "yd, y" -> {"yd", "y"}
+  static std::vector<std::string> split_list(const std::string& text) {
+    std::vector<std::string> items;
+    std::size_t begin = 0;
+    while (begin <= text.size()) {
+      std::size_t end = text.find(',', begin);
+      if (end == std::string::npos) end = text.size();
+      std::string item = text.substr(begin, end - begin);
+      item.erase(0, item.find_first_not_of(" \t"));
+      item.erase(item.find_last_not_of(" \t") + 1);
+      if (!item.empty()) items.push_back(item);
+      begin = end + 1;
+    }
+    return items;
   }
 
   void subsystem(const XMLElement* e, DiagramDefinition& d) {

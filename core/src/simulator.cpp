@@ -379,6 +379,10 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
 
   rows_ = 0;
   row_.assign(model_.logs.size(), kNotDue);
+  metrics_.clear();
+  for (const CompiledMetric& m : model_.metrics) {
+    metrics_.emplace_back(m.reduction, m.from, m.to, m.held);
+  }
   if (log != nullptr) {
     std::vector<std::string> names;
     for (const LogColumn& column : model_.logs) names.push_back(column.name);
@@ -399,6 +403,14 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     compute_outputs(any_hit ? major_calls_ : every_step_calls_, t);
     check_finite(t, any_hit);
     if (log != nullptr) write_row(*log, t);
+    // A held signal changes only at its hits: sampled there (and at the ends), its
+    // integrals are still exact.
+    for (std::size_t i = 0; i < metrics_.size(); ++i) {
+      const CompiledMetric& m = model_.metrics[i];
+      if (!m.held || summary.major_steps == 0 || (m.rate >= 0 && hit_[m.rate])) {
+        metrics_[i].add(t, signals_[m.offset]);
+      }
+    }
     if (any_hit) {
       begin_evaluation(t, x, nullptr, true);
       for (BlockCall& c : update_calls_) {
@@ -439,6 +451,10 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   }
   summary.end_time = t;
   summary.rows = rows_;
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    metrics_[i].add(t, signals_[model_.metrics[i].offset]);  // a held signal's last stretch
+    summary.metrics.push_back({model_.metrics[i].name, metrics_[i].value()});
+  }
   summary.solver = solver_->stats();
   return summary;
 }

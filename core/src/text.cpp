@@ -2,8 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 
 namespace blockflow {
+
+std::string number_text(double value) {
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
+}
 
 namespace {
 

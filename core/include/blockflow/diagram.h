@@ -39,6 +39,33 @@ struct LogDefinition {
   SourceLocation where;
 };
 
+// <metric name="ss_error" signal="e" reduce="max_abs" from="10" to="20"/> (see metrics.h).
+// Read from the top-level diagram only, like <simulation>.
+struct MetricDefinition {
+  std::string name;
+  std::string signal;  // an output port reference, one element wide
+  std::string reduce;  // max, min, max_abs, mean, rms, final, iae, ise, itae
+  std::string from;    // expressions; empty: the run's start, its stop
+  std::string to;
+  SourceLocation where;
+};
+
+// <figure name="tracking" file="tracking.png" title="..."> with one <plot> per panel, the
+// panels stacked on a shared time axis. Drawn by the runner after a run, with gnuplot.
+struct PlotDefinition {
+  std::vector<std::string> signals;  // log column names
+  std::string ylabel;
+  std::string title;
+  SourceLocation where;
+};
+struct FigureDefinition {
+  std::string name;
+  std::string file;  // .png, .svg or .pdf; relative to the CSV's directory
+  std::string title;
+  std::vector<PlotDefinition> plots;
+  SourceLocation where;
+};
+
 struct SimulationDefinition {
   std::optional<std::string> start;
   std::optional<std::string> stop;
@@ -88,6 +115,8 @@ struct DiagramDefinition {
   std::vector<SubsystemDefinition> subsystems;
   std::vector<ConnectionDefinition> connections;
   std::vector<LogDefinition> logs;
+  std::vector<MetricDefinition> metrics;  // top level only
+  std::vector<FigureDefinition> figures;  // top level only
 };
 
 // Reads a diagram file (format 1). Throws DiagramError for malformed XML and for unknown

@@ -9,7 +9,9 @@
 
 #include "blockflow/block.h"
 #include "blockflow/block_arena.h"
+#include "blockflow/diagram.h"
 #include "blockflow/error.h"
+#include "blockflow/metrics.h"
 #include "blockflow/sample_time.h"
 #include "blockflow/solver.h"
 
@@ -44,6 +46,17 @@ struct LogColumn {
   int block = 0;               // the block whose output is logged
 };
 
+struct CompiledMetric {
+  std::string name;
+  Reduction reduction = Reduction::kMax;
+  int offset = 0;              // of the signal, in the signal buffer
+  int block = 0;               // whose output it is
+  bool held = false;           // a discrete (or constant) signal: piecewise constant
+  int rate = kContinuousRate;  // its block's: a held signal is sampled at its hits only
+  double from = 0, to = 0;
+  SourceLocation where;
+};
+
 struct CompiledModel {
   std::string name;
   std::string file;
@@ -53,6 +66,8 @@ struct CompiledModel {
   std::vector<SampleTime> rates;       // the distinct discrete rates, fastest first
   std::vector<char> rate_runs_blocks;  // per rate: false for a rate that only logs use
   std::vector<LogColumn> logs;
+  std::vector<CompiledMetric> metrics;
+  std::vector<FigureDefinition> figures;  // checked: every plotted signal is a log column
   int signal_size = 0;
   int continuous_state_size = 0;
   int discrete_state_size = 0;

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "blockflow/log_sink.h"
+#include "blockflow/metrics.h"
 #include "blockflow/model.h"
 #include "blockflow/solver.h"
 
@@ -41,8 +42,9 @@ struct RunSummary {
   double end_time = 0;
   long major_steps = 0;
   long rows = 0;
-  SolverStats solver;       // steps, evaluations, Jacobians, factorisations
-  long zero_crossings = 0;  // located and stepped to
+  SolverStats solver;                // steps, evaluations, Jacobians, factorisations
+  long zero_crossings = 0;           // located and stepped to
+  std::vector<MetricValue> metrics;  // the model's, in order
 };
 
 class Simulation {
@@ -132,6 +134,7 @@ class Simulation {
   std::vector<double> interpolated_;
   static constexpr double kNotDue = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> row_;  // the row being logged
+  std::vector<MetricAccumulator> metrics_;
   long rows_ = 0;
   double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
   std::atomic<bool> stop_requested_{false};

@@ -14,6 +14,9 @@ std::vector<std::string> close_matches(std::string_view name,
 // "; did you mean 'a' or 'b'?" or "" when nothing is close.
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 
+// The shortest text that reads back as the same double ("0.1", "1e-05").
+std::string number_text(double value);
+
 // "a, b, c" for separator ", ".
 std::string join(const std::vector<std::string>& parts, std::string_view separator);
 

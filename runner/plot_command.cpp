@@ -1,0 +1,70 @@
+// blockflow plot RESULTS.csv... [--signals a,b]... [--out FILE.png|.svg|.pdf] [--title T]
+#include <cstdio>
+
+#include "commands.h"
+#include "plot.h"
+
+namespace blockflow::runner {
+
+void setup_plot(CLI::App& app, PlotOptions& options) {
+  CLI::App* command = app.add_subcommand("plot", "draw logged signals against time with gnuplot");
+  command->add_option("csv", options.csv_files, "CSV files written by 'blockflow run'")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--signals,-s", options.panels,
+                      "columns to draw, comma-separated; repeat for stacked panels "
+                      "(default: every column of the first file)");
+  command->add_option("--out,-o", options.out,
+                      "FILE.png, FILE.svg or FILE.pdf (default: the first CSV's name, .png)");
+  command->add_option("--title", options.title, "the picture's title");
+  command->add_option("--ylabel", options.ylabel, "the y axis' label (of every panel)");
+  command->add_option("--width", options.width, "in pixels")->check(CLI::Range(100, 20000));
+  command->add_option("--height", options.height, "in pixels")->check(CLI::Range(100, 20000));
+}
+
+int run_plot(const PlotOptions& options) {
+  PlotRequest request;
+  request.csv_files = options.csv_files;
+  request.title = options.title;
+  request.width = options.width;
+  request.height = options.height;
+  request.out = options.out;
+  if (request.out.empty()) {
+    const std::string& first = options.csv_files.front();
+    const std::size_t dot = first.rfind('.');
+    const std::size_t slash = first.rfind('/');
+    const bool has_extension =
+        dot != std::string::npos && (slash == std::string::npos || dot > slash);
+    request.out = (has_extension ? first.substr(0, dot) : first) + ".png";
+  }
+  if (options.panels.empty()) request.panels.push_back({{}, options.ylabel, ""});
+  for (const std::string& panel : options.panels) {
+    Panel p;
+    p.ylabel = options.ylabel;
+    std::size_t begin = 0;
+    while (begin <= panel.size()) {
+      std::size_t end = panel.find(',', begin);
+      if (end == std::string::npos) end = panel.size();
+      std::string name = panel.substr(begin, end - begin);
+      name.erase(0, name.find_first_not_of(' '));
+      name.erase(name.find_last_not_of(' ') + 1);
+      if (!name.empty()) p.signals.push_back(name);
+      begin = end + 1;
+    }
+    if (p.signals.empty()) {
+      std::fprintf(stderr, "blockflow: error: --signals '%s' names no column\n", panel.c_str());
+      return kBadInput;
+    }
+    request.panels.push_back(std::move(p));
+  }
+  try {
+    draw(request);
+  } catch (const PlotError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kBadInput;
+  }
+  std::fprintf(stderr, "wrote %s\n", request.out.c_str());
+  return kSuccess;
+}
+
+}  // namespace blockflow::runner
