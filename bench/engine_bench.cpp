@@ -152,6 +152,7 @@ int logging() {
   std::string path = std::string(BLOCKFLOW_SOURCE_DIR) + "/diagrams/pid_lugre.xml";
   const BlockRegistry registry = builtin_registry();
   DiagramDefinition d = load_diagram_file(path);
+  d.figures.clear();  // they draw the logs replaced below
   const CompiledModel quiet = compile(d, registry, options);
   d.logs = {{"plant.theta", "theta", "", d.where},
             {"plant.omega", "omega", "", d.where},
@@ -165,7 +166,10 @@ int logging() {
   const Comparison timing = compare(
       kRepetitions,
       [&] {
-        files.push_back("/tmp/blockflow_bench_w4_" + std::to_string(files.size()) + ".csv");
+        std::string file = "/tmp/blockflow_bench_w4_";  // appended: g++ 12 warns on a + b + c
+        file += std::to_string(files.size());
+        file += ".csv";
+        files.push_back(file);
         std::FILE* f = std::fopen(files.back().c_str(), "w");
         {
           CsvWriter csv(f);

@@ -71,6 +71,14 @@ struct PlotOptions {
 void setup_plot(CLI::App& app, PlotOptions& options);
 int run_plot(const PlotOptions& options);
 
+struct GraphOptions {
+  DiagramOptions diagram;
+  std::string out;  // empty or "-": DOT on standard output
+  bool flatten = false;
+};
+void setup_graph(CLI::App& app, GraphOptions& options);
+int run_graph(const GraphOptions& options);
+
 struct BlocksOptions {
   std::string type;  // empty: list them all
   std::vector<std::string> plugins;

@@ -1,4 +1,4 @@
-// blockflow: validate, run, plot and list block diagrams.
+// blockflow: validate, run, plot, draw, sweep and list block diagrams.
 #include <cstdio>
 #include <exception>
 
@@ -12,10 +12,12 @@ int main(int argc, char** argv) {
   ValidateOptions validate;
   BlocksOptions blocks;
   PlotOptions plot;
+  GraphOptions graph;
   setup_run(app, run);
   setup_validate(app, validate);
   setup_blocks(app, blocks);
   setup_plot(app, plot);
+  setup_graph(app, graph);
 
   try {
     app.parse(argc, argv);
@@ -29,6 +31,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("validate")) return run_validate(validate);
     if (app.got_subcommand("blocks")) return run_blocks(blocks);
     if (app.got_subcommand("plot")) return run_plot(plot);
+    if (app.got_subcommand("graph")) return run_graph(graph);
   } catch (const std::exception& e) {
     // A fault of blockflow itself, not of the diagram: say so plainly.
     std::fprintf(stderr, "blockflow: internal error: %s\n", e.what());

@@ -11,27 +11,13 @@
 #include <sstream>
 
 #include "blockflow/text.h"
+#include "external_tools.h"
 
 namespace blockflow::runner {
 namespace {
 
-// gnuplot on PATH (or $BLOCKFLOW_GNUPLOT), else "".
-std::string find_gnuplot() {
-  if (const char* chosen = std::getenv("BLOCKFLOW_GNUPLOT"); chosen && *chosen) {
-    return access(chosen, X_OK) == 0 ? chosen : "";
-  }
-  const char* path = std::getenv("PATH");
-  std::stringstream directories(path ? path : "/usr/bin:/bin");
-  std::string directory;
-  while (std::getline(directories, directory, ':')) {
-    const std::string candidate = (directory.empty() ? "." : directory) + "/gnuplot";
-    if (access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return "";
-}
-
 // A gnuplot string literal.
-std::string quoted(const std::string& text) {
+std::string gnuplot_string(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
     if (c == '"' || c == '\\') out += '\\';
@@ -132,29 +118,30 @@ std::string script_for(const PlotRequest& r, const std::vector<std::vector<std::
   const int height = r.height > 0 ? r.height : default_height(r.panels.size());
   std::ostringstream s;
   s << "set terminal " << terminal_for(r.out, r.width, height) << "\n"
-    << "set output " << quoted(partial) << "\n"
+    << "set output " << gnuplot_string(partial) << "\n"
     << "set datafile separator \",\"\n"
     << "set datafile columnheaders\n"
     << "set grid\nset key top right\n";
   const bool stacked = r.panels.size() > 1;
   if (stacked) {
     s << "set multiplot layout " << r.panels.size() << ",1";
-    if (!r.title.empty()) s << " title " << quoted(r.title);
+    if (!r.title.empty()) s << " title " << gnuplot_string(r.title);
     s << "\n";
   } else if (!r.title.empty()) {
-    s << "set title " << quoted(r.title) << "\n";
+    s << "set title " << gnuplot_string(r.title) << "\n";
   }
   for (std::size_t p = 0; p < r.panels.size(); ++p) {
     const Panel& panel = r.panels[p];
-    if (stacked) s << "set title " << quoted(panel.title) << "\n";
-    s << "set ylabel " << quoted(panel.ylabel) << "\n";
-    s << "set xlabel " << quoted(p + 1 == r.panels.size() ? "t [s]" : "") << "\n";
+    if (stacked) s << "set title " << gnuplot_string(panel.title) << "\n";
+    s << "set ylabel " << gnuplot_string(panel.ylabel) << "\n";
+    s << "set xlabel " << gnuplot_string(p + 1 == r.panels.size() ? "t [s]" : "") << "\n";
     std::string curves;
     for (const Curve& curve : curves_of(r, panel, columns)) {
       if (!curves.empty()) curves += ", \\\n     ";
       // A column by name: rows where it is empty (not due) are skipped, not zero.
-      curves += quoted(r.csv_files[curve.file]) + " using 1:" + quoted(curve.column) +
-                " with lines lw 1.5 title " + quoted(curve.title);
+      curves += gnuplot_string(r.csv_files[curve.file]) +
+                " using 1:" + gnuplot_string(curve.column) + " with lines lw 1.5 title " +
+                gnuplot_string(curve.title);
     }
     s << "plot " << curves << "\n";
   }
@@ -180,34 +167,14 @@ void draw(const PlotRequest& r) {
   const std::string partial = r.out + ".partial";
   const std::string script = script_for(r, columns, partial);  // checks the extension first
 
-  const std::string gnuplot = find_gnuplot();
+  const std::string gnuplot = find_program("gnuplot", "BLOCKFLOW_GNUPLOT");
   if (gnuplot.empty()) {
     throw PlotError(
         "blockflow: error: plotting needs gnuplot, which is not installed (not on PATH); "
         "install it, e.g. apt-get install gnuplot-nox");
   }
-  char errors[] = "/tmp/blockflow-gnuplot-XXXXXX";
-  const int fd = mkstemp(errors);
-  if (fd < 0) throw PlotError("blockflow: error: cannot make a temporary file for gnuplot");
-  close(fd);
-  const std::string command = "exec '" + gnuplot + "' - >/dev/null 2>'" + errors + "'";
-  std::FILE* pipe = popen(command.c_str(), "w");
-  if (pipe == nullptr) {
-    std::remove(errors);
-    throw PlotError("blockflow: error: cannot start gnuplot: " + std::string(std::strerror(errno)));
-  }
-  std::fwrite(script.data(), 1, script.size(), pipe);
-  const int status = pclose(pipe);
   std::string message;
-  {
-    std::ifstream in(errors);
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.find_first_not_of(" \t^") != std::string::npos) message = line;  // the last
-    }
-  }
-  std::remove(errors);
-  if (status != 0) {
+  if (run_program(gnuplot, {"-"}, script, message) != 0) {
     std::remove(partial.c_str());
     throw PlotError("blockflow: error: gnuplot failed drawing " + r.out +
                     (message.empty() ? "" : ": " + message));

@@ -27,11 +27,6 @@ namespace {
 
 constexpr double kMaxMajorSteps = 1e9;
 
-struct PortRef {
-  int block = -1;
-  int port = -1;
-};
-
 // A's rate is faster than B's: continuous > discrete (shorter period first) > constant.
 bool faster(const SampleTime& a, const SampleTime& b) {
   using Kind = SampleTime::Kind;
@@ -155,6 +150,7 @@ class Compiler {
       }
       b.name = def.name;
       b.type = def.type;
+      b.parameters = def.parameters;
       b.where = def.where;
       b.inputs.resize(b.block->inputs().size());
       b.outputs.resize(b.block->outputs().size());
@@ -249,6 +245,7 @@ class Compiler {
                         input_name(static_cast<int>(b), static_cast<int>(p)) + " is not connected");
         }
       }
+      model_.blocks[b].drivers = drivers_[b];
     }
   }
 

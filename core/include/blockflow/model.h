@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blockflow/block.h"
@@ -21,14 +22,23 @@ namespace blockflow {
 inline constexpr int kContinuousRate = -1;
 inline constexpr int kConstantRate = -2;
 
+// An output (or input) port of a block: indices into CompiledModel::blocks and its ports.
+struct PortRef {
+  int block = -1;
+  int port = -1;
+};
+
 struct CompiledBlock {
   std::unique_ptr<Block> block;
   std::string name;
   std::string type;
   std::string origin;  // whose code it runs: "built-in" or "plugin NAME (FILE)"
   SourceLocation where;
-  std::vector<SignalSlice> inputs;                   // the slice of the output driving each input
-  std::vector<SignalSlice> outputs;                  // this block's own outputs
+  std::vector<SignalSlice> inputs;   // the slice of the output driving each input
+  std::vector<SignalSlice> outputs;  // this block's own outputs
+  std::vector<PortRef> drivers;      // per input: the output driving it
+  // The parameters as written, (name, expression): for pictures and messages.
+  std::vector<std::pair<std::string, std::string>> parameters;
   SampleTime sample_time = SampleTime::inherited();  // resolved: never inherited
   int rate = kContinuousRate;
   int continuous_offset = 0;

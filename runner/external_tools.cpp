@@ -1,0 +1,67 @@
+#include "external_tools.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace blockflow::runner {
+namespace {
+
+std::string shell_quoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+}  // namespace
+
+std::string find_program(const std::string& name, const char* override) {
+  if (const char* chosen = std::getenv(override); chosen != nullptr && *chosen != '\0') {
+    return access(chosen, X_OK) == 0 ? chosen : "";
+  }
+  const char* path = std::getenv("PATH");
+  std::stringstream directories(path != nullptr ? path : "/usr/bin:/bin");
+  std::string directory;
+  while (std::getline(directories, directory, ':')) {
+    const std::string candidate = (directory.empty() ? "." : directory) + "/" + name;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return "";
+}
+
+int run_program(const std::string& program, const std::vector<std::string>& args,
+                const std::string& input, std::string& message) {
+  char errors[] = "/tmp/blockflow-tool-XXXXXX";
+  const int fd = mkstemp(errors);
+  if (fd < 0) {
+    message = "cannot make a temporary file";
+    return -1;
+  }
+  close(fd);
+  std::string command = "exec " + shell_quoted(program);
+  for (const std::string& arg : args) command += " " + shell_quoted(arg);
+  command += " >/dev/null 2>" + shell_quoted(errors);
+  int status = -1;
+  if (std::FILE* pipe = popen(command.c_str(), "w")) {
+    std::fwrite(input.data(), 1, input.size(), pipe);
+    status = pclose(pipe);
+  }
+  message.clear();
+  std::ifstream in(errors);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find_first_not_of(" \t^") != std::string::npos) message = line;
+  }
+  std::remove(errors);
+  return status;
+}
+
+}  // namespace blockflow::runner
