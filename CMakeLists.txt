@@ -16,6 +16,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(BLOCKFLOW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(BLOCKFLOW_BUILD_TESTS "Build the test suite" ON)
 option(BLOCKFLOW_FUZZ "Build the libFuzzer targets (clang; see scripts/fuzz)" OFF)
+option(BLOCKFLOW_MPI "blockflow sweep runs over MPI ranks under mpirun (OpenMPI)" OFF)
 
 include(GNUInstallDirs)
 # The installed runner finds the installed core library next to it.

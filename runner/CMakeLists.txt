@@ -8,7 +8,16 @@ add_executable(blockflow
   plot.cpp
   plot_command.cpp
   run_command.cpp
+  sweep.cpp
+  sweep_command.cpp
   validate_command.cpp
 )
 target_link_libraries(blockflow PRIVATE blockflow::core blockflow::blocks CLI11::CLI11 Boost::graph)
+# -DBLOCKFLOW_MPI=ON: `blockflow sweep` under mpirun spreads its runs over the ranks.
+if(BLOCKFLOW_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_sources(blockflow PRIVATE sweep_mpi.cpp)
+  target_link_libraries(blockflow PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(blockflow PRIVATE BLOCKFLOW_WITH_MPI)
+endif()
 install(TARGETS blockflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,6 +2,7 @@
 // command-line options and a run_* that does the work and returns the exit status.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -34,6 +35,8 @@ struct DiagramOptions {
   bool force = false;
 };
 void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options);
+// The compile options the command line asks for; throws DiagramError for a bad --set.
+CompileOptions compile_options_of(const DiagramOptions& options);
 // Loads and compiles; throws DiagramError.
 CompiledModel load_and_compile(const DiagramOptions& options);
 // The same, printing a DiagramError as its one line; false then.
@@ -78,6 +81,19 @@ struct GraphOptions {
 };
 void setup_graph(CLI::App& app, GraphOptions& options);
 int run_graph(const GraphOptions& options);
+
+struct SweepOptions {
+  DiagramOptions diagram;
+  std::vector<std::string> vary;  // NAME=a:step:b, NAME=a:b (--samples) or NAME=v1,v2,...
+  bool grid = false, zip = false;
+  long samples = 0;  // > 0: that many random points
+  std::uint64_t seed = 1;
+  int jobs = 0;  // 0: every core
+  std::string out = "sweep.csv";
+  bool quiet = false;
+};
+void setup_sweep(CLI::App& app, SweepOptions& options);
+int run_sweep(const SweepOptions& options);
 
 struct BlocksOptions {
   std::string type;  // empty: list them all

@@ -38,7 +38,7 @@ void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simula
   }
 }
 
-CompiledModel load_and_compile(const DiagramOptions& options) {
+CompileOptions compile_options_of(const DiagramOptions& options) {
   CompileOptions compile_options;
   for (const std::string& set : options.sets) {
     const std::size_t eq = set.find('=');
@@ -53,6 +53,11 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
   if (!options.rtol.empty()) compile_options.rtol = options.rtol;
   if (!options.atol.empty()) compile_options.atol = options.atol;
   compile_options.force = options.force;
+  return compile_options;
+}
+
+CompiledModel load_and_compile(const DiagramOptions& options) {
+  const CompileOptions compile_options = compile_options_of(options);
   const BlockRegistry registry = make_registry(options.plugins);
   return compile(load_diagram_file(options.diagram), registry, compile_options);
 }

@@ -48,8 +48,12 @@ int run_program(const std::string& program, const std::vector<std::string>& args
   }
   close(fd);
   std::string command = "exec " + shell_quoted(program);
-  for (const std::string& arg : args) command += " " + shell_quoted(arg);
-  command += " >/dev/null 2>" + shell_quoted(errors);
+  for (const std::string& arg : args) {
+    command += ' ';  // appended, not " " + ...: g++ 12 warns wrongly on that
+    command += shell_quoted(arg);
+  }
+  command += " >/dev/null 2>";
+  command += shell_quoted(errors);
   int status = -1;
   if (std::FILE* pipe = popen(command.c_str(), "w")) {
     std::fwrite(input.data(), 1, input.size(), pipe);

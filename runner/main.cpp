@@ -13,11 +13,13 @@ int main(int argc, char** argv) {
   BlocksOptions blocks;
   PlotOptions plot;
   GraphOptions graph;
+  SweepOptions sweep;
   setup_run(app, run);
   setup_validate(app, validate);
   setup_blocks(app, blocks);
   setup_plot(app, plot);
   setup_graph(app, graph);
+  setup_sweep(app, sweep);
 
   try {
     app.parse(argc, argv);
@@ -32,6 +34,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("blocks")) return run_blocks(blocks);
     if (app.got_subcommand("plot")) return run_plot(plot);
     if (app.got_subcommand("graph")) return run_graph(graph);
+    if (app.got_subcommand("sweep")) return run_sweep(sweep);
   } catch (const std::exception& e) {
     // A fault of blockflow itself, not of the diagram: say so plainly.
     std::fprintf(stderr, "blockflow: internal error: %s\n", e.what());

@@ -27,6 +27,16 @@ catch_discover_tests(blockflow_tests)
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:blockflow>
          ${PROJECT_SOURCE_DIR})
 
+# Plots, the diagram's picture, metrics and sweeps, through the runner.
+add_test(NAME pictures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pictures_test.sh
+         $<TARGET_FILE:blockflow> ${PROJECT_SOURCE_DIR})
+if(BLOCKFLOW_MPI)
+  # The same sweep threaded and over 3 MPI ranks gives the same CSV.
+  find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
+  add_test(NAME mpi_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh
+           $<TARGET_FILE:blockflow> ${PROJECT_SOURCE_DIR} ${MPIEXEC_PROGRAM})
+endif()
+
 # Every shipped diagram validates against the format's schema.
 find_program(XMLLINT xmllint REQUIRED)
 file(GLOB_RECURSE shipped_diagrams ${PROJECT_SOURCE_DIR}/diagrams/*.xml

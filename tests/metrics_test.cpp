@@ -85,8 +85,12 @@ TEST_CASE("metric errors name the metric and its line", "[metrics][errors]") {
     <metric name="m" signal="two" reduce="max"/>)")) ==
         "test.xml:7: error: metric 'm': signal 'two' is 2 wide; a metric reads a scalar signal");
   CHECK(compile_error(diagram(blocks + R"(
-    <metric name="m" signal="t" reduce="max" from="5"/>)")) ==
-        "test.xml:7: error: metric 'm': the window [5, 1] holds no time of the run [0, 1]");
+    <metric name="m" signal="t" reduce="max" from="0.5" to="0.2"/>)")) ==
+        "test.xml:7: error: metric 'm': the window [0.5, 0.2] is empty (from > to)");
+  // After the run's end (--stop shorter than the diagram's): no value, not an error.
+  const Table late = run_text(diagram(blocks + R"(
+    <metric name="m" signal="t" reduce="max" from="5"/>)"));
+  CHECK(std::isnan(late.summary.metrics.at(0).value));
   CHECK(compile_error(diagram(blocks + R"(
     <metric name="m" signal="t" reduce="max"/><metric name="m" signal="t" reduce="min"/>)")) ==
         "test.xml:7: error: metric 'm' is defined twice");

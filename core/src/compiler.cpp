@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -564,7 +565,6 @@ class Compiler {
     }
   }
 
-  // After resolve_settings: a window defaults to the run's start and stop.
   void resolve_metrics() {
     std::unordered_set<std::string> names;
     for (const MetricDefinition& m : diagram_.metrics) {
@@ -597,14 +597,15 @@ class Compiler {
       c.offset = slice.offset;
       c.block = source.block;
       c.held = !model_.blocks[source.block].sample_time.is_continuous();
-      c.from = bound(m.from, "from", model_.start_time);
-      c.to = bound(m.to, "to", model_.stop_time);
+      // Unbounded by default: the window is the whole run, however long.
+      c.from = bound(m.from, "from", -std::numeric_limits<double>::infinity());
+      c.to = bound(m.to, "to", std::numeric_limits<double>::infinity());
       c.where = m.where;
-      if (!(c.from <= c.to) || c.to < model_.start_time || c.from > model_.stop_time) {
+      // A window outside the run (say after --stop 2) leaves the metric without value; an
+      // empty one is a mistake in the diagram.
+      if (!(c.from <= c.to)) {
         throw DiagramError(m.where, what + ": the window [" + number_text(c.from) + ", " +
-                                        number_text(c.to) + "] holds no time of the run [" +
-                                        number_text(model_.start_time) + ", " +
-                                        number_text(model_.stop_time) + "]");
+                                        number_text(c.to) + "] is empty (from > to)");
       }
       model_.metrics.push_back(std::move(c));
     }

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# What users look at: plots, the diagram's picture, metrics and sweeps, through the runner.
+# Usage: pictures_test.sh BLOCKFLOW SOURCE_DIR
+set -u
+blockflow=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/check.sh"
+cd "$work"
+
+# A PNG's signature, then its IHDR width and height (big-endian, bytes 16 to 23).
+png_size() {
+  local bytes
+  bytes=$(od -An -tu1 -N24 "$1" | tr -s ' \n' ' ')
+  set -- $bytes
+  [ "$1 $2 $3 $4 $5 $6 $7 $8" = "137 80 78 71 13 10 26 10" ] || { echo "not a PNG"; return; }
+  shift 16
+  echo "$(($1 << 24 | $2 << 16 | $3 << 8 | $4))x$(($5 << 24 | $6 << 16 | $7 << 8 | $8))"
+}
+
+# --- run: metrics, figures, --plot -----------------------------------------------------
+check "the PID diagram runs" test "$(status_of "$blockflow" run "$src/diagrams/pid_lugre.xml" \
+  -o pid.csv --metrics-json pid.json --plot all.png)" = 0
+check "the metrics are printed as a table" grep -q "^max_abs_e  *0.22190008346" out.txt
+check "--metrics-json writes them" \
+  grep -q '"diagram": "pid_lugre", "metrics": {"max_abs_e": 0.22190008346' pid.json
+check "the diagram's figure is drawn next to the CSV" test "$(png_size pid_tracking.png)" = 1000x860
+check "--plot draws every logged signal" test "$(png_size all.png)" = 1000x600
+check "no .partial picture is left" test -z "$(ls ./*.partial 2>/dev/null)"
+"$blockflow" run "$src/diagrams/pid_lugre.xml" -o quiet.csv -q --no-figures
+check "--no-figures draws none" test ! -e quiet_tracking.png
+
+# --- plot ----------------------------------------------------------------------------
+check "plot a CSV to PNG" test "$(status_of "$blockflow" plot pid.csv --signals yd,y \
+  --signals e -o two.png --title "two panels")" = 0
+check "two panels: 260 pixels taller" test "$(png_size two.png)" = 1000x860
+check "plot to SVG" test "$(status_of "$blockflow" plot pid.csv -s e -o e.svg)" = 0
+check "the SVG is one" grep -q "<svg" e.svg
+check "plot to PDF" test "$(status_of "$blockflow" plot pid.csv -s e -o e.pdf)" = 0
+check "the PDF is one" test "$(head -c 5 e.pdf)" = "%PDF-"
+check "default --out: the CSV's name" test "$(status_of "$blockflow" plot pid.csv -s u)" = 0
+check "pid.png" test "$(png_size pid.png)" = 1000x600
+cp pid.csv other.csv
+check "two files, one signal qualified" test "$(status_of "$blockflow" plot pid.csv other.csv \
+  -s pid:yd,y -o both.png --width 800 --height 500)" = 0
+check "--width and --height" test "$(png_size both.png)" = 800x500
+
+check "an unknown column: exit 2" test "$(status_of "$blockflow" plot pid.csv -s ee -o x.png)" = 2
+check "...named, with the file's first line" \
+  grep -qx "pid.csv:1: error: no column 'ee'; did you mean 'e'? (columns: yd, y, e, u)" err.txt
+check "...and no picture" test ! -e x.png
+check "an unknown picture type: exit 2" test "$(status_of "$blockflow" plot pid.csv -o x.gif)" = 2
+check "...says which" grep -q "write FILE.png, FILE.svg or FILE.pdf" err.txt
+echo "a,b" >bad.csv
+check "not a blockflow CSV: exit 2" test "$(status_of "$blockflow" plot bad.csv)" = 2
+check "...said on one line" test "$(wc -l <err.txt)" = 1
+check "without gnuplot: exit 2" test "$(BLOCKFLOW_GNUPLOT=/nonexistent status_of "$blockflow" \
+  plot pid.csv -o y.png)" = 2
+check "...telling how to install it" grep -q "apt-get install gnuplot-nox" err.txt
+
+# --- graph ---------------------------------------------------------------------------
+check "graph writes DOT" test "$(status_of "$blockflow" graph "$src/diagrams/rbf_pid_lugre.xml" \
+  -o rbf.dot)" = 0
+check "dot parses it" dot -Tsvg rbf.dot -o rbf.svg
+for block in reference yd y e pid du1 y1 y2 X identifier torque load friction; do
+  check "the picture shows block $block" grep -q "|$block|" rbf.dot
+done
+check "the plant is a cluster" grep -q 'subgraph "cluster_plant"' rbf.dot
+check "edges are labelled with ports" grep -q 'label="omega → velocity"' rbf.dot
+check "--flatten: no cluster, full names" bash -c "'$blockflow' graph \
+  '$src/diagrams/rbf_pid_lugre.xml' --flatten | grep -q '|plant.load|' && ! '$blockflow' graph \
+  '$src/diagrams/rbf_pid_lugre.xml' --flatten | grep -q cluster_"
+check "graph to PNG" test "$(status_of "$blockflow" graph "$src/diagrams/pid_lugre.xml" \
+  -o pid_graph.png)" = 0
+check "...a PNG" bash -c "[ \"\$(od -An -tx1 -N4 pid_graph.png | tr -d ' ')\" = 89504e47 ]"
+check "graph of a bad diagram: exit 2" test "$(status_of "$blockflow" graph missing.xml)" = 2
+
+# --- sweep ---------------------------------------------------------------------------
+sweep=("$blockflow" sweep "$src/diagrams/pid_lugre.xml" --stop 2 --vary kp=1:0.5:3
+  --vary "kd=100, 300" -q)
+check "a sweep on 1 thread" test "$(status_of "${sweep[@]}" --jobs 1 -o one.csv)" = 0
+check "the same sweep on 2 threads" test "$(status_of "${sweep[@]}" --jobs 2 -o two.csv)" = 0
+check "...gives the identical CSV" cmp -s one.csv two.csv
+check "10 runs and a header" test "$(wc -l <one.csv)" = 11
+check "the header: run, values, metrics, status" test "$(head -1 one.csv)" = \
+  "run,kp,kd,max_abs_e,ss_max_abs_e,ss_rms_e,ise,max_abs_u,status"
+check "grid order: the first --vary slowest" test "$(sed -n 2,3p one.csv | cut -d, -f2,3 | \
+  tr '\n' ' ')" = "1,100 1,300 "
+"$blockflow" run "$src/diagrams/pid_lugre.xml" --stop 2 --set kp=1.5 --set kd=300 -q \
+  --no-figures -o single.csv --metrics-json single.json
+value=$(sed -n 5p one.csv | cut -d, -f4)
+check "a sweep row has the single run's metric" grep -q "\"max_abs_e\": $value," single.json
+check "--zip pairs values" test "$(status_of "$blockflow" sweep "$src/diagrams/pid_lugre.xml" \
+  --stop 1 --vary kp=1,2 --vary kd=100,200 --zip -q -o zip.csv)" = 0
+check "...two runs" test "$(wc -l <zip.csv)" = 3
+"$blockflow" sweep "$src/diagrams/pid_lugre.xml" --stop 1 --vary kp=1:3 --samples 5 --seed 7 \
+  -q -o a.csv
+"$blockflow" sweep "$src/diagrams/pid_lugre.xml" --stop 1 --vary kp=1:3 --samples 5 --seed 7 \
+  -q -o b.csv --jobs 2
+check "--samples with a seed repeats" cmp -s a.csv b.csv
+check "...values inside the range" awk -F, 'NR > 1 && ($2 < 1 || $2 > 3) { exit 1 }' a.csv
+check "a failing run is a row with its status, exit 1" test "$(status_of "$blockflow" sweep \
+  "$src/diagrams/pid_lugre.xml" --stop 0.1 --vary Ts=1e-3,-1,2e-3 -o fail.csv)" = 1
+check "...the error in the status column" grep -q "sample_time must be a positive period" fail.csv
+check "...and the others ran" grep -q ",ok$" fail.csv
+check "a typo in a varied name: exit 2" test "$(status_of "$blockflow" sweep \
+  "$src/diagrams/pid_lugre.xml" --vary kq=1,2 -o typo.csv)" = 2
+check "...one line" test "$(wc -l <err.txt)" = 1
+check "...and no CSV" test ! -e typo.csv
+check "a bad range: exit 2" test "$(status_of "$blockflow" sweep "$src/diagrams/pid_lugre.xml" \
+  --vary kp=3:1:1 -o r.csv)" = 2
+check "...says why" grep -q "needs a positive step and a <= b" err.txt
+check "zip of unequal lists: exit 2" test "$(status_of "$blockflow" sweep \
+  "$src/diagrams/pid_lugre.xml" --vary kp=1,2 --vary kd=1 --zip -o r.csv)" = 2
+
+echo "$failures failed"
+[ "$failures" -eq 0 ]
