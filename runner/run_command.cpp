@@ -15,6 +15,7 @@
 #include "blockflow/simulator.h"
 #include "blockflow/text.h"
 #include "commands.h"
+#include "external_tools.h"
 #include "plot.h"
 
 namespace blockflow::runner {
@@ -154,7 +155,15 @@ int draw_pictures(const RunOptions& options, const CompiledModel& model, const s
   const std::size_t slash = csv.rfind('/');
   const std::string directory = slash == std::string::npos ? "" : csv.substr(0, slash);
   std::vector<PlotRequest> requests;
-  if (!options.no_figures) {
+  // The diagram's figures are a bonus: without gnuplot, a note. --plot was asked for.
+  const bool figures = !options.no_figures && !model.figures.empty();
+  if (figures && options.plot.empty() && find_program("gnuplot", "BLOCKFLOW_GNUPLOT").empty()) {
+    std::fprintf(stderr,
+                 "blockflow: note: the diagram's figures were not drawn: gnuplot is not "
+                 "installed (apt-get install gnuplot-nox)\n");
+    return kSuccess;
+  }
+  if (figures) {
     for (const FigureDefinition& figure : model.figures) {
       requests.push_back(figure_request(figure, csv, directory));
     }

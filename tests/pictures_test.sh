@@ -31,6 +31,12 @@ check "no .partial picture is left" test -z "$(ls ./*.partial 2>/dev/null)"
 "$blockflow" run "$src/diagrams/pid_lugre.xml" -o quiet.csv -q --no-figures
 check "--no-figures draws none" test ! -e quiet_tracking.png
 
+check "without gnuplot a diagram's figures are a note, not a failure" test "$(BLOCKFLOW_GNUPLOT=/nonexistent \
+  status_of "$blockflow" run "$src/diagrams/pid_lugre.xml" -o nognuplot.csv)" = 0
+check "...the note says how to get them" grep -q "figures were not drawn: gnuplot is not installed" err.txt
+check "...but --plot without gnuplot fails" test "$(BLOCKFLOW_GNUPLOT=/nonexistent \
+  status_of "$blockflow" run "$src/diagrams/pid_lugre.xml" -o nognuplot.csv --plot n.png)" = 1
+
 # --- plot ----------------------------------------------------------------------------
 check "plot a CSV to PNG" test "$(status_of "$blockflow" plot pid.csv --signals yd,y \
   --signals e -o two.png --title "two panels")" = 0
