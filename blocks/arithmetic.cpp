@@ -41,9 +41,11 @@ void Gain::configure(Configuration& config) {
     throw BlockError("input 'u' has width " + width_text(u) + ", but the gain has " +
                      width_text(static_cast<int>(gain_.size())) + " elements");
   }
+  scalar_io_ = !matrix_ && gain_.size() == 1 && u == 1;
 }
 
-void Gain::output(Context& c) const {
+// Out of line, so that the scalar path in output() needs no stack frame.
+[[gnu::noinline]] void Gain::general_output(Context& c) const {
   const auto u = c.input(0);
   auto y = c.output(0);
   if (matrix_) {
@@ -89,9 +91,12 @@ void Sum::infer_output_widths(std::span<const int> in, std::span<int> out) const
 
 void Sum::configure(Configuration& config) {
   if (signs_.size() > 1) Block::configure(config);
+  bool scalars = signs_.size() == 2 && config.output_width(0) == 1;
+  for (int p = 0; p < config.input_count(); ++p) scalars &= config.input_width(p) == 1;
+  scalar_inputs_ = scalars ? 2 : 0;
 }
 
-void Sum::output(Context& c) const {
+[[gnu::noinline]] void Sum::general_output(Context& c) const {
   auto y = c.output(0);
   if (signs_.size() == 1) {
     y[0] = signs_[0] * c.input(0).sum();

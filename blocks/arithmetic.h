@@ -20,11 +20,20 @@ class Gain final : public Block {
   Gain(Eigen::MatrixXd gain, bool matrix);
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
-  void output(Context& c) const override;
+  void output(Context& c) const override {
+    // Scalar in, scalar out: the common case, without the general path's stack frame.
+    if (scalar_io_) {
+      c.output_value(0) = scalar_ * c.input_value(0);
+    } else {
+      general_output(c);
+    }
+  }
 
  private:
+  void general_output(Context& c) const;
   double scalar_;  // the gain when it is one number: read inline, not from the heap
   bool matrix_;
+  bool scalar_io_ = false;  // set by configure()
   Eigen::MatrixXd gain_;
 };
 
@@ -34,10 +43,21 @@ class Sum final : public Block {
   explicit Sum(const std::string& signs);
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
-  void output(Context& c) const override;
+  void output(Context& c) const override {
+    if (scalar_inputs_ == 2) {  // e = r - y: the common case, as the general loop adds
+      double v = 0;
+      v += first_signs_[0] * c.input_value(0);
+      v += first_signs_[1] * c.input_value(1);
+      c.output_value(0) = v;
+    } else {
+      general_output(c);
+    }
+  }
 
  private:
+  void general_output(Context& c) const;
   std::array<double, 4> first_signs_{};  // inline: the scalar case reads only these
+  int scalar_inputs_ = 0;                // set by configure(): 2 for two scalar inputs
   std::vector<double> signs_;
 };
 

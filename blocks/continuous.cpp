@@ -16,6 +16,7 @@ void Integrator::infer_output_widths(std::span<const int> in, std::span<int> out
 
 void Integrator::configure(Configuration& config) {
   config.set_continuous_state_size(initial_.check(config));
+  scalar_ = config.continuous_state_size() == 1 && config.input_width(0) == 1;
 }
 
 void Integrator::initialize(Context& c) const {

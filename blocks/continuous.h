@@ -14,11 +14,24 @@ class Integrator final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void initialize(Context& c) const override;
-  void output(Context& c) const override { c.output(0) = c.continuous_state(); }
-  void derivatives(Context& c) const override { c.derivatives() = c.input(0); }
+  void output(Context& c) const override {
+    if (scalar_) {
+      c.output_value(0) = c.continuous_state()[0];
+    } else {
+      c.output(0) = c.continuous_state();
+    }
+  }
+  void derivatives(Context& c) const override {
+    if (scalar_) {
+      c.derivatives()[0] = c.input_value(0);
+    } else {
+      c.derivatives() = c.input(0);
+    }
+  }
 
  private:
   InitialState initial_;
+  bool scalar_ = false;  // one state: set by configure()
 };
 
 void register_continuous_blocks(BlockRegistry& registry);

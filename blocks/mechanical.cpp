@@ -66,7 +66,7 @@ double decay(double s) {
 }
 }  // namespace
 
-double LuGreFriction::bristle_rate(double v, double z, double speed) const {
+inline double LuGreFriction::bristle_rate(double v, double z, double speed) const {
   const double ratio = v / p_.vs;
   const double sigma0_g = p_.Fc + (p_.Fs - p_.Fc) * decay(ratio * ratio);  // (4)
   return v - p_.sigma0 * speed * z / sigma0_g;                             // (3)
@@ -74,7 +74,7 @@ double LuGreFriction::bristle_rate(double v, double z, double speed) const {
 
 // |v|, or while the engine locates a zero crossing, v times the direction held since the
 // last major step: smooth through v = 0 until the step is ended there.
-double LuGreFriction::speed(const Context& c, double v) const {
+inline double LuGreFriction::speed(const Context& c, double v) const {
   double& direction = c.discrete_state()[0];
   // Held only when known: from rest (v = 0) the direction is whatever v takes next.
   if (c.hold_mode() && direction != 0) return direction * v;

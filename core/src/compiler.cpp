@@ -120,6 +120,8 @@ class Compiler {
   void build_blocks() {
     std::vector<std::string> type_names;
     for (const BlockType* t : registry_.types()) type_names.push_back(t->name);
+    index_.reserve(flat_.blocks.size());
+    model_.blocks.reserve(flat_.blocks.size());
     for (const detail::FlatBlock& flat : flat_.blocks) {
       const BlockDefinition& def = flat.definition;
       auto [it, inserted] = index_.emplace(def.name, static_cast<int>(model_.blocks.size()));

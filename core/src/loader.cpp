@@ -278,17 +278,25 @@ DiagramDefinition load_diagram_text(const std::string& text, const std::string& 
 }
 
 DiagramDefinition load_diagram_file(const std::string& path) {
+  const auto too_large = [&] {
+    return DiagramError({path, 0}, "the diagram file is larger than " +
+                                       std::to_string(kMaxDiagramBytes >> 20) + " MiB");
+  };
   std::error_code ec;
   if (std::filesystem::is_regular_file(path, ec) &&
       std::filesystem::file_size(path, ec) > kMaxDiagramBytes) {
-    throw DiagramError({path, 0}, "the diagram file is larger than " +
-                                      std::to_string(kMaxDiagramBytes >> 20) + " MiB");
+    throw too_large();
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DiagramError({path, 0}, "cannot open the diagram file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_diagram_text(text.str(), path);
+  // Read in large pieces straight into the string (a stream copy costs twice as much).
+  std::string text;
+  char piece[1 << 16];
+  while (in.read(piece, sizeof piece) || in.gcount() > 0) {
+    text.append(piece, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxDiagramBytes) throw too_large();  // a pipe, or a growing file
+  }
+  return load_diagram_text(text, path);
 }
 
 }  // namespace blockflow

@@ -84,6 +84,8 @@ Simulation::Simulation(const CompiledModel& model)
       }
     }
   }
+  for (const LogColumn& column : model.logs) logs_every_step_ |= column.rate == kContinuousRate;
+  for (const CompiledMetric& m : model.metrics) metrics_every_step_ |= !m.held;
   const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
   crossings_start_.resize(crossings);
   crossings_end_.resize(crossings);
@@ -119,10 +121,9 @@ void Simulation::evaluate_crossings(double t, double* x, std::vector<double>& g)
   begin_evaluation(t, x, nullptr, false);
   for (BlockCall& c : crossing_calls_) {
     const CompiledBlock& cb = model_.blocks[c.index];
-    calling_block_ = c.index;
-    c.block->zero_crossings(c.context,
-                            std::span<double>(g.data() + cb.zero_crossing_offset,
-                                              static_cast<std::size_t>(cb.zero_crossing_count)));
+    call(c, &Block::zero_crossings,
+         std::span<double>(g.data() + cb.zero_crossing_offset,
+                           static_cast<std::size_t>(cb.zero_crossing_count)));
   }
 }
 
@@ -400,15 +401,23 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     }
     // Between hits only the continuous blocks change (most major steps of a plant that is
     // integrated finer than it is controlled).
-    compute_outputs(any_hit ? major_calls_ : every_step_calls_, t);
+    if (any_hit) {
+      compute_outputs(major_calls_, t);
+    } else {  // continuous blocks only: no rate to test
+      begin_evaluation(t, x, nullptr, true);
+      call_each(every_step_calls_, &Block::output);
+    }
     check_finite(t, any_hit);
-    if (log != nullptr) write_row(*log, t);
-    // A held signal changes only at its hits: sampled there (and at the ends), its
-    // integrals are still exact.
-    for (std::size_t i = 0; i < metrics_.size(); ++i) {
-      const CompiledMetric& m = model_.metrics[i];
-      if (!m.held || summary.major_steps == 0 || (m.rate >= 0 && hit_[m.rate])) {
-        metrics_[i].add(t, signals_[m.offset]);
+    // Between hits only the logs and metrics of every step can be due.
+    if (log != nullptr && (any_hit || logs_every_step_)) write_row(*log, t);
+    if (any_hit || metrics_every_step_ || summary.major_steps == 0) {
+      // A held signal changes only at its hits: sampled there (and at the ends), its
+      // integrals are still exact.
+      for (std::size_t i = 0; i < metrics_.size(); ++i) {
+        const CompiledMetric& m = model_.metrics[i];
+        if (!m.held || summary.major_steps == 0 || (m.rate >= 0 && hit_[m.rate])) {
+          metrics_[i].add(t, signals_[m.offset]);
+        }
       }
     }
     if (any_hit) {
@@ -424,7 +433,6 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     if (progress && summary.major_steps % 4096 == 0) progress(t);
     if (t >= stop || same_time(t, stop)) break;
     if (stop_requested_.load(std::memory_order_relaxed)) {
-      calling_block_ = -1;
       throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
     }
 

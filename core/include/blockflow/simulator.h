@@ -29,6 +29,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "blockflow/log_sink.h"
@@ -84,11 +85,17 @@ class Simulation {
   void begin_evaluation(double t, double* x, double* dx, bool major) {
     evaluation_ = {t, x, dx, major, !major && hold_mode_};
   }
-  // Every call of a block's code goes through one of these, so a fault can name the block.
-  template <typename Method>
-  void call(BlockCall& call, Method method) {
-    calling_block_ = call.index;
-    (call.block->*method)(call.context);
+  // Every call of a block's code goes through one of these, so that a fault can name the
+  // block: an exception leaving the block's code records it on its way out (no cost on
+  // the way in).
+  template <typename Method, typename... Extra>
+  void call(BlockCall& call, Method method, Extra&&... extra) {
+    try {
+      (call.block->*method)(call.context, std::forward<Extra>(extra)...);
+    } catch (...) {
+      calling_block_ = call.index;
+      throw;
+    }
   }
   template <typename Method>
   void call_each(Schedule& schedule, Method method) {
@@ -135,11 +142,13 @@ class Simulation {
   static constexpr double kNotDue = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> row_;  // the row being logged
   std::vector<MetricAccumulator> metrics_;
+  bool logs_every_step_ = false;     // a log without `every`
+  bool metrics_every_step_ = false;  // a metric of a continuous signal
   long rows_ = 0;
   double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
   std::atomic<bool> stop_requested_{false};
   static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be signal-safe");
-  int calling_block_ = -1;  // the block whose code runs (at evaluation_.time)
+  int calling_block_ = -1;  // the block whose code threw (at evaluation_.time)
   std::vector<std::int64_t> next_k_;
   std::vector<double> next_hit_;
 };
