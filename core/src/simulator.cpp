@@ -74,13 +74,13 @@ Simulation::Simulation(const CompiledModel& model)
   derivative_calls_ = schedule(model.derivative_blocks);
   update_calls_ = schedule(model.update_blocks);
   crossing_calls_ = schedule(model.crossing_blocks);
-  for (int b : model.continuous_blocks) {
+  for (int b : model.every_step_blocks) {
     for (const SignalSlice& s : model.blocks[b].outputs) {
-      if (!continuous_outputs_.empty() &&
-          continuous_outputs_.back().offset + continuous_outputs_.back().width == s.offset) {
-        continuous_outputs_.back().width += s.width;  // neighbours: one range
+      if (!every_step_outputs_.empty() &&
+          every_step_outputs_.back().offset + every_step_outputs_.back().width == s.offset) {
+        every_step_outputs_.back().width += s.width;  // neighbours: one range
       } else {
-        continuous_outputs_.push_back(s);
+        every_step_outputs_.push_back(s);
       }
     }
   }
@@ -145,15 +145,18 @@ bool Simulation::sign_changed(double a, double b) {
 }
 
 void Simulation::check_finite(double t, bool everything) const {
-  bool finite = true;
+  // v - v is 0 for a finite v and NaN for an infinite or NaN one: a sum of them says
+  // whether all are finite, without a branch per value.
+  double zero = 0;
   if (everything) {
-    for (double v : signals_) finite &= std::isfinite(v);
+    for (double v : signals_) zero += v - v;
   } else {
-    for (const SignalSlice& s : continuous_outputs_) {
-      for (int i = 0; i < s.width; ++i) finite &= std::isfinite(signals_[s.offset + i]);
+    for (const SignalSlice& s : every_step_outputs_) {
+      const double* v = signals_.data() + s.offset;
+      for (int i = 0; i < s.width; ++i) zero += v[i] - v[i];
     }
   }
-  if (finite) return;
+  if (zero == 0) return;
   // In execution order the first non-finite output is where the fault started: every
   // block before it produced finite values.
   auto check = [&](int b) {
@@ -391,6 +394,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   }
 
   const SampleTime grid = SampleTime::discrete(model_.step);
+  double grid_next = grid.hit_time(grid_k);
   RunSummary summary;
   double t = start;
   for (;;) {
@@ -447,8 +451,9 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     }
     for (std::size_t r = 0; r < rate_count; ++r) t_next = std::min(t_next, next_hit_[r]);
     if (model_.has_continuous_part) {
-      while (grid.hit_time(grid_k) <= t + time_tolerance(t)) ++grid_k;
-      t_next = std::min(t_next, grid.hit_time(grid_k));
+      // The next grid point after t, kept from step to step (a hit time costs a division).
+      while (grid_next <= t + time_tolerance(t)) grid_next = grid.hit_time(++grid_k);
+      t_next = std::min(t_next, grid_next);
     }
     if (model_.continuous_state_size > 0) {
       const double h = solver_->step(*continuous_, t, t_next - t, continuous_state_);

@@ -105,7 +105,7 @@ class Simulation {
   RunSummary run_steps(LogSink* log, const Progress& progress);
   // The outputs of a schedule's blocks due at t (a discrete block not hit holds its own).
   void compute_outputs(Schedule& blocks, double t);
-  // Every signal, or (between hits) the continuous blocks' outputs only.
+  // Every signal, or (between hits) the outputs computed at every step only.
   void check_finite(double t, bool everything) const;
   void write_row(LogSink& log, double t);
   // Continuous blocks' outputs at a stage (t, x), holding their modes.
@@ -132,7 +132,7 @@ class Simulation {
   // The model's schedules (see CompiledModel), as calls.
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
       derivative_calls_, update_calls_, crossing_calls_;
-  std::vector<SignalSlice> continuous_outputs_;  // the continuous blocks' outputs, merged
+  std::vector<SignalSlice> every_step_outputs_;  // what changes between hits, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
   bool hold_mode_ = false;  // at stages: locating zero crossings
