@@ -21,7 +21,9 @@ add_executable(blockflow_tests
 target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks blockflow_twins
                       Catch2::Catch2)
 target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-catch_discover_tests(blockflow_tests)
+# --warn NoTests: a name that reaches Catch mangled (CMake reads an unbalanced '[' in a
+# test's name as the start of a bracket argument) matches nothing, which must fail.
+catch_discover_tests(blockflow_tests EXTRA_ARGS --warn NoTests)
 
 # The runner, as a user meets it: exit statuses, messages and output files.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:blockflow>

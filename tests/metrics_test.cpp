@@ -39,7 +39,7 @@ TEST_CASE("reductions of a continuous ramp e(t) = t sampled every 0.5 s", "[metr
   CHECK(std::isnan(reduce(Reduction::kMean, ramp, false, 1, 1)));  // an instant: no average
 }
 
-TEST_CASE("reductions of a held staircase: 1 on [0, 1), -2 on [1, 2), then 5", "[metrics]") {
+TEST_CASE("reductions of a held staircase: 1 from 0, -2 from 1, then 5 at 2", "[metrics]") {
   const std::vector<std::pair<double, double>> steps{{0, 1}, {0.5, 1}, {1, -2}, {2, 5}};
   CHECK(reduce(Reduction::kIae, steps, true) == 3);
   CHECK(reduce(Reduction::kIse, steps, true) == 5);
