@@ -48,21 +48,42 @@ class Heun final : public Solver {
 };
 
 // The classical fourth-order Runge-Kutta method. Plain loops: the states of a block diagram
-// are few, and this is the engine's innermost loop.
+// are few, and this is the engine's innermost loop. Up to four states the size is a
+// template argument, so that the loops unroll (a servo has three).
 class Rk4 final : public Solver {
  public:
   explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), stage_(n) {}
   std::string_view name() const override { return "rk4"; }
-  [[gnu::optimize("no-tree-vectorize")]] double step(OdeSystem& f, double t, double h,
-                                                     std::span<double> x) override {
-    const std::size_t n = x.size();
+  double step(OdeSystem& f, double t, double h, std::span<double> x) override {
+    switch (x.size()) {
+      case 1:
+        return advance<1>(f, t, h, x);
+      case 2:
+        return advance<2>(f, t, h, x);
+      case 3:
+        return advance<3>(f, t, h, x);
+      case 4:
+        return advance<4>(f, t, h, x);
+      default:
+        return advance<0>(f, t, h, x);
+    }
+  }
+
+ private:
+  // N states, or (N = 0) as many as x has. Not vectorised: the blocks store the stage
+  // derivatives one double at a time, and loading them two at a time stalls on the stores.
+  template <std::size_t N>
+  [[gnu::optimize("no-tree-vectorize")]] double advance(OdeSystem& f, double t, double h,
+                                                        std::span<double> state) {
+    const std::size_t n = N > 0 ? N : state.size();
+    double* x = state.data();
     double* s = stage_.data();
     const double* k1 = k1_.data();
     const double* k2 = k2_.data();
     const double* k3 = k3_.data();
     const double* k4 = k4_.data();
     const double half = h / 2, sixth = h / 6;
-    f.derivatives(t, x.data(), k1_.data(), true);
+    f.derivatives(t, x, k1_.data(), true);
     for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + half * k1[i];
     f.derivatives(t + half, s, k2_.data(), false);
     for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + half * k2[i];
@@ -75,7 +96,6 @@ class Rk4 final : public Solver {
     return h;
   }
 
- private:
   std::vector<double> k1_, k2_, k3_, k4_, stage_;
 };
 

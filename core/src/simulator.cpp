@@ -74,14 +74,21 @@ Simulation::Simulation(const CompiledModel& model)
   derivative_calls_ = schedule(model.derivative_blocks);
   update_calls_ = schedule(model.update_blocks);
   crossing_calls_ = schedule(model.crossing_blocks);
+  // What changes between hits, as a few ranges covering it: the signals in a short gap
+  // were checked when computed, and checking them again costs less than a range more.
+  std::vector<SignalSlice> changing;
   for (int b : model.every_step_blocks) {
-    for (const SignalSlice& s : model.blocks[b].outputs) {
-      if (!every_step_outputs_.empty() &&
-          every_step_outputs_.back().offset + every_step_outputs_.back().width == s.offset) {
-        every_step_outputs_.back().width += s.width;  // neighbours: one range
-      } else {
-        every_step_outputs_.push_back(s);
-      }
+    for (const SignalSlice& s : model.blocks[b].outputs) changing.push_back(s);
+  }
+  std::sort(changing.begin(), changing.end(),
+            [](const SignalSlice& a, const SignalSlice& b) { return a.offset < b.offset; });
+  constexpr int kCheckedGap = 8;
+  for (const SignalSlice& s : changing) {
+    SignalSlice* last = every_step_outputs_.empty() ? nullptr : &every_step_outputs_.back();
+    if (last != nullptr && s.offset - (last->offset + last->width) <= kCheckedGap) {
+      last->width = std::max(last->width, s.offset + s.width - last->offset);
+    } else {
+      every_step_outputs_.push_back(s);
     }
   }
   for (const LogColumn& column : model.logs) logs_every_step_ |= column.rate == kContinuousRate;
