@@ -10,6 +10,13 @@ namespace {
 
 using Map = Eigen::Map<Eigen::VectorXd>;
 
+// g++'s per-function optimisation switch; clang (the fuzz build) has none and would warn.
+#if defined(__clang__)
+#define BLOCKFLOW_NO_VECTORIZE
+#else
+#define BLOCKFLOW_NO_VECTORIZE [[gnu::optimize("no-tree-vectorize")]]
+#endif
+
 class Euler final : public Solver {
  public:
   explicit Euler(int n) : k1_(n) {}
@@ -73,8 +80,7 @@ class Rk4 final : public Solver {
   // N states, or (N = 0) as many as x has. Not vectorised: the blocks store the stage
   // derivatives one double at a time, and loading them two at a time stalls on the stores.
   template <std::size_t N>
-  [[gnu::optimize("no-tree-vectorize")]] double advance(OdeSystem& f, double t, double h,
-                                                        std::span<double> state) {
+  BLOCKFLOW_NO_VECTORIZE double advance(OdeSystem& f, double t, double h, std::span<double> state) {
     const std::size_t n = N > 0 ? N : state.size();
     double* x = state.data();
     double* s = stage_.data();
