@@ -2,7 +2,7 @@
 // that the peak RSS printed is the workload's own:
 //   engine_bench w1 | w2 | w4 | lags N | scale chain|fan N
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
-// Times are medians of 7 repetitions (3 for the largest scale runs), a ratio the median of
+// Times are medians of 7 repetitions (3 for the scale runs), a ratio the median of
 // the ratios of runs made in turns; "check" is the agreement the run was checked to.
 #include <sys/resource.h>
 
@@ -274,8 +274,15 @@ std::string scale_diagram(const std::string& shape, int n) {
 
 int scale(const std::string& shape, int n) {
   const std::string xml = scale_diagram(shape, n);
+  // Parse and compile; the model of the last repetition is destroyed outside the timer.
   CompiledModel model;
-  const double compile_seconds = median_seconds(3, [&] { model = compile_text(xml); });
+  std::vector<double> compile_times;
+  for (int i = 0; i < 3; ++i) {
+    CompiledModel fresh;
+    compile_times.push_back(seconds_of([&] { fresh = compile_text(xml); }));
+    model = std::move(fresh);
+  }
+  const double compile_seconds = median(compile_times);
   std::string csv;
   const double run_seconds = median_seconds(3, [&] { csv = run_to_memory(model); });
   const double per_block_step = run_seconds / (static_cast<double>(model.blocks.size()) * 1000);
