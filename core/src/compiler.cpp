@@ -340,12 +340,12 @@ class Compiler {
     }
   }
 
-  // The continuous blocks a solver stage must compute: those with state or zero crossings
-  // (which read all their inputs) and, back through direct feedthrough, whatever they read.
-  // A continuous source that only a discrete block samples is left to the major steps.
-  void select_minor_blocks() {
-    const std::size_t n = model_.blocks.size();
-    std::vector<char> needed(n, 0);
+  // The continuous blocks among `roots` and, back through the inputs read at the same
+  // instant (direct feedthrough), whatever they read; in execution order. A block for which
+  // reads_all(b) holds reads all its inputs, with feedthrough or not.
+  template <typename ReadsAll>
+  std::vector<int> continuous_closure(const std::vector<int>& roots, ReadsAll reads_all) const {
+    std::vector<char> needed(model_.blocks.size(), 0);
     std::vector<int> stack;
     auto need = [&](int b) {
       if (!needed[b] && model_.blocks[b].rate == kContinuousRate) {
@@ -353,59 +353,54 @@ class Compiler {
         stack.push_back(b);
       }
     };
-    for (std::size_t b = 0; b < n; ++b) {
-      const CompiledBlock& cb = model_.blocks[b];
-      if (cb.continuous_size > 0 || cb.zero_crossing_count > 0) need(static_cast<int>(b));
-    }
+    for (int b : roots) need(b);
     while (!stack.empty()) {
       const int b = stack.back();
       stack.pop_back();
-      const CompiledBlock& cb = model_.blocks[b];
-      const bool reads_all = cb.continuous_size > 0 || cb.zero_crossing_count > 0;
-      const auto& inputs = cb.block->inputs();
+      const bool all = reads_all(b);
+      const auto& inputs = model_.blocks[b].block->inputs();
       for (std::size_t p = 0; p < inputs.size(); ++p) {
-        if (reads_all || inputs[p].feedthrough == Feedthrough::kDirect) need(drivers_[b][p].block);
+        if (all || inputs[p].feedthrough == Feedthrough::kDirect) need(drivers_[b][p].block);
       }
     }
+    std::vector<int> closure;
     for (int b : model_.continuous_blocks) {
-      if (needed[b]) model_.minor_blocks.push_back(b);
+      if (needed[b]) closure.push_back(b);
     }
+    return closure;
+  }
+
+  // The continuous blocks a solver stage must compute: those with state or zero crossings
+  // (which read all their inputs) and whatever they read. A continuous source that only a
+  // discrete block samples is left to the major steps.
+  void select_minor_blocks() {
+    auto has_dynamics = [&](int b) {
+      const CompiledBlock& cb = model_.blocks[b];
+      return cb.continuous_size > 0 || cb.zero_crossing_count > 0;
+    };
+    std::vector<int> roots;
+    for (int b : model_.continuous_blocks) {
+      if (has_dynamics(b)) roots.push_back(b);
+    }
+    model_.minor_blocks = continuous_closure(roots, has_dynamics);
   }
 
   // The continuous blocks a major step without any hit must compute: what the solver's
-  // stages need, what is logged at every step, blocks with modes or without outputs (they
-  // run for their effect), and whatever those read. The rest (a reference signal that only
-  // a sample-and-hold reads) is read only at hits, so it is computed only then.
+  // stages need, what is logged or measured at every step, blocks with modes or without
+  // outputs (they run for their effect), and whatever those read. The rest (a reference
+  // signal that only a sample-and-hold reads) is read only at hits, so it is computed only
+  // then.
   void select_every_step_blocks() {
-    const std::size_t n = model_.blocks.size();
-    std::vector<char> needed(n, 0);
-    std::vector<int> stack;
-    auto need = [&](int b) {
-      if (!needed[b] && model_.blocks[b].rate == kContinuousRate) {
-        needed[b] = 1;
-        stack.push_back(b);
-      }
-    };
-    for (int b : model_.minor_blocks) need(b);
+    std::vector<int> roots = model_.minor_blocks;
     for (int b : model_.continuous_blocks) {
       const CompiledBlock& cb = model_.blocks[b];
-      if (cb.discrete_size > 0 || cb.outputs.empty()) need(b);
+      if (cb.discrete_size > 0 || cb.outputs.empty()) roots.push_back(b);
     }
     for (const LogColumn& column : model_.logs) {
-      if (column.rate == kContinuousRate) need(column.block);
+      if (column.rate == kContinuousRate) roots.push_back(column.block);
     }
-    for (const CompiledMetric& metric : model_.metrics) need(metric.block);
-    while (!stack.empty()) {
-      const int b = stack.back();
-      stack.pop_back();
-      const auto& inputs = model_.blocks[b].block->inputs();
-      for (std::size_t p = 0; p < inputs.size(); ++p) {
-        if (inputs[p].feedthrough == Feedthrough::kDirect) need(drivers_[b][p].block);
-      }
-    }
-    for (int b : model_.continuous_blocks) {
-      if (needed[b]) model_.every_step_blocks.push_back(b);
-    }
+    for (const CompiledMetric& metric : model_.metrics) roots.push_back(metric.block);
+    model_.every_step_blocks = continuous_closure(roots, [](int) { return false; });
   }
 
   int first_unknown_output() const {
