@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 
 #include "mechanical.h"
 #include "support.h"
@@ -20,22 +21,28 @@ double stribeck(double v) {
          kPaper.sigma2 * v;
 }
 
+// The LuGre block's friction after 20 s at the constant velocity v (as text: the
+// parameter override is a string).
+double settled_friction(const std::string& v) {
+  CompileOptions options;
+  options.parameter_overrides = {{"v", v}};
+  const Table t = run_text(diagram(R"(
+    <parameters><parameter name="v" value="0"/></parameters>
+    <block type="Constant" name="velocity" value="v"/>
+    <block type="LuGreFriction" name="friction"/>
+    <connect from="velocity" to="friction"/>
+    <log signal="friction" name="F"/>)",
+                                   R"(<simulation stop="20" step="1e-3"/>)"),
+                           options);
+  return t.column("F").back();
+}
+
 }  // namespace
 
 TEST_CASE("LuGre at constant velocity settles on the Stribeck curve", "[blocks][lugre]") {
   for (double v : {-1.0, -0.1, -0.01, -0.002, 0.002, 0.01, 0.1, 1.0}) {
-    CompileOptions options;
-    options.parameter_overrides = {{"v", std::to_string(v)}};
-    const Table t = run_text(diagram(R"(
-      <parameters><parameter name="v" value="0"/></parameters>
-      <block type="Constant" name="velocity" value="v"/>
-      <block type="LuGreFriction" name="friction"/>
-      <connect from="velocity" to="friction"/>
-      <log signal="friction" name="F"/>)",
-                                     R"(<simulation stop="20" step="1e-3"/>)"),
-                             options);
     INFO("v = " << v);
-    CHECK(t.column("F").back() == Approx(stribeck(v)).epsilon(1e-9));
+    CHECK(settled_friction(std::to_string(v)) == Approx(stribeck(v)).epsilon(1e-9));
   }
 }
 
@@ -49,18 +56,9 @@ TEST_CASE("the Stribeck decay skips exp only where exp gives exactly 0", "[block
   // And the block agrees with the formula on both sides of the cut: v/vs = sqrt(s).
   for (double s : {740.0, 745.5, 746.5, 800.0}) {
     const double v = std::sqrt(s) * kPaper.vs;
-    CompileOptions options;
-    options.parameter_overrides = {{"v", std::to_string(v)}};
-    const Table t = run_text(diagram(R"(
-      <parameters><parameter name="v" value="0"/></parameters>
-      <block type="Constant" name="velocity" value="v"/>
-      <block type="LuGreFriction" name="friction"/>
-      <connect from="velocity" to="friction"/>
-      <log signal="friction" name="F"/>)",
-                                     R"(<simulation stop="20" step="1e-3"/>)"),
-                             options);
     INFO("s = " << s);
-    CHECK(t.column("F").back() == Approx(stribeck(std::stod(std::to_string(v)))).epsilon(1e-9));
+    const std::string text = std::to_string(v);
+    CHECK(settled_friction(text) == Approx(stribeck(std::stod(text))).epsilon(1e-9));
   }
 }
 
