@@ -1,6 +1,7 @@
 // blockflow plot RESULTS.csv... [--signals a,b]... [--out FILE.png|.svg|.pdf] [--title T]
 #include <cstdio>
 
+#include "blockflow/text.h"
 #include "commands.h"
 #include "plot.h"
 
@@ -41,15 +42,8 @@ int run_plot(const PlotOptions& options) {
   for (const std::string& panel : options.panels) {
     Panel p;
     p.ylabel = options.ylabel;
-    std::size_t begin = 0;
-    while (begin <= panel.size()) {
-      std::size_t end = panel.find(',', begin);
-      if (end == std::string::npos) end = panel.size();
-      std::string name = panel.substr(begin, end - begin);
-      name.erase(0, name.find_first_not_of(' '));
-      name.erase(name.find_last_not_of(' ') + 1);
-      if (!name.empty()) p.signals.push_back(name);
-      begin = end + 1;
+    for (std::string& name : split_trimmed(panel, ',')) {
+      if (!name.empty()) p.signals.push_back(std::move(name));
     }
     if (p.signals.empty()) {
       std::fprintf(stderr, "blockflow: error: --signals '%s' names no column\n", panel.c_str());

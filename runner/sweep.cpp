@@ -108,18 +108,11 @@ Variation parse_variation(const std::string& text) {
     }
     return v;
   }
-  std::size_t begin = 0;
-  while (begin <= spec.size()) {
-    std::size_t comma = spec.find(',', begin);
-    if (comma == std::string::npos) comma = spec.size();
-    std::string value = spec.substr(begin, comma - begin);
-    value.erase(0, value.find_first_not_of(' '));
-    value.erase(value.find_last_not_of(' ') + 1);
+  for (std::string& value : split_trimmed(spec, ',')) {
     if (value.empty()) {
       throw SweepError("blockflow: error: --vary " + what + ": an empty value in '" + spec + "'");
     }
-    v.values.push_back(value);
-    begin = comma + 1;
+    v.values.push_back(std::move(value));
   }
   return v;
 }

@@ -1,6 +1,7 @@
 // Every bad input gets one `FILE:LINE: error: ...` line; the messages are pinned here.
 #include <catch2/catch.hpp>
 
+#include "blockflow/text.h"
 #include "support.h"
 
 using namespace blockflow;
@@ -143,4 +144,15 @@ TEST_CASE("options from the command line are checked as well", "[errors]") {
   solver.solver = "dopri";
   CHECK_THAT(compile_error(diagram(kSource), solver),
              Catch::StartsWith("command line: error: unknown solver 'dopri'"));
+}
+
+TEST_CASE("the text helpers behind the messages and the lists", "[errors][text]") {
+  using List = std::vector<std::string>;
+  CHECK(split_trimmed("yd, y", ',') == List{"yd", "y"});
+  CHECK(split_trimmed(" a,\t,b ", ',') == List{"a", "", "b"});  // an empty piece is kept
+  CHECK(split_trimmed("", ',') == List{""});
+  CHECK(split_trimmed("kp", ',') == List{"kp"});
+  CHECK(number_text(0.1) == "0.1");
+  CHECK(number_text(1e-05) == "1e-05");
+  CHECK(did_you_mean("Gian", {"Gain", "Sum"}) == "; did you mean 'Gain'?");
 }

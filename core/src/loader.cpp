@@ -11,6 +11,7 @@
 
 #include "blockflow/diagram.h"
 #include "blockflow/registry.h"
+#include "blockflow/text.h"
 
 namespace blockflow {
 namespace {
@@ -170,19 +171,10 @@ class Loader {
     d.figures.push_back(std::move(f));
   }
 
-  // "yd, y" -> {"yd", "y"}
+  // "yd, y" -> {"yd", "y"}; empty names dropped.
   static std::vector<std::string> split_list(const std::string& text) {
-    std::vector<std::string> items;
-    std::size_t begin = 0;
-    while (begin <= text.size()) {
-      std::size_t end = text.find(',', begin);
-      if (end == std::string::npos) end = text.size();
-      std::string item = text.substr(begin, end - begin);
-      item.erase(0, item.find_first_not_of(" \t"));
-      item.erase(item.find_last_not_of(" \t") + 1);
-      if (!item.empty()) items.push_back(item);
-      begin = end + 1;
-    }
+    std::vector<std::string> items = split_trimmed(text, ',');
+    std::erase(items, std::string());
     return items;
   }
 

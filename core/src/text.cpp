@@ -68,6 +68,23 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
   return text + "?";
 }
 
+std::vector<std::string> split_trimmed(std::string_view text, char separator) {
+  std::vector<std::string> pieces;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    std::size_t end = text.find(separator, begin);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view piece = text.substr(begin, end - begin);
+    const std::size_t first = piece.find_first_not_of(" \t");
+    piece = first == std::string_view::npos
+                ? std::string_view()
+                : piece.substr(first, piece.find_last_not_of(" \t") - first + 1);
+    pieces.emplace_back(piece);
+    begin = end + 1;
+  }
+  return pieces;
+}
+
 std::string join(const std::vector<std::string>& parts, std::string_view separator) {
   std::string text;
   for (std::size_t i = 0; i < parts.size(); ++i) {

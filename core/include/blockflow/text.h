@@ -17,6 +17,10 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 // The shortest text that reads back as the same double ("0.1", "1e-05").
 std::string number_text(double value);
 
+// The pieces of `text` between `separator`s, spaces and tabs trimmed, empty pieces kept:
+// "yd, y" -> {"yd", "y"}; "a,,b" -> {"a", "", "b"}.
+std::vector<std::string> split_trimmed(std::string_view text, char separator);
+
 // "a, b, c" for separator ", ".
 std::string join(const std::vector<std::string>& parts, std::string_view separator);
 
