@@ -67,7 +67,8 @@ int run_validate(const ValidateOptions& options);
 
 struct PlotOptions {
   std::vector<std::string> csv_files;
-  std::vector<std::string> panels;  // each "a,b": one panel
+  std::vector<std::string> panels;   // each "a,b": one panel
+  std::vector<std::string> yranges;  // "LO:HI": one for every panel, or one per panel
   std::string out, title, ylabel;
   int width = 1000, height = 0;
 };

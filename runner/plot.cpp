@@ -134,6 +134,12 @@ std::string script_for(const PlotRequest& r, const std::vector<std::vector<std::
     const Panel& panel = r.panels[p];
     if (stacked) s << "set title " << gnuplot_string(panel.title) << "\n";
     s << "set ylabel " << gnuplot_string(panel.ylabel) << "\n";
+    if (panel.yrange) {
+      s << "set yrange [" << number_text(panel.yrange->first) << ":"
+        << number_text(panel.yrange->second) << "]\n";
+    } else {
+      s << "set autoscale y\n";
+    }
     s << "set xlabel " << gnuplot_string(p + 1 == r.panels.size() ? "t [s]" : "") << "\n";
     std::string curves;
     for (const Curve& curve : curves_of(r, panel, columns)) {
@@ -198,7 +204,7 @@ PlotRequest figure_request(const FigureDefinition& figure, const std::string& cs
       figure.file.front() == '/' || directory.empty() ? figure.file : directory + "/" + figure.file;
   r.title = figure.title;
   for (const PlotDefinition& plot : figure.plots) {
-    r.panels.push_back({plot.signals, plot.ylabel, plot.title});
+    r.panels.push_back({plot.signals, plot.ylabel, plot.title, plot.yrange});
   }
   return r;
 }

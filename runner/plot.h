@@ -3,6 +3,7 @@
 // needs it.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ struct Panel {
   std::vector<std::string> signals;
   std::string ylabel;
   std::string title;
+  std::optional<std::pair<double, double>> yrange;  // none: fitted to the curves
 };
 
 struct PlotRequest {

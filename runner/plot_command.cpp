@@ -19,6 +19,8 @@ void setup_plot(CLI::App& app, PlotOptions& options) {
                       "FILE.png, FILE.svg or FILE.pdf (default: the first CSV's name, .png)");
   command->add_option("--title", options.title, "the picture's title");
   command->add_option("--ylabel", options.ylabel, "the y axis' label (of every panel)");
+  command->add_option("--yrange", options.yranges,
+                      "the y axis' range LO:HI; once for every panel, or once per --signals");
   command->add_option("--width", options.width, "in pixels")->check(CLI::Range(100, 20000));
   command->add_option("--height", options.height, "in pixels")->check(CLI::Range(100, 20000));
 }
@@ -38,7 +40,11 @@ int run_plot(const PlotOptions& options) {
         dot != std::string::npos && (slash == std::string::npos || dot > slash);
     request.out = (has_extension ? first.substr(0, dot) : first) + ".png";
   }
-  if (options.panels.empty()) request.panels.push_back({{}, options.ylabel, ""});
+  if (options.panels.empty()) {
+    Panel every_column;
+    every_column.ylabel = options.ylabel;
+    request.panels.push_back(every_column);
+  }
   for (const std::string& panel : options.panels) {
     Panel p;
     p.ylabel = options.ylabel;
@@ -50,6 +56,26 @@ int run_plot(const PlotOptions& options) {
       return kBadInput;
     }
     request.panels.push_back(std::move(p));
+  }
+  if (options.yranges.size() > 1 && options.yranges.size() != request.panels.size()) {
+    std::fprintf(stderr,
+                 "blockflow: error: %zu --yrange for %zu panels: give one, or one per panel\n",
+                 options.yranges.size(), request.panels.size());
+    return kBadInput;
+  }
+  for (std::size_t i = 0; i < options.yranges.size(); ++i) {
+    const std::string& text = options.yranges[i];
+    const auto range = number_range(text);
+    if (!range) {
+      std::fprintf(stderr, "blockflow: error: --yrange '%s' must be LO:HI with LO < HI\n",
+                   text.c_str());
+      return kBadInput;
+    }
+    if (options.yranges.size() == 1) {
+      for (Panel& p : request.panels) p.yrange = range;
+    } else {
+      request.panels[i].yrange = range;
+    }
   }
   try {
     draw(request);

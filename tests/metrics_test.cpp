@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "blockflow/diagram.h"
 #include "blockflow/metrics.h"
 #include "support.h"
 
@@ -97,4 +98,27 @@ TEST_CASE("metric errors name the metric and its line", "[metrics][errors]") {
   CHECK(compile_error(diagram(blocks + R"(
     <metric name="m" signal="nothing" reduce="max"/>)"))
             .find("test.xml:7: error:") == 0);
+}
+
+TEST_CASE("figures: panels with and without a y range, and their errors", "[metrics][errors]") {
+  const std::string clock = R"(<block type="Clock" name="t"/><log signal="t" name="t"/>)";
+  const DiagramDefinition d = load_diagram_text(diagram(clock + R"(
+    <figure name="f" file="f.png"><plot signals="t" yrange="-0.5 : 2e-1"/><plot signals="t"/>
+    </figure>)"),
+                                                "test.xml");
+  REQUIRE(d.figures.size() == 1);
+  REQUIRE(d.figures[0].plots.size() == 2);
+  REQUIRE(d.figures[0].plots[0].yrange.has_value());
+  CHECK(d.figures[0].plots[0].yrange->first == -0.5);
+  CHECK(d.figures[0].plots[0].yrange->second == 0.2);
+  CHECK_FALSE(d.figures[0].plots[1].yrange.has_value());
+  for (const char* bad : {"1:0", "1", "a:b", "0:1:2", ":1", "0:inf"}) {
+    INFO(bad);
+    CHECK(compile_error(diagram(clock +
+                                R"(<figure name="f" file="f.png"><plot signals="t" yrange=")" +
+                                bad + R"("/></figure>)")) ==
+          std::string("test.xml:3: error: attribute 'yrange' of <plot> must be LO:HI with LO < "
+                      "HI, not '") +
+              bad + "'");
+  }
 }

@@ -157,13 +157,19 @@ class Loader {
         fail(c, "unknown element <" + std::string(c->Name()) + "> in <figure>" +
                     did_you_mean(c->Name(), {"plot"}));
       }
-      check_attributes(c, {"signals", "ylabel", "title"});
+      check_attributes(c, {"signals", "ylabel", "title", "yrange"});
       no_children(c);
       PlotDefinition plot;
       plot.signals = split_list(required(c, "signals"));
       if (plot.signals.empty()) fail(c, "attribute 'signals' of <plot> names no signal");
       plot.ylabel = optional(c, "ylabel").value_or("");
       plot.title = optional(c, "title").value_or("");
+      if (auto range = optional(c, "yrange")) {
+        plot.yrange = number_range(*range);
+        if (!plot.yrange) {
+          fail(c, "attribute 'yrange' of <plot> must be LO:HI with LO < HI, not '" + *range + "'");
+        }
+      }
       plot.where = where(c);
       f.plots.push_back(std::move(plot));
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 
 namespace blockflow {
 
@@ -83,6 +84,22 @@ std::vector<std::string> split_trimmed(std::string_view text, char separator) {
     begin = end + 1;
   }
   return pieces;
+}
+
+std::optional<std::pair<double, double>> number_range(std::string_view text) {
+  const std::vector<std::string> ends = split_trimmed(text, ':');
+  if (ends.size() != 2) return std::nullopt;
+  double bounds[2];
+  for (int i = 0; i < 2; ++i) {
+    const char* first = ends[i].data();
+    const char* last = first + ends[i].size();
+    const auto [end, error] = std::from_chars(first, last, bounds[i]);
+    if (ends[i].empty() || error != std::errc() || end != last || !std::isfinite(bounds[i])) {
+      return std::nullopt;
+    }
+  }
+  if (!(bounds[0] < bounds[1])) return std::nullopt;
+  return std::pair{bounds[0], bounds[1]};
 }
 
 std::string join(const std::vector<std::string>& parts, std::string_view separator) {

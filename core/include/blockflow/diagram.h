@@ -56,6 +56,7 @@ struct PlotDefinition {
   std::vector<std::string> signals;  // log column names
   std::string ylabel;
   std::string title;
+  std::optional<std::pair<double, double>> yrange;  // none: fitted to the curves
   SourceLocation where;
 };
 struct FigureDefinition {

@@ -1,8 +1,10 @@
 // Small text helpers for messages.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace blockflow {
@@ -20,6 +22,9 @@ std::string number_text(double value);
 // The pieces of `text` between `separator`s, spaces and tabs trimmed, empty pieces kept:
 // "yd, y" -> {"yd", "y"}; "a,,b" -> {"a", "", "b"}.
 std::vector<std::string> split_trimmed(std::string_view text, char separator);
+
+// "LO:HI" with LO < HI, both finite numbers: an axis' range. Empty when `text` is not one.
+std::optional<std::pair<double, double>> number_range(std::string_view text);
 
 // "a, b, c" for separator ", ".
 std::string join(const std::vector<std::string>& parts, std::string_view separator);
