@@ -141,6 +141,27 @@ TEST_CASE("CSV rows come out whole and in order across many batches", "[layout][
   CHECK(rows == kRows);
 }
 
+TEST_CASE("a repeated value is written as its own text, whatever came between", "[layout][csv]") {
+  // The writer reuses a column's last text when the value repeats (a held signal): the
+  // same bits, the same text; anything else formatted afresh, across batch boundaries too.
+  const std::string text = written([](CsvWriter& csv) {
+    csv.columns({"held"});
+    const double values[] = {0.1, 0.1, -0.0, 0.0, 0.0, std::nan(""), 0.0, 1e300, 0.1};
+    for (int k = 0; k < kRows; ++k) {
+      const double row[1] = {values[k % 9]};
+      csv.row(k, row);
+    }
+  });
+  const char* expected[] = {"0.1", "0.1", "-0", "0", "0", "", "0", "1e+300", "0.1"};
+  std::size_t at = text.find('\n') + 1;
+  for (int k = 0; k < kRows; ++k) {
+    const std::size_t end = text.find('\n', at);
+    const std::string line = text.substr(at, end - at);
+    REQUIRE(line == std::to_string(k) + "," + expected[k % 9]);
+    at = end + 1;
+  }
+}
+
 TEST_CASE("a failed CSV write is reported by flush()", "[layout][csv]") {
   std::FILE* full = std::fopen("/dev/full", "w");
   if (full == nullptr) {

@@ -1,7 +1,10 @@
 #include "blockflow/csv_writer.h"
 
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace blockflow {
 
@@ -12,6 +15,15 @@ namespace {
 constexpr std::size_t kBatchNumbers = 1 << 14;
 constexpr std::size_t kQueuedBatches = 32;
 }  // namespace
+
+// A column's last number and its text. A held signal logged at every step repeats its value
+// row after row; copying its text costs a fraction of formatting it again, and the text of
+// a double depends on its bits alone.
+struct CsvWriter::LastNumber {
+  std::uint64_t bits = 0x7ff8dead00000000;  // a NaN: never compared (NaNs are not formatted)
+  std::size_t length = 0;
+  char text[32];  // the shortest round trip of a double takes at most 24
+};
 
 CsvWriter::CsvWriter(std::FILE* out) : out_(out), formatter_(&CsvWriter::format_loop, this) {
   filling_.reserve(kBatchNumbers);
@@ -73,6 +85,7 @@ bool CsvWriter::flush() {
 void CsvWriter::format_loop() {
   std::vector<double> numbers;
   std::vector<char> text;
+  std::vector<LastNumber> last;
   std::unique_lock lock(mutex_);
   for (;;) {
     wake_.wait(lock, [this] { return !pending_.empty() || stopping_; });
@@ -82,7 +95,7 @@ void CsvWriter::format_loop() {
     formatting_ = true;
     lock.unlock();
     idle_.notify_all();  // room for the next batch
-    write(numbers, text);
+    write(numbers, text, last);
     lock.lock();
     formatting_ = false;
     spare_.push_back(std::move(numbers));
@@ -91,17 +104,28 @@ void CsvWriter::format_loop() {
   }
 }
 
-void CsvWriter::write(const std::vector<double>& numbers, std::vector<char>& text) {
+void CsvWriter::write(const std::vector<double>& numbers, std::vector<char>& text,
+                      std::vector<LastNumber>& last) {
   // At most 24 characters a number (shortest round trip) and its separator.
   text.resize(numbers.size() * 25);
   char* end = text.data();
-  char* const limit = text.data() + text.size();
   // A local copy: the stores through `end` may alias any member, which would reload it
   // from a cache line the run's thread writes at every row.
   const std::size_t row_size = row_size_;
+  if (last.size() < row_size) last.resize(row_size);
   std::size_t column = 0;
   for (double v : numbers) {
-    if (!std::isnan(v)) end = std::to_chars(end, limit, v).ptr;
+    if (!std::isnan(v)) {
+      LastNumber& l = last[column];
+      const auto bits = std::bit_cast<std::uint64_t>(v);
+      if (bits != l.bits) {
+        l.length =
+            static_cast<std::size_t>(std::to_chars(l.text, l.text + sizeof l.text, v).ptr - l.text);
+        l.bits = bits;
+      }
+      std::memcpy(end, l.text, l.length);
+      end += l.length;
+    }
     if (++column == row_size) {
       *end++ = '\n';
       column = 0;

@@ -34,7 +34,9 @@ class CsvWriter final : public LogSink {
  private:
   void hand_off();     // the rows filled so far, to the formatter
   void format_loop();  // the formatter thread
-  void write(const std::vector<double>& numbers, std::vector<char>& text);
+  struct LastNumber;
+  void write(const std::vector<double>& numbers, std::vector<char>& text,
+             std::vector<LastNumber>& last);
 
   std::FILE* out_;
   std::size_t row_size_ = 1;     // numbers per row: time and the columns (set while idle)
