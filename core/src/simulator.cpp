@@ -10,6 +10,19 @@
 namespace blockflow {
 namespace {
 
+// 0 when all n values are finite, else NaN: v - v is 0 for a finite v and NaN for an
+// infinite or NaN one, and a sum of them needs no branch per value. Four sums, so that a long
+// range does not wait on one chain of additions.
+double finite_sum(const double* v, std::size_t n) {
+  double sum[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (std::size_t j = 0; j < 4; ++j) sum[j] += v[i + j] - v[i + j];
+  }
+  for (; i < n; ++i) sum[0] += v[i] - v[i];
+  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
+}
+
 // A time in a message: every digit, so the user can restart or plot exactly there.
 std::string time_text(double t) {
   std::ostringstream text;
@@ -152,15 +165,12 @@ bool Simulation::sign_changed(double a, double b) {
 }
 
 void Simulation::check_finite(double t, bool everything) const {
-  // v - v is 0 for a finite v and NaN for an infinite or NaN one: a sum of them says
-  // whether all are finite, without a branch per value.
   double zero = 0;
   if (everything) {
-    for (double v : signals_) zero += v - v;
+    zero = finite_sum(signals_.data(), signals_.size());
   } else {
     for (const SignalSlice& s : every_step_outputs_) {
-      const double* v = signals_.data() + s.offset;
-      for (int i = 0; i < s.width; ++i) zero += v[i] - v[i];
+      zero += finite_sum(signals_.data() + s.offset, static_cast<std::size_t>(s.width));
     }
   }
   if (zero == 0) return;
