@@ -1,6 +1,11 @@
 // Every bad input gets one `FILE:LINE: error: ...` line; the messages are pinned here.
 #include <catch2/catch.hpp>
 
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <random>
+
 #include "blockflow/text.h"
 #include "support.h"
 
@@ -155,4 +160,45 @@ TEST_CASE("the text helpers behind the messages and the lists", "[errors][text]"
   CHECK(number_text(0.1) == "0.1");
   CHECK(number_text(1e-05) == "1e-05");
   CHECK(did_you_mean("Gian", {"Gain", "Sum"}) == "; did you mean 'Gain'?");
+}
+
+TEST_CASE("short decimals are written exactly as std::to_chars writes them", "[text][csv]") {
+  // Where short_decimal_chars answers, it must answer what to_chars does; where it declines,
+  // to_chars is used. Compared here on grids, integers, powers of ten, short decimals and
+  // their neighbours, and random doubles.
+  long answered = 0, compared = 0;
+  auto compare = [&](double v) {
+    char fast[32], slow[32];
+    char* end = short_decimal_chars(fast, v);
+    ++compared;
+    if (end == nullptr) return;
+    ++answered;
+    const std::string expected(slow, std::to_chars(slow, slow + sizeof slow, v).ptr);
+    const std::string got(fast, end);
+    if (got != expected) FAIL("v = " << expected << ": got " << got);  // one line, not 10^7
+  };
+  for (long k = 0; k <= 1000000; ++k) {
+    for (double step : {1e-4, 1e-3, 0.1, 0.5, 0.25, 1e-6, 2e-5})
+      compare(static_cast<double>(k) * step);
+    compare(-static_cast<double>(k) * 1e-4);
+  }
+  for (int e = -12; e <= 22; ++e) {
+    const double p = std::pow(10.0, e);
+    for (double m : {1.0, 1.5, 9.0, 9.99, 12.0, 120.0, 123456.0}) {
+      compare(m * p);
+      compare(std::nextafter(m * p, 0.0));
+      compare(std::nextafter(m * p, 1e300));
+    }
+  }
+  std::mt19937_64 random(12345);
+  for (int i = 0; i < 1000000; ++i) {
+    const int places = static_cast<int>(random() % 8);
+    const double m = static_cast<double>(random() % 100000000);
+    const double v = m / std::pow(10.0, places);
+    compare(v);
+    compare(std::nextafter(v, 0.0));
+    compare(std::bit_cast<double>(random()));
+  }
+  INFO(answered << " of " << compared << " answered");
+  CHECK(answered > compared / 3);  // it does take the time columns
 }

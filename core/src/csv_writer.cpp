@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "blockflow/text.h"
+
 namespace blockflow {
 
 namespace {
@@ -23,7 +25,22 @@ struct CsvWriter::LastNumber {
   std::uint64_t bits = 0x7ff8dead00000000;  // a NaN: never compared (NaNs are not formatted)
   std::size_t length = 0;
   char text[32];  // the shortest round trip of a double takes at most 24
+  // Whether the last try of short_decimal_chars (the time column's) took; a column of full
+  // precision tries again only every 32nd value.
+  bool short_decimals = true;
+  unsigned skipped = 0;
 };
+
+// Shortest round trip, as std::to_chars writes it, into l.text; returns its length.
+std::size_t CsvWriter::format(double v, LastNumber& l) {
+  char* end = nullptr;
+  if (l.short_decimals || (++l.skipped & 31) == 0) {
+    end = short_decimal_chars(l.text, v);
+    l.short_decimals = end != nullptr;
+  }
+  if (end == nullptr) end = std::to_chars(l.text, l.text + sizeof l.text, v).ptr;
+  return static_cast<std::size_t>(end - l.text);
+}
 
 CsvWriter::CsvWriter(std::FILE* out) : out_(out), formatter_(&CsvWriter::format_loop, this) {
   filling_.reserve(kBatchNumbers);
@@ -119,8 +136,7 @@ void CsvWriter::write(const std::vector<double>& numbers, std::vector<char>& tex
       LastNumber& l = last[column];
       const auto bits = std::bit_cast<std::uint64_t>(v);
       if (bits != l.bits) {
-        l.length =
-            static_cast<std::size_t>(std::to_chars(l.text, l.text + sizeof l.text, v).ptr - l.text);
+        l.length = format(v, l);
         l.bits = bits;
       }
       std::memcpy(end, l.text, l.length);

@@ -35,6 +35,7 @@ class CsvWriter final : public LogSink {
   void hand_off();     // the rows filled so far, to the formatter
   void format_loop();  // the formatter thread
   struct LastNumber;
+  static std::size_t format(double v, LastNumber& l);
   void write(const std::vector<double>& numbers, std::vector<char>& text,
              std::vector<LastNumber>& last);
 
