@@ -8,8 +8,8 @@
 #include <string>
 
 #include "blockflow/compiler.h"
-#include "blockflow/diagram.h"
 #include "blockflow/csv_writer.h"
+#include "blockflow/diagram.h"
 #include "blockflow/simulator.h"
 #include "library.h"
 
