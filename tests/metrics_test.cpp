@@ -100,7 +100,7 @@ TEST_CASE("metric errors name the metric and its line", "[metrics][errors]") {
             .find("test.xml:7: error:") == 0);
 }
 
-TEST_CASE("figures: panels with and without a y range, and their errors", "[metrics][errors]") {
+TEST_CASE("figures: panels with and without a y range, and their errors", "[figures][errors]") {
   const std::string clock = R"(<block type="Clock" name="t"/><log signal="t" name="t"/>)";
   const DiagramDefinition d = load_diagram_text(diagram(clock + R"(
     <figure name="f" file="f.png"><plot signals="t" yrange="-0.5 : 2e-1"/><plot signals="t"/>

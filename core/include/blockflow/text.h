@@ -1,4 +1,5 @@
-// Small text helpers for messages.
+// Small text helpers: for messages, for lists and ranges on command lines and in diagrams,
+// and for writing numbers.
 #pragma once
 
 #include <optional>
@@ -20,8 +21,9 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 std::string number_text(double value);
 
 // What std::to_chars(first, last, v) writes, when v is a decimal of at most 6 places
-// written without exponent (a time on a grid: 12.3456), several times faster; else nullptr,
-// and what was written is garbage. `first` must have room for 24 characters.
+// written without exponent (a time on a grid: 12.3456), for fewer instructions (the time
+// column of a 4-signal log was 15 % of its formatter's); else nullptr, and what was written
+// is garbage. `first` must have room for 24 characters.
 char* short_decimal_chars(char* first, double v);
 
 // The pieces of `text` between `separator`s, spaces and tabs trimmed, empty pieces kept:
