@@ -43,11 +43,16 @@ class Simulation::Continuous final : public OdeSystem {
     // Blocks read the state through the same view they initialize it with; at a stage they
     // only read it.
     double* state = const_cast<double*>(x);
-    if (!outputs_current) {
-      s_.minor_outputs(t, state);
-      if (s_.hold_mode_) s_.watch_stage(t, state);
-    }
+    // One evaluation for the stage's outputs and its derivatives (the solver's innermost
+    // loop: a call less and five stores less per stage).
     s_.begin_evaluation(t, state, dx, outputs_current);
+    if (!outputs_current) {
+      s_.call_each(s_.minor_calls_, &Block::output);
+      if (s_.hold_mode_) {
+        s_.watch_stage(t, state);
+        s_.begin_evaluation(t, state, dx, false);
+      }
+    }
     s_.call_each(s_.derivative_calls_, &Block::derivatives);
   }
 
@@ -414,11 +419,23 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   double grid_next = grid.hit_time(grid_k);
   RunSummary summary;
   double t = start;
+  // The earliest next hit of any rate: between hits, a step tests this one time, not each
+  // rate's (every next hit is at or after t, so a rate is hit at t only if this one is).
+  auto earliest_hit = [&] {
+    double earliest = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < rate_count; ++r) earliest = std::min(earliest, next_hit_[r]);
+    return earliest;
+  };
+  double next_event = earliest_hit();
+  bool hits_set = false;  // hit_ holds the last hit's flags
   for (;;) {
-    bool any_hit = false;
-    for (std::size_t r = 0; r < rate_count; ++r) {
-      hit_[r] = same_time(next_hit_[r], t);
-      any_hit |= hit_[r] != 0;
+    const bool any_hit = same_time(next_event, t);
+    if (any_hit) {
+      for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
+      hits_set = true;
+    } else if (hits_set) {
+      std::fill(hit_.begin(), hit_.end(), 0);
+      hits_set = false;
     }
     // Between hits only the continuous blocks change (most major steps of a plant that is
     // integrated finer than it is controlled).
@@ -449,6 +466,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
       }
+      next_event = earliest_hit();
     }
     ++summary.major_steps;
     if (progress && summary.major_steps % 4096 == 0) progress(t);
@@ -464,9 +482,12 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       }
       if (hold_mode_) evaluate_crossings(t, x, crossings_start_);
       t = integrate_adaptive(t, t_next, log, summary);
+      // The rows logged inside the step moved their rates on and left their flags set.
+      next_event = earliest_hit();
+      hits_set = true;
       continue;
     }
-    for (std::size_t r = 0; r < rate_count; ++r) t_next = std::min(t_next, next_hit_[r]);
+    t_next = std::min(t_next, next_event);
     if (model_.has_continuous_part) {
       // The next grid point after t, kept from step to step (a hit time costs a division).
       while (grid_next <= t + time_tolerance(t)) grid_next = grid.hit_time(++grid_k);
