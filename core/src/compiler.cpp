@@ -67,8 +67,9 @@ class Compiler {
     resolve_connections();
     sort_blocks();
     propagate_widths();
-    lay_out_signals();
+    configure_blocks();
     propagate_sample_times();
+    lay_out_signals();
     resolve_logs();
     resolve_settings();
     resolve_metrics();
@@ -423,34 +424,21 @@ class Compiler {
     }
   }
 
-  void lay_out_signals() {
-    // Outputs in execution order, so a step walks the buffer forwards.
-    std::int64_t offset = 0;
-    for (int b : model_.execution_order) {
-      for (std::size_t p = 0; p < widths_[b].size(); ++p) {
-        if (offset + widths_[b][p] > kMaxSignalElements) {
-          fail_at_block(b, "the signals reach " + std::to_string(offset + widths_[b][p]) +
-                               " elements at " + output_name(b, static_cast<int>(p)) +
-                               " (at most " + std::to_string(kMaxSignalElements) + ")");
-        }
-        model_.blocks[b].outputs[p] = {static_cast<int>(offset), widths_[b][p]};
-        offset += widths_[b][p];
-      }
-    }
-    model_.signal_size = static_cast<int>(offset);
+  // With every width known: each input's declared width checked against its driver's, and
+  // each block configured (its state sizes).
+  void configure_blocks() {
     std::vector<int> in;
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
       CompiledBlock& cb = model_.blocks[b];
       const auto& declared = cb.block->inputs();
       for (std::size_t p = 0; p < declared.size(); ++p) {
         const PortRef d = drivers_[b][p];
-        cb.inputs[p] = model_.blocks[d.block].outputs[d.port];
-        if (declared[p].width != kInheritedWidth && declared[p].width != cb.inputs[p].width) {
+        const int width = widths_[d.block][d.port];
+        if (declared[p].width != kInheritedWidth && declared[p].width != width) {
           fail_at_block(static_cast<int>(b),
                         "width mismatch: " + input_name(static_cast<int>(b), static_cast<int>(p)) +
                             " takes width " + std::to_string(declared[p].width) + ", but " +
-                            output_name(d.block, d.port) + " has width " +
-                            std::to_string(cb.inputs[p].width));
+                            output_name(d.block, d.port) + " has width " + std::to_string(width));
         }
       }
       input_widths(static_cast<int>(b), in);
@@ -470,6 +458,38 @@ class Compiler {
       cb.zero_crossing_offset = model_.zero_crossing_size;
       cb.zero_crossing_count = config.zero_crossing_count();
       model_.zero_crossing_size += cb.zero_crossing_count;
+    }
+  }
+
+  // The continuous blocks' outputs first, then the rest, each in execution order: a step
+  // walks the buffer forwards, and what changes between hits (checked for finiteness at every
+  // step) lies together.
+  void lay_out_signals() {
+    std::int64_t offset = 0;
+    auto place = [&](int b) {
+      for (std::size_t p = 0; p < widths_[b].size(); ++p) {
+        if (offset + widths_[b][p] > kMaxSignalElements) {
+          fail_at_block(b, "the signals reach " + std::to_string(offset + widths_[b][p]) +
+                               " elements at " + output_name(b, static_cast<int>(p)) +
+                               " (at most " + std::to_string(kMaxSignalElements) + ")");
+        }
+        model_.blocks[b].outputs[p] = {static_cast<int>(offset), widths_[b][p]};
+        offset += widths_[b][p];
+      }
+    };
+    for (int b : model_.execution_order) {
+      if (model_.blocks[b].sample_time.is_continuous()) place(b);
+    }
+    for (int b : model_.execution_order) {
+      if (!model_.blocks[b].sample_time.is_continuous()) place(b);
+    }
+    model_.signal_size = static_cast<int>(offset);
+    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+      CompiledBlock& cb = model_.blocks[b];
+      for (std::size_t p = 0; p < cb.inputs.size(); ++p) {
+        const PortRef d = drivers_[b][p];
+        cb.inputs[p] = model_.blocks[d.block].outputs[d.port];
+      }
     }
   }
 
