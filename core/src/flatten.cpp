@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 #include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "blockflow/text.h"
 
@@ -28,7 +30,7 @@ struct Instance {
   const ExpressionScope* scope = nullptr;
   SourceLocation where;  // the <subsystem> element (the diagram's own element for 0)
   std::map<std::string, int> children;
-  std::set<std::string> blocks;
+  std::unordered_set<std::string> blocks;           // hashed: a generated diagram has 10^5 of them
   std::map<std::string, Endpoint> inport_drivers;   // set by the parent's connections
   std::map<std::string, Endpoint> outport_drivers;  // set by its own connections
   std::map<std::string, SourceLocation> driven_at;  // "in:NAME" / "out:NAME" -> connect line
@@ -260,7 +262,9 @@ class Flattener {
     const DiagramDefinition& d = *instances_[i].definition;
     out_.requirements.insert(out_.requirements.end(), d.requirements.begin(), d.requirements.end());
 
-    std::map<std::string, int> names;  // -> the line that used it first
+    std::unordered_map<std::string, int> names;  // -> the line that used it first
+    names.reserve(d.inports.size() + d.outports.size() + d.blocks.size() + d.subsystems.size());
+    instances_[i].blocks.reserve(d.blocks.size());
     auto claim = [&](const std::string& name, const SourceLocation& where, const char* what) {
       if (name.find('.') != std::string::npos) {
         throw DiagramError(where, std::string(what) + " name '" + name +
@@ -309,6 +313,7 @@ class Flattener {
                             const SourceLocation& where) const {
     const Instance& in = instances_[i];
     std::vector<std::string> known(in.blocks.begin(), in.blocks.end());
+    std::sort(known.begin(), known.end());  // the suggestion must not depend on hashing
     for (const auto& [name, c] : in.children) known.push_back(name);
     for (const PortDefinition& p : in.definition->inports) known.push_back(p.name);
     throw DiagramError(where, "unknown block or subsystem '" + head + "' in '" + text + "'" +

@@ -2,9 +2,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <tinyxml2.h>
@@ -57,14 +59,14 @@ class Loader {
   }
 
   // Every attribute of `e` must be one of `allowed`.
-  void check_attributes(const XMLElement* e, const std::vector<std::string>& allowed) const {
+  // A list, not a vector: it is checked for every element of a diagram of 10^5 blocks.
+  void check_attributes(const XMLElement* e,
+                        std::initializer_list<std::string_view> allowed) const {
     for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      bool known = false;
-      for (const std::string& name : allowed) known = known || name == a->Name();
-      if (!known) {
-        fail(e, "unknown attribute '" + std::string(a->Name()) + "' of <" + e->Name() + ">" +
-                    did_you_mean(a->Name(), allowed));
-      }
+      const std::string_view name = a->Name();
+      if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
+      fail(e, "unknown attribute '" + std::string(name) + "' of <" + e->Name() + ">" +
+                  did_you_mean(name, std::vector<std::string>(allowed.begin(), allowed.end())));
     }
   }
 
@@ -104,7 +106,7 @@ class Loader {
     if (is_diagram) elements.insert(elements.end(), {"simulation", "metric", "figure"});
     bool seen_simulation = false;
     for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const std::string name = e->Name();
+      const std::string_view name = e->Name();
       if (name == "requires") {
         check_attributes(e, {"plugin"});
         no_children(e);
@@ -139,7 +141,7 @@ class Loader {
       } else if (name == "figure" && is_diagram) {
         figure(e, d);
       } else if (!(name == "set" && !is_diagram)) {
-        fail(e, "unknown element <" + name + "> in <" + parent->Name() + ">" +
+        fail(e, "unknown element <" + std::string(name) + "> in <" + parent->Name() + ">" +
                     did_you_mean(name, elements));
       }
     }
@@ -249,7 +251,7 @@ class Loader {
     b.name = required(e, "name");
     b.where = where(e);
     for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string name = a->Name();
+      const std::string_view name = a->Name();
       if (name != "type" && name != "name") b.parameters.emplace_back(name, a->Value());
     }
     d.blocks.push_back(std::move(b));

@@ -12,10 +12,12 @@ std::string describe(const BlockDefinition& block) {
 
 ParameterValues evaluate_block_parameters(const BlockDefinition& block, const BlockType& type,
                                           const ExpressionScope& scope) {
-  std::vector<std::string> names;
-  for (const ParameterSpec& spec : type.parameters) names.push_back(spec.name);
   for (const auto& [name, expression] : block.parameters) {
-    if (std::find(names.begin(), names.end(), name) == names.end()) {
+    const bool declared = std::any_of(type.parameters.begin(), type.parameters.end(),
+                                      [&](const ParameterSpec& spec) { return spec.name == name; });
+    if (!declared) {
+      std::vector<std::string> names;
+      for (const ParameterSpec& spec : type.parameters) names.push_back(spec.name);
       std::string message =
           describe(block) + " has no parameter '" + name + "'" + did_you_mean(name, names);
       if (names.empty()) message += "; it takes none";
@@ -24,6 +26,7 @@ ParameterValues evaluate_block_parameters(const BlockDefinition& block, const Bl
   }
 
   ParameterValues values;
+  values.reserve(type.parameters.size());
   for (const ParameterSpec& spec : type.parameters) {
     const std::string* written = nullptr;
     for (const auto& [name, expression] : block.parameters) {

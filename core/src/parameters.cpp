@@ -4,12 +4,21 @@
 
 namespace blockflow {
 
-const ParameterValues::Value& ParameterValues::find(std::string_view name) const {
-  auto it = values_.find(name);
-  if (it == values_.end()) {
-    throw std::logic_error("block asked for undeclared parameter '" + std::string(name) + "'");
+void ParameterValues::set(const std::string& name, Value value) {
+  for (auto& [n, v] : values_) {
+    if (n == name) {
+      v = std::move(value);
+      return;
+    }
   }
-  return it->second;
+  values_.emplace_back(name, std::move(value));
+}
+
+const ParameterValues::Value& ParameterValues::find(std::string_view name) const {
+  for (const auto& [n, v] : values_) {
+    if (n == name) return v;
+  }
+  throw std::logic_error("block asked for undeclared parameter '" + std::string(name) + "'");
 }
 
 double ParameterValues::scalar(std::string_view name) const {

@@ -1,10 +1,10 @@
 // Block parameters: what a block type declares, and the values a block is built from.
 #pragma once
 
-#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,7 +36,8 @@ class ParameterValues {
     std::string text;         // the expression as written
   };
 
-  void set(const std::string& name, Value value) { values_[name] = std::move(value); }
+  void reserve(std::size_t count) { values_.reserve(count); }
+  void set(const std::string& name, Value value);
 
   double scalar(std::string_view name) const;
   Eigen::VectorXd vector(std::string_view name) const;
@@ -48,7 +49,9 @@ class ParameterValues {
 
  private:
   const Value& find(std::string_view name) const;
-  std::map<std::string, Value, std::less<>> values_;
+  // A block has a handful of parameters: a vector searched in order costs one allocation,
+  // where a map costs one per parameter (10^5 blocks are compiled in well under a second).
+  std::vector<std::pair<std::string, Value>> values_;
 };
 
 }  // namespace blockflow
