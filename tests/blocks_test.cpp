@@ -201,4 +201,12 @@ TEST_CASE("expressions: numbers, parameters, vectors and matrices", "[expression
   CHECK_THROWS_WITH(scope.scalar("1, 2"), "expected one value, got a list: '1, 2'");
   CHECK_THROWS_WITH(scope.scalar("1/0"), "'1/0' is not a finite number");
   CHECK_THROWS_WITH(scope.matrix("1, 2; 3"), "matrix rows have different lengths in '1, 2; 3'");
+  // A plain number, read without splitting: a 1x1 matrix, a vector of one, without rows.
+  rows = true;
+  const Eigen::MatrixXd one = scope.matrix(" 0.9 ", &rows);
+  CHECK(!rows);
+  CHECK((one.rows() == 1 && one.cols() == 1 && one(0, 0) == 0.9));
+  CHECK(scope.vector("+4e2") == Eigen::VectorXd::Constant(1, 400));
+  CHECK_THROWS_WITH(scope.matrix("inf"), "'inf' is not a finite number");
+  CHECK_THROWS_WITH(scope.vector("nan"), "'nan' is not a finite number");
 }

@@ -123,8 +123,8 @@ class Compiler {
     for (const BlockType* t : registry_.types()) type_names.push_back(t->name);
     index_.reserve(flat_.blocks.size());
     model_.blocks.reserve(flat_.blocks.size());
-    for (const detail::FlatBlock& flat : flat_.blocks) {
-      const BlockDefinition& def = flat.definition;
+    for (detail::FlatBlock& flat : flat_.blocks) {
+      BlockDefinition& def = flat.definition;
       auto [it, inserted] = index_.emplace(def.name, static_cast<int>(model_.blocks.size()));
       if (!inserted) {
         throw DiagramError(def.where, "duplicate block name '" + def.name +
@@ -154,7 +154,7 @@ class Compiler {
       }
       b.name = def.name;
       b.type = def.type;
-      b.parameters = def.parameters;
+      b.parameters = std::move(def.parameters);  // the errors after this need only where and name
       b.where = def.where;
       b.inputs.resize(b.block->inputs().size());
       b.outputs.resize(b.block->outputs().size());

@@ -123,6 +123,9 @@ double ExpressionScope::scalar(const std::string& expression) const {
 
 Eigen::VectorXd ExpressionScope::vector(const std::string& expression) const {
   if (trim(expression).empty()) return Eigen::VectorXd(0);  // "no value", e.g. no limit
+  if (double value = 0; parse_number(trim(expression), value) && std::isfinite(value)) {
+    return Eigen::VectorXd::Constant(1, value);
+  }
   const std::vector<std::string> parts = split_top_level(expression, ',');
   Eigen::VectorXd v(static_cast<Eigen::Index>(parts.size()));
   for (std::size_t i = 0; i < parts.size(); ++i) v[static_cast<Eigen::Index>(i)] = scalar(parts[i]);
@@ -130,6 +133,11 @@ Eigen::VectorXd ExpressionScope::vector(const std::string& expression) const {
 }
 
 Eigen::MatrixXd ExpressionScope::matrix(const std::string& expression, bool* has_rows) const {
+  // A plain number (most gains): no rows or lists to split.
+  if (double value = 0; parse_number(trim(expression), value) && std::isfinite(value)) {
+    if (has_rows) *has_rows = false;
+    return Eigen::MatrixXd::Constant(1, 1, value);
+  }
   std::vector<std::string> rows = split_top_level(expression, ';');
   const bool written_with_rows = rows.size() > 1;
   if (has_rows) *has_rows = written_with_rows;

@@ -71,7 +71,10 @@ class Loader {
   }
 
   std::string required(const XMLElement* e, const char* attribute) const {
-    const char* value = e->Attribute(attribute);
+    return required(e, attribute, e->Attribute(attribute));
+  }
+  // `value`: the attribute's, found by the caller (null when absent).
+  std::string required(const XMLElement* e, const char* attribute, const char* value) const {
     if (value == nullptr) {
       fail(e, "<" + std::string(e->Name()) + "> needs the attribute '" + attribute + "'");
     }
@@ -126,8 +129,7 @@ class Loader {
         no_children(e);
         (name == "inport" ? d.inports : d.outports).push_back({required(e, "name"), where(e)});
       } else if (name == "connect") {
-        check_attributes(e, {"from", "to"});
-        d.connections.push_back({required(e, "from"), required(e, "to"), where(e)});
+        connection(e, d);
       } else if (name == "log") {
         check_attributes(e, {"signal", "name", "every"});
         d.logs.push_back({required(e, "signal"), optional(e, "name").value_or(""),
@@ -244,17 +246,42 @@ class Loader {
     s.where = where(e);
   }
 
+  // <block> and <connect> are most of a large diagram: their attributes are read in one pass.
   void block(const XMLElement* e, DiagramDefinition& d) {
     no_children(e);
     BlockDefinition b;
-    b.type = required(e, "type");
-    b.name = required(e, "name");
-    b.where = where(e);
+    const char* type = nullptr;
+    const char* name = nullptr;
     for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string_view name = a->Name();
-      if (name != "type" && name != "name") b.parameters.emplace_back(name, a->Value());
+      const std::string_view attribute = a->Name();
+      if (attribute == "type") {
+        type = a->Value();
+      } else if (attribute == "name") {
+        name = a->Value();
+      } else {
+        b.parameters.emplace_back(attribute, a->Value());
+      }
     }
+    b.type = required(e, "type", type);
+    b.name = required(e, "name", name);
+    b.where = where(e);
     d.blocks.push_back(std::move(b));
+  }
+
+  void connection(const XMLElement* e, DiagramDefinition& d) {
+    const char* from = nullptr;
+    const char* to = nullptr;
+    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      const std::string_view attribute = a->Name();
+      if (attribute == "from") {
+        from = a->Value();
+      } else if (attribute == "to") {
+        to = a->Value();
+      } else {
+        check_attributes(e, {"from", "to"});  // names the unknown one
+      }
+    }
+    d.connections.push_back({required(e, "from", from), required(e, "to", to), where(e)});
   }
 
   void no_children(const XMLElement* e) const {
