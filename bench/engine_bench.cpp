@@ -1,6 +1,6 @@
 // The engine against hand-written C++ (issue: performance). One workload per process, so
 // that the peak RSS printed is the workload's own:
-//   engine_bench w1 | w2 | w4 | lags N | scale chain|fan N
+//   engine_bench w1 | w1-floor | w2 | w4 | lags N | scale chain|fan N
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
 // Times are medians of 7 repetitions (3 for the scale runs), a ratio the median of
 // the ratios of runs made in turns; "check" is the agreement the run was checked to.
@@ -140,6 +140,35 @@ int paper(const std::string& workload, const std::string& diagram, bool rbf) {
   char check[96];
   std::snprintf(check, sizeof check, "max|e| %.12f vs twin: diff %.1e", engine_max, difference);
   report(workload, timing.first, timing.second, timing.ratio,
+         static_cast<double>(summary.major_steps), check);
+  return difference <= 1e-12 ? 0 : 1;
+}
+
+// W1 against the twin whose plant passes its signals through memory as the engine does:
+// the engine's cost beyond that of a signal buffer (its calls, Contexts and bookkeeping).
+int signal_buffer_floor() {
+  CompileOptions options;
+  options.stop = "100";
+  const CompiledModel model =
+      compile_file(std::string(BLOCKFLOW_SOURCE_DIR) + "/diagrams/pid_lugre.xml", options);
+  twins::Experiment x;
+  x.stop = 100;
+  SignalTable table;
+  std::vector<twins::Sample> floor;
+  RunSummary summary;
+  const Comparison timing = compare(
+      kRepetitions,
+      [&] {
+        Simulation simulation(model);
+        summary = simulation.run(&table);
+      },
+      [&] { floor = twins::fixed_pid_through_memory(x); });
+  double floor_max = 0;
+  for (const twins::Sample& s : floor) floor_max = std::max(floor_max, std::abs(s.e));
+  const double difference = std::abs(max_abs(table, "e") - floor_max);
+  char check[96];
+  std::snprintf(check, sizeof check, "max|e| vs the twin through memory: diff %.1e", difference);
+  report("W1 against its twin through memory", timing.first, timing.second, timing.ratio,
          static_cast<double>(summary.major_steps), check);
   return difference <= 1e-12 ? 0 : 1;
 }
@@ -299,10 +328,11 @@ int scale(const std::string& shape, int n) {
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "";
   if (what == "w1") return paper("W1 fixed PID 100 s", "/diagrams/pid_lugre.xml", false);
+  if (what == "w1-floor") return signal_buffer_floor();
   if (what == "w2") return paper("W2 RBF-PID 100 s", "/diagrams/rbf_pid_lugre.xml", true);
   if (what == "w4") return logging();
   if (what == "lags" && argc > 2) return lags(std::atoi(argv[2]));
   if (what == "scale" && argc > 3) return scale(argv[2], std::atoi(argv[3]));
-  std::fprintf(stderr, "usage: engine_bench w1|w2|w4|lags N|scale chain|fan N\n");
+  std::fprintf(stderr, "usage: engine_bench w1|w1-floor|w2|w4|lags N|scale chain|fan N\n");
   return 2;
 }

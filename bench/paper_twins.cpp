@@ -16,32 +16,81 @@ struct Rates {
   double theta, omega, z;
 };
 
-Rates plant_rates(const Experiment& x, const Plant& p, double u) {
-  const double v = p.omega;
+struct Friction {
+  double force, zdot;
+};
+
+// LuGre, eqs. (2)-(4).
+Friction lugre(const Experiment& x, double v, double z) {
   const double s = (v / x.vs) * (v / x.vs);
   // exp(-s) underflows to exactly 0 past 746; skip libm's slow underflow path there.
   const double stribeck = x.Fc + (x.Fs - x.Fc) * (s > 746 ? 0.0 : std::exp(-s));
-  const double zdot = v - x.sigma0 * std::abs(v) * p.z / stribeck;
-  const double friction = x.sigma0 * p.z + x.sigma1 * zdot + x.sigma2 * v;
-  return {v, (u - friction) / x.J, zdot};
+  const double zdot = v - x.sigma0 * std::abs(v) * z / stribeck;
+  return {x.sigma0 * z + x.sigma1 * zdot + x.sigma2 * v, zdot};
+}
+
+Rates plant_rates(const Experiment& x, const Plant& p, double u) {
+  const Friction f = lugre(x, p.omega, p.z);
+  return {p.omega, (u - f.force) / x.J, f.zdot};
+}
+
+// The same rates with every signal passed through memory from block to block, as the engine
+// passes them: the stage state, the inertia's outputs, the friction, the torque and the
+// derivatives are each stored and loaded again (the barrier keeps the compiler from
+// holding them in registers), in the engine's order. No calls, no dispatch, no Context:
+// what is left is the cost of the signal buffer itself, the floor for any engine built on
+// one.
+struct Wires {
+  double stage[3];
+  double theta, omega, friction, zdot, torque;
+  double rate[3];
+};
+
+inline void barrier() {
+  asm volatile("" ::: "memory");
+}
+
+Rates plant_rates_through_memory(const Experiment& x, Wires& w, const Plant& p, double u) {
+  w.stage[0] = p.theta;  // the solver's stage state
+  w.stage[1] = p.omega;
+  w.stage[2] = p.z;
+  barrier();
+  w.theta = w.stage[0];  // Inertia's outputs
+  w.omega = w.stage[1];
+  barrier();
+  const Friction f = lugre(x, w.omega, w.stage[2]);  // LuGreFriction's output
+  w.friction = f.force;
+  w.zdot = f.zdot;
+  barrier();
+  w.torque = u - w.friction;  // Sum
+  barrier();
+  w.rate[0] = w.stage[1];  // the derivatives
+  w.rate[1] = w.torque / x.J;
+  w.rate[2] = w.zdot;
+  barrier();
+  return {w.rate[0], w.rate[1], w.rate[2]};
 }
 
 // Classical RK4 over one control period with u held, in steps of x.h.
-void advance(const Experiment& x, Plant& p, double u) {
+template <typename PlantRates>
+void advance(const Experiment& x, Plant& p, double u, PlantRates rates) {
   const int steps = static_cast<int>(std::lround(x.Ts / x.h));
   const double h = x.h;
   for (int i = 0; i < steps; ++i) {
-    const Rates k1 = plant_rates(x, p, u);
-    const Rates k2 = plant_rates(
-        x, {p.theta + h / 2 * k1.theta, p.omega + h / 2 * k1.omega, p.z + h / 2 * k1.z}, u);
-    const Rates k3 = plant_rates(
-        x, {p.theta + h / 2 * k2.theta, p.omega + h / 2 * k2.omega, p.z + h / 2 * k2.z}, u);
-    const Rates k4 =
-        plant_rates(x, {p.theta + h * k3.theta, p.omega + h * k3.omega, p.z + h * k3.z}, u);
+    const Rates k1 = rates(p, u);
+    const Rates k2 =
+        rates({p.theta + h / 2 * k1.theta, p.omega + h / 2 * k1.omega, p.z + h / 2 * k1.z}, u);
+    const Rates k3 =
+        rates({p.theta + h / 2 * k2.theta, p.omega + h / 2 * k2.omega, p.z + h / 2 * k2.z}, u);
+    const Rates k4 = rates({p.theta + h * k3.theta, p.omega + h * k3.omega, p.z + h * k3.z}, u);
     p.theta += h / 6 * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta);
     p.omega += h / 6 * (k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega);
     p.z += h / 6 * (k1.z + 2 * k2.z + 2 * k3.z + k4.z);
   }
+}
+
+void advance(const Experiment& x, Plant& p, double u) {
+  advance(x, p, u, [&](const Plant& s, double v) { return plant_rates(x, s, v); });
 }
 
 int sample_count(const Experiment& x) {
@@ -54,7 +103,10 @@ double reference(const Experiment& x, double t) {
 
 }  // namespace
 
-std::vector<Sample> fixed_pid(const Experiment& x) {
+namespace {
+
+template <typename AdvancePlant>
+std::vector<Sample> fixed_pid_with(const Experiment& x, AdvancePlant advance_plant) {
   std::vector<Sample> out;
   out.reserve(sample_count(x));
   Plant plant;
@@ -70,9 +122,23 @@ std::vector<Sample> fixed_pid(const Experiment& x) {
     e2 = e1;
     e1 = e;
     u1 = u;
-    if (k + 1 < sample_count(x)) advance(x, plant, u);
+    if (k + 1 < sample_count(x)) advance_plant(plant, u);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Sample> fixed_pid(const Experiment& x) {
+  return fixed_pid_with(x, [&](Plant& p, double u) { advance(x, p, u); });
+}
+
+std::vector<Sample> fixed_pid_through_memory(const Experiment& x) {
+  Wires wires{};
+  return fixed_pid_with(x, [&](Plant& p, double u) {
+    advance(x, p, u,
+            [&](const Plant& s, double v) { return plant_rates_through_memory(x, wires, s, v); });
+  });
 }
 
 std::vector<Sample> rbf_pid(const Experiment& x) {
