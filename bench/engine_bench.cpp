@@ -117,7 +117,9 @@ void report(const std::string& workload, double engine, double twin, double rati
 
 // W1 / W2: a paper diagram over 100 s against its twin; both must give the same max |e|.
 // Both keep their samples in memory (formatting text is W4's subject).
-int paper(const std::string& workload, const std::string& diagram, bool rbf) {
+using Twin = std::vector<twins::Sample> (*)(const twins::Experiment&);
+int paper(const std::string& workload, const std::string& diagram, Twin twin_of,
+          const char* twin_name = "twin") {
   CompileOptions options;
   options.stop = "100";
   const CompiledModel model = compile_file(std::string(BLOCKFLOW_SOURCE_DIR) + diagram, options);
@@ -132,43 +134,15 @@ int paper(const std::string& workload, const std::string& diagram, bool rbf) {
         Simulation simulation(model);
         summary = simulation.run(&table);
       },
-      [&] { twin = rbf ? twins::rbf_pid(x) : twins::fixed_pid(x); });
+      [&] { twin = twin_of(x); });
   double twin_max = 0;
   for (const twins::Sample& s : twin) twin_max = std::max(twin_max, std::abs(s.e));
   const double engine_max = max_abs(table, "e");
   const double difference = std::abs(engine_max - twin_max);
-  char check[96];
-  std::snprintf(check, sizeof check, "max|e| %.12f vs twin: diff %.1e", engine_max, difference);
+  char check[128];
+  std::snprintf(check, sizeof check, "max|e| %.12f vs %s: diff %.1e", engine_max, twin_name,
+                difference);
   report(workload, timing.first, timing.second, timing.ratio,
-         static_cast<double>(summary.major_steps), check);
-  return difference <= 1e-12 ? 0 : 1;
-}
-
-// W1 against the twin whose plant passes its signals through memory as the engine does:
-// the engine's cost beyond that of a signal buffer (its calls, Contexts and bookkeeping).
-int signal_buffer_floor() {
-  CompileOptions options;
-  options.stop = "100";
-  const CompiledModel model =
-      compile_file(std::string(BLOCKFLOW_SOURCE_DIR) + "/diagrams/pid_lugre.xml", options);
-  twins::Experiment x;
-  x.stop = 100;
-  SignalTable table;
-  std::vector<twins::Sample> floor;
-  RunSummary summary;
-  const Comparison timing = compare(
-      kRepetitions,
-      [&] {
-        Simulation simulation(model);
-        summary = simulation.run(&table);
-      },
-      [&] { floor = twins::fixed_pid_through_memory(x); });
-  double floor_max = 0;
-  for (const twins::Sample& s : floor) floor_max = std::max(floor_max, std::abs(s.e));
-  const double difference = std::abs(max_abs(table, "e") - floor_max);
-  char check[96];
-  std::snprintf(check, sizeof check, "max|e| vs the twin through memory: diff %.1e", difference);
-  report("W1 against its twin through memory", timing.first, timing.second, timing.ratio,
          static_cast<double>(summary.major_steps), check);
   return difference <= 1e-12 ? 0 : 1;
 }
@@ -327,9 +301,14 @@ int scale(const std::string& shape, int n) {
 
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "";
-  if (what == "w1") return paper("W1 fixed PID 100 s", "/diagrams/pid_lugre.xml", false);
-  if (what == "w1-floor") return signal_buffer_floor();
-  if (what == "w2") return paper("W2 RBF-PID 100 s", "/diagrams/rbf_pid_lugre.xml", true);
+  if (what == "w1") return paper("W1 fixed PID 100 s", "/diagrams/pid_lugre.xml", twins::fixed_pid);
+  // W1 against the twin whose plant passes its signals through memory as the engine does:
+  // the engine's cost beyond that of a signal buffer (its calls, Contexts and bookkeeping).
+  if (what == "w1-floor") {
+    return paper("W1 against its twin through memory", "/diagrams/pid_lugre.xml",
+                 twins::fixed_pid_through_memory, "the twin through memory");
+  }
+  if (what == "w2") return paper("W2 RBF-PID 100 s", "/diagrams/rbf_pid_lugre.xml", twins::rbf_pid);
   if (what == "w4") return logging();
   if (what == "lags" && argc > 2) return lags(std::atoi(argv[2]));
   if (what == "scale" && argc > 3) return scale(argv[2], std::atoi(argv[3]));
