@@ -3,6 +3,7 @@
 // outputs nobody reads between hits left uncomputed.
 #include <catch2/catch.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -160,6 +161,40 @@ TEST_CASE("a repeated value is written as its own text, whatever came between", 
     REQUIRE(line == std::to_string(k) + "," + expected[k % 9]);
     at = end + 1;
   }
+}
+
+TEST_CASE("rows logged faster than they are formatted are formatted by both threads in order",
+          "[layout][csv]") {
+  // Rows handed over in a tight loop outrun the formatter thread, so the queue fills and the
+  // run's thread formats batches too; the file must still be to_chars' text, row by row.
+  constexpr int kMany = 600000;  // about 110 batches, more than the queue holds
+  auto value = [](int k, int c) { return (k + 0.1) / (c + 3.0); };  // cheap, all 17 digits
+  long by_caller = 0;
+  const std::string text = written([&](CsvWriter& csv) {
+    csv.columns({"a", "b"});
+    for (int k = 0; k < kMany; ++k) {
+      const double row[2] = {value(k, 0), k % 5 == 0 ? std::nan("") : value(k, 1)};
+      csv.row(k * 1e-4, row);
+    }
+    CHECK(csv.flush());
+    by_caller = csv.batches_formatted_by_caller();
+  });
+  CHECK(by_caller > 0);
+  std::string expected = "time,a,b\n";
+  char number[32];
+  auto append = [&](double v) {
+    expected.append(number, std::to_chars(number, number + 32, v).ptr);
+  };
+  for (int k = 0; k < kMany; ++k) {
+    append(k * 1e-4);
+    expected += ',';
+    append(value(k, 0));
+    expected += ',';
+    if (k % 5 != 0) append(value(k, 1));
+    expected += '\n';
+  }
+  REQUIRE(text.size() == expected.size());
+  CHECK(text == expected);
 }
 
 TEST_CASE("a failed CSV write is reported by flush()", "[layout][csv]") {

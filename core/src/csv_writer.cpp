@@ -1,5 +1,6 @@
 #include "blockflow/csv_writer.h"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -75,10 +76,24 @@ void CsvWriter::row(double time, std::span<const double> values) {
   if (filling_.size() >= kBatchNumbers) hand_off();
 }
 
+// When the formatter falls behind (formatting shortest round trips costs more than a small
+// plant's step), the run's thread formats the oldest queued batch itself instead of
+// waiting: both cores format, and the formatter thread writes the texts in order.
 void CsvWriter::hand_off() {
   std::unique_lock lock(mutex_);
-  idle_.wait(lock, [this] { return pending_.size() < kQueuedBatches; });
-  pending_.push_back(std::move(filling_));
+  while (pending_.size() >= kQueuedBatches) {
+    Batch oldest = std::move(pending_.front());
+    pending_.pop_front();
+    lock.unlock();
+    format_batch(oldest.numbers, caller_text_, caller_last_);
+    lock.lock();
+    ready_.push_back({oldest.sequence, std::move(caller_text_)});
+    caller_text_ = spare_text();
+    spare_.push_back(std::move(oldest.numbers));
+    ++formatted_by_caller_;
+    wake_.notify_one();  // it may be the next to write
+  }
+  pending_.push_back({handed_off_++, std::move(filling_)});
   if (spare_.empty()) {
     filling_ = {};
   } else {
@@ -94,35 +109,72 @@ void CsvWriter::hand_off() {
 bool CsvWriter::flush() {
   if (!filling_.empty()) hand_off();
   std::unique_lock lock(mutex_);
-  idle_.wait(lock, [this] { return pending_.empty() && !formatting_; });
+  idle_.wait(lock, [this] { return pending_.empty() && ready_.empty() && !busy_; });
   if (out_ != nullptr && std::fflush(out_) != 0) ok_ = false;
   return ok_;
 }
 
+std::vector<char> CsvWriter::spare_text() {
+  if (spare_texts_.empty()) return {};
+  std::vector<char> text = std::move(spare_texts_.back());
+  spare_texts_.pop_back();
+  return text;
+}
+
 void CsvWriter::format_loop() {
-  std::vector<double> numbers;
   std::vector<char> text;
   std::vector<LastNumber> last;
   std::unique_lock lock(mutex_);
+  auto writable = [this] {
+    return std::any_of(ready_.begin(), ready_.end(),
+                       [this](const Formatted& f) { return f.sequence == next_written_; });
+  };
   for (;;) {
-    wake_.wait(lock, [this] { return !pending_.empty() || stopping_; });
-    if (pending_.empty()) return;  // stopping, and everything written
-    numbers = std::move(pending_.front());
+    wake_.wait(lock, [&] { return !pending_.empty() || writable() || stopping_; });
+    if (pending_.empty()) {
+      if (!writable()) return;  // stopping, and everything written
+      write_ready(lock);
+      idle_.notify_all();
+      continue;
+    }
+    Batch batch = std::move(pending_.front());
     pending_.pop_front();
-    formatting_ = true;
+    busy_ = true;
     lock.unlock();
     idle_.notify_all();  // room for the next batch
-    write(numbers, text, last);
+    format_batch(batch.numbers, text, last);
     lock.lock();
-    formatting_ = false;
-    spare_.push_back(std::move(numbers));
-    numbers = {};
+    ready_.push_back({batch.sequence, std::move(text)});
+    text = spare_text();
+    write_ready(lock);
+    busy_ = false;
+    spare_.push_back(std::move(batch.numbers));
     idle_.notify_all();
   }
 }
 
-void CsvWriter::write(const std::vector<double>& numbers, std::vector<char>& text,
-                      std::vector<LastNumber>& last) {
+void CsvWriter::write_ready(std::unique_lock<std::mutex>& lock) {
+  for (;;) {
+    auto next = std::find_if(ready_.begin(), ready_.end(),
+                             [this](const Formatted& f) { return f.sequence == next_written_; });
+    if (next == ready_.end()) return;
+    std::vector<char> text = std::move(next->text);
+    ready_.erase(next);
+    const bool was_busy = busy_;
+    busy_ = true;  // flush() waits for the write to finish
+    lock.unlock();
+    const bool written =
+        out_ == nullptr || std::fwrite(text.data(), 1, text.size(), out_) == text.size();
+    lock.lock();
+    busy_ = was_busy;
+    if (!written) ok_ = false;
+    ++next_written_;
+    spare_texts_.push_back(std::move(text));
+  }
+}
+
+void CsvWriter::format_batch(const std::vector<double>& numbers, std::vector<char>& text,
+                             std::vector<LastNumber>& last) const {
   // At most 24 characters a number (shortest round trip) and its separator.
   text.resize(numbers.size() * 25);
   char* end = text.data();
@@ -149,11 +201,7 @@ void CsvWriter::write(const std::vector<double>& numbers, std::vector<char>& tex
       *end++ = ',';
     }
   }
-  const std::size_t size = static_cast<std::size_t>(end - text.data());
-  if (out_ != nullptr && std::fwrite(text.data(), 1, size, out_) != size) {
-    const std::lock_guard lock(mutex_);
-    ok_ = false;
-  }
+  text.resize(static_cast<std::size_t>(end - text.data()));
 }
 
 }  // namespace blockflow
