@@ -82,6 +82,12 @@ void CsvWriter::row(double time, std::span<const double> values) {
 void CsvWriter::hand_off() {
   std::unique_lock lock(mutex_);
   while (pending_.size() >= kQueuedBatches) {
+    if (ready_.size() >= kQueuedBatches) {  // the formatter thread is stalled: bound the texts
+      idle_.wait(lock, [this] {
+        return pending_.size() < kQueuedBatches || ready_.size() < kQueuedBatches;
+      });
+      continue;
+    }
     Batch oldest = std::move(pending_.front());
     pending_.pop_front();
     lock.unlock();
