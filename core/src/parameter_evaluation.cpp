@@ -12,7 +12,8 @@ std::string describe(const BlockDefinition& block) {
 
 ParameterValues evaluate_block_parameters(const BlockDefinition& block, const BlockType& type,
                                           const ExpressionScope& scope) {
-  for (const auto& [name, expression] : block.parameters) {
+  for (const auto& written : block.parameters) {
+    const std::string& name = written.first;  // a plain name: a lambda may capture it
     const bool declared = std::any_of(type.parameters.begin(), type.parameters.end(),
                                       [&](const ParameterSpec& spec) { return spec.name == name; });
     if (!declared) {
