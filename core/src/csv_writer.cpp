@@ -17,6 +17,9 @@ namespace {
 // elsewhere does not stop the run; past that the run waits.
 constexpr std::size_t kBatchNumbers = 1 << 14;
 constexpr std::size_t kQueuedBatches = 32;
+// Texts the run's thread formatted that wait for an older batch: past these, the formatter
+// thread is stalled, and the run waits for it rather than pile up text.
+constexpr std::size_t kWaitingTexts = 4;
 }  // namespace
 
 // A column's last number and its text. A held signal logged at every step repeats its value
@@ -82,9 +85,9 @@ void CsvWriter::row(double time, std::span<const double> values) {
 void CsvWriter::hand_off() {
   std::unique_lock lock(mutex_);
   while (pending_.size() >= kQueuedBatches) {
-    if (ready_.size() >= kQueuedBatches) {  // the formatter thread is stalled: bound the texts
+    if (ready_.size() >= kWaitingTexts) {
       idle_.wait(lock, [this] {
-        return pending_.size() < kQueuedBatches || ready_.size() < kQueuedBatches;
+        return pending_.size() < kQueuedBatches || ready_.size() < kWaitingTexts;
       });
       continue;
     }

@@ -2,7 +2,7 @@
 // field for a column not due at a row. The numbers are formatted and written on a thread
 // of the writer's own, so that a run logging at every step pays little more than a copy
 // of each row; when that thread falls behind, the run's thread formats batches too, and
-// they are written in order. Memory stays bounded (a few MiB of rows and texts queued).
+// they are written in order. Memory stays bounded (about 6 MiB of rows and texts queued).
 #pragma once
 
 #include <condition_variable>

@@ -50,7 +50,7 @@ class ParameterValues {
  private:
   const Value& find(std::string_view name) const;
   // A block has a handful of parameters: a vector searched in order costs one allocation,
-  // where a map costs one per parameter (10^5 blocks are compiled in well under a second).
+  // where a map costs one per parameter (a generated diagram builds 10^5 of these).
   std::vector<std::pair<std::string, Value>> values_;
 };
 
