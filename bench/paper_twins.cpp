@@ -38,8 +38,7 @@ Rates plant_rates(const Experiment& x, const Plant& p, double u) {
 // passes them: the stage state, the inertia's outputs, the friction, the torque and the
 // derivatives are each stored and loaded again (the barrier keeps the compiler from
 // holding them in registers), in the engine's order. No calls, no dispatch, no Context:
-// what is left is the cost of the signal buffer itself, the floor for any engine built on
-// one.
+// what is left is roughly what a signal buffer itself costs.
 struct Wires {
   double stage[3];
   double theta, omega, friction, zdot, torque;
@@ -100,10 +99,6 @@ int sample_count(const Experiment& x) {
 double reference(const Experiment& x, double t) {
   return std::sin(2 * M_PI * x.frequency * t);
 }
-
-}  // namespace
-
-namespace {
 
 template <typename AdvancePlant>
 std::vector<Sample> fixed_pid_with(const Experiment& x, AdvancePlant advance_plant) {

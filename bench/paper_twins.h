@@ -28,7 +28,7 @@ struct Sample {
 // pid_lugre.xml: the fixed-gain incremental PID.
 std::vector<Sample> fixed_pid(const Experiment& x);
 // The same, its plant's signals passed through memory as the engine passes them (see
-// paper_twins.cpp): what the engine would cost if its calls and bookkeeping cost nothing.
+// paper_twins.cpp): about what the engine would cost if its calls and bookkeeping were free.
 std::vector<Sample> fixed_pid_through_memory(const Experiment& x);
 // rbf_pid_lugre.xml: the RBF-tuned PID of Figure 1.
 std::vector<Sample> rbf_pid(const Experiment& x);

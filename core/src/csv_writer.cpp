@@ -130,52 +130,45 @@ std::vector<char> CsvWriter::spare_text() {
   return text;
 }
 
+std::vector<CsvWriter::Formatted>::iterator CsvWriter::next_to_write() {
+  return std::find_if(ready_.begin(), ready_.end(),
+                      [this](const Formatted& f) { return f.sequence == next_written_; });
+}
+
 void CsvWriter::format_loop() {
   std::vector<char> text;
   std::vector<LastNumber> last;
   std::unique_lock lock(mutex_);
-  auto writable = [this] {
-    return std::any_of(ready_.begin(), ready_.end(),
-                       [this](const Formatted& f) { return f.sequence == next_written_; });
-  };
   for (;;) {
-    wake_.wait(lock, [&] { return !pending_.empty() || writable() || stopping_; });
-    if (pending_.empty()) {
-      if (!writable()) return;  // stopping, and everything written
-      write_ready(lock);
-      idle_.notify_all();
-      continue;
+    wake_.wait(lock,
+               [&] { return !pending_.empty() || next_to_write() != ready_.end() || stopping_; });
+    if (pending_.empty() && next_to_write() == ready_.end()) return;  // stopping, all written
+    busy_ = true;  // flush() waits for what follows to finish
+    if (!pending_.empty()) {
+      Batch batch = std::move(pending_.front());
+      pending_.pop_front();
+      lock.unlock();
+      idle_.notify_all();  // room for the next batch
+      format_batch(batch.numbers, text, last);
+      lock.lock();
+      ready_.push_back({batch.sequence, std::move(text)});
+      text = spare_text();
+      spare_.push_back(std::move(batch.numbers));
     }
-    Batch batch = std::move(pending_.front());
-    pending_.pop_front();
-    busy_ = true;
-    lock.unlock();
-    idle_.notify_all();  // room for the next batch
-    format_batch(batch.numbers, text, last);
-    lock.lock();
-    ready_.push_back({batch.sequence, std::move(text)});
-    text = spare_text();
     write_ready(lock);
     busy_ = false;
-    spare_.push_back(std::move(batch.numbers));
     idle_.notify_all();
   }
 }
 
 void CsvWriter::write_ready(std::unique_lock<std::mutex>& lock) {
-  for (;;) {
-    auto next = std::find_if(ready_.begin(), ready_.end(),
-                             [this](const Formatted& f) { return f.sequence == next_written_; });
-    if (next == ready_.end()) return;
+  for (auto next = next_to_write(); next != ready_.end(); next = next_to_write()) {
     std::vector<char> text = std::move(next->text);
     ready_.erase(next);
-    const bool was_busy = busy_;
-    busy_ = true;  // flush() waits for the write to finish
     lock.unlock();
     const bool written =
         out_ == nullptr || std::fwrite(text.data(), 1, text.size(), out_) == text.size();
     lock.lock();
-    busy_ = was_busy;
     if (!written) ok_ = false;
     ++next_written_;
     spare_texts_.push_back(std::move(text));

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <muParser.h>
@@ -75,6 +76,14 @@ bool parse_number(std::string_view s, double& out) {
   return ec == std::errc() && ptr == end;
 }
 
+// A finite plain number, trimmed: the fast path of a vector or matrix parameter (every
+// Gain), which then needs no splitting. Anything else goes the general way, with its errors.
+std::optional<double> plain_number(std::string_view expression) {
+  double value = 0;
+  if (parse_number(trim(expression), value) && std::isfinite(value)) return value;
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::vector<std::string> split_top_level(std::string_view text, char separator) {
@@ -123,9 +132,7 @@ double ExpressionScope::scalar(const std::string& expression) const {
 
 Eigen::VectorXd ExpressionScope::vector(const std::string& expression) const {
   if (trim(expression).empty()) return Eigen::VectorXd(0);  // "no value", e.g. no limit
-  if (double value = 0; parse_number(trim(expression), value) && std::isfinite(value)) {
-    return Eigen::VectorXd::Constant(1, value);
-  }
+  if (const auto value = plain_number(expression)) return Eigen::VectorXd::Constant(1, *value);
   const std::vector<std::string> parts = split_top_level(expression, ',');
   Eigen::VectorXd v(static_cast<Eigen::Index>(parts.size()));
   for (std::size_t i = 0; i < parts.size(); ++i) v[static_cast<Eigen::Index>(i)] = scalar(parts[i]);
@@ -133,10 +140,9 @@ Eigen::VectorXd ExpressionScope::vector(const std::string& expression) const {
 }
 
 Eigen::MatrixXd ExpressionScope::matrix(const std::string& expression, bool* has_rows) const {
-  // A plain number (most gains): no rows or lists to split.
-  if (double value = 0; parse_number(trim(expression), value) && std::isfinite(value)) {
+  if (const auto value = plain_number(expression)) {
     if (has_rows) *has_rows = false;
-    return Eigen::MatrixXd::Constant(1, 1, value);
+    return Eigen::MatrixXd::Constant(1, 1, *value);
   }
   std::vector<std::string> rows = split_top_level(expression, ';');
   const bool written_with_rows = rows.size() > 1;

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <tinyxml2.h>
@@ -246,42 +248,42 @@ class Loader {
     s.where = where(e);
   }
 
-  // <block> and <connect> are most of a large diagram: their attributes are read in one pass.
+  // <block> and <connect> are most of a large diagram: their attributes are read in one
+  // pass. Returns the values of the required attributes `first` and `second`; every other
+  // attribute goes to other(name, value).
+  template <typename Other>
+  std::pair<std::string, std::string> read_pair(const XMLElement* e, const char* first,
+                                                const char* second, Other other) const {
+    const char* values[2] = {nullptr, nullptr};
+    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      const std::string_view attribute = a->Name();
+      if (attribute == first) {
+        values[0] = a->Value();
+      } else if (attribute == second) {
+        values[1] = a->Value();
+      } else {
+        other(attribute, a->Value());
+      }
+    }
+    return {required(e, first, values[0]), required(e, second, values[1])};
+  }
+
   void block(const XMLElement* e, DiagramDefinition& d) {
     no_children(e);
     BlockDefinition b;
-    const char* type = nullptr;
-    const char* name = nullptr;
-    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string_view attribute = a->Name();
-      if (attribute == "type") {
-        type = a->Value();
-      } else if (attribute == "name") {
-        name = a->Value();
-      } else {
-        b.parameters.emplace_back(attribute, a->Value());
-      }
-    }
-    b.type = required(e, "type", type);
-    b.name = required(e, "name", name);
+    std::tie(b.type, b.name) =
+        read_pair(e, "type", "name", [&](std::string_view attribute, const char* value) {
+          b.parameters.emplace_back(attribute, value);
+        });
     b.where = where(e);
     d.blocks.push_back(std::move(b));
   }
 
   void connection(const XMLElement* e, DiagramDefinition& d) {
-    const char* from = nullptr;
-    const char* to = nullptr;
-    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string_view attribute = a->Name();
-      if (attribute == "from") {
-        from = a->Value();
-      } else if (attribute == "to") {
-        to = a->Value();
-      } else {
-        check_attributes(e, {"from", "to"});  // names the unknown one
-      }
-    }
-    d.connections.push_back({required(e, "from", from), required(e, "to", to), where(e)});
+    auto [from, to] = read_pair(e, "from", "to", [&](std::string_view, const char*) {
+      check_attributes(e, {"from", "to"});  // names the unknown attribute
+    });
+    d.connections.push_back({std::move(from), std::move(to), where(e)});
   }
 
   void no_children(const XMLElement* e) const {

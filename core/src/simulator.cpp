@@ -296,7 +296,10 @@ void Simulation::log_inside_step(double t0, double h, double t1, LogSink& log) {
     for (std::size_t r = 0; r < model_.rates.size(); ++r) {
       if (!model_.rate_runs_blocks[r]) next = std::min(next, next_hit_[r]);
     }
-    if (!(next < t1) || same_time(next, t1)) return;
+    if (!(next < t1) || same_time(next, t1)) {
+      std::fill(hit_.begin(), hit_.end(), 0);
+      return;
+    }
     for (std::size_t r = 0; r < model_.rates.size(); ++r) {
       hit_[r] = !model_.rate_runs_blocks[r] && same_time(next_hit_[r], next);
     }
@@ -427,19 +430,14 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     return earliest;
   };
   double next_event = earliest_hit();
-  bool hits_set = false;  // hit_ holds the last hit's flags
+  // hit_ is set only while a step's hits are handled, and all 0 between them.
+  std::fill(hit_.begin(), hit_.end(), 0);
   for (;;) {
     const bool any_hit = same_time(next_event, t);
-    if (any_hit) {
-      for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
-      hits_set = true;
-    } else if (hits_set) {
-      std::fill(hit_.begin(), hit_.end(), 0);
-      hits_set = false;
-    }
     // Between hits only the continuous blocks change (most major steps of a plant that is
     // integrated finer than it is controlled).
     if (any_hit) {
+      for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
       compute_outputs(major_calls_, t);
     } else {  // continuous blocks only: no rate to test
       begin_evaluation(t, x, nullptr, true);
@@ -466,6 +464,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
       }
+      std::fill(hit_.begin(), hit_.end(), 0);
       next_event = earliest_hit();
     }
     ++summary.major_steps;
@@ -482,9 +481,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       }
       if (hold_mode_) evaluate_crossings(t, x, crossings_start_);
       t = integrate_adaptive(t, t_next, log, summary);
-      // The rows logged inside the step moved their rates on and left their flags set.
-      next_event = earliest_hit();
-      hits_set = true;
+      next_event = earliest_hit();  // the rows logged inside the step moved their rates on
       continue;
     }
     t_next = std::min(t_next, next_event);

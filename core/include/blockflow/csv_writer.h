@@ -55,7 +55,9 @@ class CsvWriter final : public LogSink {
   // Writes the formatted batches that are next in order; the formatter thread alone
   // writes, with `lock` (on mutex_) held on entry and on return.
   void write_ready(std::unique_lock<std::mutex>& lock);
-  std::vector<char> spare_text();  // with mutex_ held
+  // With mutex_ held: the text the file takes next, if formatted; a buffer to reuse.
+  std::vector<Formatted>::iterator next_to_write();
+  std::vector<char> spare_text();
 
   std::FILE* out_;
   std::size_t row_size_ = 1;     // numbers per row: time and the columns (set while idle)
