@@ -6,7 +6,7 @@ namespace blockflow::blocks {
 
 Integrator::Integrator(Eigen::VectorXd initial) : initial_(std::move(initial)) {
   declare_input("u", kInheritedWidth, Feedthrough::kNone);
-  declare_output("y");
+  declare_state_output("y", 0);  // y = x
   declare_sample_time(SampleTime::continuous());
 }
 

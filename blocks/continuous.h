@@ -14,13 +14,8 @@ class Integrator final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void initialize(Context& c) const override;
-  void output(Context& c) const override {
-    if (scalar_) {
-      c.output_value(0) = c.continuous_state()[0];
-    } else {
-      c.output(0) = c.continuous_state();
-    }
-  }
+  // y is the state itself (a state output): the engine never calls this.
+  void output(Context&) const override {}
   void derivatives(Context& c) const override {
     if (scalar_) {
       c.derivatives()[0] = c.input_value(0);

@@ -11,8 +11,8 @@ namespace blockflow::blocks {
 Inertia::Inertia(double J, double theta0, double omega0) : J_(J), theta0_(theta0), omega0_(omega0) {
   if (!(J > 0)) throw BlockError("J must be positive");
   declare_input("torque", 1, Feedthrough::kNone);
-  declare_output("theta", 1);
-  declare_output("omega", 1);
+  declare_state_output("theta", 0, 1);
+  declare_state_output("omega", 1, 1);
   declare_sample_time(SampleTime::continuous());
 }
 
@@ -24,12 +24,6 @@ void Inertia::initialize(Context& c) const {
   auto x = c.continuous_state();
   x[0] = theta0_;
   x[1] = omega0_;
-}
-
-void Inertia::output(Context& c) const {
-  const auto x = c.continuous_state();
-  c.output_value(0) = x[0];
-  c.output_value(1) = x[1];
 }
 
 void Inertia::derivatives(Context& c) const {

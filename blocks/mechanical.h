@@ -21,7 +21,8 @@ class Inertia final : public Block {
   Inertia(double J, double theta0, double omega0);
   void configure(Configuration& config) override;
   void initialize(Context& c) const override;
-  void output(Context& c) const override;
+  // theta and omega are the state itself (state outputs): the engine never calls this.
+  void output(Context&) const override {}
   void derivatives(Context& c) const override;
 
  private:

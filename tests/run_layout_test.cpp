@@ -1,6 +1,6 @@
 // How a run is laid out for speed, checked for correctness: blocks side by side in an
 // arena, logs handed to sinks (in memory, or CSV formatted on a thread of its own), and
-// outputs nobody reads between hits left uncomputed.
+// outputs nobody reads between hits left uncomputed; state outputs read in place.
 #include <catch2/catch.hpp>
 
 #include <charconv>
@@ -9,11 +9,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "blockflow/block_arena.h"
 #include "blockflow/csv_writer.h"
+#include "blockflow/diagram.h"
 #include "blockflow/log_sink.h"
+#include "library.h"
 #include "support.h"
 
 using namespace blockflow;
@@ -241,4 +245,128 @@ TEST_CASE("an output read only at hits is computed only at hits", "[layout][sche
   }
   // Sampled at 0.1 s, the plant integrates the same staircase either way.
   CHECK(run(sampled).column("x") == t.column("x"));
+}
+
+namespace {
+
+// x'' = -x, its outputs x and v its two states: declared as state outputs (never called
+// for them), or as plain outputs that output() copies the states into.
+template <bool kStateOutputs>
+class Oscillator final : public Block {
+ public:
+  Oscillator() {
+    if (kStateOutputs) {
+      declare_state_output("x", 0, 1);
+      declare_state_output("v", 1, 1);
+    } else {
+      declare_output("x", 1);
+      declare_output("v", 1);
+    }
+    declare_sample_time(SampleTime::continuous());
+  }
+  void configure(Configuration& config) override { config.set_continuous_state_size(2); }
+  void initialize(Context& c) const override { c.continuous_state()[0] = 1; }
+  void output(Context& c) const override {
+    if (kStateOutputs) throw std::logic_error("output() was called");
+    c.output_value(0) = c.continuous_state()[0];
+    c.output_value(1) = c.continuous_state()[1];
+  }
+  void derivatives(Context& c) const override {
+    c.derivatives()[0] = c.continuous_state()[1];
+    c.derivatives()[1] = -c.continuous_state()[0];
+  }
+};
+
+// A state output wider than the state that configure() declares.
+class Overreaching final : public Block {
+ public:
+  Overreaching() {
+    declare_state_output("y", 1, 2);
+    declare_sample_time(SampleTime::continuous());
+  }
+  void configure(Configuration& config) override { config.set_continuous_state_size(2); }
+  void output(Context&) const override {}
+};
+
+// One state, seen by no output, that turns NaN.
+class Diverging final : public Block {
+ public:
+  Diverging() { declare_sample_time(SampleTime::continuous()); }
+  void configure(Configuration& config) override { config.set_continuous_state_size(1); }
+  void output(Context&) const override {}
+  void derivatives(Context& c) const override { c.derivatives()[0] = std::nan(""); }
+};
+
+BlockRegistry with_state_blocks() {
+  BlockRegistry registry = builtin_registry();
+  auto add = [&](const char* type, auto make) {
+    registry.add(
+        {type, "a test block", {}, {}, {}, [make](const ParameterValues&) { return make(); }});
+  };
+  add("Oscillator", [] { return std::make_unique<Oscillator<true>>(); });
+  add("CopyingOscillator", [] { return std::make_unique<Oscillator<false>>(); });
+  add("Overreaching", [] { return std::make_unique<Overreaching>(); });
+  add("Diverging", [] { return std::make_unique<Diverging>(); });
+  return registry;
+}
+
+CompiledModel compile_with_state_blocks(const std::string& xml) {
+  return compile(load_diagram_text(xml, "test.xml"), with_state_blocks());
+}
+
+}  // namespace
+
+TEST_CASE("state outputs read the state the solver evaluates and run no output()",
+          "[layout][state]") {
+  // Against the same block copying its states into plain outputs: the same arithmetic, so
+  // the same digits, under every solver (stages built in place or copied, rows interpolated
+  // inside steps).
+  auto oscillator = [](const char* type, const char* solver) {
+    return run(compile_with_state_blocks(
+        diagram(std::string(R"(<block type=")") + type + R"(" name="o"/>
+          <block type="Gain" name="x" gain="1"/><block type="Gain" name="v" gain="1"/>
+          <connect from="o.x" to="x"/><connect from="o.v" to="v"/>
+          <log signal="x" name="x"/><log signal="o.v" name="v"/>
+          <log signal="o.x" name="x_every" every="0.0123"/>)",
+                std::string(R"(<simulation stop="2" step="0.01" solver=")") + solver + "\"/>")));
+  };
+  for (const char* solver : {"rk4", "euler", "heun", "dopri5", "bs23", "rosenbrock23"}) {
+    INFO(solver);
+    const Table in_place = oscillator("Oscillator", solver);
+    CHECK(in_place.csv == oscillator("CopyingOscillator", solver).csv);
+    if (std::string(solver) == "euler") continue;  // first order: far from cos at h = 0.01
+    const std::vector<double> time = in_place.times();
+    for (const char* column : {"x", "x_every", "v"}) {
+      const std::vector<double> y = in_place.column(column);
+      for (std::size_t i = 0; i < time.size(); ++i) {
+        const double exact = column[0] == 'x' ? std::cos(time[i]) : -std::sin(time[i]);
+        if (!std::isnan(y[i])) REQUIRE(y[i] == Approx(exact).margin(1e-4));  // empty: not due
+      }
+    }
+  }
+}
+
+TEST_CASE("a state output beyond the block's state is a compile error", "[layout][state]") {
+  try {
+    compile_with_state_blocks(diagram(R"(<block type="Overreaching" name="o"/>)"));
+    FAIL("the model compiled");
+  } catch (const DiagramError& e) {
+    CHECK(std::string(e.what()) ==
+          "test.xml:3: error: output 'y' of block 'o' (Overreaching) is the block's continuous "
+          "state [1, 3), but the block has 2 continuous states");
+  }
+}
+
+TEST_CASE("a non-finite state that no output shows stops the run naming its block",
+          "[layout][state]") {
+  const CompiledModel m =
+      compile_with_state_blocks(diagram(R"(<block type="Diverging" name="d"/>)"));
+  Simulation simulation(m);
+  try {
+    simulation.run(nullptr);
+    FAIL("the run did not fail");
+  } catch (const SimulationError& e) {
+    CHECK(std::string(e.what()) ==
+          "test.xml:3: error: continuous state 0 of block 'd' (Diverging) is NaN at t = 0.01");
+  }
 }

@@ -117,6 +117,9 @@ void BlockHarness::set_input(int port, const std::vector<double>& values) {
 }
 
 double BlockHarness::value(int port, int element) const {
+  // A state output is the state itself, as the engine reads it.
+  const int state = block_.outputs()[port].state;
+  if (state != kNotState) return continuous_state[state + element];
   return signals[outputs_[port].offset + element];
 }
 

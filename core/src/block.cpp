@@ -32,6 +32,13 @@ int Block::declare_output(std::string name, int width) {
   return static_cast<int>(declarations_->outputs.size()) - 1;
 }
 
+int Block::declare_state_output(std::string name, int first_state, int width) {
+  if (first_state < 0) throw BlockError("a state output starts at a negative state element");
+  const int port = declare_output(std::move(name), width);
+  declarations_->outputs[port].state = first_state;
+  return port;
+}
+
 void Block::infer_output_widths(std::span<const int> inputs, std::span<int> outputs) const {
   int widest = inputs.empty() ? 1 : kInheritedWidth;
   for (int w : inputs) widest = std::max(widest, w);

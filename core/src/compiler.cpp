@@ -449,33 +449,64 @@ class Compiler {
         fail_at_block(static_cast<int>(b),
                       "width mismatch in " + describe(static_cast<int>(b)) + ": " + e.what());
       }
-      cb.continuous_offset = model_.continuous_state_size;
+      // Each kind of state and the zero crossings side by side, block after block.
+      auto append = [&](int& total, int size, const char* what) {
+        if (size < 0 || total + std::int64_t{size} > kMaxSignalElements) {
+          fail_at_block(static_cast<int>(b), describe(static_cast<int>(b)) + " declares " +
+                                                 std::to_string(size) + " " + what + " (0 to " +
+                                                 std::to_string(kMaxSignalElements - total) +
+                                                 " left in this model)");
+        }
+        const int offset = total;
+        total += size;
+        return offset;
+      };
       cb.continuous_size = config.continuous_state_size();
-      model_.continuous_state_size += cb.continuous_size;
-      cb.discrete_offset = model_.discrete_state_size;
+      cb.continuous_offset =
+          append(model_.continuous_state_size, cb.continuous_size, "continuous states");
       cb.discrete_size = config.discrete_state_size();
-      model_.discrete_state_size += cb.discrete_size;
-      cb.zero_crossing_offset = model_.zero_crossing_size;
+      cb.discrete_offset = append(model_.discrete_state_size, cb.discrete_size, "discrete states");
       cb.zero_crossing_count = config.zero_crossing_count();
-      model_.zero_crossing_size += cb.zero_crossing_count;
+      cb.zero_crossing_offset =
+          append(model_.zero_crossing_size, cb.zero_crossing_count, "zero crossings");
     }
   }
 
-  // The continuous blocks' outputs first, then the rest, each in execution order: a step
-  // walks the buffer forwards, and what changes between hits (checked for finiteness at every
+  // The copy of the continuous state first (state outputs are slices of it), then the
+  // continuous blocks' other outputs, then the rest, each in execution order: a step walks
+  // the buffer forwards, and what changes between hits (checked for finiteness at every
   // step) lies together.
   void lay_out_signals() {
-    std::int64_t offset = 0;
+    std::int64_t offset = model_.continuous_state_size;
     auto place = [&](int b) {
+      CompiledBlock& cb = model_.blocks[b];
+      const auto& declared = cb.block->outputs();
+      cb.computes_outputs = false;
       for (std::size_t p = 0; p < widths_[b].size(); ++p) {
-        if (offset + widths_[b][p] > kMaxSignalElements) {
-          fail_at_block(b, "the signals reach " + std::to_string(offset + widths_[b][p]) +
-                               " elements at " + output_name(b, static_cast<int>(p)) +
-                               " (at most " + std::to_string(kMaxSignalElements) + ")");
+        const int width = widths_[b][p];
+        if (declared[p].state != kNotState) {
+          if (declared[p].state + std::int64_t{width} > cb.continuous_size) {
+            fail_at_block(b, output_name(b, static_cast<int>(p)) +
+                                 " is the block's continuous state [" +
+                                 std::to_string(declared[p].state) + ", " +
+                                 std::to_string(declared[p].state + std::int64_t{width}) +
+                                 "), but the block has " + std::to_string(cb.continuous_size) +
+                                 " continuous states");
+          }
+          cb.outputs[p] = {cb.continuous_offset + declared[p].state, width};
+          continue;
         }
-        model_.blocks[b].outputs[p] = {static_cast<int>(offset), widths_[b][p]};
-        offset += widths_[b][p];
+        cb.computes_outputs = true;
+        if (offset + width > kMaxSignalElements) {
+          fail_at_block(b, "the signals reach " + std::to_string(offset + width) + " elements at " +
+                               output_name(b, static_cast<int>(p)) + " (at most " +
+                               std::to_string(kMaxSignalElements) + ")");
+        }
+        cb.outputs[p] = {static_cast<int>(offset), width};
+        offset += width;
       }
+      // A block without outputs runs for its effect.
+      if (widths_[b].empty()) cb.computes_outputs = true;
     };
     for (int b : model_.execution_order) {
       if (model_.blocks[b].sample_time.is_continuous()) place(b);

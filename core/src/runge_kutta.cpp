@@ -83,7 +83,8 @@ class Rk4 final : public Solver {
   BLOCKFLOW_NO_VECTORIZE double advance(OdeSystem& f, double t, double h, std::span<double> state) {
     const std::size_t n = N > 0 ? N : state.size();
     double* x = state.data();
-    double* s = stage_.data();
+    double* s = f.stage_state();
+    if (s == nullptr) s = stage_.data();
     const double* k1 = k1_.data();
     const double* k2 = k2_.data();
     const double* k3 = k3_.data();

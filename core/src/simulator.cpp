@@ -23,6 +23,11 @@ double finite_sum(const double* v, std::size_t n) {
   return (sum[0] + sum[1]) + (sum[2] + sum[3]);
 }
 
+// A non-finite value in a message.
+const char* non_finite_name(double v) {
+  return std::isnan(v) ? "NaN" : v > 0 ? "+Inf" : "-Inf";
+}
+
 // A time in a message: every digit, so the user can restart or plot exactly there.
 std::string time_text(double t) {
   std::ostringstream text;
@@ -39,6 +44,8 @@ class Simulation::Continuous final : public OdeSystem {
  public:
   explicit Continuous(Simulation& simulation) : s_(simulation) {}
   int size() const override { return s_.model_.continuous_state_size; }
+  // The signal buffer's copy of the state: a stage built there needs no copy.
+  double* stage_state() override { return s_.signals_.data(); }
   void derivatives(double t, const double* x, double* dx, bool outputs_current) override {
     // Blocks read the state through the same view they initialize it with; at a stage they
     // only read it.
@@ -47,16 +54,23 @@ class Simulation::Continuous final : public OdeSystem {
     // loop: a call less and five stores less per stage).
     s_.begin_evaluation(t, state, dx, outputs_current);
     if (!outputs_current) {
+      s_.place_state(x);
       s_.call_each(s_.minor_calls_, &Block::output);
-      if (s_.hold_mode_) {
-        s_.watch_stage(t, state);
-        s_.begin_evaluation(t, state, dx, false);
-      }
+      if (s_.hold_mode_) [[unlikely]]
+        watch_stage();
     }
     s_.call_each(s_.derivative_calls_, &Block::derivatives);
   }
 
  private:
+  // Out of the solver's innermost loop: a stage of an error-controlled solver that
+  // locates zero crossings also looks for a sign change.
+  [[gnu::noinline]] void watch_stage() {
+    const Context::Evaluation stage = s_.evaluation_;
+    s_.watch_stage(stage.time, stage.state);
+    s_.evaluation_ = stage;
+  }
+
   Simulation& s_;
 };
 
@@ -84,17 +98,18 @@ Simulation::Simulation(const CompiledModel& model)
                  discrete_state_.data() + b.discrete_offset, b.discrete_size, &evaluation_),
          static_cast<int>(i), b.rate});
   }
-  constant_calls_ = schedule(model.constant_blocks);
-  major_calls_ = schedule(model.major_blocks);
-  continuous_calls_ = schedule(model.continuous_blocks);
-  every_step_calls_ = schedule(model.every_step_blocks);
-  minor_calls_ = schedule(model.minor_blocks);
-  derivative_calls_ = schedule(model.derivative_blocks);
-  update_calls_ = schedule(model.update_blocks);
-  crossing_calls_ = schedule(model.crossing_blocks);
-  // What changes between hits, as a few ranges covering it: the signals in a short gap
-  // were checked when computed, and checking them again costs less than a range more.
-  std::vector<SignalSlice> changing;
+  constant_calls_ = schedule(model.constant_blocks, Calls::kOutputs);
+  major_calls_ = schedule(model.major_blocks, Calls::kOutputs);
+  continuous_calls_ = schedule(model.continuous_blocks, Calls::kOutputs);
+  every_step_calls_ = schedule(model.every_step_blocks, Calls::kOutputs);
+  minor_calls_ = schedule(model.minor_blocks, Calls::kOutputs);
+  derivative_calls_ = schedule(model.derivative_blocks, Calls::kOther);
+  update_calls_ = schedule(model.update_blocks, Calls::kOther);
+  crossing_calls_ = schedule(model.crossing_blocks, Calls::kOther);
+  // What changes between hits (the state's copy, and the outputs computed at every step),
+  // as a few ranges covering it: the signals in a short gap were checked when computed,
+  // and checking them again costs less than a range more.
+  std::vector<SignalSlice> changing{{0, model.continuous_state_size}};
   for (int b : model.every_step_blocks) {
     for (const SignalSlice& s : model.blocks[b].outputs) changing.push_back(s);
   }
@@ -122,15 +137,18 @@ Simulation::Simulation(const CompiledModel& model)
 
 Simulation::~Simulation() = default;
 
-Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks) const {
-  Schedule calls;
-  calls.reserve(blocks.size());
-  for (int b : blocks) calls.push_back(calls_[b]);
-  return calls;
+Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks, Calls calls) const {
+  Schedule chosen;
+  chosen.reserve(blocks.size());
+  for (int b : blocks) {
+    if (calls == Calls::kOther || model_.blocks[b].computes_outputs) chosen.push_back(calls_[b]);
+  }
+  return chosen;
 }
 
 void Simulation::compute_outputs(Schedule& blocks, double t) {
   begin_evaluation(t, continuous_state_.data(), nullptr, true);
+  place_state(continuous_state_.data());
   for (BlockCall& c : blocks) {
     if (c.rate >= 0 && !hit_[c.rate]) continue;  // discrete and not hit: its output is held
     call(c, &Block::output);
@@ -139,6 +157,7 @@ void Simulation::compute_outputs(Schedule& blocks, double t) {
 
 void Simulation::minor_outputs(double t, double* x) {
   begin_evaluation(t, x, nullptr, false);
+  place_state(x);
   call_each(minor_calls_, &Block::output);
 }
 
@@ -178,7 +197,11 @@ void Simulation::check_finite(double t, bool everything) const {
       zero += finite_sum(signals_.data() + s.offset, static_cast<std::size_t>(s.width));
     }
   }
-  if (zero == 0) return;
+  if (zero != 0) [[unlikely]]
+    report_non_finite(t);
+}
+
+void Simulation::report_non_finite(double t) const {
   // In execution order the first non-finite output is where the fault started: every
   // block before it produced finite values.
   auto check = [&](int b) {
@@ -191,10 +214,7 @@ void Simulation::check_finite(double t, bool everything) const {
         message.precision(17);
         message << "output '" << cb.block->outputs()[p].name << "'";
         if (cb.outputs[p].width > 1) message << "[" << i << "]";
-        message << " of block '" << cb.name << "' (" << cb.type << ") is "
-                << (std::isnan(v) ? "NaN"
-                    : v > 0       ? "+Inf"
-                                  : "-Inf")
+        message << " of block '" << cb.name << "' (" << cb.type << ") is " << non_finite_name(v)
                 << " at t = " << t;
         throw SimulationError(cb.where, message.str(), t);
       }
@@ -202,6 +222,19 @@ void Simulation::check_finite(double t, bool everything) const {
   };
   for (int b : model_.constant_blocks) check(b);
   for (int b : model_.major_blocks) check(b);
+  // Else a state no output shows (its copy heads the signal buffer).
+  for (const CompiledBlock& cb : model_.blocks) {
+    for (int i = 0; i < cb.continuous_size; ++i) {
+      const double v = signals_[cb.continuous_offset + i];
+      if (std::isfinite(v)) continue;
+      std::ostringstream message;
+      message.precision(17);
+      message << "continuous state " << i << " of block '" << cb.name << "' (" << cb.type << ") is "
+              << non_finite_name(v) << " at t = " << t;
+      throw SimulationError(cb.where, message.str(), t);
+    }
+  }
+  throw SimulationError({model_.file, 0}, "a signal is not finite at t = " + time_text(t), t);
 }
 
 void Simulation::solver_failed(const SolverFailure& failure, double t) const {
@@ -305,6 +338,7 @@ void Simulation::log_inside_step(double t0, double h, double t1, LogSink& log) {
     }
     solver_->interpolate((next - t0) / h, interpolated_);
     begin_evaluation(next, interpolated_.data(), nullptr, false);
+    place_state(interpolated_.data());
     call_each(continuous_calls_, &Block::output);  // all of them: any may be logged
     for (std::size_t i = 0; i < model_.logs.size(); ++i) {
       const LogColumn& column = model_.logs[i];
@@ -441,6 +475,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       compute_outputs(major_calls_, t);
     } else {  // continuous blocks only: no rate to test
       begin_evaluation(t, x, nullptr, true);
+      place_state(x);
       call_each(every_step_calls_, &Block::output);
     }
     check_finite(t, any_hit);

@@ -45,10 +45,15 @@ enum class Feedthrough {
   kNone,    // outputs depend on the states only (Integrator, UnitDelay): breaks loops
 };
 
+inline constexpr int kNotState = -1;
+
 struct PortDeclaration {
   std::string name;
   int width = kInheritedWidth;
   Feedthrough feedthrough = Feedthrough::kDirect;  // inputs only
+  // Outputs only: the element of the block's continuous state at which a state output
+  // starts (see Block::declare_state_output), or kNotState.
+  int state = kNotState;
 };
 
 // Where a port's values live in the run's signal buffer.
@@ -185,7 +190,8 @@ class Block {
   // Sets the initial states.
   virtual void initialize(Context&) const {}
   // Computes the outputs (at every major step for continuous blocks, at each hit for
-  // discrete ones, once for constant ones).
+  // discrete ones, once for constant ones). Never called for a block whose outputs are all
+  // state outputs; state outputs are never written.
   virtual void output(Context& context) const = 0;
   // Discrete blocks: the state update at a hit, after every block's outputs.
   virtual void update(Context&) const {}
@@ -203,6 +209,11 @@ class Block {
   int declare_input(std::string name, int width = kInheritedWidth,
                     Feedthrough feedthrough = Feedthrough::kDirect);
   int declare_output(std::string name, int width = kInheritedWidth);
+  // An output that is the block's continuous state from element `first_state` on, as wide
+  // as the port: y = x[first_state, first_state + width). Its readers read the state where
+  // the engine keeps it, so output() does not write it and a solver stage copies nothing
+  // (Drake's state output port). The compiler checks that the state is that large.
+  int declare_state_output(std::string name, int first_state, int width = kInheritedWidth);
   void declare_sample_time(SampleTime sample_time) { declarations_->sample_time = sample_time; }
 
  private:

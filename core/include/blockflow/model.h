@@ -35,7 +35,7 @@ struct CompiledBlock {
   std::string origin;  // whose code it runs: "built-in" or "plugin NAME (FILE)"
   SourceLocation where;
   std::vector<SignalSlice> inputs;   // the slice of the output driving each input
-  std::vector<SignalSlice> outputs;  // this block's own outputs
+  std::vector<SignalSlice> outputs;  // this block's own outputs (a state output's: its state's)
   std::vector<PortRef> drivers;      // per input: the output driving it
   // The parameters as written, (name, expression): for pictures and messages.
   std::vector<std::pair<std::string, std::string>> parameters;
@@ -47,6 +47,7 @@ struct CompiledBlock {
   int discrete_size = 0;
   int zero_crossing_offset = 0;
   int zero_crossing_count = 0;
+  bool computes_outputs = true;  // false: its outputs are all state outputs; never called
 };
 
 struct LogColumn {
@@ -78,6 +79,8 @@ struct CompiledModel {
   std::vector<LogColumn> logs;
   std::vector<CompiledMetric> metrics;
   std::vector<FigureDefinition> figures;  // checked: every plotted signal is a log column
+  // The signal buffer begins with a copy of the continuous state (continuous_state_size
+  // values), the one at which the outputs were last computed: state outputs are slices of it.
   int signal_size = 0;
   int continuous_state_size = 0;
   int discrete_state_size = 0;

@@ -24,6 +24,7 @@
 // accumulated. All run-time state lives here; the model is only read.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -85,6 +86,12 @@ class Simulation {
   void begin_evaluation(double t, double* x, double* dx, bool major) {
     evaluation_ = {t, x, dx, major, !major && hold_mode_};
   }
+  // Before outputs are computed at the continuous state x: its copy at the start of the
+  // signal buffer, which state outputs are read from (a solver's stage built there is
+  // already in place).
+  void place_state(const double* x) {
+    if (x != signals_.data()) std::copy_n(x, continuous_state_.size(), signals_.data());
+  }
   // Every call of a block's code goes through one of these, so that a fault can name the
   // block: an exception leaving the block's code records it on its way out (no cost on
   // the way in).
@@ -101,12 +108,17 @@ class Simulation {
   void call_each(Schedule& schedule, Method method) {
     for (BlockCall& c : schedule) call(c, method);
   }
-  Schedule schedule(const std::vector<int>& blocks) const;
+  // The calls of `blocks`; for their outputs, without those whose outputs are all states.
+  enum class Calls { kOutputs, kOther };
+  Schedule schedule(const std::vector<int>& blocks, Calls calls) const;
   RunSummary run_steps(LogSink* log, const Progress& progress);
   // The outputs of a schedule's blocks due at t (a discrete block not hit holds its own).
   void compute_outputs(Schedule& blocks, double t);
   // Every signal, or (between hits) the outputs computed at every step only.
   void check_finite(double t, bool everything) const;
+  // Throws SimulationError naming the first block, in execution order, whose output is
+  // not finite (kept out of check_finite, which runs at every major step).
+  [[noreturn, gnu::cold]] void report_non_finite(double t) const;
   void write_row(LogSink& log, double t);
   // Continuous blocks' outputs at a stage (t, x), holding their modes.
   void minor_outputs(double t, double* x);

@@ -25,6 +25,10 @@ class OdeSystem {
   // the signal buffer were computed at exactly (t, x), so they need not be recomputed
   // (true for the first stage after a major step).
   virtual void derivatives(double t, const double* x, double* dx, bool outputs_current) = 0;
+  // Where a solver may build the state of a stage it is about to evaluate (size() values,
+  // overwritten by the system's next evaluation), or nullptr: the system would otherwise
+  // copy the stage there (the engine's signal buffer, which state outputs are read from).
+  virtual double* stage_state() { return nullptr; }
 };
 
 struct SolverSettings {
