@@ -416,6 +416,28 @@ RunSummary Simulation::run(LogSink* log, const Progress& progress) {
   }
 }
 
+void Simulation::add_metrics(double t, bool all) {
+  // A held signal changes only at its hits: sampled there (and at the ends), its integrals
+  // are still exact.
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    const CompiledMetric& m = model_.metrics[i];
+    if (all || !m.held || (m.rate >= 0 && hit_[m.rate])) metrics_[i].add(t, signals_[m.offset]);
+  }
+}
+
+// Only the continuous blocks change between hits (most major steps of a plant that is
+// integrated finer than it is controlled), and only the logs and metrics of every step are
+// due; `first`: the run's first major step, where every metric starts.
+void Simulation::major_step_between_hits(double t, LogSink* log, bool first) {
+  double* x = continuous_state_.data();
+  begin_evaluation(t, x, nullptr, true);
+  place_state(x);
+  call_each(every_step_calls_, &Block::output);
+  check_finite(t, false);
+  if (log != nullptr && logs_every_step_) write_row(*log, t);
+  if (metrics_every_step_ || first) add_metrics(t, first);
+}
+
 RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   std::fill(signals_.begin(), signals_.end(), 0.0);
   std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
@@ -468,30 +490,12 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   std::fill(hit_.begin(), hit_.end(), 0);
   for (;;) {
     const bool any_hit = same_time(next_event, t);
-    // Between hits only the continuous blocks change (most major steps of a plant that is
-    // integrated finer than it is controlled).
     if (any_hit) {
       for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
       compute_outputs(major_calls_, t);
-    } else {  // continuous blocks only: no rate to test
-      begin_evaluation(t, x, nullptr, true);
-      place_state(x);
-      call_each(every_step_calls_, &Block::output);
-    }
-    check_finite(t, any_hit);
-    // Between hits only the logs and metrics of every step can be due.
-    if (log != nullptr && (any_hit || logs_every_step_)) write_row(*log, t);
-    if (any_hit || metrics_every_step_ || summary.major_steps == 0) {
-      // A held signal changes only at its hits: sampled there (and at the ends), its
-      // integrals are still exact.
-      for (std::size_t i = 0; i < metrics_.size(); ++i) {
-        const CompiledMetric& m = model_.metrics[i];
-        if (!m.held || summary.major_steps == 0 || (m.rate >= 0 && hit_[m.rate])) {
-          metrics_[i].add(t, signals_[m.offset]);
-        }
-      }
-    }
-    if (any_hit) {
+      check_finite(t, true);
+      if (log != nullptr) write_row(*log, t);
+      add_metrics(t, summary.major_steps == 0);
       begin_evaluation(t, x, nullptr, true);
       for (BlockCall& c : update_calls_) {
         if (hit_[c.rate]) call(c, &Block::update);
@@ -501,6 +505,8 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       }
       std::fill(hit_.begin(), hit_.end(), 0);
       next_event = earliest_hit();
+    } else {
+      major_step_between_hits(t, log, summary.major_steps == 0);
     }
     ++summary.major_steps;
     if (progress && summary.major_steps % 4096 == 0) progress(t);
@@ -509,8 +515,8 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
     }
 
-    double t_next = stop;
     if (adaptive) {
+      double t_next = stop;
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (model_.rate_runs_blocks[r]) t_next = std::min(t_next, next_hit_[r]);
       }
@@ -519,17 +525,29 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       next_event = earliest_hit();  // the rows logged inside the step moved their rates on
       continue;
     }
-    t_next = std::min(t_next, next_event);
-    if (model_.has_continuous_part) {
-      // The next grid point after t, kept from step to step (a hit time costs a division).
-      while (grid_next <= t + time_tolerance(t)) grid_next = grid.hit_time(++grid_k);
-      t_next = std::min(t_next, grid_next);
-    }
-    if (model_.continuous_state_size > 0) {
-      const double h = solver_->step(*continuous_, t, t_next - t, continuous_state_);
-      t = h < t_next - t ? t + h : t_next;
-    } else {
-      t = t_next;
+    // Fixed step: grid step after grid step to the next hit or the stop time, which the
+    // loop above handles; the major steps on the way have no hit.
+    const double until = std::min(stop, next_event);
+    for (;;) {
+      double t_next = until;
+      if (model_.has_continuous_part) {
+        // The next grid point after t, kept from step to step (a hit time costs a division).
+        while (grid_next <= t + time_tolerance(t)) grid_next = grid.hit_time(++grid_k);
+        t_next = std::min(t_next, grid_next);
+      }
+      if (model_.continuous_state_size > 0) {
+        const double h = solver_->step(*continuous_, t, t_next - t, continuous_state_);
+        t = h < t_next - t ? t + h : t_next;
+      } else {
+        t = t_next;
+      }
+      if (t >= until || same_time(t, until)) break;
+      major_step_between_hits(t, log, false);
+      ++summary.major_steps;
+      if (progress && summary.major_steps % 4096 == 0) progress(t);
+      if (stop_requested_.load(std::memory_order_relaxed)) {
+        throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
+      }
     }
   }
   summary.end_time = t;

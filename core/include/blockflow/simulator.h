@@ -112,6 +112,10 @@ class Simulation {
   enum class Calls { kOutputs, kOther };
   Schedule schedule(const std::vector<int>& blocks, Calls calls) const;
   RunSummary run_steps(LogSink* log, const Progress& progress);
+  void major_step_between_hits(double t, LogSink* log, bool first);
+  // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
+  // `all`, every one (at the ends of the run).
+  void add_metrics(double t, bool all);
   // The outputs of a schedule's blocks due at t (a discrete block not hit holds its own).
   void compute_outputs(Schedule& blocks, double t);
   // Every signal, or (between hits) the outputs computed at every step only.
