@@ -22,6 +22,7 @@ add_library(blockflow_core SHARED
   src/solver.cpp
   src/step_control.cpp
   src/text.cpp
+  src/double_to_chars.cpp
 )
 add_library(blockflow::core ALIAS blockflow_core)
 target_include_directories(blockflow_core PUBLIC

@@ -4,6 +4,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "blockflow/text.h"
@@ -162,43 +163,51 @@ TEST_CASE("the text helpers behind the messages and the lists", "[errors][text]"
   CHECK(did_you_mean("Gian", {"Gain", "Sum"}) == "; did you mean 'Gain'?");
 }
 
-TEST_CASE("short decimals are written exactly as std::to_chars writes them", "[text][csv]") {
-  // Where short_decimal_chars answers, it must answer what to_chars does; where it declines,
-  // to_chars is used. Compared here on grids, integers, powers of ten, short decimals and
-  // their neighbours, and random doubles.
-  long answered = 0, compared = 0;
+TEST_CASE("double_to_chars writes exactly what std::to_chars writes", "[text][csv]") {
+  // Every power of two and the doubles next to it, the neighbours of powers of ten, whole
+  // numbers across 2^53 and 2^64, grids, the smallest subnormals, the special values, and
+  // random bit patterns and random magnitudes.
+  long compared = 0;
   auto compare = [&](double v) {
-    char fast[32], slow[32];
-    char* end = short_decimal_chars(fast, v);
-    ++compared;
-    if (end == nullptr) return;
-    ++answered;
+    char fast[48], slow[32];
+    const std::string got(fast, double_to_chars(fast, v));
     const std::string expected(slow, std::to_chars(slow, slow + sizeof slow, v).ptr);
-    const std::string got(fast, end);
-    if (got != expected) FAIL("v = " << expected << ": got " << got);  // one line, not 10^7
+    ++compared;
+    if (got != expected) FAIL("v = " << expected << ": got " << got);  // one line, not 10^6
   };
-  for (long k = 0; k <= 1000000; ++k) {
-    for (double step : {1e-4, 1e-3, 0.1, 0.5, 0.25, 1e-6, 2e-5})
-      compare(static_cast<double>(k) * step);
-    compare(-static_cast<double>(k) * 1e-4);
-  }
-  for (int e = -12; e <= 22; ++e) {
-    const double p = std::pow(10.0, e);
-    for (double m : {1.0, 1.5, 9.0, 9.99, 12.0, 120.0, 123456.0}) {
-      compare(m * p);
-      compare(std::nextafter(m * p, 0.0));
-      compare(std::nextafter(m * p, 1e300));
+  for (int e = -1074; e <= 1023; ++e) {
+    const double p = std::ldexp(1.0, e);
+    for (double v : {p, std::nextafter(p, 0.0), std::nextafter(p, INFINITY)}) {
+      compare(v);
+      compare(-v);
     }
   }
-  std::mt19937_64 random(12345);
-  for (int i = 0; i < 1000000; ++i) {
-    const int places = static_cast<int>(random() % 8);
-    const double m = static_cast<double>(random() % 100000000);
-    const double v = m / std::pow(10.0, places);
-    compare(v);
-    compare(std::nextafter(v, 0.0));
-    compare(std::bit_cast<double>(random()));
+  for (int e = -325; e <= 308; ++e) {
+    double below = std::pow(10.0, e), above = below;
+    for (int i = 0; i < 4; ++i) {
+      compare(below);
+      compare(above);
+      below = std::nextafter(below, 0.0);
+      above = std::nextafter(above, INFINITY);
+    }
   }
-  INFO(answered << " of " << compared << " answered");
-  CHECK(answered > compared / 3);  // it does take the time columns
+  for (long k = 0; k <= 200000; ++k) {
+    for (double scale : {1.0, 1e-3, 0.1, 1e15, 4.5e15, 1.8e16, 3e17, 1e19}) {
+      compare(static_cast<double>(k) * scale);
+    }
+  }
+  const double infinity = std::numeric_limits<double>::infinity();
+  for (double v :
+       {0.0, -0.0, infinity, -infinity, std::nan(""), 5e-324, 1e-323, 1.7976931348623157e308,
+        2.2250738585072014e-308, 9007199254740993.0, 1e23, 0.3}) {
+    compare(v);
+  }
+  std::mt19937_64 random(2026);
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < 1000000; ++i) {
+    compare(std::bit_cast<double>(random()));
+    compare(normal(random) * std::pow(10.0, static_cast<int>(random() % 61) - 30));
+  }
+  INFO(compared << " compared");
+  CHECK(compared > 3000000);
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -28,22 +27,13 @@ constexpr std::size_t kWaitingTexts = 4;
 struct CsvWriter::LastNumber {
   std::uint64_t bits = 0x7ff8dead00000000;  // a NaN: never compared (NaNs are not formatted)
   std::size_t length = 0;
-  char text[32];  // the shortest round trip of a double takes at most 24
-  // Whether the last try of short_decimal_chars (the time column's) took; a column of full
-  // precision tries again only every 32nd value.
-  bool short_decimals = true;
-  unsigned skipped = 0;
+  char text[48];  // the shortest round trip of a double takes at most 24; double_to_chars
+                  // uses the rest as scratch
 };
 
 // Shortest round trip, as std::to_chars writes it, into l.text; returns its length.
 std::size_t CsvWriter::format(double v, LastNumber& l) {
-  char* end = nullptr;
-  if (l.short_decimals || (++l.skipped & 31) == 0) {
-    end = short_decimal_chars(l.text, v);
-    l.short_decimals = end != nullptr;
-  }
-  if (end == nullptr) end = std::to_chars(l.text, l.text + sizeof l.text, v).ptr;
-  return static_cast<std::size_t>(end - l.text);
+  return static_cast<std::size_t>(double_to_chars(l.text, v) - l.text);
 }
 
 CsvWriter::CsvWriter(std::FILE* out) : out_(out), formatter_(&CsvWriter::format_loop, this) {

@@ -4,15 +4,12 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 
 namespace blockflow {
 
 std::string number_text(double value) {
-  char text[32];
-  const auto result = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, result.ptr);
+  char text[48];
+  return std::string(text, double_to_chars(text, value));
 }
 
 namespace {
@@ -86,53 +83,6 @@ std::vector<std::string> split_trimmed(std::string_view text, char separator) {
     begin = end + 1;
   }
   return pieces;
-}
-
-char* short_decimal_chars(char* first, double v) {
-  static constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6};
-  const double a = std::abs(v);
-  if (!(a >= 1e-3)) return nullptr;  // also NaN; smaller ones take an exponent sooner
-  for (int d = 0; d <= 6; ++d) {
-    const double scaled = a * kPow10[d];
-    // Below 2^50 the product rounds to the nearest integer m if a decimal m/10^d reads back
-    // as a, and a decimal between two doubles that far apart is unique at each d.
-    if (!(scaled < 0x1p50)) return nullptr;
-    const double m = std::nearbyint(scaled);
-    // m and 10^d are exact, so the quotient is what reading "m/10^d" back gives.
-    if (m / kPow10[d] != a) continue;
-    // The fewest places that read back, so the fewest digits: to_chars' digits. Its
-    // notation is the shorter of fixed and scientific; leave it the ties and the rest.
-    char digits[24];
-    const auto integer = static_cast<std::uint64_t>(m);
-    const int n =
-        static_cast<int>(std::to_chars(digits, digits + sizeof digits, integer).ptr - digits);
-    int significant = n;
-    while (significant > 1 && digits[significant - 1] == '0') --significant;  // only at d = 0
-    const int exponent = n - d - 1;  // of the leading digit
-    const int fixed_length = exponent >= 0 ? n + (d > 0 ? 1 : 0) : d + 2;
-    const int scientific_length =
-        significant + (significant > 1 ? 1 : 0) + 2 + (std::abs(exponent) >= 100 ? 3 : 2);
-    if (scientific_length <= fixed_length) return nullptr;
-    char* out = first;
-    if (v < 0) *out++ = '-';
-    if (exponent >= 0) {
-      std::memcpy(out, digits, static_cast<std::size_t>(n - d));
-      out += n - d;
-      if (d > 0) {
-        *out++ = '.';
-        std::memcpy(out, digits + n - d, static_cast<std::size_t>(d));
-        out += d;
-      }
-    } else {  // 0.00ddd
-      *out++ = '0';
-      *out++ = '.';
-      for (int z = 0; z < d - n; ++z) *out++ = '0';
-      std::memcpy(out, digits, static_cast<std::size_t>(n));
-      out += n;
-    }
-    return out;
-  }
-  return nullptr;
 }
 
 std::optional<std::pair<double, double>> number_range(std::string_view text) {

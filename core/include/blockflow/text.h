@@ -20,11 +20,10 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 // The shortest text that reads back as the same double ("0.1", "1e-05").
 std::string number_text(double value);
 
-// What std::to_chars(first, last, v) writes, when v is a decimal of at most 6 places
-// written without exponent (a time on a grid: 12.3456), for fewer instructions (the time
-// column of a 4-signal log was 15 % of its formatter's); else nullptr, and what was written
-// is garbage. `first` must have room for 24 characters.
-char* short_decimal_chars(char* first, double v);
+// What std::to_chars(first, last, v) writes, for any double: the shortest text that reads
+// back as v (Schubfach, in a fraction of libstdc++'s instructions); returns its end.
+// `first` must have room for 48 characters (those past the end returned are scratch).
+char* double_to_chars(char* first, double v);
 
 // The pieces of `text` between `separator`s, spaces and tabs trimmed, empty pieces kept:
 // "yd, y" -> {"yd", "y"}; "a,,b" -> {"a", "", "b"}.
