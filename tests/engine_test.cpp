@@ -191,3 +191,21 @@ TEST_CASE("a non-finite signal stops the run naming block, port and time", "[eng
     CHECK(e.time() == 0.5);
   }
 }
+
+TEST_CASE("blocks free of feedthrough between them run in the order they are declared",
+          "[engine][order]") {
+  // Each block comes right after the blocks it reads with feedthrough; the rest keep the
+  // file's order (a chain runs forwards through its blocks' memory).
+  const CompiledModel m = compile_text(diagram(R"(
+    <block type="Sine" name="u"/>
+    <block type="Gain" name="g0" gain="1"/>
+    <block type="Sum" name="s0" signs="+-"/>
+    <block type="UnitDelay" name="d0" sample_time="0.01"/>
+    <block type="Integrator" name="x0"/>
+    <block type="Gain" name="g1" gain="1"/>
+    <connect from="u" to="g0"/><connect from="g0" to="s0.1"/><connect from="d0" to="s0.2"/>
+    <connect from="s0" to="d0"/><connect from="s0" to="x0"/><connect from="x0" to="g1"/>)"));
+  std::vector<std::string> order;
+  for (int b : m.execution_order) order.push_back(m.blocks[b].name);
+  CHECK(order == std::vector<std::string>{"u", "g0", "d0", "s0", "x0", "g1"});
+}

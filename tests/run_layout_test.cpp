@@ -237,7 +237,7 @@ TEST_CASE("an output read only at hits is computed only at hits", "[layout][sche
   // Logged at every step, the reference must be computed at every step.
   const CompiledModel logged =
       compile_text(diagram(body + R"(<log signal="reference" name="r"/>)"));
-  CHECK(every_step(logged) == std::vector<std::string>{"plant", "reference"});  // in order
+  CHECK(every_step(logged) == std::vector<std::string>{"reference", "plant"});  // in order
   const Table t = run(logged);
   const std::vector<double> time = t.times(), r = t.column("r");
   for (std::size_t i = 0; i < time.size(); ++i) {

@@ -36,10 +36,15 @@ ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<
   std::sort(result.loops.begin(), result.loops.end());
   if (!result.loops.empty()) return result;
 
-  // topological_sort emits vertices in reverse topological order: reverse it.
+  // topological_sort emits vertices in reverse topological order, searching from them in
+  // index order. Run on the reversed graph, it emits each block right after the blocks it
+  // reads with feedthrough, in declaration order otherwise: a run's passes then walk the
+  // blocks, their ports and their signals forwards, as the memory prefetcher expects
+  // (on the original graph, a chain came out backwards).
+  Graph reversed(static_cast<std::size_t>(block_count));
+  for (const auto& [from, to] : edges) boost::add_edge(to, from, reversed);
   result.order.reserve(static_cast<std::size_t>(block_count));
-  boost::topological_sort(graph, std::back_inserter(result.order));
-  std::reverse(result.order.begin(), result.order.end());
+  boost::topological_sort(reversed, std::back_inserter(result.order));
   return result;
 }
 
