@@ -11,9 +11,11 @@
 namespace blockflow {
 
 ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<int, int>>& edges) {
+  // Each edge reversed, from reader to driver: its loops are the same, and searching it
+  // gives the order wanted below.
   using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
   Graph graph(static_cast<std::size_t>(block_count));
-  for (const auto& [from, to] : edges) boost::add_edge(from, to, graph);
+  for (const auto& [from, to] : edges) boost::add_edge(to, from, graph);
 
   ExecutionOrder result;
 
@@ -37,14 +39,12 @@ ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<
   if (!result.loops.empty()) return result;
 
   // topological_sort emits vertices in reverse topological order, searching from them in
-  // index order. Run on the reversed graph, it emits each block right after the blocks it
-  // reads with feedthrough, in declaration order otherwise: a run's passes then walk the
-  // blocks, their ports and their signals forwards, as the memory prefetcher expects
-  // (on the original graph, a chain came out backwards).
-  Graph reversed(static_cast<std::size_t>(block_count));
-  for (const auto& [from, to] : edges) boost::add_edge(to, from, reversed);
+  // index order. On the reversed graph that is each block right after the blocks it reads
+  // with feedthrough, in declaration order otherwise: a run's passes then walk the blocks,
+  // their ports and their signals forwards (on the drivers-to-readers graph, a chain came
+  // out backwards).
   result.order.reserve(static_cast<std::size_t>(block_count));
-  boost::topological_sort(reversed, std::back_inserter(result.order));
+  boost::topological_sort(graph, std::back_inserter(result.order));
   return result;
 }
 
