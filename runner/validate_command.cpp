@@ -17,12 +17,14 @@ int run_validate(const ValidateOptions& options) {
   CompiledModel model;
   if (!load_and_compile(options.diagram, model)) return kBadInput;
   std::size_t name_width = 5, type_width = 4;
+  long signals = 0;  // output elements (the signal buffer also holds a copy of the state)
   for (const CompiledBlock& b : model.blocks) {
     name_width = std::max(name_width, b.name.size());
     type_width = std::max(type_width, b.type.size());
+    for (const SignalSlice& s : b.outputs) signals += s.width;
   }
-  std::printf("%s: %zu blocks, %d signals, %d continuous and %d discrete states, %zu rates\n",
-              model.name.c_str(), model.blocks.size(), model.signal_size,
+  std::printf("%s: %zu blocks, %ld signals, %d continuous and %d discrete states, %zu rates\n",
+              model.name.c_str(), model.blocks.size(), signals,
               model.continuous_state_size, model.discrete_state_size, model.rates.size());
   std::printf("simulation: %g s to %g s, solver %s, step %g s\n", model.start_time, model.stop_time,
               model.solver.c_str(), model.step);
