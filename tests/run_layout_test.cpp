@@ -288,6 +288,14 @@ class Overreaching final : public Block {
   void output(Context&) const override {}
 };
 
+// A state size no model can hold.
+class Unbounded final : public Block {
+ public:
+  Unbounded() { declare_sample_time(SampleTime::continuous()); }
+  void configure(Configuration& config) override { config.set_continuous_state_size(-1); }
+  void output(Context&) const override {}
+};
+
 // One state, seen by no output, that turns NaN.
 class Diverging final : public Block {
  public:
@@ -307,6 +315,7 @@ BlockRegistry with_state_blocks() {
   add("CopyingOscillator", [] { return std::make_unique<Oscillator<false>>(); });
   add("Overreaching", [] { return std::make_unique<Overreaching>(); });
   add("Diverging", [] { return std::make_unique<Diverging>(); });
+  add("Unbounded", [] { return std::make_unique<Unbounded>(); });
   return registry;
 }
 
@@ -354,6 +363,17 @@ TEST_CASE("a state output beyond the block's state is a compile error", "[layout
     CHECK(std::string(e.what()) ==
           "test.xml:3: error: output 'y' of block 'o' (Overreaching) is the block's continuous "
           "state [1, 3), but the block has 2 continuous states");
+  }
+}
+
+TEST_CASE("a state size that no model can hold is a compile error", "[layout][state]") {
+  try {
+    compile_with_state_blocks(diagram(R"(<block type="Unbounded" name="u"/>)"));
+    FAIL("the model compiled");
+  } catch (const DiagramError& e) {
+    CHECK_THAT(std::string(e.what()),
+               Catch::StartsWith("test.xml:3: error: block 'u' (Unbounded) declares -1 "
+                                 "continuous states (0 to "));
   }
 }
 

@@ -541,7 +541,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       } else {
         t = t_next;
       }
-      if (t >= until || same_time(t, until)) break;
+      if (t >= until || same_time(until, t)) break;  // as the hit test above
       major_step_between_hits(t, log, false);
       ++summary.major_steps;
       if (progress && summary.major_steps % 4096 == 0) progress(t);
