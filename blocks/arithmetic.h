@@ -44,11 +44,13 @@ class Sum final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void output(Context& c) const override {
-    if (scalar_inputs_ == 2) {  // e = r - y: the common case, as the general loop adds
-      double v = 0;
-      v += first_signs_[0] * c.input_value(0);
-      v += first_signs_[1] * c.input_value(1);
-      c.output_value(0) = v;
+    if (scalar_inputs_ == 2) {
+      // e = r - y, the common case, bit for bit as the general loop adds (0 + s0·u0 + s1·u1),
+      // each ±1 product taken as an add or a subtract: on the path from the second input
+      // (a plant's friction, say) one operation instead of two.
+      const double first = c.input_value(0), second = c.input_value(1);
+      const double v = first_signs_[0] > 0 ? 0.0 + first : 0.0 - first;
+      c.output_value(0) = first_signs_[1] > 0 ? v + second : v - second;
     } else {
       general_output(c);
     }
