@@ -1,8 +1,13 @@
 // The built-in blocks: outputs for known inputs, vectors, feedthrough and parameter errors.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
 
+#include "arithmetic.h"
 #include "blockflow/expression.h"
 #include "library.h"
 #include "support.h"
@@ -209,4 +214,31 @@ TEST_CASE("expressions: numbers, parameters, vectors and matrices", "[expression
   CHECK(scope.vector("+4e2") == Eigen::VectorXd::Constant(1, 400));
   CHECK_THROWS_WITH(scope.matrix("inf"), "'inf' is not a finite number");
   CHECK_THROWS_WITH(scope.vector("nan"), "'nan' is not a finite number");
+}
+
+TEST_CASE("a Sum of two scalars gives the general loop's bits, signed zeros included", "[blocks]") {
+  // 0 + s0·u0 + s1·u1 with s = ±1, as the loop over any number of inputs adds.
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> values{0.0, -0.0, 1.5, -2.25, 1e300, -1e-300, inf, -inf};
+  for (const char* signs : {"++", "+-", "-+", "--"}) {
+    blocks::Sum sum(signs);
+    BlockHarness h(sum, {1, 1});
+    const double s0 = signs[0] == '+' ? 1 : -1, s1 = signs[1] == '+' ? 1 : -1;
+    for (double a : values) {
+      for (double b : values) {
+        h.set_input(0, {a});
+        h.set_input(1, {b});
+        h.output();
+        double expected = 0;
+        expected += s0 * a;
+        expected += s1 * b;
+        INFO(signs << " " << a << " " << b);
+        if (std::isnan(expected)) {
+          CHECK(std::isnan(h.value(0)));
+        } else {
+          CHECK(std::bit_cast<std::uint64_t>(h.value(0)) == std::bit_cast<std::uint64_t>(expected));
+        }
+      }
+    }
+  }
 }
