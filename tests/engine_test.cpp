@@ -181,15 +181,10 @@ TEST_CASE("a non-finite signal stops the run naming block, port and time", "[eng
     <connect from="t" to="ratio.1"/>
     <connect from="zero_after" to="ratio.2"/>
     <log signal="ratio" name="r"/>)"));
-  Simulation simulation(m);
-  try {
-    simulation.run(nullptr);
-    FAIL("the run did not fail");
-  } catch (const SimulationError& e) {
-    CHECK(std::string(e.what()) ==
-          "test.xml:6: error: output 'y' of block 'ratio' (Product) is +Inf at t = 0.5");
-    CHECK(e.time() == 0.5);
-  }
+  const SimulationError e = run_failure(m);
+  CHECK(std::string(e.what()) ==
+        "test.xml:6: error: output 'y' of block 'ratio' (Product) is +Inf at t = 0.5");
+  CHECK(e.time() == 0.5);
 }
 
 TEST_CASE("blocks free of feedthrough between them run in the order they are declared",

@@ -323,6 +323,16 @@ CompiledModel compile_with_state_blocks(const std::string& xml) {
   return compile(load_diagram_text(xml, "test.xml"), with_state_blocks());
 }
 
+// The DiagramError's text compiling `xml` with the test blocks, or "" if it compiled.
+std::string state_blocks_error(const std::string& xml) {
+  try {
+    compile_with_state_blocks(xml);
+  } catch (const DiagramError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 TEST_CASE("state outputs read the state the solver evaluates and run no output()",
@@ -356,37 +366,21 @@ TEST_CASE("state outputs read the state the solver evaluates and run no output()
 }
 
 TEST_CASE("a state output beyond the block's state is a compile error", "[layout][state]") {
-  try {
-    compile_with_state_blocks(diagram(R"(<block type="Overreaching" name="o"/>)"));
-    FAIL("the model compiled");
-  } catch (const DiagramError& e) {
-    CHECK(std::string(e.what()) ==
-          "test.xml:3: error: output 'y' of block 'o' (Overreaching) is the block's continuous "
-          "state [1, 3), but the block has 2 continuous states");
-  }
+  CHECK(state_blocks_error(diagram(R"(<block type="Overreaching" name="o"/>)")) ==
+        "test.xml:3: error: output 'y' of block 'o' (Overreaching) is the block's continuous "
+        "state [1, 3), but the block has 2 continuous states");
 }
 
 TEST_CASE("a state size that no model can hold is a compile error", "[layout][state]") {
-  try {
-    compile_with_state_blocks(diagram(R"(<block type="Unbounded" name="u"/>)"));
-    FAIL("the model compiled");
-  } catch (const DiagramError& e) {
-    CHECK_THAT(std::string(e.what()),
-               Catch::StartsWith("test.xml:3: error: block 'u' (Unbounded) declares -1 "
-                                 "continuous states (0 to "));
-  }
+  CHECK_THAT(state_blocks_error(diagram(R"(<block type="Unbounded" name="u"/>)")),
+             Catch::StartsWith("test.xml:3: error: block 'u' (Unbounded) declares -1 "
+                               "continuous states (0 to "));
 }
 
 TEST_CASE("a non-finite state that no output shows stops the run naming its block",
           "[layout][state]") {
   const CompiledModel m =
       compile_with_state_blocks(diagram(R"(<block type="Diverging" name="d"/>)"));
-  Simulation simulation(m);
-  try {
-    simulation.run(nullptr);
-    FAIL("the run did not fail");
-  } catch (const SimulationError& e) {
-    CHECK(std::string(e.what()) ==
-          "test.xml:3: error: continuous state 0 of block 'd' (Diverging) is NaN at t = 0.01");
-  }
+  CHECK(std::string(run_failure(m).what()) ==
+        "test.xml:3: error: continuous state 0 of block 'd' (Diverging) is NaN at t = 0.01");
 }

@@ -80,6 +80,16 @@ Table run(const CompiledModel& model) {
   return table;
 }
 
+SimulationError run_failure(const CompiledModel& model) {
+  Simulation simulation(model);
+  try {
+    simulation.run(nullptr);
+  } catch (const SimulationError& e) {
+    return e;
+  }
+  throw std::logic_error("the run did not fail");
+}
+
 Table run_text(const std::string& xml, const CompileOptions& options) {
   return run(compile_text(xml, options));
 }

@@ -30,6 +30,9 @@ struct Table {
 };
 
 Table run(const CompiledModel& model);
+// The SimulationError running `model` (logging nothing) stops with; throws
+// std::logic_error if the run ends normally, which fails the test that asked.
+SimulationError run_failure(const CompiledModel& model);
 Table run_text(const std::string& xml, const CompileOptions& options = {});
 
 // `<diagram>` around `body`, with a simulation element.

@@ -111,14 +111,15 @@ inline u64 round_to_odd(const Power& g, u64 cp) {
 }
 
 struct Decimal {
-  u64 digits;    // the significand, without trailing zeros stripped
+  u64 digits;    // the significand, trailing zeros not yet dropped
   int exponent;  // value = digits · 10^exponent
 };
 
 // The shortest decimal (closest to v among the shortest, ties to an even last digit) of
 // c · 2^q, c a normal double's significand (the paper's figure 7, computed as in figure 9).
 Decimal schubfach(int q, u64 c) {
-  const u64 out = c & 1;  // an even significand's rounding interval includes its ends
+  // The paper's `out`: 1 for an odd significand, whose rounding interval excludes its ends.
+  const u64 out = c & 1;
   const u64 cb = c << 2;
   const u64 cbr = cb + 2;
   u64 cbl;
@@ -173,9 +174,11 @@ inline void write8(char* out, std::uint32_t v) {
 
 // The digits of a u64, at their places in a buffer that a few fixed-size copies take apart.
 struct Digits {
-  char text[48];      // 20 digits with leading zeros, then room for the copies' overreach
+  static constexpr int kPlaces = 20;  // of a u64
+  char text[48];      // kPlaces digits with leading zeros, then room for the copies' overreach
   const char* first;  // the leading non-zero digit
-  int count;          // of significant digits, trailing zeros dropped
+  int length;         // of the digits from `first` on
+  int count;          // of those up to the last non-zero one
 };
 
 void split_digits(u64 d, Digits& digits) {
@@ -185,9 +188,10 @@ void split_digits(u64 d, Digits& digits) {
   write8(digits.text + 12, static_cast<std::uint32_t>(d % kTen8));
   const char* first = digits.text;
   while (*first == '0') ++first;  // d > 0
-  const char* last = digits.text + 19;
+  const char* last = digits.text + Digits::kPlaces - 1;
   while (*last == '0') --last;
   digits.first = first;
+  digits.length = static_cast<int>(digits.text + Digits::kPlaces - first);
   digits.count = static_cast<int>(last - first) + 1;
 }
 
@@ -198,11 +202,11 @@ char* write_whole(char* out, u64 c, int q) {
   constexpr u64 kTen19 = 10'000'000'000'000'000'000u;
   Digits low;
   split_digits(static_cast<u64>(v % kTen19), low);
-  const int low_digits = static_cast<int>(low.text + 20 - low.first);
+  const int low_digits = low.length;
   if (v >= kTen19) {
     Digits high;
     split_digits(static_cast<u64>(v / kTen19), high);
-    const int high_digits = static_cast<int>(high.text + 20 - high.first);
+    const int high_digits = high.length;
     std::memcpy(out, high.first, static_cast<std::size_t>(high_digits));
     out += high_digits;
     std::memset(out, '0', static_cast<std::size_t>(19 - low_digits));  // the low part's zeros
@@ -220,12 +224,12 @@ char* write_decimal(char* out, u64 significand, int exponent, u64 c, int q) {
   Digits d;
   split_digits(significand, d);
   const int n = d.count;
-  exponent += static_cast<int>(d.text + 20 - d.first) - n;  // the dropped zeros
-  const int lead = exponent + n - 1;                        // the leading digit's power of ten
+  exponent += d.length - n;           // the dropped zeros
+  const int lead = exponent + n - 1;  // the leading digit's power of ten
   const int fixed_length = lead >= 0 ? (n <= lead + 1 ? lead + 1 : n + 1) : n + 1 - lead;
   const int scientific_length = n + (n > 1 ? 1 : 0) + 2 + (lead >= 100 || lead <= -100 ? 3 : 2);
   if (fixed_length <= scientific_length) {
-    // Then lead >= -5 and at most 5 zeros pad a whole number: the copies below suffice.
+    // Then lead >= -4, and at most 5 zeros pad a whole number: the copies below suffice.
     if (lead < 0) {  // 0.000ddd
       std::memcpy(out, "0.000000", 8);
       std::memcpy(out + 1 - lead, d.first, 24);
