@@ -20,28 +20,30 @@ std::string width_text(int w) {
 // --- Gain ------------------------------------------------------------------------------
 
 Gain::Gain(Eigen::MatrixXd gain, bool matrix)
-    : scalar_(gain.size() == 1 ? gain(0, 0) : 0), matrix_(matrix), gain_(std::move(gain)) {
+    : scalar_(gain.size() == 1 ? gain(0, 0) : 0),
+      matrix_(matrix),
+      gain_(std::make_unique<const Eigen::MatrixXd>(std::move(gain))) {
   declare_input("u");
-  declare_output("y", matrix_ ? static_cast<int>(gain_.rows()) : kInheritedWidth);
+  declare_output("y", matrix_ ? static_cast<int>(gain_->rows()) : kInheritedWidth);
   declare_sample_time(SampleTime::inherited());
 }
 
 void Gain::infer_output_widths(std::span<const int> in, std::span<int> out) const {
   if (matrix_) return;  // declared: the rows of K
-  out[0] = gain_.size() > 1 ? static_cast<int>(gain_.size()) : in[0];
+  out[0] = gain_->size() > 1 ? static_cast<int>(gain_->size()) : in[0];
 }
 
 void Gain::configure(Configuration& config) {
   const int u = config.input_width(0);
-  if (matrix_ && u != gain_.cols()) {
+  if (matrix_ && u != gain_->cols()) {
     throw BlockError("input 'u' has width " + width_text(u) + ", but the gain matrix has " +
-                     width_text(static_cast<int>(gain_.cols())) + " columns");
+                     width_text(static_cast<int>(gain_->cols())) + " columns");
   }
-  if (!matrix_ && gain_.size() > 1 && u != 1 && u != gain_.size()) {
+  if (!matrix_ && gain_->size() > 1 && u != 1 && u != gain_->size()) {
     throw BlockError("input 'u' has width " + width_text(u) + ", but the gain has " +
-                     width_text(static_cast<int>(gain_.size())) + " elements");
+                     width_text(static_cast<int>(gain_->size())) + " elements");
   }
-  scalar_io_ = !matrix_ && gain_.size() == 1 && u == 1;
+  scalar_io_ = !matrix_ && gain_->size() == 1 && u == 1;
 }
 
 // Out of line, so that the scalar path in output() needs no stack frame.
@@ -49,15 +51,15 @@ void Gain::configure(Configuration& config) {
   const auto u = c.input(0);
   auto y = c.output(0);
   if (matrix_) {
-    y.noalias() = gain_ * u;
-  } else if (gain_.size() == 1) {
+    y.noalias() = *gain_ * u;
+  } else if (gain_->size() == 1) {
     if (y.size() == 1) {
       y[0] = scalar_ * u[0];
     } else {
       y = scalar_ * u;
     }
   } else {
-    for (int i = 0; i < y.size(); ++i) y[i] = gain_(i, 0) * at(u, i);
+    for (int i = 0; i < y.size(); ++i) y[i] = (*gain_)(i, 0) * at(u, i);
   }
 }
 
@@ -74,7 +76,7 @@ Sum::Sum(const std::string& signs) {
   }
   if (signs_.empty()) throw BlockError("signs is empty; write one '+' or '-' per input");
   for (std::size_t i = 0; i < signs_.size() && i < first_signs_.size(); ++i) {
-    first_signs_[i] = signs_[i];
+    first_signs_[i] = static_cast<std::int8_t>(signs_[i]);
   }
   for (std::size_t i = 0; i < signs_.size(); ++i) declare_input(std::to_string(i + 1));
   declare_output("y");

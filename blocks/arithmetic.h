@@ -8,6 +8,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <string>
 
 #include "blockflow/registry.h"
@@ -31,10 +33,12 @@ class Gain final : public Block {
 
  private:
   void general_output(Context& c) const;
-  double scalar_;  // the gain when it is one number: read inline, not from the heap
+  // What output() reads first, the rest on the heap: in a diagram of 100 000 gains, each
+  // takes 48 bytes of the arena a run streams through (40 and its header).
+  double scalar_;  // the gain when it is one number
   bool matrix_;
   bool scalar_io_ = false;  // set by configure()
-  Eigen::MatrixXd gain_;
+  std::unique_ptr<const Eigen::MatrixXd> gain_;
 };
 
 class Sum final : public Block {
@@ -58,8 +62,10 @@ class Sum final : public Block {
 
  private:
   void general_output(Context& c) const;
-  std::array<double, 4> first_signs_{};  // inline: the scalar case reads only these
-  int scalar_inputs_ = 0;                // set by configure(): 2 for two scalar inputs
+  // Inline (the scalar case reads only these), and small: with its header a Sum fills 64
+  // bytes of the arena.
+  std::array<std::int8_t, 4> first_signs_{};
+  std::int8_t scalar_inputs_ = 0;  // set by configure(): 2 for two scalar inputs
   std::vector<double> signs_;
 };
 

@@ -23,6 +23,11 @@ void Integrator::initialize(Context& c) const {
   initial_.fill(c.continuous_state());
 }
 
+// Out of line, so that the scalar path in derivatives() needs no stack frame.
+[[gnu::noinline]] void Integrator::general_derivatives(Context& c) const {
+  c.derivatives() = c.input(0);
+}
+
 void register_continuous_blocks(BlockRegistry& registry) {
   registry.add(
       {"Integrator",

@@ -20,11 +20,12 @@ class Integrator final : public Block {
     if (scalar_) {
       c.derivatives()[0] = c.input_value(0);
     } else {
-      c.derivatives() = c.input(0);
+      general_derivatives(c);
     }
   }
 
  private:
+  void general_derivatives(Context& c) const;
   InitialState initial_;
   bool scalar_ = false;  // one state: set by configure()
 };

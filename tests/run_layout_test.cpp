@@ -12,7 +12,9 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "arithmetic.h"
 #include "blockflow/block_arena.h"
 #include "blockflow/csv_writer.h"
 #include "blockflow/diagram.h"
@@ -33,6 +35,12 @@ class Wide final : public Block {
   }
   void output(Context& c) const override { c.output_value(0) = weights_[0]; }
   alignas(64) double weights_[8] = {};
+};
+
+class Small final : public Block {
+ public:
+  Small() { declare_output("y", 1); }
+  void output(Context& c) const override { c.output_value(0) = 1; }
 };
 
 std::string written(const std::function<void(CsvWriter&)>& fill) {
@@ -64,9 +72,9 @@ TEST_CASE("a compiled model's blocks lie side by side in its arena", "[layout][a
   const auto address = [&](int i) {
     return reinterpret_cast<std::uintptr_t>(model.blocks[i].block.get());
   };
-  // Consecutive, a few dozen bytes apart (a Gain is about 64 bytes and a header).
+  // Consecutive, as close as a Gain and its header allow.
   CHECK(address(1) > address(0));
-  CHECK(address(2) - address(1) < 256);
+  CHECK(address(2) - address(1) <= sizeof(blocks::Gain) + 16);
   CHECK(run(model).column("c").back() == 6);
 }
 
@@ -86,6 +94,25 @@ TEST_CASE("blocks outlive nothing they need: arena or heap, over-aligned or not"
   static_cast<Wide&>(*in_arena).weights_[7] = 1;  // writable, not freed (ASan checks)
   in_arena.reset();
   on_heap.reset();
+}
+
+TEST_CASE("an over-aligned block after small ones in an arena is aligned", "[layout][arena]") {
+  // Several chunks' worth, so that blocks start at every offset a chunk allows.
+  std::vector<std::unique_ptr<Block>> blocks;
+  BlockArena::Handle arena;
+  const BlockArena::Scope scope(arena.get());
+  for (int i = 0; i < 3000; ++i) {
+    for (int k = 0; k < i % 5; ++k) {
+      blocks.push_back(std::make_unique<Small>());
+      REQUIRE(reinterpret_cast<std::uintptr_t>(blocks.back().get()) %
+                  __STDCPP_DEFAULT_NEW_ALIGNMENT__ ==
+              0);
+    }
+    auto wide = std::make_unique<Wide>();
+    REQUIRE(reinterpret_cast<std::uintptr_t>(&wide->weights_) % 64 == 0);
+    wide->weights_[7] = 1;  // inside its own memory (ASan checks)
+    blocks.push_back(std::move(wide));
+  }
 }
 
 TEST_CASE("a run logs into memory exactly what it writes as CSV", "[layout][log]") {

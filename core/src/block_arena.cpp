@@ -13,20 +13,26 @@ thread_local BlockArena* current_arena = nullptr;
 
 constexpr std::size_t kChunkBytes = std::size_t{1} << 16;
 
-// Before every block, on the heap or in an arena: where it came from, so that delete can
-// give it back there.
-struct alignas(16) Header {
-  BlockArena* arena;      // null: the heap
-  std::size_t alignment;  // the block's, >= alignof(Header)
+// Just before every block: its arena, or null for the heap, so that delete can give it back
+// there. Eight bytes: in an arena, blocks lie as close as their alignment allows (a scalar
+// Gain and its header fill 48 bytes), and a run streams them from memory at every pass.
+// A heap block also keeps its alignment, in the eight bytes before that.
+struct Header {
+  BlockArena* arena;
 };
-static_assert(sizeof(Header) == 16);
+static_assert(sizeof(Header) == 8 && alignof(Header) <= 8);
 
-std::size_t header_space(std::size_t alignment) {
-  return std::max(sizeof(Header), alignment);
+// Room before a heap block: its alignment and its header, the block still aligned.
+std::size_t heap_space(std::size_t alignment) {
+  return std::max(2 * sizeof(Header), alignment);
 }
 
 Header* header_of(void* object) {
   return static_cast<Header*>(object) - 1;
+}
+
+std::size_t* heap_alignment_of(void* object) {
+  return reinterpret_cast<std::size_t*>(header_of(object)) - 1;
 }
 
 }  // namespace
@@ -55,36 +61,41 @@ BlockArena::Scope::~Scope() {
 }
 
 void* BlockArena::take(std::size_t size, std::size_t alignment) {
+  // Where the object goes after `used` bytes of `chunk`: aligned, its header just before it
+  // (in the padding its alignment leaves, if any).
+  const auto object_at = [alignment](const Chunk& chunk, std::size_t used) {
+    const auto base = reinterpret_cast<std::uintptr_t>(chunk.bytes.get());
+    return (base + used + sizeof(Header) + alignment - 1) / alignment * alignment - base;
+  };
   if (!chunks_.empty()) {
-    const std::size_t at = (used_ + alignment - 1) / alignment * alignment;
+    const std::size_t at = object_at(chunks_.back(), used_);
     if (at + size <= chunks_.back().size) {
       used_ = at + size;
       return chunks_.back().bytes.get() + at;
     }
   }
-  // operator new[] of std::byte aligns to __STDCPP_DEFAULT_NEW_ALIGNMENT__ only: room to
-  // align the start by hand.
-  const std::size_t bytes = std::max(kChunkBytes, size + alignment);
+  const std::size_t bytes = std::max(kChunkBytes, size + sizeof(Header) + alignment);
   chunks_.push_back({std::make_unique<std::byte[]>(bytes), bytes});
-  const auto base = reinterpret_cast<std::uintptr_t>(chunks_.back().bytes.get());
-  const std::size_t at = (alignment - base % alignment) % alignment;
+  const std::size_t at = object_at(chunks_.back(), 0);
   used_ = at + size;
   return chunks_.back().bytes.get() + at;
 }
 
 void* BlockArena::allocate(std::size_t size, std::size_t alignment) {
   alignment = std::max(alignment, alignof(Header));
-  const std::size_t space = header_space(alignment);
-  std::byte* start = nullptr;
+  void* object = nullptr;
   BlockArena* arena = current_arena;
   if (arena != nullptr) {
-    start = static_cast<std::byte*>(arena->take(space + size, alignment));
+    object = arena->take(size, alignment);
     arena->references_.fetch_add(1, std::memory_order_relaxed);
   } else {
-    start = static_cast<std::byte*>(::operator new(space + size, std::align_val_t(alignment)));
+    const std::size_t space = heap_space(alignment);
+    auto* start =
+        static_cast<std::byte*>(::operator new(space + size, std::align_val_t(alignment)));
+    object = start + space;
+    *heap_alignment_of(object) = alignment;
   }
-  void* object = start + space;
-  *header_of(object) = {arena, alignment};
+  *header_of(object) = {arena};
   return object;
 }
 
@@ -94,8 +105,9 @@ void BlockArena::release(void* object) noexcept {
   if (header.arena != nullptr) {
     drop(header.arena);  // the memory goes with the arena
   } else {
-    ::operator delete(static_cast<std::byte*>(object) - header_space(header.alignment),
-                      std::align_val_t(header.alignment));
+    const std::size_t alignment = *heap_alignment_of(object);
+    ::operator delete(static_cast<std::byte*>(object) - heap_space(alignment),
+                      std::align_val_t(alignment));
   }
 }
 
