@@ -40,6 +40,54 @@ TEST_CASE("rk4 is fourth order, heun second, euler first", "[solver]") {
   CHECK(euler == Approx(2).epsilon(0.05));
 }
 
+TEST_CASE("a solver stage's derivatives see that stage's outputs however far down the order",
+          "[solver][order]") {
+  // 50 lags x_i' = 100 (x_{i-1} - x_i) after a step, each a Sum, a Gain and an Integrator,
+  // written last lag first: an Integrator's derivative is due a hundred output calls after
+  // some of the stage's outputs (more than the engine batches), and before others.
+  constexpr int kLags = 50;
+  std::string blocks = R"(<block type="Constant" name="u" value="1"/>)";
+  for (int i = kLags - 1; i >= 0; --i) {
+    const std::string k = std::to_string(i);
+    const std::string previous = i == 0 ? "u" : "x" + std::to_string(i - 1);
+    blocks += "<block type=\"Sum\" name=\"e" + k +
+              "\" signs=\"+-\"/><block type=\"Gain\" name=\"g" + k +
+              "\" gain=\"100\"/><block type=\"Integrator\" name=\"x" + k + "\"/>";
+    blocks += "<connect from=\"" + previous + "\" to=\"e" + k + ".1\"/><connect from=\"x" + k +
+              "\" to=\"e" + k + ".2\"/><connect from=\"e" + k + "\" to=\"g" + k +
+              "\"/><connect from=\"g" + k + "\" to=\"x" + k + "\"/>";
+  }
+  blocks += "<log signal=\"x" + std::to_string(kLags - 1) + "\" name=\"y\"/>";
+  CompileOptions options;
+  options.solver = "rk4";
+  const double h = 0.001;
+  options.step = std::to_string(h);
+  const Table t = run_text(diagram(blocks, R"(<simulation stop="0.5"/>)"), options);
+
+  // The same mathematics by hand.
+  std::vector<double> x(kLags, 0.0), k1(kLags), k2(kLags), k3(kLags), k4(kLags), stage(kLags);
+  const auto f = [](const std::vector<double>& at, std::vector<double>& dx) {
+    for (int i = 0; i < kLags; ++i) dx[i] = 100 * ((i == 0 ? 1.0 : at[i - 1]) - at[i]);
+  };
+  const std::vector<double> y = t.column("y");
+  double worst = 0;
+  for (std::size_t n = 1; n < y.size(); ++n) {
+    f(x, k1);
+    for (int i = 0; i < kLags; ++i) stage[i] = x[i] + h / 2 * k1[i];
+    f(stage, k2);
+    for (int i = 0; i < kLags; ++i) stage[i] = x[i] + h / 2 * k2[i];
+    f(stage, k3);
+    for (int i = 0; i < kLags; ++i) stage[i] = x[i] + h * k3[i];
+    f(stage, k4);
+    for (int i = 0; i < kLags; ++i) x[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    worst = std::max(worst, std::abs(y[n] - x[kLags - 1]));
+  }
+  REQUIRE(y.size() == 501);
+  INFO("y(0.5) = " << y.back() << ", max |engine - by hand| = " << worst);
+  CHECK(y.back() > 0.1);  // the step has come through the chain
+  CHECK(worst < 1e-12);
+}
+
 TEST_CASE("mass-spring-damper matches its analytic solution to 1e-8 with rk4 at 1 ms",
           "[solver][examples]") {
   const Table t = run(compile_file(source_path("diagrams/examples/mass_spring_damper.xml")));

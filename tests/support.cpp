@@ -135,12 +135,20 @@ double BlockHarness::value(int port, int element) const {
 
 void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
   // Built per call: the vectors may have been reassigned by the test since the last one.
-  std::vector<Context::Port> inputs, outputs;
-  for (const SignalSlice& s : inputs_) inputs.push_back({signals.data() + s.offset, s.width});
-  for (const SignalSlice& s : outputs_) outputs.push_back({signals.data() + s.offset, s.width});
-  const Context::Evaluation evaluation{t, continuous_state.data(), derivative.data(), true, false};
-  Context context(inputs.data(), outputs.data(), 0, static_cast<int>(continuous_state.size()),
-                  discrete_state.data(), static_cast<int>(discrete_state.size()), &evaluation);
+  // The layout Context reads: inputs last first, outputs, then the states.
+  std::vector<SignalSlice> ports(inputs_.rbegin(), inputs_.rend());
+  const std::size_t first_output = ports.size();
+  ports.insert(ports.end(), outputs_.begin(), outputs_.end());
+  const int states = static_cast<int>(outputs_.size());
+  ports.push_back({0, static_cast<int>(continuous_state.size())});
+  ports.push_back({0, static_cast<int>(discrete_state.size())});
+  Context::Evaluation evaluation;
+  evaluation.time = t;
+  evaluation.state = continuous_state.data();
+  evaluation.derivatives = derivative.data();
+  evaluation.signals = signals.data();
+  evaluation.discrete_state = discrete_state.data();
+  Context context(ports.data() + first_output, states, &evaluation);
   (block_.*method)(context);
 }
 

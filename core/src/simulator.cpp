@@ -53,13 +53,18 @@ class Simulation::Continuous final : public OdeSystem {
     // One evaluation for the stage's outputs and its derivatives (the solver's innermost
     // loop: a call less and five stores less per stage).
     s_.begin_evaluation(t, state, dx, outputs_current);
-    if (!outputs_current) {
-      s_.place_state(x);
-      s_.call_each(s_.minor_calls_, &Block::output);
-      if (s_.hold_mode_) [[unlikely]]
-        watch_stage();
+    if (outputs_current) {
+      s_.call_each(s_.derivative_calls_, &Block::derivatives);
+      return;
     }
-    s_.call_each(s_.derivative_calls_, &Block::derivatives);
+    s_.place_state(x);
+    if (s_.hold_mode_) [[unlikely]] {
+      s_.call_each(s_.minor_calls_, &Block::output);
+      watch_stage();
+      s_.call_each(s_.derivative_calls_, &Block::derivatives);
+      return;
+    }
+    s_.call_stage();
   }
 
  private:
@@ -81,31 +86,41 @@ Simulation::Simulation(const CompiledModel& model)
       discrete_state_(static_cast<std::size_t>(model.discrete_state_size), 0.0),
       hit_(model.rates.size(), 0),
       continuous_(std::make_unique<Continuous>(*this)) {
-  // Every block's ports side by side, so that the Contexts can point into one array.
-  std::size_t ports = 0;
-  for (const CompiledBlock& b : model.blocks) ports += b.inputs.size() + b.outputs.size();
+  // Every block's ports side by side, so that the Contexts can point into one array (in
+  // the order Context reads them); the states of a block that has any follow its ports,
+  // and those of the others are the empty slices at the start.
+  std::size_t ports = 2;
+  for (const CompiledBlock& b : model.blocks) ports += b.inputs.size() + b.outputs.size() + 2;
   ports_.reserve(ports);
+  ports_.resize(2);
   calls_.reserve(model.blocks.size());
-  for (std::size_t i = 0; i < model.blocks.size(); ++i) {
-    const CompiledBlock& b = model.blocks[i];
-    const Context::Port* inputs = ports_.data() + ports_.size();
-    for (const SignalSlice& s : b.inputs) ports_.push_back({signals_.data() + s.offset, s.width});
-    const Context::Port* outputs = ports_.data() + ports_.size();
-    for (const SignalSlice& s : b.outputs) ports_.push_back({signals_.data() + s.offset, s.width});
+  evaluation_.signals = signals_.data();
+  evaluation_.discrete_state = discrete_state_.data();
+  for (const CompiledBlock& b : model.blocks) {
+    ports_.insert(ports_.end(), b.inputs.rbegin(), b.inputs.rend());
+    const int outputs = static_cast<int>(ports_.size());
+    ports_.insert(ports_.end(), b.outputs.begin(), b.outputs.end());
+    int states = 0;
+    if (b.continuous_size > 0 || b.discrete_size > 0) {
+      states = static_cast<int>(ports_.size());
+      ports_.push_back({b.continuous_offset, b.continuous_size});
+      ports_.push_back({b.discrete_offset, b.discrete_size});
+    }
     calls_.push_back(
-        {b.block.get(),
-         Context(inputs, outputs, b.continuous_offset, b.continuous_size,
-                 discrete_state_.data() + b.discrete_offset, b.discrete_size, &evaluation_),
-         static_cast<int>(i), b.rate});
+        {b.block.get(), Context(ports_.data() + outputs, states - outputs, &evaluation_)});
   }
   constant_calls_ = schedule(model.constant_blocks, Calls::kOutputs);
-  major_calls_ = schedule(model.major_blocks, Calls::kOutputs);
+  std::vector<int> major;
+  major_calls_ = schedule(model.major_blocks, Calls::kOutputs, &major);
+  for (int b : major) major_rates_.push_back(model.blocks[b].rate);
   continuous_calls_ = schedule(model.continuous_blocks, Calls::kOutputs);
   every_step_calls_ = schedule(model.every_step_blocks, Calls::kOutputs);
-  minor_calls_ = schedule(model.minor_blocks, Calls::kOutputs);
+  minor_calls_ = schedule(model.minor_blocks, Calls::kOutputs, &minor_blocks_);
   derivative_calls_ = schedule(model.derivative_blocks, Calls::kOther);
   update_calls_ = schedule(model.update_blocks, Calls::kOther);
+  for (int b : model.update_blocks) update_rates_.push_back(model.blocks[b].rate);
   crossing_calls_ = schedule(model.crossing_blocks, Calls::kOther);
+  schedule_stage();
   // What changes between hits (the state's copy, and the outputs computed at every step),
   // as a few ranges covering it: the signals in a short gap were checked when computed,
   // and checking them again costs less than a range more.
@@ -137,21 +152,68 @@ Simulation::Simulation(const CompiledModel& model)
 
 Simulation::~Simulation() = default;
 
-Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks, Calls calls) const {
-  Schedule chosen;
-  chosen.reserve(blocks.size());
+Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks, Calls calls,
+                                          std::vector<int>* chosen) const {
+  Schedule schedule;
+  schedule.reserve(blocks.size());
   for (int b : blocks) {
-    if (calls == Calls::kOther || model_.blocks[b].computes_outputs) chosen.push_back(calls_[b]);
+    if (calls == Calls::kOther || model_.blocks[b].computes_outputs) {
+      schedule.push_back(calls_[b]);
+      if (chosen != nullptr) chosen->push_back(b);
+    }
   }
-  return chosen;
+  return schedule;
 }
 
-void Simulation::compute_outputs(Schedule& blocks, double t) {
+// One pass over the blocks serves a solver stage: each derivative call comes soon after the
+// last output call it reads (its drivers' and its own), so a block's memory is read once per
+// stage, not once for its outputs and again for its derivatives. Derivative calls that fall
+// due close together are batched (at most kBatch output calls late), so that a small model's
+// stage is one run of outputs and one of derivatives, as in two passes. The derivatives are
+// those of the separate passes, bit for bit: each is a function of its block's inputs and
+// state only.
+void Simulation::schedule_stage() {
+  constexpr std::size_t kBatch = 32;
+  std::vector<int> position(model_.blocks.size(), -1);  // in minor_calls_
+  for (std::size_t i = 0; i < minor_blocks_.size(); ++i) {
+    position[static_cast<std::size_t>(minor_blocks_[i])] = static_cast<int>(i);
+  }
+  // due[i]: the derivative calls that may go once the first i minor calls are made.
+  std::vector<std::vector<int>> due(minor_calls_.size() + 1);
+  for (int b : model_.derivative_blocks) {
+    int last = position[static_cast<std::size_t>(b)];
+    for (const PortRef& driver : model_.blocks[b].drivers) {
+      last = std::max(last, position[static_cast<std::size_t>(driver.block)]);
+    }
+    due[static_cast<std::size_t>(last + 1)].push_back(b);
+  }
+  stage_calls_.clear();
+  stage_runs_.clear();
+  std::vector<int> waiting;
+  std::size_t waiting_since = 0;
+  for (std::size_t i = 0; i <= minor_calls_.size(); ++i) {
+    if (waiting.empty()) waiting_since = i;
+    waiting.insert(waiting.end(), due[i].begin(), due[i].end());
+    if (!waiting.empty() && (i == minor_calls_.size() || i - waiting_since >= kBatch)) {
+      if (stage_runs_.empty()) stage_runs_.push_back({0, 0});
+      for (int b : waiting) stage_calls_.push_back(calls_[static_cast<std::size_t>(b)]);
+      stage_runs_.back().derivatives += static_cast<int>(waiting.size());
+      waiting.clear();
+    }
+    if (i == minor_calls_.size()) break;
+    stage_calls_.push_back(minor_calls_[i]);
+    if (stage_runs_.empty() || stage_runs_.back().derivatives > 0) stage_runs_.push_back({0, 0});
+    ++stage_runs_.back().outputs;
+  }
+}
+
+void Simulation::compute_outputs(double t) {
   begin_evaluation(t, continuous_state_.data(), nullptr, true);
   place_state(continuous_state_.data());
-  for (BlockCall& c : blocks) {
-    if (c.rate >= 0 && !hit_[c.rate]) continue;  // discrete and not hit: its output is held
-    call(c, &Block::output);
+  for (std::size_t i = 0; i < major_calls_.size(); ++i) {
+    const int rate = major_rates_[i];
+    if (rate >= 0 && !hit_[rate]) continue;  // discrete and not hit: its output is held
+    call(major_calls_[i], &Block::output);
   }
 }
 
@@ -163,9 +225,9 @@ void Simulation::minor_outputs(double t, double* x) {
 
 void Simulation::evaluate_crossings(double t, double* x, std::vector<double>& g) {
   begin_evaluation(t, x, nullptr, false);
-  for (BlockCall& c : crossing_calls_) {
-    const CompiledBlock& cb = model_.blocks[c.index];
-    call(c, &Block::zero_crossings,
+  for (std::size_t i = 0; i < crossing_calls_.size(); ++i) {
+    const CompiledBlock& cb = model_.blocks[model_.crossing_blocks[i]];
+    call(crossing_calls_[i], &Block::zero_crossings,
          std::span<double>(g.data() + cb.zero_crossing_offset,
                            static_cast<std::size_t>(cb.zero_crossing_count)));
   }
@@ -399,15 +461,18 @@ double Simulation::integrate_adaptive(double t, double t_limit, LogSink* log, Ru
 }
 
 RunSummary Simulation::run(LogSink* log, const Progress& progress) {
-  calling_block_ = -1;
+  calling_block_ = nullptr;
   try {
     return run_steps(log, progress);
   } catch (const SimulationError&) {
     throw;
   } catch (...) {
     // Not a verdict of the engine's: a block's code threw (a plugin's, most likely).
-    if (calling_block_ < 0) throw;
-    const CompiledBlock& b = model_.blocks[calling_block_];
+    const auto threw =
+        std::find_if(model_.blocks.begin(), model_.blocks.end(),
+                     [&](const CompiledBlock& b) { return b.block.get() == calling_block_; });
+    if (threw == model_.blocks.end()) throw;
+    const CompiledBlock& b = *threw;
     std::ostringstream message;
     message.precision(17);
     message << "block '" << b.name << "' (" << b.type << ", " << b.origin
@@ -492,13 +557,13 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     const bool any_hit = same_time(next_event, t);
     if (any_hit) {
       for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
-      compute_outputs(major_calls_, t);
+      compute_outputs(t);
       check_finite(t, true);
       if (log != nullptr) write_row(*log, t);
       add_metrics(t, summary.major_steps == 0);
       begin_evaluation(t, x, nullptr, true);
-      for (BlockCall& c : update_calls_) {
-        if (hit_[c.rate]) call(c, &Block::update);
+      for (std::size_t i = 0; i < update_calls_.size(); ++i) {
+        if (hit_[update_rates_[i]]) call(update_calls_[i], &Block::update);
       }
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);

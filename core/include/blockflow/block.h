@@ -70,13 +70,17 @@ class Context {
 
   double time() const { return evaluation_->time; }
 
-  int input_width(int port) const { return inputs_[port].width; }
-  int output_width(int port) const { return outputs_[port].width; }
-  ConstVector input(int port) const { return ConstVector(inputs_[port].data, inputs_[port].width); }
-  Vector output(int port) const { return Vector(outputs_[port].data, outputs_[port].width); }
+  int input_width(int port) const { return input_slice(port).width; }
+  int output_width(int port) const { return ports_[port].width; }
+  ConstVector input(int port) const {
+    return ConstVector(evaluation_->signals + input_slice(port).offset, input_slice(port).width);
+  }
+  Vector output(int port) const {
+    return Vector(evaluation_->signals + ports_[port].offset, ports_[port].width);
+  }
   // Scalar shortcuts for element 0.
-  double input_value(int port) const { return *inputs_[port].data; }
-  double& output_value(int port) const { return *outputs_[port].data; }
+  double input_value(int port) const { return evaluation_->signals[input_slice(port).offset]; }
+  double& output_value(int port) const { return evaluation_->signals[ports_[port].offset]; }
 
   // True at major steps (the outputs the log and the discrete blocks see); false at the
   // solver's stages in between.
@@ -87,50 +91,45 @@ class Context {
   bool hold_mode() const { return evaluation_->hold_mode; }
 
   Vector continuous_state() const {
-    return Vector(evaluation_->state + continuous_offset_, continuous_size_);
+    return Vector(evaluation_->state + ports_[states_].offset, ports_[states_].width);
   }
   Vector derivatives() const {
-    return Vector(evaluation_->derivatives + continuous_offset_, continuous_size_);
+    return Vector(evaluation_->derivatives + ports_[states_].offset, ports_[states_].width);
   }
-  Vector discrete_state() const { return Vector(discrete_state_, discrete_size_); }
+  Vector discrete_state() const {
+    const SignalSlice& s = ports_[states_ + 1];
+    return Vector(evaluation_->discrete_state + s.offset, s.width);
+  }
 
   // --- Engine side ---------------------------------------------------------------------
-  // One port's values in the run's signal buffer.
-  struct Port {
-    double* data = nullptr;
-    int width = 0;
-  };
-  // What changes from one evaluation to the next, shared by the Contexts of every block
-  // called in it: `state` and `derivatives` are the whole continuous state (and its
+  // What the Contexts of every block share. The first fields change from one evaluation
+  // to the next: `state` and `derivatives` are the whole continuous state (and its
   // derivative) the call sees (a solver stage's, or the run's); `derivatives` may be null
-  // outside derivative calls.
+  // outside derivative calls. The others are fixed for a run.
   struct Evaluation {
     double time = 0;
     double* state = nullptr;
     double* derivatives = nullptr;
     bool major_step = true;
     bool hold_mode = false;
+    double* signals = nullptr;  // the signal buffer, which the ports are slices of
+    double* discrete_state = nullptr;
   };
-  // Built once per block for a run: the ports and the discrete state never move, and the
-  // rest is read through `evaluation`, so a call costs no construction.
-  Context(const Port* inputs, const Port* outputs, int continuous_offset, int continuous_size,
-          double* discrete_state, int discrete_size, const Evaluation* evaluation)
-      : inputs_(inputs),
-        outputs_(outputs),
-        evaluation_(evaluation),
-        discrete_state_(discrete_state),
-        continuous_offset_(continuous_offset),
-        continuous_size_(continuous_size),
-        discrete_size_(discrete_size) {}
+  // Built once per block for a run and read at every call, so it is small: a run of
+  // 100 000 blocks reads its Contexts from memory at every pass. `ports` points at the
+  // block's outputs in the run's array of slices, with its inputs just before them, last
+  // first (input i at ports[-1 - i]: no count to read); ports[states] and ports[states + 1]
+  // are its continuous and discrete state, as slices of the run's state vectors (for a
+  // block without states, two empty slices the blocks share).
+  Context(const SignalSlice* ports, int states, const Evaluation* evaluation)
+      : ports_(ports), evaluation_(evaluation), states_(states) {}
 
  private:
-  const Port* inputs_;
-  const Port* outputs_;
+  const SignalSlice& input_slice(int port) const { return ports_[-1 - port]; }
+
+  const SignalSlice* ports_;
   const Evaluation* evaluation_;
-  double* discrete_state_;
-  int continuous_offset_;
-  int continuous_size_;
-  int discrete_size_;
+  int states_;
 };
 
 // What configure() sees and declares once every port width is known.

@@ -74,17 +74,21 @@ class Simulation {
 
   // One block's call: its code and its view of the run, side by side in a schedule's
   // array, so that a pass over a schedule reads memory in order and builds nothing.
+  // 32 bytes: a pass over 100 000 blocks streams its calls from memory.
   struct BlockCall {
     const Block* block;
     Context context;
-    int index;  // in model.blocks
-    int rate;
   };
+  static_assert(sizeof(void*) != 8 || sizeof(BlockCall) == 32);
   using Schedule = std::vector<BlockCall>;
 
   // Sets what every Context of the next calls reads: the time and the states.
   void begin_evaluation(double t, double* x, double* dx, bool major) {
-    evaluation_ = {t, x, dx, major, !major && hold_mode_};
+    evaluation_.time = t;
+    evaluation_.state = x;
+    evaluation_.derivatives = dx;
+    evaluation_.major_step = major;
+    evaluation_.hold_mode = !major && hold_mode_;
   }
   // Before outputs are computed at the continuous state x: its copy at the start of the
   // signal buffer, which state outputs are read from (a solver's stage built there is
@@ -100,7 +104,7 @@ class Simulation {
     try {
       (call.block->*method)(call.context, std::forward<Extra>(extra)...);
     } catch (...) {
-      calling_block_ = call.index;
+      calling_block_ = call.block;
       throw;
     }
   }
@@ -110,14 +114,25 @@ class Simulation {
   }
   // The calls of `blocks`; for their outputs, without those whose outputs are all states.
   enum class Calls { kOutputs, kOther };
-  Schedule schedule(const std::vector<int>& blocks, Calls calls) const;
+  // `chosen`, if given, receives the index (in model.blocks) of each call.
+  Schedule schedule(const std::vector<int>& blocks, Calls calls,
+                    std::vector<int>* chosen = nullptr) const;
+  void schedule_stage();
+  // A solver stage's outputs and derivatives, in one pass.
+  void call_stage() {
+    BlockCall* c = stage_calls_.data();
+    for (const StageRun& run : stage_runs_) {
+      for (BlockCall* end = c + run.outputs; c != end; ++c) call(*c, &Block::output);
+      for (BlockCall* end = c + run.derivatives; c != end; ++c) call(*c, &Block::derivatives);
+    }
+  }
   RunSummary run_steps(LogSink* log, const Progress& progress);
   void major_step_between_hits(double t, LogSink* log, bool first);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
   // `all`, every one (at the ends of the run).
   void add_metrics(double t, bool all);
-  // The outputs of a schedule's blocks due at t (a discrete block not hit holds its own).
-  void compute_outputs(Schedule& blocks, double t);
+  // The outputs of the major calls due at t (a discrete block not hit holds its own).
+  void compute_outputs(double t);
   // Every signal, or (between hits) the outputs computed at every step only.
   void check_finite(double t, bool everything) const;
   // Throws SimulationError naming the first block, in execution order, whose output is
@@ -141,13 +156,25 @@ class Simulation {
   std::vector<double> signals_;
   std::vector<double> continuous_state_;
   std::vector<double> discrete_state_;
-  std::vector<char> hit_;             // per rate: hit at the current major step
-  std::vector<Context::Port> ports_;  // every block's inputs and outputs, side by side
+  std::vector<char> hit_;  // per rate: hit at the current major step
+  // Every block's inputs and outputs, side by side, and the states of those that have them
+  // (see Context).
+  std::vector<SignalSlice> ports_;
   Context::Evaluation evaluation_;
   std::vector<BlockCall> calls_;  // per block, in model order
   // The model's schedules (see CompiledModel), as calls.
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
       derivative_calls_, update_calls_, crossing_calls_;
+  std::vector<int> major_rates_, update_rates_;  // per major and update call: its block's rate
+  std::vector<int> minor_blocks_;  // per minor call: its block (the model's minor_blocks
+                                   // but those that compute no outputs)
+  // The minor calls' outputs with the derivative calls among them (see schedule_stage).
+  Schedule stage_calls_;
+  struct StageRun {
+    int outputs;      // the next calls for their outputs,
+    int derivatives;  // then as many for their derivatives
+  };
+  std::vector<StageRun> stage_runs_;
   std::vector<SignalSlice> every_step_outputs_;  // what changes between hits, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
@@ -164,7 +191,7 @@ class Simulation {
   double stage_crossing_ = 0;  // the earliest stage time at which a crossing showed
   std::atomic<bool> stop_requested_{false};
   static_assert(std::atomic<bool>::is_always_lock_free, "request_stop() must be signal-safe");
-  int calling_block_ = -1;  // the block whose code threw (at evaluation_.time)
+  const Block* calling_block_ = nullptr;  // the block whose code threw (at evaluation_.time)
   std::vector<std::int64_t> next_k_;
   std::vector<double> next_hit_;
 };
