@@ -20,9 +20,8 @@ std::string width_text(int w) {
 // --- Gain ------------------------------------------------------------------------------
 
 Gain::Gain(Eigen::MatrixXd gain, bool matrix)
-    : scalar_(gain.size() == 1 ? gain(0, 0) : 0),
-      matrix_(matrix),
-      gain_(std::make_unique<const Eigen::MatrixXd>(std::move(gain))) {
+    : scalar_(gain.size() == 1 ? gain(0, 0) : 0), matrix_(matrix) {
+  if (matrix_ || gain.size() != 1) gain_ = std::make_unique<const Eigen::MatrixXd>(std::move(gain));
   declare_input("u");
   declare_output("y", matrix_ ? static_cast<int>(gain_->rows()) : kInheritedWidth);
   declare_sample_time(SampleTime::inherited());
@@ -30,7 +29,7 @@ Gain::Gain(Eigen::MatrixXd gain, bool matrix)
 
 void Gain::infer_output_widths(std::span<const int> in, std::span<int> out) const {
   if (matrix_) return;  // declared: the rows of K
-  out[0] = gain_->size() > 1 ? static_cast<int>(gain_->size()) : in[0];
+  out[0] = gain_ ? static_cast<int>(gain_->size()) : in[0];
 }
 
 void Gain::configure(Configuration& config) {
@@ -39,11 +38,11 @@ void Gain::configure(Configuration& config) {
     throw BlockError("input 'u' has width " + width_text(u) + ", but the gain matrix has " +
                      width_text(static_cast<int>(gain_->cols())) + " columns");
   }
-  if (!matrix_ && gain_->size() > 1 && u != 1 && u != gain_->size()) {
+  if (!matrix_ && gain_ && u != 1 && u != gain_->size()) {
     throw BlockError("input 'u' has width " + width_text(u) + ", but the gain has " +
                      width_text(static_cast<int>(gain_->size())) + " elements");
   }
-  scalar_io_ = !matrix_ && gain_->size() == 1 && u == 1;
+  scalar_io_ = !gain_ && u == 1;
 }
 
 // Out of line, so that the scalar path in output() needs no stack frame.
@@ -52,7 +51,7 @@ void Gain::configure(Configuration& config) {
   auto y = c.output(0);
   if (matrix_) {
     y.noalias() = *gain_ * u;
-  } else if (gain_->size() == 1) {
+  } else if (!gain_) {
     if (y.size() == 1) {
       y[0] = scalar_ * u[0];
     } else {

@@ -37,8 +37,8 @@ class Gain final : public Block {
   // takes 48 bytes of the arena a run streams through (40 and its header).
   double scalar_;  // the gain when it is one number
   bool matrix_;
-  bool scalar_io_ = false;  // set by configure()
-  std::unique_ptr<const Eigen::MatrixXd> gain_;
+  bool scalar_io_ = false;                       // set by configure()
+  std::unique_ptr<const Eigen::MatrixXd> gain_;  // a matrix or vector gain; null for a number
 };
 
 class Sum final : public Block {
