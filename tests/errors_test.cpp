@@ -65,6 +65,24 @@ TEST_CASE("duplicate block name", "[errors]") {
         "test.xml:4: error: duplicate name 's' in diagram 'test' (first used at line 3)");
 }
 
+TEST_CASE("a name used by a block and a subsystem or port", "[errors]") {
+  // A subsystem after a block of its name.
+  CHECK(compile_error(
+            diagram(kSource + "\n" + R"(<subsystem name="s"><outport name="y"/></subsystem>)")) ==
+        "test.xml:4: error: duplicate name 's' in diagram 'test' (first used at line 3)");
+  // A block after a subsystem of its name.
+  CHECK(compile_error(diagram(R"(<subsystem name="s"><outport name="y"/></subsystem>)"
+                              "\n" +
+                              kSource)) ==
+        "test.xml:4: error: duplicate name 's' in diagram 'test' (first used at line 3)");
+  // A block named as an outport of its subsystem.
+  CHECK(compile_error(diagram(R"(<subsystem name="q">
+  <outport name="y"/>
+  <block type="Constant" name="y"/>
+</subsystem>)")) ==
+        "test.xml:5: error: duplicate name 'y' in subsystem 'q' (first used at line 4)");
+}
+
 TEST_CASE("from/to naming an unknown block or port", "[errors]") {
   const std::string blocks = kSource + "\n" + R"(<block type="Gain" name="g"/>)" + "\n";
   CHECK(compile_error(diagram(blocks + R"(<connect from="ss" to="g"/>)")) ==

@@ -169,10 +169,9 @@ class Compiler {
 
   // "block", "block.NAME" or "block.N" (1-based) -> a port of that block.
   PortRef resolve_port(const std::string& text, bool output, const SourceLocation& where) const {
-    const char* kind = output ? "output" : "input";
+    auto it = index_.find(text);
     std::string block_name = text;
     std::string port_name;
-    auto it = index_.find(text);
     if (it == index_.end()) {
       const std::size_t dot = text.rfind('.');
       if (dot != std::string::npos) {
@@ -187,7 +186,16 @@ class Compiler {
       throw DiagramError(where, "unknown block '" + block_name + "' in '" + text + "'" +
                                     did_you_mean(block_name, names));
     }
-    const int block = it->second;
+    return resolve_port({it->second, port_name}, output, where);
+  }
+
+  // A port of a block, by its name or number ("" when the block has one).
+  PortRef resolve_port(const detail::FlatPort& named, bool output,
+                       const SourceLocation& where) const {
+    const char* kind = output ? "output" : "input";
+    const int block = named.block;
+    const std::string& port_name = named.port;
+    const std::string& block_name = model_.blocks[block].name;
     const Block& b = *model_.blocks[block].block;
     const std::vector<PortDeclaration>& ports = output ? b.outputs() : b.inputs();
     // Found without building any list: a Sum may have thousands of inputs.
@@ -225,21 +233,25 @@ class Compiler {
   }
 
   void resolve_connections() {
-    std::vector<std::vector<int>> line_of(model_.blocks.size());
-    for (std::size_t i = 0; i < model_.blocks.size(); ++i) {
-      line_of[i].assign(model_.blocks[i].inputs.size(), 0);
-    }
-    for (const ConnectionDefinition& c : flat_.connections) {
+    for (const detail::FlatConnection& c : flat_.connections) {
       const PortRef from = resolve_port(c.from, true, c.where);
       const PortRef to = resolve_port(c.to, false, c.where);
       PortRef& driver = drivers_[to.block][to.port];
       if (driver.block >= 0) {
+        // The first connection to it, found again: errors need not be fast.
+        int line = 0;
+        for (const detail::FlatConnection& first : flat_.connections) {
+          if (first.to.block == to.block &&
+              resolve_port(first.to, false, first.where).port == to.port) {
+            line = first.where.line;
+            break;
+          }
+        }
         throw DiagramError(c.where, input_name(to.block, to.port) +
                                         " is driven twice (already connected at line " +
-                                        std::to_string(line_of[to.block][to.port]) + ")");
+                                        std::to_string(line) + ")");
       }
       driver = from;
-      line_of[to.block][to.port] = c.where.line;
       consumers_[from.block].push_back(to.block);
     }
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "blockflow/text.h"
 
@@ -20,7 +20,8 @@ struct Endpoint {
   enum class Kind { kBlock, kInport, kOutport };
   Kind kind = Kind::kBlock;
   int instance = 0;  // kInport, kOutport: whose port
-  std::string name;  // kBlock: "path.port" as written; else the port's name
+  std::string name;  // kInport, kOutport: the port's name
+  FlatPort block;    // kBlock
 };
 
 // One subsystem instance (the diagram itself is instance 0).
@@ -30,13 +31,22 @@ struct Instance {
   const ExpressionScope* scope = nullptr;
   SourceLocation where;  // the <subsystem> element (the diagram's own element for 0)
   std::map<std::string, int> children;
-  std::unordered_set<std::string> blocks;           // hashed: a generated diagram has 10^5 of them
+  // Its blocks, by name: their indices in FlatDiagram::blocks. Hashed: a generated diagram
+  // has 10^5 of them.
+  std::unordered_map<std::string, int> blocks;
   std::map<std::string, Endpoint> inport_drivers;   // set by the parent's connections
   std::map<std::string, Endpoint> outport_drivers;  // set by its own connections
   std::map<std::string, SourceLocation> driven_at;  // "in:NAME" / "out:NAME" -> connect line
 
   std::string prefixed(const std::string& name) const {
     return path.empty() ? name : path + "." + name;
+  }
+  // The block `text` names, or a port of it ("block.port"): none has a '.' in its name.
+  std::optional<FlatPort> block_port(const std::string& text) const {
+    const std::size_t dot = text.find('.');
+    const auto found = blocks.find(dot == std::string::npos ? text : text.substr(0, dot));
+    if (found == blocks.end()) return std::nullopt;
+    return FlatPort{found->second, dot == std::string::npos ? "" : text.substr(dot + 1)};
   }
   std::string title() const {
     return path.empty() ? "diagram '" + definition->name + "'" : "subsystem '" + path + "'";
@@ -126,7 +136,7 @@ class Flattener {
   };
   struct Pending {
     Endpoint from;
-    std::string to;  // a block's input, by path
+    FlatPort to;  // a block's input
     SourceLocation where;
   };
 
@@ -262,25 +272,43 @@ class Flattener {
     const DiagramDefinition& d = *instances_[i].definition;
     out_.requirements.insert(out_.requirements.end(), d.requirements.begin(), d.requirements.end());
 
-    std::unordered_map<std::string, int> names;  // -> the line that used it first
-    names.reserve(d.inports.size() + d.outports.size() + d.blocks.size() + d.subsystems.size());
+    // Each name once among the ports, subsystems and blocks: the blocks' in their own map
+    // (one hash per block), the others' here, with the line that used them.
+    std::unordered_map<std::string, int> names;
     instances_[i].blocks.reserve(d.blocks.size());
-    auto claim = [&](const std::string& name, const SourceLocation& where, const char* what) {
+    out_.blocks.reserve(out_.blocks.size() + d.blocks.size());
+    // (instances_[i] by index throughout: a subsystem's expansion adds instances.)
+    auto claim = [&](const std::string& name, const SourceLocation& where, const char* what,
+                     int block = -1) {
       if (name.find('.') != std::string::npos) {
         throw DiagramError(where, std::string(what) + " name '" + name +
                                       "' contains '.', which separates the parts of a path");
       }
-      auto [it, fresh] = names.emplace(name, where.line);
-      if (!fresh) {
-        throw DiagramError(where, "duplicate name '" + name + "' in " + instances_[i].title() +
-                                      " (first used at line " + std::to_string(it->second) + ")");
+      std::unordered_map<std::string, int>& blocks = instances_[i].blocks;
+      std::optional<int> first_line;
+      if (auto other = names.find(name); other != names.end()) {
+        first_line = other->second;
+      } else if (block < 0) {
+        if (auto b = blocks.find(name); b != blocks.end()) {
+          first_line = out_.blocks[b->second].definition.where.line;
+        } else {
+          names.emplace(name, where.line);
+        }
+      } else if (auto [b, fresh] = blocks.try_emplace(name, block); !fresh) {
+        first_line = out_.blocks[b->second].definition.where.line;
+      }
+      if (first_line) {
+        // Blocks are claimed before subsystems: the error goes to the later line of the two.
+        const int first = std::min(*first_line, where.line);
+        const SourceLocation second{where.file, std::max(*first_line, where.line)};
+        throw DiagramError(second, "duplicate name '" + name + "' in " + instances_[i].title() +
+                                       " (first used at line " + std::to_string(first) + ")");
       }
     };
     for (const PortDefinition& p : d.inports) claim(p.name, p.where, "inport");
     for (const PortDefinition& p : d.outports) claim(p.name, p.where, "outport");
     for (const BlockDefinition& b : d.blocks) {
-      claim(b.name, b.where, "block");
-      instances_[i].blocks.insert(b.name);
+      claim(b.name, b.where, "block", static_cast<int>(out_.blocks.size()));
       FlatBlock flat{b, instances_[i].scope};
       flat.definition.name = instances_[i].prefixed(b.name);
       out_.blocks.push_back(std::move(flat));
@@ -303,7 +331,9 @@ class Flattener {
     for (const ConnectionDefinition& c : d.connections) connect(i, c);
     for (const LogDefinition& log : d.logs) {
       FlatLog flat{log, instances_[i].scope};
-      flat.definition.signal = resolve(signal(i, log.signal, log.where), log.where);
+      const FlatPort source = resolve(signal(i, log.signal, log.where), log.where);
+      flat.definition.signal = out_.blocks[source.block].definition.name;
+      if (!source.port.empty()) flat.definition.signal += "." + source.port;
       flat.definition.name = instances_[i].prefixed(log.name.empty() ? log.signal : log.name);
       out_.logs.push_back(std::move(flat));
     }
@@ -312,7 +342,8 @@ class Flattener {
   [[noreturn]] void unknown(int i, const std::string& head, const std::string& text,
                             const SourceLocation& where) const {
     const Instance& in = instances_[i];
-    std::vector<std::string> known(in.blocks.begin(), in.blocks.end());
+    std::vector<std::string> known;
+    for (const auto& [name, block] : in.blocks) known.push_back(name);
     std::sort(known.begin(), known.end());  // the suggestion must not depend on hashing
     for (const auto& [name, c] : in.children) known.push_back(name);
     for (const PortDefinition& p : in.definition->inports) known.push_back(p.name);
@@ -324,11 +355,10 @@ class Flattener {
   // outport of one of i's subsystems. `deep` lets a log reach further inside.
   Endpoint signal(int i, const std::string& text, const SourceLocation& where, bool deep = true) {
     const Instance& in = instances_[i];
-    if (in.blocks.count(text)) return {Endpoint::Kind::kBlock, 0, in.prefixed(text)};
-    if (in.inport(text)) return {Endpoint::Kind::kInport, i, text};
+    if (auto block = in.block_port(text)) return {Endpoint::Kind::kBlock, 0, "", *block};
+    if (in.inport(text)) return {Endpoint::Kind::kInport, i, text, {}};
     const std::size_t dot = text.find('.');
     const std::string head = text.substr(0, dot);
-    if (in.blocks.count(head)) return {Endpoint::Kind::kBlock, 0, in.prefixed(text)};
     auto child = in.children.find(head);
     if (child == in.children.end() || dot == std::string::npos) {
       if (child != in.children.end()) {
@@ -340,7 +370,7 @@ class Flattener {
     }
     const std::string rest = text.substr(dot + 1);
     const Instance& sub = instances_[child->second];
-    if (sub.outport(rest)) return {Endpoint::Kind::kOutport, child->second, rest};
+    if (sub.outport(rest)) return {Endpoint::Kind::kOutport, child->second, rest, {}};
     if (deep && rest.find('.') != std::string::npos) return signal(child->second, rest, where);
     if (deep && sub.blocks.count(rest)) return signal(child->second, rest, where);
     throw DiagramError(where, "subsystem '" + sub.path + "' has no outport '" + rest +
@@ -359,8 +389,8 @@ class Flattener {
       drivers[port] = from;
       in.driven_at[key] = c.where;
     };
-    if (in.blocks.count(c.to) || in.blocks.count(c.to.substr(0, c.to.find('.')))) {
-      pending_.push_back({from, in.prefixed(c.to), c.where});
+    if (auto to = in.block_port(c.to)) {
+      pending_.push_back({from, std::move(*to), c.where});
       return;
     }
     if (in.outport(c.to)) {
@@ -382,9 +412,9 @@ class Flattener {
   }
 
   // Looks through subsystem ports to the block output behind them.
-  std::string resolve(Endpoint e, const SourceLocation& where) const {
+  FlatPort resolve(Endpoint e, const SourceLocation& where) const {
     for (std::size_t hops = 0; hops <= instances_.size() * 4 + 4; ++hops) {
-      if (e.kind == Endpoint::Kind::kBlock) return e.name;
+      if (e.kind == Endpoint::Kind::kBlock) return e.block;
       const Instance& in = instances_[e.instance];
       if (e.kind == Endpoint::Kind::kInport) {
         auto d = in.inport_drivers.find(e.name);
@@ -406,8 +436,9 @@ class Flattener {
   }
 
   void resolve_pending() {
-    for (const Pending& p : pending_) {
-      out_.connections.push_back({resolve(p.from, p.where), p.to, p.where});
+    out_.connections.reserve(pending_.size());
+    for (Pending& p : pending_) {
+      out_.connections.push_back({resolve(p.from, p.where), std::move(p.to), p.where});
     }
   }
 

@@ -19,6 +19,19 @@ struct FlatBlock {
   const ExpressionScope* scope;
 };
 
+// A block's port as a connection names it: the block, by its index in FlatDiagram::blocks,
+// and what follows its name ("" for the block alone, else a port's name or number).
+struct FlatPort {
+  int block = -1;
+  std::string port;
+};
+
+struct FlatConnection {
+  FlatPort from;  // an output
+  FlatPort to;    // an input
+  SourceLocation where;
+};
+
 struct FlatLog {
   LogDefinition definition;  // signal: a block's output by path; name: the CSV column
   const ExpressionScope* scope;
@@ -26,7 +39,7 @@ struct FlatLog {
 
 struct FlatDiagram {
   std::vector<FlatBlock> blocks;
-  std::vector<ConnectionDefinition> connections;  // between blocks, by path
+  std::vector<FlatConnection> connections;  // between blocks
   std::vector<FlatLog> logs;
   std::vector<PluginRequirement> requirements;  // of every file and inline subsystem
   const ExpressionScope* root_scope = nullptr;
