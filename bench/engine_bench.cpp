@@ -287,7 +287,12 @@ int scale(const std::string& shape, int n) {
   }
   const double compile_seconds = median(compile_times);
   std::string csv;
-  const double run_seconds = median_seconds(3, [&] { csv = run_to_memory(model); });
+  // At least 5 runs, and for a small N enough of them to fill a quarter of a second: its
+  // time per block-step is the denominator of the scaling ratio, and a run of a millisecond
+  // alone would make that ratio a measure of the machine's noise.
+  const double first = seconds_of([&] { csv = run_to_memory(model); });
+  const int repetitions = std::clamp(static_cast<int>(std::ceil(0.25 / first)), 5, 201);
+  const double run_seconds = median_seconds(repetitions, [&] { csv = run_to_memory(model); });
   const double per_block_step = run_seconds / (static_cast<double>(model.blocks.size()) * 1000);
   char check[128];
   std::snprintf(check, sizeof check, "%zu blocks; compile %.3f s; %.1f ns per block-step",
