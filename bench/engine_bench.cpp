@@ -302,6 +302,38 @@ int scale(const std::string& shape, int n) {
   return 0;
 }
 
+// W3's target: time per block-step at N = `large` over that at N = `small`, the two run in
+// turns (the small one repeated to take about as long), so that a slow spell of the shared
+// machine falls on both; the median of the pairs' ratios. The check: both runs' CSVs are
+// those of their first run.
+int scale_ratio(const std::string& shape, int small, int large) {
+  const CompiledModel a = compile_text(scale_diagram(shape, small));
+  const CompiledModel b = compile_text(scale_diagram(shape, large));
+  const std::string csv_a = run_to_memory(a), csv_b = run_to_memory(b);
+  const double once_a = seconds_of([&] { run_to_memory(a); });
+  const double once_b = seconds_of([&] { run_to_memory(b); });
+  const int repeats = std::max(1, static_cast<int>(std::lround(once_b / once_a)));
+  bool same = true;
+  const Comparison timing = compare(
+      5,
+      [&] {
+        for (int i = 0; i < repeats; ++i) same &= run_to_memory(a) == csv_a;
+      },
+      [&] { same &= run_to_memory(b) == csv_b; });
+  const double per_a = timing.first / repeats / (static_cast<double>(a.blocks.size()) * 1000);
+  const double per_b = timing.second / (static_cast<double>(b.blocks.size()) * 1000);
+  char check[160];
+  std::snprintf(check, sizeof check, "in turns: %.1f and %.1f ns per block-step%s", per_a * 1e9,
+                per_b * 1e9, same ? "" : "; a CSV CHANGED between runs");
+  report("W3 " + shape + " per block-step N=" + std::to_string(large) +
+             " / N=" + std::to_string(small),
+         timing.second, 0,
+         repeats * static_cast<double>(a.blocks.size()) /
+             (timing.ratio * static_cast<double>(b.blocks.size())),
+         static_cast<double>(b.blocks.size()) * 1000, check);
+  return same ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -317,6 +349,11 @@ int main(int argc, char** argv) {
   if (what == "w4") return logging();
   if (what == "lags" && argc > 2) return lags(std::atoi(argv[2]));
   if (what == "scale" && argc > 3) return scale(argv[2], std::atoi(argv[3]));
-  std::fprintf(stderr, "usage: engine_bench w1|w1-floor|w2|w4|lags N|scale chain|fan N\n");
+  if (what == "scale-ratio" && argc > 4) {
+    return scale_ratio(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
+  }
+  std::fprintf(stderr,
+               "usage: engine_bench w1|w1-floor|w2|w4|lags N|scale chain|fan N|scale-ratio "
+               "chain|fan N1 N2\n");
   return 2;
 }
