@@ -210,10 +210,12 @@ void Simulation::schedule_stage() {
 void Simulation::compute_outputs(double t) {
   begin_evaluation(t, continuous_state_.data(), nullptr, true);
   place_state(continuous_state_.data());
-  for (std::size_t i = 0; i < major_calls_.size(); ++i) {
-    const int rate = major_rates_[i];
-    if (rate >= 0 && !hit_[rate]) continue;  // discrete and not hit: its output is held
-    call(major_calls_[i], &Block::output);
+  // Through locals: the compiler cannot know that a block's call leaves these vectors be.
+  const int* rate = major_rates_.data();
+  const char* hit = hit_.data();
+  for (BlockCall *c = major_calls_.data(), *end = c + major_calls_.size(); c != end; ++c, ++rate) {
+    if (*rate >= 0 && !hit[*rate]) continue;  // discrete and not hit: its output is held
+    call(*c, &Block::output);
   }
 }
 
@@ -562,8 +564,9 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       if (log != nullptr) write_row(*log, t);
       add_metrics(t, summary.major_steps == 0);
       begin_evaluation(t, x, nullptr, true);
-      for (std::size_t i = 0; i < update_calls_.size(); ++i) {
-        if (hit_[update_rates_[i]]) call(update_calls_[i], &Block::update);
+      const int* rate = update_rates_.data();
+      for (BlockCall& c : update_calls_) {
+        if (hit_[*rate++]) call(c, &Block::update);
       }
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
