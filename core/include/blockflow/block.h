@@ -91,10 +91,10 @@ class Context {
   bool hold_mode() const { return evaluation_->hold_mode; }
 
   Vector continuous_state() const {
-    return Vector(evaluation_->state + ports_[states_].offset, ports_[states_].width);
+    return Vector(evaluation_->state + continuous_offset_, ports_[states_].width);
   }
   Vector derivatives() const {
-    return Vector(evaluation_->derivatives + ports_[states_].offset, ports_[states_].width);
+    return Vector(evaluation_->derivatives + continuous_offset_, ports_[states_].width);
   }
   Vector discrete_state() const {
     const SignalSlice& s = ports_[states_ + 1];
@@ -120,9 +120,14 @@ class Context {
   // block's outputs in the run's array of slices, with its inputs just before them, last
   // first (input i at ports[-1 - i]: no count to read); ports[states] and ports[states + 1]
   // are its continuous and discrete state, as slices of the run's state vectors (for a
-  // block without states, two empty slices the blocks share).
+  // block without states, two empty slices the blocks share). The continuous state's offset
+  // is also kept here, in what would be padding: an element of the state (x[0], dx[1]) is
+  // then found without reading its slice.
   Context(const SignalSlice* ports, int states, const Evaluation* evaluation)
-      : ports_(ports), evaluation_(evaluation), states_(states) {}
+      : ports_(ports),
+        evaluation_(evaluation),
+        states_(states),
+        continuous_offset_(ports[states].offset) {}
 
  private:
   const SignalSlice& input_slice(int port) const { return ports_[-1 - port]; }
@@ -130,6 +135,7 @@ class Context {
   const SignalSlice* ports_;
   const Evaluation* evaluation_;
   int states_;
+  int continuous_offset_;
 };
 
 // What configure() sees and declares once every port width is known.
