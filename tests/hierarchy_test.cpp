@@ -18,12 +18,7 @@ std::string data(const std::string& name) {
 }
 
 std::string error_of(const std::string& path, const CompileOptions& options = {}) {
-  try {
-    compile_file(path, options);
-  } catch (const DiagramError& e) {
-    return e.what();
-  }
-  return "";
+  return diagram_error([&] { compile_file(path, options); });
 }
 
 // Compiles `xml` as if it were a file in tests/data/hierarchy (so file="lag.xml" resolves).
@@ -33,12 +28,7 @@ CompiledModel compile_beside_data(const std::string& xml) {
 }
 
 std::string error_beside_data(const std::string& xml) {
-  try {
-    compile_beside_data(xml);
-  } catch (const DiagramError& e) {
-    return e.what();
-  }
-  return "";
+  return diagram_error([&] { compile_beside_data(xml); });
 }
 
 }  // namespace

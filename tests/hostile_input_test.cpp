@@ -13,12 +13,7 @@ using namespace blockflow::testing;
 namespace {
 
 std::string load_error(const std::string& text) {
-  try {
-    load_diagram_text(text, "hostile.xml");
-  } catch (const DiagramError& e) {
-    return e.what();
-  }
-  return "";
+  return diagram_error([&] { load_diagram_text(text, "hostile.xml"); });
 }
 
 }  // namespace

@@ -352,12 +352,7 @@ CompiledModel compile_with_state_blocks(const std::string& xml) {
 
 // The DiagramError's text compiling `xml` with the test blocks, or "" if it compiled.
 std::string state_blocks_error(const std::string& xml) {
-  try {
-    compile_with_state_blocks(xml);
-  } catch (const DiagramError& e) {
-    return e.what();
-  }
-  return "";
+  return diagram_error([&] { compile_with_state_blocks(xml); });
 }
 
 }  // namespace

@@ -27,13 +27,17 @@ CompiledModel compile_file(const std::string& path, const CompileOptions& option
   return compile(load_diagram_file(path), registry, options);
 }
 
-std::string compile_error(const std::string& xml, const CompileOptions& options) {
+std::string diagram_error(const std::function<void()>& compile) {
   try {
-    compile_text(xml, options);
+    compile();
   } catch (const DiagramError& e) {
     return e.what();
   }
   return "";
+}
+
+std::string compile_error(const std::string& xml, const CompileOptions& options) {
+  return diagram_error([&] { compile_text(xml, options); });
 }
 
 std::vector<double> Table::column(const std::string& name) const {
@@ -135,20 +139,17 @@ double BlockHarness::value(int port, int element) const {
 
 void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
   // Built per call: the vectors may have been reassigned by the test since the last one.
-  // The layout Context reads: inputs last first, outputs, then the states.
-  std::vector<SignalSlice> ports(inputs_.rbegin(), inputs_.rend());
-  const std::size_t first_output = ports.size();
-  ports.insert(ports.end(), outputs_.begin(), outputs_.end());
-  const int states = static_cast<int>(outputs_.size());
-  ports.push_back({0, static_cast<int>(continuous_state.size())});
-  ports.push_back({0, static_cast<int>(discrete_state.size())});
+  std::vector<SignalSlice> ports(2);  // the shared empty states
+  const Context::Placement placed =
+      Context::place(ports, inputs_, outputs_, {0, static_cast<int>(continuous_state.size())},
+                     {0, static_cast<int>(discrete_state.size())});
   Context::Evaluation evaluation;
   evaluation.time = t;
   evaluation.state = continuous_state.data();
   evaluation.derivatives = derivative.data();
   evaluation.signals = signals.data();
   evaluation.discrete_state = discrete_state.data();
-  Context context(ports.data() + first_output, states, &evaluation);
+  Context context(ports.data() + placed.outputs, placed.states, &evaluation);
   (block_.*method)(context);
 }
 

@@ -1,6 +1,7 @@
 // Helpers shared by the tests: compile and run diagrams written inline.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,9 @@ std::string source_path(const std::string& relative);
 CompiledModel compile_text(const std::string& xml, const CompileOptions& options = {});
 CompiledModel compile_file(const std::string& path, const CompileOptions& options = {});
 
-// The full text of DiagramError::what() compiling `xml` (file name "test.xml"), or "" if it
-// compiled.
+// The full text of the DiagramError `compile` throws, or "" if it throws none.
+std::string diagram_error(const std::function<void()>& compile);
+// That of compiling `xml` (file name "test.xml").
 std::string compile_error(const std::string& xml, const CompileOptions& options = {});
 
 struct Table {

@@ -20,6 +20,22 @@ void check_port(const char* what, std::size_t count, int width) {
 
 }  // namespace
 
+Context::Placement Context::place(std::vector<SignalSlice>& ports,
+                                  std::span<const SignalSlice> inputs,
+                                  std::span<const SignalSlice> outputs, SignalSlice continuous,
+                                  SignalSlice discrete) {
+  ports.insert(ports.end(), inputs.rbegin(), inputs.rend());
+  const std::size_t first_output = ports.size();
+  ports.insert(ports.end(), outputs.begin(), outputs.end());
+  std::size_t states = 0;  // the shared empty pair
+  if (continuous.width > 0 || discrete.width > 0) {
+    states = ports.size();
+    ports.push_back(continuous);
+    ports.push_back(discrete);
+  }
+  return {first_output, static_cast<int>(states) - static_cast<int>(first_output)};
+}
+
 int Block::declare_input(std::string name, int width, Feedthrough feedthrough) {
   check_port("inputs", declarations_->inputs.size(), width);
   declarations_->inputs.push_back({std::move(name), width, feedthrough});

@@ -86,28 +86,25 @@ Simulation::Simulation(const CompiledModel& model)
       discrete_state_(static_cast<std::size_t>(model.discrete_state_size), 0.0),
       hit_(model.rates.size(), 0),
       continuous_(std::make_unique<Continuous>(*this)) {
-  // Every block's ports side by side, so that the Contexts can point into one array (in
-  // the order Context reads them); the states of a block that has any follow its ports,
-  // and those of the others are the empty slices at the start.
+  // Every block's ports side by side, so that the Contexts can point into one array (laid
+  // out by Context::place, after the empty slices of the blocks without states).
   std::size_t ports = 2;
   for (const CompiledBlock& b : model.blocks) ports += b.inputs.size() + b.outputs.size() + 2;
   ports_.reserve(ports);
   ports_.resize(2);
-  calls_.reserve(model.blocks.size());
+  std::vector<Context::Placement> placed;
+  placed.reserve(model.blocks.size());
+  for (const CompiledBlock& b : model.blocks) {
+    placed.push_back(Context::place(ports_, b.inputs, b.outputs,
+                                    {b.continuous_offset, b.continuous_size},
+                                    {b.discrete_offset, b.discrete_size}));
+  }
   evaluation_.signals = signals_.data();
   evaluation_.discrete_state = discrete_state_.data();
-  for (const CompiledBlock& b : model.blocks) {
-    ports_.insert(ports_.end(), b.inputs.rbegin(), b.inputs.rend());
-    const int outputs = static_cast<int>(ports_.size());
-    ports_.insert(ports_.end(), b.outputs.begin(), b.outputs.end());
-    int states = 0;
-    if (b.continuous_size > 0 || b.discrete_size > 0) {
-      states = static_cast<int>(ports_.size());
-      ports_.push_back({b.continuous_offset, b.continuous_size});
-      ports_.push_back({b.discrete_offset, b.discrete_size});
-    }
-    calls_.push_back(
-        {b.block.get(), Context(ports_.data() + outputs, states - outputs, &evaluation_)});
+  calls_.reserve(model.blocks.size());
+  for (std::size_t i = 0; i < model.blocks.size(); ++i) {
+    calls_.push_back({model.blocks[i].block.get(),
+                      Context(ports_.data() + placed[i].outputs, placed[i].states, &evaluation_)});
   }
   constant_calls_ = schedule(model.constant_blocks, Calls::kOutputs);
   std::vector<int> major;
@@ -115,12 +112,13 @@ Simulation::Simulation(const CompiledModel& model)
   for (int b : major) major_rates_.push_back(model.blocks[b].rate);
   continuous_calls_ = schedule(model.continuous_blocks, Calls::kOutputs);
   every_step_calls_ = schedule(model.every_step_blocks, Calls::kOutputs);
-  minor_calls_ = schedule(model.minor_blocks, Calls::kOutputs, &minor_blocks_);
+  std::vector<int> minor;
+  minor_calls_ = schedule(model.minor_blocks, Calls::kOutputs, &minor);
   derivative_calls_ = schedule(model.derivative_blocks, Calls::kOther);
   update_calls_ = schedule(model.update_blocks, Calls::kOther);
   for (int b : model.update_blocks) update_rates_.push_back(model.blocks[b].rate);
   crossing_calls_ = schedule(model.crossing_blocks, Calls::kOther);
-  schedule_stage();
+  schedule_stage(minor);
   // What changes between hits (the state's copy, and the outputs computed at every step),
   // as a few ranges covering it: the signals in a short gap were checked when computed,
   // and checking them again costs less than a range more.
@@ -172,11 +170,11 @@ Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks, Calls 
 // stage is one run of outputs and one of derivatives, as in two passes. The derivatives are
 // those of the separate passes, bit for bit: each is a function of its block's inputs and
 // state only.
-void Simulation::schedule_stage() {
+void Simulation::schedule_stage(const std::vector<int>& minor_blocks) {
   constexpr std::size_t kBatch = 32;
   std::vector<int> position(model_.blocks.size(), -1);  // in minor_calls_
-  for (std::size_t i = 0; i < minor_blocks_.size(); ++i) {
-    position[static_cast<std::size_t>(minor_blocks_[i])] = static_cast<int>(i);
+  for (std::size_t i = 0; i < minor_blocks.size(); ++i) {
+    position[static_cast<std::size_t>(minor_blocks[i])] = static_cast<int>(i);
   }
   // due[i]: the derivative calls that may go once the first i minor calls are made.
   std::vector<std::vector<int>> due(minor_calls_.size() + 1);

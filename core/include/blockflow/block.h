@@ -123,6 +123,18 @@ class Context {
   // block without states, two empty slices the blocks share). The continuous state's offset
   // is also kept here, in what would be padding: an element of the state (x[0], dx[1]) is
   // then found without reading its slice.
+  //
+  // place() appends one block's slices to `ports` in that order; `ports` must begin with
+  // the two shared empty slices. The block's Context is then
+  // Context(ports.data() + placed.outputs, placed.states, evaluation), once `ports` no
+  // longer moves.
+  struct Placement {
+    std::size_t outputs;  // index of its first output in `ports`
+    int states;           // its states, relative to that
+  };
+  static Placement place(std::vector<SignalSlice>& ports, std::span<const SignalSlice> inputs,
+                         std::span<const SignalSlice> outputs, SignalSlice continuous,
+                         SignalSlice discrete);
   Context(const SignalSlice* ports, int states, const Evaluation* evaluation)
       : ports_(ports),
         evaluation_(evaluation),

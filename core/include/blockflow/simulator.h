@@ -117,7 +117,8 @@ class Simulation {
   // `chosen`, if given, receives the index (in model.blocks) of each call.
   Schedule schedule(const std::vector<int>& blocks, Calls calls,
                     std::vector<int>* chosen = nullptr) const;
-  void schedule_stage();
+  // Fills the stage's calls; `minor_blocks`: the block of each minor call.
+  void schedule_stage(const std::vector<int>& minor_blocks);
   // A solver stage's outputs and derivatives, in one pass.
   void call_stage() {
     BlockCall* c = stage_calls_.data();
@@ -166,8 +167,6 @@ class Simulation {
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
       derivative_calls_, update_calls_, crossing_calls_;
   std::vector<int> major_rates_, update_rates_;  // per major and update call: its block's rate
-  std::vector<int> minor_blocks_;  // per minor call: its block (the model's minor_blocks
-                                   // but those that compute no outputs)
   // The minor calls' outputs with the derivative calls among them (see schedule_stage).
   Schedule stage_calls_;
   struct StageRun {
