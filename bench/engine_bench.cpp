@@ -1,6 +1,6 @@
 // The engine against hand-written C++ (issue: performance). One workload per process, so
 // that the peak RSS printed is the workload's own:
-//   engine_bench w1 | w1-floor | w2 | w4 | lags N | scale chain|fan N
+//   engine_bench w1 | w1-floor | w2 | w4 | lags N | scale chain|fan N [whole]
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
 // Times are medians of 7 repetitions (3 for the scale runs), a ratio the median of
 // the ratios of runs made in turns; "check" is the agreement the run was checked to.
@@ -79,13 +79,14 @@ CompiledModel compile_text(const std::string& xml) {
 }
 
 // Runs the model, its CSV in memory; returns the CSV text.
-std::string run_to_memory(const CompiledModel& model, RunSummary* summary = nullptr) {
+std::string run_to_memory(const CompiledModel& model, RunSummary* summary = nullptr,
+                          const SimulationOptions& options = {}) {
   char* buffer = nullptr;
   std::size_t size = 0;
   std::FILE* memory = open_memstream(&buffer, &size);
   {
     CsvWriter csv(memory);
-    Simulation simulation(model);
+    Simulation simulation(model, options);
     const RunSummary s = simulation.run(&csv);
     if (summary) *summary = s;
   }
@@ -275,7 +276,9 @@ std::string scale_diagram(const std::string& shape, int n) {
   return x + "<log signal=\"x\" name=\"y\" every=\"0.5\"/></diagram>\n";
 }
 
-int scale(const std::string& shape, int n) {
+// `whole`: rk4 integrates the model whole, not in parts (SimulationOptions), to show what
+// the parts save.
+int scale(const std::string& shape, int n, bool whole) {
   const std::string xml = scale_diagram(shape, n);
   // Parse and compile; the model of the last repetition is destroyed outside the timer.
   CompiledModel model;
@@ -287,18 +290,21 @@ int scale(const std::string& shape, int n) {
   }
   const double compile_seconds = median(compile_times);
   std::string csv;
+  SimulationOptions options;
+  if (whole) options.calls_per_part = 0;
+  const auto run = [&] { csv = run_to_memory(model, nullptr, options); };
   // At least 5 runs, and for a small N enough of them to fill a quarter of a second: its
   // time per block-step is the denominator of the scaling ratio, and a run of a millisecond
   // alone would make that ratio a measure of the machine's noise.
-  const double first = seconds_of([&] { csv = run_to_memory(model); });
+  const double first = seconds_of(run);
   const int repetitions = std::clamp(static_cast<int>(std::ceil(0.25 / first)), 5, 201);
-  const double run_seconds = median_seconds(repetitions, [&] { csv = run_to_memory(model); });
+  const double run_seconds = median_seconds(repetitions, run);
   const double per_block_step = run_seconds / (static_cast<double>(model.blocks.size()) * 1000);
   char check[128];
   std::snprintf(check, sizeof check, "%zu blocks; compile %.3f s; %.1f ns per block-step",
                 model.blocks.size(), compile_seconds, per_block_step * 1e9);
-  report("W3 " + shape + " N=" + std::to_string(n), run_seconds, 0, 0,
-         static_cast<double>(model.blocks.size()) * 1000, check);
+  report("W3 " + shape + " N=" + std::to_string(n) + (whole ? " integrated whole" : ""),
+         run_seconds, 0, 0, static_cast<double>(model.blocks.size()) * 1000, check);
   return 0;
 }
 
@@ -348,12 +354,14 @@ int main(int argc, char** argv) {
   if (what == "w2") return paper("W2 RBF-PID 100 s", "/diagrams/rbf_pid_lugre.xml", twins::rbf_pid);
   if (what == "w4") return logging();
   if (what == "lags" && argc > 2) return lags(std::atoi(argv[2]));
-  if (what == "scale" && argc > 3) return scale(argv[2], std::atoi(argv[3]));
+  if (what == "scale" && argc > 3) {
+    return scale(argv[2], std::atoi(argv[3]), argc > 4 && std::string(argv[4]) == "whole");
+  }
   if (what == "scale-ratio" && argc > 4) {
     return scale_ratio(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
   }
   std::fprintf(stderr,
-               "usage: engine_bench w1|w1-floor|w2|w4|lags N|scale chain|fan N|scale-ratio "
-               "chain|fan N1 N2\n");
+               "usage: engine_bench w1|w1-floor|w2|w4|lags N|scale chain|fan N [whole]|"
+               "scale-ratio chain|fan N1 N2\n");
   return 2;
 }

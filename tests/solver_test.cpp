@@ -27,6 +27,45 @@ double decay_error(const std::string& solver, double h) {
   return std::abs(t.column("x").back() - std::exp(-1.0));
 }
 
+// First-order lags x_i' = 100 (x_{i-1} - x_i) driven by a unit step, each a Sum, a Gain and
+// an Integrator, logged at the last one.
+struct LagChain {
+  int lags;
+  bool reversed = false;  // written last lag first
+  bool closed = false;    // the first lag driven by 1 - x_last: a loop around the chain
+  // The Integrators written first, in the order x_0, x_last, x_1, x_last-1, ...: their
+  // states' order is not the order their derivatives are called in.
+  bool states_interleaved = false;
+};
+std::string diagram_of(const LagChain& chain) {
+  const int n = chain.lags;
+  std::string blocks = R"(<block type="Constant" name="u" value="1"/>)";
+  const auto integrator = [](int i) {
+    return "<block type=\"Integrator\" name=\"x" + std::to_string(i) + "\"/>";
+  };
+  if (chain.states_interleaved) {
+    for (int i = 0; i < n; ++i) blocks += integrator(i % 2 == 0 ? i / 2 : n - 1 - i / 2);
+  }
+  const std::string last = "x" + std::to_string(n - 1);
+  if (chain.closed) {
+    blocks += R"(<block type="Sum" name="loop" signs="+-"/><connect from="u" to="loop.1"/>)"
+              "<connect from=\"" +
+              last + "\" to=\"loop.2\"/>";
+  }
+  for (int j = 0; j < n; ++j) {
+    const int i = chain.reversed ? n - 1 - j : j;
+    const std::string k = std::to_string(i);
+    const std::string previous = i > 0 ? "x" + std::to_string(i - 1) : chain.closed ? "loop" : "u";
+    blocks += "<block type=\"Sum\" name=\"e" + k +
+              "\" signs=\"+-\"/><block type=\"Gain\" name=\"g" + k + "\" gain=\"100\"/>";
+    if (!chain.states_interleaved) blocks += integrator(i);
+    blocks += "<connect from=\"" + previous + "\" to=\"e" + k + ".1\"/><connect from=\"x" + k +
+              "\" to=\"e" + k + ".2\"/><connect from=\"e" + k + "\" to=\"g" + k +
+              "\"/><connect from=\"g" + k + "\" to=\"x" + k + "\"/>";
+  }
+  return blocks + "<log signal=\"" + last + "\" name=\"y\"/>";
+}
+
 }  // namespace
 
 TEST_CASE("rk4 is fourth order, heun second, euler first", "[solver]") {
@@ -46,18 +85,7 @@ TEST_CASE("a solver stage's derivatives see that stage's outputs however far dow
   // written last lag first: an Integrator's derivative is due a hundred output calls after
   // some of the stage's outputs (more than the engine batches), and before others.
   constexpr int kLags = 50;
-  std::string blocks = R"(<block type="Constant" name="u" value="1"/>)";
-  for (int i = kLags - 1; i >= 0; --i) {
-    const std::string k = std::to_string(i);
-    const std::string previous = i == 0 ? "u" : "x" + std::to_string(i - 1);
-    blocks += "<block type=\"Sum\" name=\"e" + k +
-              "\" signs=\"+-\"/><block type=\"Gain\" name=\"g" + k +
-              "\" gain=\"100\"/><block type=\"Integrator\" name=\"x" + k + "\"/>";
-    blocks += "<connect from=\"" + previous + "\" to=\"e" + k + ".1\"/><connect from=\"x" + k +
-              "\" to=\"e" + k + ".2\"/><connect from=\"e" + k + "\" to=\"g" + k +
-              "\"/><connect from=\"g" + k + "\" to=\"x" + k + "\"/>";
-  }
-  blocks += "<log signal=\"x" + std::to_string(kLags - 1) + "\" name=\"y\"/>";
+  const std::string blocks = diagram_of({.lags = kLags, .reversed = true});
   CompileOptions options;
   options.solver = "rk4";
   const double h = 0.001;
@@ -86,6 +114,65 @@ TEST_CASE("a solver stage's derivatives see that stage's outputs however far dow
   INFO("y(0.5) = " << y.back() << ", max |engine - by hand| = " << worst);
   CHECK(y.back() > 0.1);  // the step has come through the chain
   CHECK(worst < 1e-12);
+}
+
+TEST_CASE("rk4 integrating a model part after part gives the numbers of the whole bit for bit",
+          "[solver][parts]") {
+  // Parts of a few calls each, so that small models are cut too: every run's CSV must be
+  // the whole model's, character for character.
+  CompileOptions rk4;
+  rk4.solver = "rk4";
+  rk4.stop = "2";
+  const auto check_parts = [](const CompiledModel& model) {
+    const Table whole = run(model, SimulationOptions{0});
+    REQUIRE(whole.parts == 1);
+    int most = 1;
+    for (int calls : {1, 2, 3, 5, 8, 40}) {
+      const Table parted = run(model, SimulationOptions{calls});
+      INFO(calls << " calls per part: " << parted.parts << " parts");
+      CHECK(parted.csv == whole.csv);
+      most = std::max(most, parted.parts);
+    }
+    return most;
+  };
+  SECTION("the shipped diagrams") {
+    for (const char* file :
+         {"diagrams/pid_lugre.xml", "diagrams/rbf_pid_lugre.xml",
+          "diagrams/examples/first_order.xml", "diagrams/examples/mass_spring_damper.xml",
+          "diagrams/examples/multirate.xml", "diagrams/examples/servo_reversals.xml"}) {
+      INFO(file);
+      check_parts(compile_file(source_path(file), rk4));
+    }
+  }
+  SECTION("chains of lags") {
+    rk4.step = "0.001";
+    rk4.stop = "0.3";
+    // In order, a part may end after each batch of derivative calls (see schedule_stage).
+    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 200})), rk4)) > 5);
+    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 200, .states_interleaved = true})),
+                                   rk4)) > 5);
+    // Each lag reads the state of the lag after it in the order: no cut is possible.
+    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .reversed = true})), rk4)) == 1);
+    // Nor with a loop around everything: the first lag reads the last one's state.
+    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .closed = true})), rk4)) == 1);
+  }
+  SECTION("blocks whose outputs read their own states") {
+    // A chain of LuGre friction models, each driven by the last one's force: a part must
+    // not end between a block's output and its derivatives.
+    rk4.step = "0.001";
+    rk4.stop = "0.3";
+    std::string blocks = R"(<block type="Sine" name="u" amplitude="0.05" frequency="2"/>)";
+    std::string previous = "u";
+    for (int i = 0; i < 100; ++i) {
+      const std::string k = std::to_string(i);
+      blocks += "<block type=\"LuGreFriction\" name=\"f" + k + "\"/><block type=\"Gain\" name=\"k" +
+                k + "\" gain=\"0.1\"/><connect from=\"" + previous + "\" to=\"f" + k +
+                "\"/><connect from=\"f" + k + "\" to=\"k" + k + "\"/>";
+      previous = "k" + k;
+    }
+    blocks += "<log signal=\"" + previous + "\" name=\"y\"/>";
+    CHECK(check_parts(compile_text(diagram(blocks), rk4)) > 5);
+  }
 }
 
 TEST_CASE("mass-spring-damper matches its analytic solution to 1e-8 with rk4 at 1 ms",

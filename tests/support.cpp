@@ -50,15 +50,16 @@ std::vector<double> Table::column(const std::string& name) const {
   throw std::invalid_argument("no column " + name);
 }
 
-Table run(const CompiledModel& model) {
+Table run(const CompiledModel& model, const SimulationOptions& options) {
   char* buffer = nullptr;
   std::size_t size = 0;
   std::FILE* memory = open_memstream(&buffer, &size);
   Table table;
   {
     CsvWriter csv(memory);
-    Simulation simulation(model);
+    Simulation simulation(model, options);
     table.summary = simulation.run(&csv);
+    table.parts = simulation.stage_parts();
   }
   std::fclose(memory);
   table.csv.assign(buffer, size);

@@ -26,12 +26,13 @@ struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;  // empty cells are NaN
   RunSummary summary;
+  int parts = 1;  // the model's, for a fixed-step explicit solver (Simulation::stage_parts)
 
   std::vector<double> column(const std::string& name) const;
   std::vector<double> times() const { return column("time"); }
 };
 
-Table run(const CompiledModel& model);
+Table run(const CompiledModel& model, const SimulationOptions& options = {});
 // The SimulationError running `model` (logging nothing) stops with; throws
 // std::logic_error if the run ends normally, which fails the test that asked.
 SimulationError run_failure(const CompiledModel& model);

@@ -62,6 +62,7 @@ class Rk4 final : public Solver {
   explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), stage_(n) {}
   std::string_view name() const override { return "rk4"; }
   double step(OdeSystem& f, double t, double h, std::span<double> x) override {
+    if (f.part_count() > 1) return advance_by_parts(f, t, h, x);
     switch (x.size()) {
       case 1:
         return advance<1>(f, t, h, x);
@@ -98,6 +99,36 @@ class Rk4 final : public Solver {
     for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + h * k3[i];
     f.derivatives(t + h, s, k4_.data(), false);
     for (std::size_t i = 0; i < n; ++i) x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    stats_.evaluations += 4;
+    stats_.accepted += 1;
+    return h;
+  }
+
+  // The same step, part after part (see OdeSystem::part_count): each state's arithmetic is
+  // advance's, so the numbers are too.
+  BLOCKFLOW_NO_VECTORIZE double advance_by_parts(OdeSystem& f, double t, double h,
+                                                 std::span<double> state) {
+    double* x = state.data();
+    double* s = f.stage_state();
+    if (s == nullptr) s = stage_.data();
+    double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
+    const double half = h / 2, sixth = h / 6;
+    for (int p = 0, parts = f.part_count(); p < parts; ++p) {
+      const std::span<const StateRange> ranges = f.part_states(p);
+      const auto each_state = [ranges](auto&& assign) {
+        for (const StateRange& r : ranges) {
+          for (int i = r.begin; i < r.end; ++i) assign(static_cast<std::size_t>(i));
+        }
+      };
+      f.part_derivatives(p, 0, t, x, k1, true);
+      each_state([&](std::size_t i) { s[i] = x[i] + half * k1[i]; });
+      f.part_derivatives(p, 1, t + half, s, k2, false);
+      each_state([&](std::size_t i) { s[i] = x[i] + half * k2[i]; });
+      f.part_derivatives(p, 2, t + half, s, k3, false);
+      each_state([&](std::size_t i) { s[i] = x[i] + h * k3[i]; });
+      f.part_derivatives(p, 3, t + h, s, k4, false);
+      each_state([&](std::size_t i) { x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]); });
+    }
     stats_.evaluations += 4;
     stats_.accepted += 1;
     return h;

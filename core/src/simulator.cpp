@@ -67,6 +67,17 @@ class Simulation::Continuous final : public OdeSystem {
     s_.call_stage();
   }
 
+  // After the Simulation has cut its stage into parts.
+  void count_parts() { set_part_count(s_.stage_parts()); }
+  std::span<const StateRange> part_states(int p) const override {
+    return s_.parts_[static_cast<std::size_t>(p)].states;
+  }
+  void part_derivatives(int p, int stage, double t, const double* x, double* dx,
+                        bool outputs_current) override {
+    s_.begin_evaluation(t, const_cast<double*>(x), dx, outputs_current);
+    s_.call_part(s_.parts_[static_cast<std::size_t>(p)], stage, outputs_current);
+  }
+
  private:
   // Out of the solver's innermost loop: a stage of an error-controlled solver that
   // locates zero crossings also looks for a sign change.
@@ -79,7 +90,7 @@ class Simulation::Continuous final : public OdeSystem {
   Simulation& s_;
 };
 
-Simulation::Simulation(const CompiledModel& model)
+Simulation::Simulation(const CompiledModel& model, const SimulationOptions& options)
     : model_(model),
       signals_(static_cast<std::size_t>(model.signal_size), 0.0),
       continuous_state_(static_cast<std::size_t>(model.continuous_state_size), 0.0),
@@ -118,7 +129,8 @@ Simulation::Simulation(const CompiledModel& model)
   update_calls_ = schedule(model.update_blocks, Calls::kOther);
   for (int b : model.update_blocks) update_rates_.push_back(model.blocks[b].rate);
   crossing_calls_ = schedule(model.crossing_blocks, Calls::kOther);
-  schedule_stage(minor);
+  schedule_parts(schedule_stage(minor), options.calls_per_part);
+  continuous_->count_parts();
   // What changes between hits (the state's copy, and the outputs computed at every step),
   // as a few ranges covering it: the signals in a short gap were checked when computed,
   // and checking them again costs less than a range more.
@@ -170,7 +182,7 @@ Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks, Calls 
 // stage is one run of outputs and one of derivatives, as in two passes. The derivatives are
 // those of the separate passes, bit for bit: each is a function of its block's inputs and
 // state only.
-void Simulation::schedule_stage(const std::vector<int>& minor_blocks) {
+std::vector<int> Simulation::schedule_stage(const std::vector<int>& minor_blocks) {
   constexpr std::size_t kBatch = 32;
   std::vector<int> position(model_.blocks.size(), -1);  // in minor_calls_
   for (std::size_t i = 0; i < minor_blocks.size(); ++i) {
@@ -187,6 +199,7 @@ void Simulation::schedule_stage(const std::vector<int>& minor_blocks) {
   }
   stage_calls_.clear();
   stage_runs_.clear();
+  std::vector<int> stage_blocks;
   std::vector<int> waiting;
   std::size_t waiting_since = 0;
   for (std::size_t i = 0; i <= minor_calls_.size(); ++i) {
@@ -195,14 +208,160 @@ void Simulation::schedule_stage(const std::vector<int>& minor_blocks) {
     if (!waiting.empty() && (i == minor_calls_.size() || i - waiting_since >= kBatch)) {
       if (stage_runs_.empty()) stage_runs_.push_back({0, 0});
       for (int b : waiting) stage_calls_.push_back(calls_[static_cast<std::size_t>(b)]);
+      stage_blocks.insert(stage_blocks.end(), waiting.begin(), waiting.end());
       stage_runs_.back().derivatives += static_cast<int>(waiting.size());
       waiting.clear();
     }
     if (i == minor_calls_.size()) break;
     stage_calls_.push_back(minor_calls_[i]);
+    stage_blocks.push_back(minor_blocks[i]);
     if (stage_runs_.empty() || stage_runs_.back().derivatives > 0) stage_runs_.push_back({0, 0});
     ++stage_runs_.back().outputs;
   }
+  return stage_blocks;
+}
+
+// Where a part may end: only where no call before the cut reads what a call after it
+// writes at the same stage (a feedback loop's integrator, read before its
+// derivatives are called, keeps the loop in one part). A stage writes the minor outputs
+// and, through its derivatives, the copies of the states at the signal buffer's start.
+void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_per_part) {
+  parts_.clear();
+  const std::size_t calls = stage_calls_.size();
+  if (calls_per_part <= 0 || calls < 2 * static_cast<std::size_t>(calls_per_part)) return;
+  std::vector<char> derivative(calls, 0);
+  for (std::size_t c = 0; const StageRun& run : stage_runs_) {
+    c += static_cast<std::size_t>(run.outputs);
+    for (int d = 0; d < run.derivatives; ++d) derivative[c++] = 1;
+  }
+  const int states = model_.continuous_state_size;
+  const auto block_of = [&](std::size_t c) -> const CompiledBlock& {
+    return model_.blocks[static_cast<std::size_t>(stage_blocks[c])];
+  };
+  const auto for_each_element = [](SignalSlice s, auto&& visit) {
+    for (int e = s.offset; e < s.offset + s.width; ++e) visit(static_cast<std::size_t>(e));
+  };
+  // writer[e]: the stage call that writes signal element e, or -1 (held at a stage).
+  std::vector<int> writer(static_cast<std::size_t>(model_.signal_size), -1);
+  for (std::size_t c = 0; c < calls; ++c) {
+    const CompiledBlock& b = block_of(c);
+    const auto mark = [&](std::size_t e) { writer[e] = static_cast<int>(c); };
+    if (derivative[c]) {
+      for_each_element({b.continuous_offset, b.continuous_size}, mark);
+    } else {
+      for (const SignalSlice& out : b.outputs) {
+        if (out.offset >= states) for_each_element(out, mark);  // not a state output
+      }
+    }
+  }
+  // A call reads its inputs and its block's states; reading what a later call writes
+  // forbids a cut between the two (counted in `covering`, a difference array).
+  std::vector<int> covering(calls + 1, 0);
+  const auto for_each_read = [&](std::size_t c, auto&& visit) {
+    const CompiledBlock& b = block_of(c);
+    for (const SignalSlice& in : b.inputs) for_each_element(in, visit);
+    for_each_element({b.continuous_offset, b.continuous_size}, visit);
+  };
+  for (std::size_t c = 0; c < calls; ++c) {
+    for_each_read(c, [&](std::size_t e) {
+      if (writer[e] > static_cast<int>(c)) {
+        ++covering[c + 1];
+        --covering[static_cast<std::size_t>(writer[e]) + 1];
+      }
+    });
+  }
+  // The cuts (the first call of each part after the first), then the runs again, split
+  // at the cuts (the order of the calls, and so a whole stage, is unchanged).
+  const std::size_t part_calls = static_cast<std::size_t>(calls_per_part);
+  std::vector<std::size_t> cuts;
+  int covered = covering[0];
+  for (std::size_t c = 1, last = 0; c < calls; ++c) {
+    covered += covering[c];
+    if (covered == 0 && c - last >= part_calls && calls - c >= part_calls / 2) {
+      cuts.push_back(c);
+      last = c;
+    }
+  }
+  if (cuts.empty()) return;
+  cuts.push_back(calls);
+  stage_runs_.clear();
+  std::vector<int> part_of_call(calls);
+  for (std::size_t c = 0, p = 0; p < cuts.size(); ++p) {
+    StagePart part{c, stage_runs_.size(), 0, {}, {}, {}};
+    for (; c < cuts[p]; ++c) {
+      part_of_call[c] = static_cast<int>(p);
+      if (c == part.first_call || (!derivative[c] && stage_runs_.back().derivatives > 0)) {
+        stage_runs_.push_back({0, 0});
+      }
+      const CompiledBlock& b = block_of(c);
+      if (!derivative[c]) {
+        ++stage_runs_.back().outputs;
+        continue;
+      }
+      ++stage_runs_.back().derivatives;
+      if (b.continuous_size > 0) {
+        part.states.push_back({b.continuous_offset, b.continuous_offset + b.continuous_size});
+      }
+    }
+    part.end_run = stage_runs_.size();
+    std::sort(part.states.begin(), part.states.end(),
+              [](StateRange x, StateRange y) { return x.begin < y.begin; });
+    std::vector<StateRange> merged;
+    for (const StateRange& r : part.states) {
+      if (!merged.empty() && merged.back().end == r.begin) {
+        merged.back().end = r.end;
+      } else {
+        merged.push_back(r);
+      }
+    }
+    part.states = std::move(merged);
+    parts_.push_back(std::move(part));
+  }
+  int covered_states = 0;
+  for (const StagePart& part : parts_) {
+    for (const StateRange& r : part.states) covered_states += r.end - r.begin;
+  }
+  if (covered_states != states) {  // a state no derivative call writes: keep it whole
+    parts_.clear();
+    return;
+  }
+  // The shared signals: each saved by its writer once, restored by each later reader once.
+  std::vector<int> slot(writer.size(), -1), restored_by(writer.size(), -1);
+  shared_signals_ = 0;
+  for (std::size_t c = 0; c < calls; ++c) {
+    const int reader = part_of_call[c];
+    for_each_read(c, [&](std::size_t e) {
+      if (writer[e] < 0) return;
+      const int from = part_of_call[static_cast<std::size_t>(writer[e])];
+      if (from == reader || restored_by[e] == reader) return;
+      if (slot[e] < 0) {
+        slot[e] = shared_signals_++;
+        parts_[static_cast<std::size_t>(from)].saves.push_back({static_cast<int>(e), slot[e]});
+      }
+      restored_by[e] = reader;
+      parts_[static_cast<std::size_t>(reader)].restores.push_back({static_cast<int>(e), slot[e]});
+    });
+  }
+  part_values_.clear();
+}
+
+void Simulation::call_part(const StagePart& part, int stage, bool outputs_current) {
+  const std::size_t values = static_cast<std::size_t>(stage + 1) * shared_signals_;
+  if (part_values_.size() < values) part_values_.resize(values);  // at the first step only
+  double* saved = part_values_.data() + static_cast<std::size_t>(stage) * shared_signals_;
+  double* signals = signals_.data();
+  for (const SharedSignal& s : part.restores) signals[s.offset] = saved[s.slot];
+  BlockCall* c = stage_calls_.data() + part.first_call;
+  for (std::size_t r = part.first_run; r < part.end_run; ++r) {
+    const StageRun& run = stage_runs_[r];
+    if (outputs_current) {
+      c += run.outputs;
+    } else {
+      for (BlockCall* end = c + run.outputs; c != end; ++c) call(*c, &Block::output);
+    }
+    for (BlockCall* end = c + run.derivatives; c != end; ++c) call(*c, &Block::derivatives);
+  }
+  for (const SharedSignal& s : part.saves) saved[s.slot] = signals[s.offset];
 }
 
 void Simulation::compute_outputs(double t) {

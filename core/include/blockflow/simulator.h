@@ -49,9 +49,16 @@ struct RunSummary {
   std::vector<MetricValue> metrics;  // the model's, in order
 };
 
+struct SimulationOptions {
+  // rk4 integrates a model of more than twice this many calls per stage in parts of about
+  // this many (see OdeSystem::part_count), each part's calls kept in the cache over a
+  // step's four stages; 0: never. Any value gives the same numbers.
+  int calls_per_part = 2048;
+};
+
 class Simulation {
  public:
-  explicit Simulation(const CompiledModel& model);
+  explicit Simulation(const CompiledModel& model, const SimulationOptions& options = {});
   ~Simulation();
   // The blocks' Contexts point into this object.
   Simulation(const Simulation&) = delete;
@@ -68,6 +75,9 @@ class Simulation {
   // Makes run() stop at its next major step with SimulationStopped, the rows so far written.
   // Async-signal-safe: a signal handler may call it while run() is running.
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
+
+  // How many parts a fixed-step explicit solver integrates the model in (1: whole).
+  int stage_parts() const { return std::max(1, static_cast<int>(parts_.size())); }
 
  private:
   class Continuous;
@@ -117,8 +127,11 @@ class Simulation {
   // `chosen`, if given, receives the index (in model.blocks) of each call.
   Schedule schedule(const std::vector<int>& blocks, Calls calls,
                     std::vector<int>* chosen = nullptr) const;
-  // Fills the stage's calls; `minor_blocks`: the block of each minor call.
-  void schedule_stage(const std::vector<int>& minor_blocks);
+  // Fills the stage's calls; `minor_blocks`: the block of each minor call. Returns the
+  // block of each stage call.
+  std::vector<int> schedule_stage(const std::vector<int>& minor_blocks);
+  // Cuts the stage's calls into parts (see OdeSystem::part_count) of about `calls_per_part`.
+  void schedule_parts(const std::vector<int>& stage_blocks, int calls_per_part);
   // A solver stage's outputs and derivatives, in one pass.
   void call_stage() {
     BlockCall* c = stage_calls_.data();
@@ -127,6 +140,9 @@ class Simulation {
       for (BlockCall* end = c + run.derivatives; c != end; ++c) call(*c, &Block::derivatives);
     }
   }
+  struct StagePart;
+  // A stage of a part: at stage 0 of a step (outputs current) its derivatives only.
+  void call_part(const StagePart& part, int stage, bool outputs_current);
   RunSummary run_steps(LogSink* log, const Progress& progress);
   void major_step_between_hits(double t, LogSink* log, bool first);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
@@ -174,6 +190,22 @@ class Simulation {
     int derivatives;  // then as many for their derivatives
   };
   std::vector<StageRun> stage_runs_;
+  // A part of the stage's calls (see schedule_parts): its runs, its states, and the
+  // signals it shares with later parts. A signal written by one part and read by a later
+  // one is saved after each of the writer's stages and put back before the same stage of
+  // the reader, which would otherwise see the writer's last stage.
+  struct SharedSignal {
+    int offset;  // in the signal buffer
+    int slot;    // in part_values_, per stage
+  };
+  struct StagePart {
+    std::size_t first_call, first_run, end_run;
+    std::vector<StateRange> states;
+    std::vector<SharedSignal> saves, restores;
+  };
+  std::vector<StagePart> parts_;
+  int shared_signals_ = 0;
+  std::vector<double> part_values_;              // per stage, per shared signal
   std::vector<SignalSlice> every_step_outputs_;  // what changes between hits, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;

@@ -16,6 +16,12 @@
 
 namespace blockflow {
 
+// States [begin, end) of a system's state vector.
+struct StateRange {
+  int begin;
+  int end;
+};
+
 // The continuous part of a model as the solver sees it: dx/dt = f(t, x).
 class OdeSystem {
  public:
@@ -29,6 +35,29 @@ class OdeSystem {
   // overwritten by the system's next evaluation), or nullptr: the system would otherwise
   // copy the stage there (the engine's signal buffer, which state outputs are read from).
   virtual double* stage_state() { return nullptr; }
+
+  // A large system may come in parts, which a fixed-step explicit method integrates one
+  // after the other: every stage of the step over part 0, then over part 1, and so on, so
+  // that a part's blocks stay in the cache for the whole step, not for one stage. A system
+  // makes parts only where this gives the numbers of the whole, bit for bit: a part's
+  // stages read only its own states and what earlier parts computed at the same stage. A
+  // method whose stages need the whole state at once (an error estimate, a Jacobian) calls
+  // derivatives() and ignores parts.
+  int part_count() const { return part_count_; }  // not virtual: asked at every step
+  // Part p's states (the parts' ranges cover the state once). Only when part_count() > 1.
+  virtual std::span<const StateRange> part_states(int /*p*/) const { return {}; }
+  // As derivatives(), at stage `stage` (0, 1, ... in the order the method takes them) of
+  // a step, for part p's states only. Only when part_count() > 1.
+  virtual void part_derivatives(int /*p*/, int /*stage*/, double t, const double* x, double* dx,
+                                bool outputs_current) {
+    derivatives(t, x, dx, outputs_current);
+  }
+
+ protected:
+  void set_part_count(int parts) { part_count_ = parts; }
+
+ private:
+  int part_count_ = 1;
 };
 
 struct SolverSettings {
