@@ -36,6 +36,103 @@ std::string time_text(double t) {
   return text.str();
 }
 
+// What a solver stage's calls write and read, element by element of the signal buffer: a
+// stage writes the minor outputs and, through the derivatives, the copies of the states at
+// the buffer's start (see Simulation::schedule_parts).
+class StageAccess {
+ public:
+  // `stage_blocks`, `derivative`: per stage call, its block and whether it is for its
+  // derivatives.
+  StageAccess(const CompiledModel& model, const std::vector<int>& stage_blocks,
+              std::vector<char> derivative)
+      : model_(model),
+        blocks_(stage_blocks),
+        derivative_(std::move(derivative)),
+        writer_(static_cast<std::size_t>(model.signal_size), -1) {
+    for (std::size_t c = 0; c < blocks_.size(); ++c) {
+      const CompiledBlock& b = block(c);
+      const auto mark = [&](std::size_t e) { writer_[e] = static_cast<int>(c); };
+      if (derivative_[c]) {
+        for_each_element({b.continuous_offset, b.continuous_size}, mark);
+        continue;
+      }
+      for (const SignalSlice& out : b.outputs) {
+        if (out.offset >= model.continuous_state_size)
+          for_each_element(out, mark);  // not a state's
+      }
+    }
+  }
+
+  const CompiledBlock& block(std::size_t c) const {
+    return model_.blocks[static_cast<std::size_t>(blocks_[c])];
+  }
+  bool derivative(std::size_t c) const { return derivative_[c] != 0; }
+  // The call writing element e at a stage, or -1: held at every stage.
+  int writer(std::size_t e) const { return writer_[e]; }
+  // The elements call c reads: its inputs and its block's states.
+  template <typename Visit>
+  void for_each_read(std::size_t c, Visit&& visit) const {
+    const CompiledBlock& b = block(c);
+    for (const SignalSlice& in : b.inputs) for_each_element(in, visit);
+    for_each_element({b.continuous_offset, b.continuous_size}, visit);
+  }
+
+  // Where parts may begin, at least `part_calls` calls apart (the last part at least half
+  // that): only where no call before the cut reads what a call after it writes. So a
+  // feedback loop, whose integrator is read before its derivatives are called, stays in one
+  // part, and so does a block whose outputs read its own state.
+  std::vector<std::size_t> cuts(std::size_t part_calls) const {
+    const std::size_t calls = blocks_.size();
+    // covering[q] - covering[q - 1]: the reads across a cut before call q (a difference
+    // array of the intervals (reader, writer]).
+    std::vector<int> covering(calls + 1, 0);
+    for (std::size_t c = 0; c < calls; ++c) {
+      for_each_read(c, [&](std::size_t e) {
+        if (writer_[e] > static_cast<int>(c)) {
+          ++covering[c + 1];
+          --covering[static_cast<std::size_t>(writer_[e]) + 1];
+        }
+      });
+    }
+    std::vector<std::size_t> cuts;
+    int across = covering[0];
+    for (std::size_t c = 1, last = 0; c < calls; ++c) {
+      across += covering[c];
+      if (across == 0 && c - last >= part_calls && calls - c >= part_calls / 2) {
+        cuts.push_back(c);
+        last = c;
+      }
+    }
+    return cuts;
+  }
+
+ private:
+  template <typename Visit>
+  static void for_each_element(SignalSlice s, Visit&& visit) {
+    for (int e = s.offset; e < s.offset + s.width; ++e) visit(static_cast<std::size_t>(e));
+  }
+
+  const CompiledModel& model_;
+  const std::vector<int>& blocks_;
+  std::vector<char> derivative_;
+  std::vector<int> writer_;
+};
+
+// Sorted, touching ranges joined.
+std::vector<StateRange> joined(std::vector<StateRange> ranges) {
+  std::sort(ranges.begin(), ranges.end(),
+            [](StateRange a, StateRange b) { return a.begin < b.begin; });
+  std::vector<StateRange> out;
+  for (const StateRange& r : ranges) {
+    if (!out.empty() && out.back().end == r.begin) {
+      out.back().end = r.end;
+    } else {
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 // The continuous part as the solver sees it: at each stage, the continuous blocks' outputs
@@ -221,10 +318,6 @@ std::vector<int> Simulation::schedule_stage(const std::vector<int>& minor_blocks
   return stage_blocks;
 }
 
-// Where a part may end: only where no call before the cut reads what a call after it
-// writes at the same stage (a feedback loop's integrator, read before its
-// derivatives are called, keeps the loop in one part). A stage writes the minor outputs
-// and, through its derivatives, the copies of the states at the signal buffer's start.
 void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_per_part) {
   parts_.clear();
   const std::size_t calls = stage_calls_.size();
@@ -234,105 +327,48 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
     c += static_cast<std::size_t>(run.outputs);
     for (int d = 0; d < run.derivatives; ++d) derivative[c++] = 1;
   }
-  const int states = model_.continuous_state_size;
-  const auto block_of = [&](std::size_t c) -> const CompiledBlock& {
-    return model_.blocks[static_cast<std::size_t>(stage_blocks[c])];
-  };
-  const auto for_each_element = [](SignalSlice s, auto&& visit) {
-    for (int e = s.offset; e < s.offset + s.width; ++e) visit(static_cast<std::size_t>(e));
-  };
-  // writer[e]: the stage call that writes signal element e, or -1 (held at a stage).
-  std::vector<int> writer(static_cast<std::size_t>(model_.signal_size), -1);
-  for (std::size_t c = 0; c < calls; ++c) {
-    const CompiledBlock& b = block_of(c);
-    const auto mark = [&](std::size_t e) { writer[e] = static_cast<int>(c); };
-    if (derivative[c]) {
-      for_each_element({b.continuous_offset, b.continuous_size}, mark);
-    } else {
-      for (const SignalSlice& out : b.outputs) {
-        if (out.offset >= states) for_each_element(out, mark);  // not a state output
-      }
-    }
-  }
-  // A call reads its inputs and its block's states; reading what a later call writes
-  // forbids a cut between the two (counted in `covering`, a difference array).
-  std::vector<int> covering(calls + 1, 0);
-  const auto for_each_read = [&](std::size_t c, auto&& visit) {
-    const CompiledBlock& b = block_of(c);
-    for (const SignalSlice& in : b.inputs) for_each_element(in, visit);
-    for_each_element({b.continuous_offset, b.continuous_size}, visit);
-  };
-  for (std::size_t c = 0; c < calls; ++c) {
-    for_each_read(c, [&](std::size_t e) {
-      if (writer[e] > static_cast<int>(c)) {
-        ++covering[c + 1];
-        --covering[static_cast<std::size_t>(writer[e]) + 1];
-      }
-    });
-  }
-  // The cuts (the first call of each part after the first), then the runs again, split
-  // at the cuts (the order of the calls, and so a whole stage, is unchanged).
-  const std::size_t part_calls = static_cast<std::size_t>(calls_per_part);
-  std::vector<std::size_t> cuts;
-  int covered = covering[0];
-  for (std::size_t c = 1, last = 0; c < calls; ++c) {
-    covered += covering[c];
-    if (covered == 0 && c - last >= part_calls && calls - c >= part_calls / 2) {
-      cuts.push_back(c);
-      last = c;
-    }
-  }
+  const StageAccess access(model_, stage_blocks, std::move(derivative));
+  std::vector<std::size_t> cuts = access.cuts(static_cast<std::size_t>(calls_per_part));
   if (cuts.empty()) return;
   cuts.push_back(calls);
+  // The runs again, split at the cuts: the calls' order, and so a whole stage, is unchanged.
   stage_runs_.clear();
   std::vector<int> part_of_call(calls);
+  int covered_states = 0;
   for (std::size_t c = 0, p = 0; p < cuts.size(); ++p) {
     StagePart part{c, stage_runs_.size(), 0, {}, {}, {}};
     for (; c < cuts[p]; ++c) {
       part_of_call[c] = static_cast<int>(p);
-      if (c == part.first_call || (!derivative[c] && stage_runs_.back().derivatives > 0)) {
+      if (c == part.first_call || (!access.derivative(c) && stage_runs_.back().derivatives > 0)) {
         stage_runs_.push_back({0, 0});
       }
-      const CompiledBlock& b = block_of(c);
-      if (!derivative[c]) {
+      if (!access.derivative(c)) {
         ++stage_runs_.back().outputs;
         continue;
       }
       ++stage_runs_.back().derivatives;
-      if (b.continuous_size > 0) {
-        part.states.push_back({b.continuous_offset, b.continuous_offset + b.continuous_size});
-      }
+      const CompiledBlock& b = access.block(c);
+      if (b.continuous_size == 0) continue;
+      part.states.push_back({b.continuous_offset, b.continuous_offset + b.continuous_size});
+      covered_states += b.continuous_size;
     }
     part.end_run = stage_runs_.size();
-    std::sort(part.states.begin(), part.states.end(),
-              [](StateRange x, StateRange y) { return x.begin < y.begin; });
-    std::vector<StateRange> merged;
-    for (const StateRange& r : part.states) {
-      if (!merged.empty() && merged.back().end == r.begin) {
-        merged.back().end = r.end;
-      } else {
-        merged.push_back(r);
-      }
-    }
-    part.states = std::move(merged);
+    part.states = joined(std::move(part.states));
     parts_.push_back(std::move(part));
   }
-  int covered_states = 0;
-  for (const StagePart& part : parts_) {
-    for (const StateRange& r : part.states) covered_states += r.end - r.begin;
-  }
-  if (covered_states != states) {  // a state no derivative call writes: keep it whole
+  if (covered_states != model_.continuous_state_size) {  // a state no call advances
     parts_.clear();
     return;
   }
   // The shared signals: each saved by its writer once, restored by each later reader once.
-  std::vector<int> slot(writer.size(), -1), restored_by(writer.size(), -1);
+  std::vector<int> slot(static_cast<std::size_t>(model_.signal_size), -1);
+  std::vector<int> restored_by(slot.size(), -1);
   shared_signals_ = 0;
   for (std::size_t c = 0; c < calls; ++c) {
     const int reader = part_of_call[c];
-    for_each_read(c, [&](std::size_t e) {
-      if (writer[e] < 0) return;
-      const int from = part_of_call[static_cast<std::size_t>(writer[e])];
+    access.for_each_read(c, [&](std::size_t e) {
+      if (access.writer(e) < 0) return;
+      const int from = part_of_call[static_cast<std::size_t>(access.writer(e))];
       if (from == reader || restored_by[e] == reader) return;
       if (slot[e] < 0) {
         slot[e] = shared_signals_++;
