@@ -11,7 +11,9 @@
 //     fixed-step solver:
 //       t_next = min(next hit of any rate, next solver grid point, stop)
 //       integrate the continuous states from t to t_next    (minor steps: continuous
-//                                                             blocks' outputs only)
+//                                                             blocks' outputs only; rk4
+//                                                             takes a large model in
+//                                                             parts, see schedule_parts)
 //     error-controlled solver:
 //       t_limit = min(next hit of a block's rate, stop)
 //       one accepted step of at most t_limit - t            (its own step size)
