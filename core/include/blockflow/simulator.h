@@ -78,7 +78,7 @@ class Simulation {
   // Async-signal-safe: a signal handler may call it while run() is running.
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
 
-  // How many parts a fixed-step explicit solver integrates the model in (1: whole).
+  // How many parts rk4 integrates the model in (1: whole; see SimulationOptions).
   int stage_parts() const { return std::max(1, static_cast<int>(parts_.size())); }
 
  private:
