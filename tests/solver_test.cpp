@@ -55,7 +55,8 @@ std::string diagram_of(const LagChain& chain) {
   for (int j = 0; j < n; ++j) {
     const int i = chain.reversed ? n - 1 - j : j;
     const std::string k = std::to_string(i);
-    const std::string previous = i > 0 ? "x" + std::to_string(i - 1) : chain.closed ? "loop" : "u";
+    std::string previous = chain.closed ? "loop" : "u";
+    if (i > 0) previous = std::string("x").append(std::to_string(i - 1));
     blocks += "<block type=\"Sum\" name=\"e" + k +
               "\" signs=\"+-\"/><block type=\"Gain\" name=\"g" + k + "\" gain=\"100\"/>";
     if (!chain.states_interleaved) blocks += integrator(i);
@@ -155,6 +156,32 @@ TEST_CASE("rk4 integrating a model part after part gives the numbers of the whol
     CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .reversed = true})), rk4)) == 1);
     // Nor with a loop around everything: the first lag reads the last one's state.
     CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .closed = true})), rk4)) == 1);
+  }
+  SECTION("discrete blocks among the parts") {
+    // W3's chain of (Gain, Sum, UnitDelay, Integrator) units: each part makes the updates
+    // of its delays, at the step after the hit.
+    rk4.step = "0.001";
+    rk4.stop = "0.3";
+    std::string blocks = R"(<block type="Sine" name="u" frequency="2"/>)";
+    std::string previous = "u";
+    for (int i = 0; i < 60; ++i) {
+      const std::string k = std::to_string(i);
+      blocks += "<block type=\"Gain\" name=\"g" + k +
+                "\" gain=\"0.9\"/><block type=\"Sum\" name=\"s" + k +
+                "\" signs=\"+-\"/><block type=\"UnitDelay\" name=\"d" + k +
+                "\" sample_time=\"0.002\"/><block type=\"Integrator\" name=\"x" + k + "\"/>";
+      blocks += "<connect from=\"" + previous + "\" to=\"g" + k + "\"/><connect from=\"g" + k +
+                "\" to=\"s" + k + ".1\"/><connect from=\"d" + k + "\" to=\"s" + k +
+                ".2\"/><connect from=\"s" + k + "\" to=\"d" + k + "\"/><connect from=\"s" + k +
+                "\" to=\"x" + k + "\"/>";
+      previous = "x" + k;
+    }
+    for (const char* logged : {"s0", "d0", "s30", "d59", "x59"}) {
+      blocks += "<log signal=\"";
+      blocks += logged;
+      blocks += "\"/>";
+    }
+    CHECK(check_parts(compile_text(diagram(blocks), rk4)) > 5);
   }
   SECTION("blocks whose outputs read their own states") {
     // A chain of LuGre friction models, each driven by the last one's force: a part must

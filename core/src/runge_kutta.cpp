@@ -61,6 +61,7 @@ class Rk4 final : public Solver {
  public:
   explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), stage_(n) {}
   std::string_view name() const override { return "rk4"; }
+  bool integrates_in_parts() const override { return true; }
   double step(OdeSystem& f, double t, double h, std::span<double> x) override {
     if (f.part_count() > 1) return advance_by_parts(f, t, h, x);
     switch (x.size()) {

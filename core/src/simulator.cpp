@@ -36,6 +36,11 @@ std::string time_text(double t) {
   return text.str();
 }
 
+template <typename Visit>
+void for_each_element(SignalSlice s, Visit&& visit) {
+  for (int e = s.offset; e < s.offset + s.width; ++e) visit(static_cast<std::size_t>(e));
+}
+
 // What a solver stage's calls write and read, element by element of the signal buffer: a
 // stage writes the minor outputs and, through the derivatives, the copies of the states at
 // the buffer's start (see Simulation::schedule_parts).
@@ -107,11 +112,6 @@ class StageAccess {
   }
 
  private:
-  template <typename Visit>
-  static void for_each_element(SignalSlice s, Visit&& visit) {
-    for (int e = s.offset; e < s.offset + s.width; ++e) visit(static_cast<std::size_t>(e));
-  }
-
   const CompiledModel& model_;
   const std::vector<int>& blocks_;
   std::vector<char> derivative_;
@@ -336,7 +336,7 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
   std::vector<int> part_of_call(calls);
   int covered_states = 0;
   for (std::size_t c = 0, p = 0; p < cuts.size(); ++p) {
-    StagePart part{c, stage_runs_.size(), 0, {}, {}, {}};
+    StagePart part{c, stage_runs_.size(), 0, {}, {}, {}, {}};
     for (; c < cuts[p]; ++c) {
       part_of_call[c] = static_cast<int>(p);
       if (c == part.first_call || (!access.derivative(c) && stage_runs_.back().derivatives > 0)) {
@@ -378,7 +378,41 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
       parts_[static_cast<std::size_t>(reader)].restores.push_back({static_cast<int>(e), slot[e]});
     });
   }
+  // Each update goes to the earliest part that writes what it reads, reads what it could
+  // write (its outputs) or calls its block: before that part's stages it still sees the
+  // hit's values, and it comes before every stage call that would see it.
+  std::vector<int> first_part(model_.blocks.size(), std::numeric_limits<int>::max());
+  std::vector<int> first_reader(slot.size(), std::numeric_limits<int>::max());
+  for (std::size_t c = 0; c < calls; ++c) {
+    int& first = first_part[static_cast<std::size_t>(stage_blocks[c])];
+    first = std::min(first, part_of_call[c]);
+    access.for_each_read(
+        c, [&](std::size_t e) { first_reader[e] = std::min(first_reader[e], part_of_call[c]); });
+  }
+  for (std::size_t u = 0; u < model_.update_blocks.size(); ++u) {
+    const CompiledBlock& b = model_.blocks[static_cast<std::size_t>(model_.update_blocks[u])];
+    int part = first_part[static_cast<std::size_t>(model_.update_blocks[u])];
+    for (const SignalSlice& in : b.inputs) {
+      for_each_element(in, [&](std::size_t e) {
+        const int w = access.writer(e);
+        if (w >= 0) part = std::min(part, part_of_call[static_cast<std::size_t>(w)]);
+      });
+    }
+    for (const SignalSlice& out : b.outputs) {
+      for_each_element(out, [&](std::size_t e) { part = std::min(part, first_reader[e]); });
+    }
+    if (part == std::numeric_limits<int>::max()) part = 0;
+    parts_[static_cast<std::size_t>(part)].updates.push_back(static_cast<int>(u));
+  }
   part_values_.clear();
+}
+
+void Simulation::deferred_updates(const StagePart& part) {
+  for (int u : part.updates) {
+    if (update_hit_[static_cast<std::size_t>(update_rates_[static_cast<std::size_t>(u)])]) {
+      call(update_calls_[static_cast<std::size_t>(u)], &Block::update);
+    }
+  }
 }
 
 void Simulation::call_part(const StagePart& part, int stage, bool outputs_current) {
@@ -386,6 +420,7 @@ void Simulation::call_part(const StagePart& part, int stage, bool outputs_curren
   if (part_values_.size() < values) part_values_.resize(values);  // at the first step only
   double* saved = part_values_.data() + static_cast<std::size_t>(stage) * shared_signals_;
   double* signals = signals_.data();
+  if (stage == 0 && updates_due_) deferred_updates(part);
   for (const SharedSignal& s : part.restores) signals[s.offset] = saved[s.slot];
   BlockCall* c = stage_calls_.data() + part.first_call;
   for (std::size_t r = part.first_run; r < part.end_run; ++r) {
@@ -705,6 +740,9 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   solver_ = make_solver(model_.solver, model_.continuous_state_size, model_.solver_settings);
   const bool adaptive = solver_->error_controlled() && model_.continuous_state_size > 0;
   hold_mode_ = adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;
+  updates_in_parts_ = !adaptive && solver_->integrates_in_parts() && stage_parts() > 1 &&
+                      model_.continuous_state_size > 0;
+  updates_due_ = false;
 
   const double start = model_.start_time;
   const double stop = model_.stop_time;
@@ -757,9 +795,15 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       if (log != nullptr) write_row(*log, t);
       add_metrics(t, summary.major_steps == 0);
       begin_evaluation(t, x, nullptr, true);
-      const int* rate = update_rates_.data();
-      for (BlockCall& c : update_calls_) {
-        if (hit_[*rate++]) call(c, &Block::update);
+      if (updates_in_parts_ && t < stop && !same_time(t, stop) &&
+          !stop_requested_.load(std::memory_order_relaxed)) {
+        update_hit_.assign(hit_.begin(), hit_.end());  // the step after makes them
+        updates_due_ = true;
+      } else {
+        const int* rate = update_rates_.data();
+        for (BlockCall& c : update_calls_) {
+          if (hit_[*rate++]) call(c, &Block::update);
+        }
       }
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
@@ -798,6 +842,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       }
       if (model_.continuous_state_size > 0) {
         const double h = solver_->step(*continuous_, t, t_next - t, continuous_state_);
+        updates_due_ = false;
         t = h < t_next - t ? t + h : t_next;
       } else {
         t = t_next;

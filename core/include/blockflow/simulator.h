@@ -6,7 +6,9 @@
 //                                                             but for those read only at hits)
 //     check every signal is finite                           (else SimulationError)
 //     log the columns due at t
-//     discrete updates of the blocks hit at t
+//     discrete updates of the blocks hit at t                (rk4 in parts: made in the
+//                                                             step from t, each before
+//                                                             the stages of its part)
 //     if t == stop: done
 //     fixed-step solver:
 //       t_next = min(next hit of any rate, next solver grid point, stop)
@@ -204,10 +206,17 @@ class Simulation {
     std::size_t first_call, first_run, end_run;
     std::vector<StateRange> states;
     std::vector<SharedSignal> saves, restores;
+    std::vector<int> updates;  // in update_calls_: the updates due before its first stage
   };
   std::vector<StagePart> parts_;
   int shared_signals_ = 0;
   std::vector<double> part_values_;              // per stage, per shared signal
+  // With rk4 in parts, a hit's updates wait for the step after it, each part's made just
+  // before the part's first stage (see schedule_parts): `update_hit_` keeps the hit.
+  bool updates_in_parts_ = false;
+  bool updates_due_ = false;
+  std::vector<char> update_hit_;
+  void deferred_updates(const StagePart& part);
   std::vector<SignalSlice> every_step_outputs_;  // what changes between hits, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;

@@ -95,6 +95,8 @@ class Solver {
   virtual ~Solver() = default;
   virtual std::string_view name() const = 0;
   virtual bool error_controlled() const { return false; }
+  // Whether step() takes a system of several parts part after part (OdeSystem::part_count).
+  virtual bool integrates_in_parts() const { return false; }
 
   // Advances x from t by at most h_max and returns the step taken. Throws SolverFailure.
   virtual double step(OdeSystem& system, double t, double h_max, std::span<double> x) = 0;
