@@ -88,8 +88,8 @@ class StageAccess {
   // part, and so does a block whose outputs read its own state.
   std::vector<std::size_t> cuts(std::size_t part_calls) const {
     const std::size_t calls = blocks_.size();
-    // covering[q] - covering[q - 1]: the reads across a cut before call q (a difference
-    // array of the intervals (reader, writer]).
+    // A difference array of the intervals (reader, writer]: its sum up to q counts the
+    // reads a cut before call q would separate from their writes.
     std::vector<int> covering(calls + 1, 0);
     for (std::size_t c = 0; c < calls; ++c) {
       for_each_read(c, [&](std::size_t e) {
