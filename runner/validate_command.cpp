@@ -24,8 +24,8 @@ int run_validate(const ValidateOptions& options) {
     for (const SignalSlice& s : b.outputs) signals += s.width;
   }
   std::printf("%s: %zu blocks, %ld signals, %d continuous and %d discrete states, %zu rates\n",
-              model.name.c_str(), model.blocks.size(), signals,
-              model.continuous_state_size, model.discrete_state_size, model.rates.size());
+              model.name.c_str(), model.blocks.size(), signals, model.continuous_state_size,
+              model.discrete_state_size, model.rates.size());
   std::printf("simulation: %g s to %g s, solver %s, step %g s\n", model.start_time, model.stop_time,
               model.solver.c_str(), model.step);
   auto print_block = [&](const CompiledBlock& b) {

@@ -210,7 +210,7 @@ class Simulation {
   };
   std::vector<StagePart> parts_;
   int shared_signals_ = 0;
-  std::vector<double> part_values_;              // per stage, per shared signal
+  std::vector<double> part_values_;  // per stage, per shared signal
   // With rk4 in parts, a hit's updates wait for the step after it, each part's made just
   // before the part's first stage (see schedule_parts): `update_hit_` keeps the hit.
   bool updates_in_parts_ = false;
