@@ -117,13 +117,15 @@ TEST_CASE("a solver stage's derivatives see that stage's outputs however far dow
   CHECK(worst < 1e-12);
 }
 
-TEST_CASE("rk4 integrating a model part after part gives the numbers of the whole bit for bit",
-          "[solver][parts]") {
+TEST_CASE(
+    "rk4 and heun integrating a model part after part give the numbers of the whole bit for bit",
+    "[solver][parts]") {
   // Parts of a few calls each, so that small models are cut too: every run's CSV must be
   // the whole model's, character for character.
-  CompileOptions rk4;
-  rk4.solver = "rk4";
-  rk4.stop = "2";
+  CompileOptions fixed;
+  fixed.solver = GENERATE(as<std::string>{}, "rk4", "heun");
+  fixed.stop = "2";
+  INFO(*fixed.solver);
   const auto check_parts = [](const CompiledModel& model) {
     const Table whole = run(model, SimulationOptions{0});
     REQUIRE(whole.parts == 1);
@@ -142,26 +144,27 @@ TEST_CASE("rk4 integrating a model part after part gives the numbers of the whol
           "diagrams/examples/first_order.xml", "diagrams/examples/mass_spring_damper.xml",
           "diagrams/examples/multirate.xml", "diagrams/examples/servo_reversals.xml"}) {
       INFO(file);
-      check_parts(compile_file(source_path(file), rk4));
+      check_parts(compile_file(source_path(file), fixed));
     }
   }
   SECTION("chains of lags") {
-    rk4.step = "0.001";
-    rk4.stop = "0.3";
+    fixed.step = "0.001";
+    fixed.stop = "0.3";
     // In order, a part may end after each batch of derivative calls (see schedule_stage).
-    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 200})), rk4)) > 5);
+    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 200})), fixed)) > 5);
     CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 200, .states_interleaved = true})),
-                                   rk4)) > 5);
+                                   fixed)) > 5);
     // Each lag reads the state of the lag after it in the order: no cut is possible.
-    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .reversed = true})), rk4)) == 1);
+    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .reversed = true})), fixed)) ==
+          1);
     // Nor with a loop around everything: the first lag reads the last one's state.
-    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .closed = true})), rk4)) == 1);
+    CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .closed = true})), fixed)) == 1);
   }
   SECTION("discrete blocks among the parts") {
     // W3's chain of (Gain, Sum, UnitDelay, Integrator) units: each part makes the updates
     // of its delays, at the step after the hit.
-    rk4.step = "0.001";
-    rk4.stop = "0.3";
+    fixed.step = "0.001";
+    fixed.stop = "0.3";
     std::string blocks = R"(<block type="Sine" name="u" frequency="2"/>)";
     std::string previous = "u";
     for (int i = 0; i < 60; ++i) {
@@ -181,13 +184,13 @@ TEST_CASE("rk4 integrating a model part after part gives the numbers of the whol
       blocks += logged;
       blocks += "\"/>";
     }
-    CHECK(check_parts(compile_text(diagram(blocks), rk4)) > 5);
+    CHECK(check_parts(compile_text(diagram(blocks), fixed)) > 5);
   }
   SECTION("blocks whose outputs read their own states") {
     // A chain of LuGre friction models, each driven by the last one's force: a part must
     // not end between a block's output and its derivatives.
-    rk4.step = "0.001";
-    rk4.stop = "0.3";
+    fixed.step = "0.001";
+    fixed.stop = "0.3";
     std::string blocks = R"(<block type="Sine" name="u" amplitude="0.05" frequency="2"/>)";
     std::string previous = "u";
     for (int i = 0; i < 100; ++i) {
@@ -198,7 +201,7 @@ TEST_CASE("rk4 integrating a model part after part gives the numbers of the whol
       previous = "k" + k;
     }
     blocks += "<log signal=\"" + previous + "\" name=\"y\"/>";
-    CHECK(check_parts(compile_text(diagram(blocks), rk4)) > 5);
+    CHECK(check_parts(compile_text(diagram(blocks), fixed)) > 5);
   }
 }
 

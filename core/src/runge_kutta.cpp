@@ -17,6 +17,14 @@ using Map = Eigen::Map<Eigen::VectorXd>;
 #define BLOCKFLOW_NO_VECTORIZE [[gnu::optimize("no-tree-vectorize")]]
 #endif
 
+// Calls assign(i) for each state i of a part (see OdeSystem::part_count).
+template <typename Assign>
+void for_each_state(std::span<const StateRange> ranges, Assign&& assign) {
+  for (const StateRange& r : ranges) {
+    for (int i = r.begin; i < r.end; ++i) assign(static_cast<std::size_t>(i));
+  }
+}
+
 class Euler final : public Solver {
  public:
   explicit Euler(int n) : k1_(n) {}
@@ -39,7 +47,9 @@ class Heun final : public Solver {
  public:
   explicit Heun(int n) : k1_(n), k2_(n), stage_(n) {}
   std::string_view name() const override { return "heun"; }
+  bool integrates_in_parts() const override { return true; }
   double step(OdeSystem& f, double t, double h, std::span<double> x) override {
+    if (f.part_count() > 1) return step_by_parts(f, t, h, x);
     Map state(x.data(), static_cast<Eigen::Index>(x.size()));
     f.derivatives(t, x.data(), k1_.data(), true);
     stage_ = state + h * k1_;
@@ -51,6 +61,24 @@ class Heun final : public Solver {
   }
 
  private:
+  // The same step, part after part, each state's arithmetic as above.
+  double step_by_parts(OdeSystem& f, double t, double h, std::span<double> state) {
+    double* x = state.data();
+    double* s = f.stage_state();
+    if (s == nullptr) s = stage_.data();
+    double *k1 = k1_.data(), *k2 = k2_.data();
+    for (int p = 0, parts = f.part_count(); p < parts; ++p) {
+      const std::span<const StateRange> ranges = f.part_states(p);
+      f.part_derivatives(p, 0, t, x, k1, true);
+      for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + h * k1[i]; });
+      f.part_derivatives(p, 1, t + h, s, k2, false);
+      for_each_state(ranges, [&](std::size_t i) { x[i] += (h / 2) * (k1[i] + k2[i]); });
+    }
+    stats_.evaluations += 2;
+    stats_.accepted += 1;
+    return h;
+  }
+
   Eigen::VectorXd k1_, k2_, stage_;
 };
 
@@ -116,11 +144,7 @@ class Rk4 final : public Solver {
     const double half = h / 2, sixth = h / 6;
     for (int p = 0, parts = f.part_count(); p < parts; ++p) {
       const std::span<const StateRange> ranges = f.part_states(p);
-      const auto each_state = [ranges](auto&& assign) {
-        for (const StateRange& r : ranges) {
-          for (int i = r.begin; i < r.end; ++i) assign(static_cast<std::size_t>(i));
-        }
-      };
+      const auto each_state = [ranges](auto&& assign) { for_each_state(ranges, assign); };
       f.part_derivatives(p, 0, t, x, k1, true);
       each_state([&](std::size_t i) { s[i] = x[i] + half * k1[i]; });
       f.part_derivatives(p, 1, t + half, s, k2, false);

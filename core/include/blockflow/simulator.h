@@ -6,7 +6,7 @@
 //                                                             but for those read only at hits)
 //     check every signal is finite                           (else SimulationError)
 //     log the columns due at t
-//     discrete updates of the blocks hit at t                (rk4 in parts: made in the
+//     discrete updates of the blocks hit at t                (in parts: made in the
 //                                                             step from t, each before
 //                                                             the stages of its part)
 //     if t == stop: done
@@ -14,8 +14,8 @@
 //       t_next = min(next hit of any rate, next solver grid point, stop)
 //       integrate the continuous states from t to t_next    (minor steps: continuous
 //                                                             blocks' outputs only; rk4
-//                                                             takes a large model in
-//                                                             parts, see schedule_parts)
+//                                                             and heun take a large model
+//                                                             in parts: schedule_parts)
 //     error-controlled solver:
 //       t_limit = min(next hit of a block's rate, stop)
 //       one accepted step of at most t_limit - t            (its own step size)
@@ -54,9 +54,9 @@ struct RunSummary {
 };
 
 struct SimulationOptions {
-  // rk4 integrates a model of more than twice this many calls per stage in parts of about
-  // this many (see OdeSystem::part_count), each part's calls kept in the cache over a
-  // step's four stages; 0: never. Any value gives the same numbers.
+  // rk4 and heun integrate a model of more than twice this many calls per stage in parts
+  // of about this many (see OdeSystem::part_count), each part's calls kept in the cache
+  // over a step's stages; 0: never. Any value gives the same numbers.
   int calls_per_part = 2048;
 };
 
@@ -80,7 +80,7 @@ class Simulation {
   // Async-signal-safe: a signal handler may call it while run() is running.
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
 
-  // How many parts rk4 integrates the model in (1: whole; see SimulationOptions).
+  // How many parts rk4 and heun integrate the model in (1: whole; see SimulationOptions).
   int stage_parts() const { return std::max(1, static_cast<int>(parts_.size())); }
 
  private:
@@ -211,7 +211,7 @@ class Simulation {
   std::vector<StagePart> parts_;
   int shared_signals_ = 0;
   std::vector<double> part_values_;  // per stage, per shared signal
-  // With rk4 in parts, a hit's updates wait for the step after it, each part's made just
+  // Integrated in parts, a hit's updates wait for the step after it, each part's made just
   // before the part's first stage (see schedule_parts): `update_hit_` keeps the hit.
   bool updates_in_parts_ = false;
   bool updates_due_ = false;
