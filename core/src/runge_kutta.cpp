@@ -144,15 +144,15 @@ class Rk4 final : public Solver {
     const double half = h / 2, sixth = h / 6;
     for (int p = 0, parts = f.part_count(); p < parts; ++p) {
       const std::span<const StateRange> ranges = f.part_states(p);
-      const auto each_state = [ranges](auto&& assign) { for_each_state(ranges, assign); };
       f.part_derivatives(p, 0, t, x, k1, true);
-      each_state([&](std::size_t i) { s[i] = x[i] + half * k1[i]; });
+      for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + half * k1[i]; });
       f.part_derivatives(p, 1, t + half, s, k2, false);
-      each_state([&](std::size_t i) { s[i] = x[i] + half * k2[i]; });
+      for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + half * k2[i]; });
       f.part_derivatives(p, 2, t + half, s, k3, false);
-      each_state([&](std::size_t i) { s[i] = x[i] + h * k3[i]; });
+      for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + h * k3[i]; });
       f.part_derivatives(p, 3, t + h, s, k4, false);
-      each_state([&](std::size_t i) { x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]); });
+      for_each_state(
+          ranges, [&](std::size_t i) { x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]); });
     }
     stats_.evaluations += 4;
     stats_.accepted += 1;

@@ -333,8 +333,9 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
   cuts.push_back(calls);
   // The runs again, split at the cuts: the calls' order, and so a whole stage, is unchanged.
   stage_runs_.clear();
+  // A part's states are those of its derivative calls: every block with states has one
+  // (CompiledModel::derivative_blocks), so the parts cover the state once.
   std::vector<int> part_of_call(calls);
-  int covered_states = 0;
   for (std::size_t c = 0, p = 0; p < cuts.size(); ++p) {
     StagePart part{c, stage_runs_.size(), 0, {}, {}, {}, {}};
     for (; c < cuts[p]; ++c) {
@@ -348,17 +349,11 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
       }
       ++stage_runs_.back().derivatives;
       const CompiledBlock& b = access.block(c);
-      if (b.continuous_size == 0) continue;
       part.states.push_back({b.continuous_offset, b.continuous_offset + b.continuous_size});
-      covered_states += b.continuous_size;
     }
     part.end_run = stage_runs_.size();
     part.states = joined(std::move(part.states));
     parts_.push_back(std::move(part));
-  }
-  if (covered_states != model_.continuous_state_size) {  // a state no call advances
-    parts_.clear();
-    return;
   }
   // The shared signals: each saved by its writer once, restored by each later reader once.
   std::vector<int> slot(static_cast<std::size_t>(model_.signal_size), -1);
@@ -422,16 +417,7 @@ void Simulation::call_part(const StagePart& part, int stage, bool outputs_curren
   double* signals = signals_.data();
   if (stage == 0 && updates_due_) deferred_updates(part);
   for (const SharedSignal& s : part.restores) signals[s.offset] = saved[s.slot];
-  BlockCall* c = stage_calls_.data() + part.first_call;
-  for (std::size_t r = part.first_run; r < part.end_run; ++r) {
-    const StageRun& run = stage_runs_[r];
-    if (outputs_current) {
-      c += run.outputs;
-    } else {
-      for (BlockCall* end = c + run.outputs; c != end; ++c) call(*c, &Block::output);
-    }
-    for (BlockCall* end = c + run.derivatives; c != end; ++c) call(*c, &Block::derivatives);
-  }
+  call_runs(part.first_call, part.first_run, part.end_run, !outputs_current);
   for (const SharedSignal& s : part.saves) saved[s.slot] = signals[s.offset];
 }
 

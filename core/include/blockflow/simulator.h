@@ -136,17 +136,30 @@ class Simulation {
   std::vector<int> schedule_stage(const std::vector<int>& minor_blocks);
   // Cuts the stage's calls into parts (see OdeSystem::part_count) of about `calls_per_part`.
   void schedule_parts(const std::vector<int>& stage_blocks, int calls_per_part);
-  // A solver stage's outputs and derivatives, in one pass.
-  void call_stage() {
-    BlockCall* c = stage_calls_.data();
-    for (const StageRun& run : stage_runs_) {
-      for (BlockCall* end = c + run.outputs; c != end; ++c) call(*c, &Block::output);
-      for (BlockCall* end = c + run.derivatives; c != end; ++c) call(*c, &Block::derivatives);
+  // The stage's runs [first_run, end_run), the first from stage call `first_call`: their
+  // outputs (unless `outputs` is false: at a step's first stage they are current), and
+  // their derivatives.
+  // Inlined: the stage's pass is the solver's innermost loop, `outputs` a constant there.
+  [[gnu::always_inline]] void call_runs(std::size_t first_call, std::size_t first_run,
+                                        std::size_t end_run, bool outputs) {
+    BlockCall* c = stage_calls_.data() + first_call;
+    const StageRun* end_runs = stage_runs_.data() + end_run;
+    for (const StageRun* run = stage_runs_.data() + first_run; run != end_runs; ++run) {
+      if (outputs) {
+        for (BlockCall* end = c + run->outputs; c != end; ++c) call(*c, &Block::output);
+      } else {
+        c += run->outputs;
+      }
+      for (BlockCall* end = c + run->derivatives; c != end; ++c) call(*c, &Block::derivatives);
     }
   }
+  // A solver stage's outputs and derivatives, in one pass.
+  void call_stage() { call_runs(0, 0, stage_runs_.size(), true); }
   struct StagePart;
-  // A stage of a part: at stage 0 of a step (outputs current) its derivatives only.
+  // A stage of a part: at stage 0 of a step (outputs current) its derivatives only, after
+  // the updates of the hit before it, if due.
   void call_part(const StagePart& part, int stage, bool outputs_current);
+  void deferred_updates(const StagePart& part);
   RunSummary run_steps(LogSink* log, const Progress& progress);
   void major_step_between_hits(double t, LogSink* log, bool first);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
@@ -216,7 +229,6 @@ class Simulation {
   bool updates_in_parts_ = false;
   bool updates_due_ = false;
   std::vector<char> update_hit_;
-  void deferred_updates(const StagePart& part);
   std::vector<SignalSlice> every_step_outputs_;  // what changes between hits, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
