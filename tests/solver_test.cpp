@@ -1,7 +1,9 @@
 // Fixed-step solvers: convergence order and agreement with analytic solutions.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <memory>
 
 #include "support.h"
 
@@ -67,7 +69,46 @@ std::string diagram_of(const LagChain& chain) {
   return blocks + "<log signal=\"" + last + "\" name=\"y\"/>";
 }
 
+// x_i' = -(i + 1) x_i, in two parts of two states when `parts`, with a buffer for the
+// solver's stages.
+class Decays final : public OdeSystem {
+ public:
+  explicit Decays(bool parts) {
+    if (parts) set_part_count(2);
+  }
+  int size() const override { return 4; }
+  void derivatives(double, const double* x, double* dx, bool) override {
+    for (int i = 0; i < 4; ++i) dx[i] = -(i + 1) * x[i];
+  }
+  double* stage_state() override { return stage.data(); }
+  std::span<const StateRange> part_states(int p) const override { return ranges[p]; }
+  void part_derivatives(int p, int, double, const double* x, double* dx, bool) override {
+    for (int i = ranges[p][0].begin; i < ranges[p][0].end; ++i) dx[i] = -(i + 1) * x[i];
+  }
+  std::array<double, 4> stage{};
+
+ private:
+  std::array<std::array<StateRange, 1>, 2> ranges{{{{0, 2}}, {{2, 4}}}};
+};
+
 }  // namespace
+
+TEST_CASE("a fixed-step solver leaves the state it reached where it built its stages", "[solver]") {
+  // The engine's next outputs read the state there without copying it.
+  const std::string name = GENERATE("euler", "heun", "rk4");
+  const bool parts = GENERATE(false, true);
+  INFO(name << (parts ? " in parts" : ""));
+  Decays f(parts);
+  std::array<double, 4> x{1, 1, 1, 1};
+  std::unique_ptr<Solver> solver = make_solver(name, 4);
+  REQUIRE(solver->leaves_state_in_stage());
+  for (int step = 0; step < 3; ++step) {
+    solver->step(f, 0.1 * step, 0.1, x);
+    CHECK(f.stage == x);
+  }
+  CHECK(x[3] < x[0]);
+  CHECK(x[0] == Approx(std::exp(-0.3)).epsilon(0.02));  // euler: 0.9³
+}
 
 TEST_CASE("rk4 is fourth order, heun second, euler first", "[solver]") {
   const double rk4 = decay_error("rk4", 0.1) / decay_error("rk4", 0.05);

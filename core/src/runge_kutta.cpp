@@ -1,6 +1,7 @@
 // Explicit Runge-Kutta methods: fixed-step euler (order 1), heun (2), rk4 (4), and the
 // error-controlled embedded pairs dopri5 (Dormand-Prince 5(4)) and bs23 (Bogacki-Shampine
 // 3(2)).
+#include <algorithm>
 #include <array>
 
 #include "runge_kutta.h"
@@ -29,10 +30,12 @@ class Euler final : public Solver {
  public:
   explicit Euler(int n) : k1_(n) {}
   std::string_view name() const override { return "euler"; }
+  bool leaves_state_in_stage() const override { return true; }
   double step(OdeSystem& f, double t, double h, std::span<double> x) override {
     Map state(x.data(), static_cast<Eigen::Index>(x.size()));
     f.derivatives(t, x.data(), k1_.data(), true);
     state += h * k1_;
+    if (double* s = f.stage_state()) std::copy(x.begin(), x.end(), s);
     stats_.evaluations += 1;
     stats_.accepted += 1;
     return h;
@@ -48,13 +51,20 @@ class Heun final : public Solver {
   explicit Heun(int n) : k1_(n), k2_(n), stage_(n) {}
   std::string_view name() const override { return "heun"; }
   bool integrates_in_parts() const override { return true; }
-  double step(OdeSystem& f, double t, double h, std::span<double> x) override {
-    if (f.part_count() > 1) return step_by_parts(f, t, h, x);
-    Map state(x.data(), static_cast<Eigen::Index>(x.size()));
-    f.derivatives(t, x.data(), k1_.data(), true);
-    stage_ = state + h * k1_;
-    f.derivatives(t + h, stage_.data(), k2_.data(), false);
-    state += (h / 2) * (k1_ + k2_);
+  bool leaves_state_in_stage() const override { return true; }
+  BLOCKFLOW_NO_VECTORIZE double step(OdeSystem& f, double t, double h,
+                                     std::span<double> state) override {
+    if (f.part_count() > 1) return step_by_parts(f, t, h, state);
+    const std::size_t n = state.size();
+    double* x = state.data();
+    double* s = f.stage_state();
+    if (s == nullptr) s = stage_.data();
+    const double* k1 = k1_.data();
+    const double* k2 = k2_.data();
+    f.derivatives(t, x, k1_.data(), true);
+    for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + h * k1[i];
+    f.derivatives(t + h, s, k2_.data(), false);
+    for (std::size_t i = 0; i < n; ++i) s[i] = x[i] += (h / 2) * (k1[i] + k2[i]);
     stats_.evaluations += 2;
     stats_.accepted += 1;
     return h;
@@ -74,6 +84,9 @@ class Heun final : public Solver {
       f.part_derivatives(p, 1, t + h, s, k2, false);
       for_each_state(ranges, [&](std::size_t i) { x[i] += (h / 2) * (k1[i] + k2[i]); });
     }
+    // After every part: a later part's stages may have put back an earlier part's stage
+    // values (see OdeSystem::part_count).
+    std::copy(state.begin(), state.end(), s);
     stats_.evaluations += 2;
     stats_.accepted += 1;
     return h;
@@ -90,6 +103,7 @@ class Rk4 final : public Solver {
   explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), stage_(n) {}
   std::string_view name() const override { return "rk4"; }
   bool integrates_in_parts() const override { return true; }
+  bool leaves_state_in_stage() const override { return true; }
   double step(OdeSystem& f, double t, double h, std::span<double> x) override {
     if (f.part_count() > 1) return advance_by_parts(f, t, h, x);
     switch (x.size()) {
@@ -127,7 +141,9 @@ class Rk4 final : public Solver {
     f.derivatives(t + half, s, k3_.data(), false);
     for (std::size_t i = 0; i < n; ++i) s[i] = x[i] + h * k3[i];
     f.derivatives(t + h, s, k4_.data(), false);
-    for (std::size_t i = 0; i < n; ++i) x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      s[i] = x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
     stats_.evaluations += 4;
     stats_.accepted += 1;
     return h;
@@ -154,6 +170,7 @@ class Rk4 final : public Solver {
       for_each_state(
           ranges, [&](std::size_t i) { x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]); });
     }
+    std::copy(state.begin(), state.end(), s);  // as in heun's
     stats_.evaluations += 4;
     stats_.accepted += 1;
     return h;

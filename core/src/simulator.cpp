@@ -729,6 +729,8 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   updates_in_parts_ = !adaptive && solver_->integrates_in_parts() && stage_parts() > 1 &&
                       model_.continuous_state_size > 0;
   updates_due_ = false;
+  const bool leaves_state_in_stage = solver_->leaves_state_in_stage();
+  state_placed_ = false;
 
   const double start = model_.start_time;
   const double stop = model_.stop_time;
@@ -828,6 +830,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       }
       if (model_.continuous_state_size > 0) {
         const double h = solver_->step(*continuous_, t, t_next - t, continuous_state_);
+        state_placed_ = leaves_state_in_stage;
         updates_due_ = false;
         t = h < t_next - t ? t + h : t_next;
       } else {

@@ -106,9 +106,11 @@ class Simulation {
   }
   // Before outputs are computed at the continuous state x: its copy at the start of the
   // signal buffer, which state outputs are read from (a solver's stage built there is
-  // already in place).
+  // already in place, and so is the state a fixed-step solver's step left there).
   void place_state(const double* x) {
-    if (x != signals_.data()) std::copy_n(x, continuous_state_.size(), signals_.data());
+    const bool placed = x == signals_.data() || (state_placed_ && x == continuous_state_.data());
+    state_placed_ = false;
+    if (!placed) std::copy_n(x, continuous_state_.size(), signals_.data());
   }
   // Every call of a block's code goes through one of these, so that a fault can name the
   // block: an exception leaving the block's code records it on its way out (no cost on
@@ -233,6 +235,9 @@ class Simulation {
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
   bool hold_mode_ = false;  // at stages: locating zero crossings
+  // The signal buffer's copy of the state is continuous_state_, left there by the step just
+  // taken (Solver::leaves_state_in_stage), until the next place_state.
+  bool state_placed_ = false;
   std::vector<double> crossings_start_, crossings_end_, crossings_trial_;
   std::vector<double> crossings_lo_, crossings_hi_;  // the bracket while locating
   std::vector<double> interpolated_;

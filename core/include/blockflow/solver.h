@@ -34,6 +34,8 @@ class OdeSystem {
   // Where a solver may build the state of a stage it is about to evaluate (size() values,
   // overwritten by the system's next evaluation), or nullptr: the system would otherwise
   // copy the stage there (the engine's signal buffer, which state outputs are read from).
+  // A fixed-step method also leaves there the state its step reached (see
+  // Solver::leaves_state_in_stage).
   virtual double* stage_state() { return nullptr; }
 
   // A large system may come in parts, which a fixed-step explicit method integrates one
@@ -97,6 +99,11 @@ class Solver {
   virtual bool error_controlled() const { return false; }
   // Whether step() takes a system of several parts part after part (OdeSystem::part_count).
   virtual bool integrates_in_parts() const { return false; }
+  // Whether step() leaves the state it returns in the system's stage_state() too (when the
+  // system has one), as the fixed-step methods do: the system's next outputs then read it
+  // there without a copy, which would load the state just stored, on the step's critical
+  // path (and, copied a vector at a time, from stores a double at a time: a stall).
+  virtual bool leaves_state_in_stage() const { return false; }
 
   // Advances x from t by at most h_max and returns the step taken. Throws SolverFailure.
   virtual double step(OdeSystem& system, double t, double h_max, std::span<double> x) = 0;
