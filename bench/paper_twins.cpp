@@ -34,14 +34,15 @@ Rates plant_rates(const Experiment& x, const Plant& p, double u) {
   return {p.omega, (u - f.force) / x.J, f.zdot};
 }
 
-// The same rates with every signal passed through memory from block to block, as the engine
-// passes them: the stage state, the inertia's outputs, the friction, the torque and the
-// derivatives are each stored and loaded again (the barrier keeps the compiler from
-// holding them in registers), in the engine's order. No calls, no dispatch, no Context:
-// what is left is roughly what a signal buffer itself costs.
+// The same rates with the plant's signals passed through memory as the engine passes them
+// from block to block: the stage state (which the inertia's outputs are read from in
+// place), the friction and its dz/dt, the torque and the derivatives are each stored and
+// loaded again (the barrier keeps the compiler from holding them in registers), in the
+// engine's order. No calls, no dispatch, no Context: what is left is what passing the
+// signals through memory costs on the chain of dependent operations.
 struct Wires {
   double stage[3];
-  double theta, omega, friction, zdot, torque;
+  double friction, zdot, torque;
   double rate[3];
 };
 
@@ -54,10 +55,7 @@ Rates plant_rates_through_memory(const Experiment& x, Wires& w, const Plant& p, 
   w.stage[1] = p.omega;
   w.stage[2] = p.z;
   barrier();
-  w.theta = w.stage[0];  // Inertia's outputs
-  w.omega = w.stage[1];
-  barrier();
-  const Friction f = lugre(x, w.omega, w.stage[2]);  // LuGreFriction's output
+  const Friction f = lugre(x, w.stage[1], w.stage[2]);  // LuGreFriction's output
   w.friction = f.force;
   w.zdot = f.zdot;
   barrier();
