@@ -167,14 +167,18 @@ TEST_CASE(
   fixed.solver = GENERATE(as<std::string>{}, "rk4", "heun");
   fixed.stop = "2";
   INFO(*fixed.solver);
-  const auto check_parts = [](const CompiledModel& model) {
-    const Table whole = run(model, SimulationOptions{0});
+  // A run that fails must fail alike: the same rows, the same message.
+  const auto check_parts = [](const CompiledModel& model, bool fails = false) {
+    const Outcome whole = run_outcome(model, SimulationOptions{0});
     REQUIRE(whole.parts == 1);
+    CHECK(whole.error.empty() != fails);
+    INFO(whole.error);
     int most = 1;
     for (int calls : {1, 2, 3, 5, 8, 40}) {
-      const Table parted = run(model, SimulationOptions{calls});
+      const Outcome parted = run_outcome(model, SimulationOptions{calls});
       INFO(calls << " calls per part: " << parted.parts << " parts");
       CHECK(parted.csv == whole.csv);
+      CHECK(parted.error == whole.error);
       most = std::max(most, parted.parts);
     }
     return most;
@@ -202,8 +206,8 @@ TEST_CASE(
     CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .closed = true})), fixed)) == 1);
   }
   SECTION("discrete blocks among the parts") {
-    // W3's chain of (Gain, Sum, UnitDelay, Integrator) units: each part makes the updates
-    // of its delays, at the step after the hit.
+    // W3's chain of (Gain, Sum, UnitDelay, Integrator) units: each part computes the
+    // outputs of its delays at a hit, and makes their updates, at the step after the hit.
     fixed.step = "0.001";
     fixed.stop = "0.3";
     std::string blocks = R"(<block type="Sine" name="u" frequency="2"/>)";
@@ -220,12 +224,56 @@ TEST_CASE(
                 "\" to=\"x" + k + "\"/>";
       previous = "x" + k;
     }
+    // Logged and measured at every step and at the hits, from the parts and from before
+    // them (a state, a sampled signal and what a discrete block reads from it).
     for (const char* logged : {"s0", "d0", "s30", "d59", "x59"}) {
       blocks += "<log signal=\"";
       blocks += logged;
       blocks += "\"/>";
     }
-    CHECK(check_parts(compile_text(diagram(blocks), fixed)) > 5);
+    blocks += R"(<block type="ZeroOrderHold" name="sampled" sample_time="0.004"/>
+      <block type="Gain" name="scaled" gain="3"/><block type="UnitDelay" name="held" sample_time="0.004"/>
+      <connect from="s40" to="scaled"/><connect from="scaled" to="sampled"/><connect from="sampled" to="held"/>
+      <log signal="held" name="held" every="0.004"/><log signal="s40" name="s40" every="0.002"/>
+      <metric name="rms" signal="g20" reduce="rms"/><metric name="peak" signal="d50" reduce="max_abs"/>)";
+    const CompiledModel model = compile_text(diagram(blocks), fixed);
+    CHECK(check_parts(model) > 5);
+    const auto metrics = [&](int calls) {
+      std::vector<double> values;
+      for (const MetricValue& m : run(model, SimulationOptions{calls}).summary.metrics) {
+        values.push_back(m.value);
+      }
+      return values;
+    };
+    CHECK(metrics(1) == metrics(0));
+    CHECK(metrics(8) == metrics(0));
+  }
+  SECTION("a fault as the whole model reports it") {
+    // The chain of lags, into a loop that grows as exp(800 t) and overflows near t = 0.89
+    // s, and a delay of it that a stage reads: the first output that is not finite, and the
+    // rows before it, must be the whole model's.
+    fixed.step = "0.001";
+    fixed.stop = "1.2";
+    std::string blocks = diagram_of({.lags = 200});
+    blocks += R"(<block type="Sum" name="boom" signs="+++"/><block type="Gain" name="k" gain="800"/>
+      <block type="Integrator" name="z"/><block type="UnitDelay" name="dz" sample_time="0.002"/>
+      <block type="Gain" name="kd" gain="1e-3"/>
+      <connect from="x5" to="boom.1"/><connect from="k" to="boom.2"/><connect from="kd" to="boom.3"/>
+      <connect from="boom" to="z"/><connect from="z" to="k"/><connect from="k" to="dz"/>
+      <connect from="dz" to="kd"/><log signal="z" name="z" every="0.01"/>)";
+    CHECK(check_parts(compile_text(diagram(blocks), fixed), true) > 5);
+    // The same chain into a gain of 1e308 on a (continuous) copy of a delay of a ramp: it
+    // overflows at a hit, in the part that computes it, while every state is still finite.
+    blocks = diagram_of({.lags = 200});
+    blocks += R"(<block type="Gain" name="ten" gain="10"/><block type="Sum" name="ramp" signs="++"/>
+      <block type="Integrator" name="z"/><block type="UnitDelay" name="dz" sample_time="0.002"/>
+      <block type="Gain" name="zero" gain="0"/><block type="Sum" name="copy" signs="++"/>
+      <block type="Gain" name="huge" gain="1e308"/><block type="Gain" name="tiny" gain="1e-320"/>
+      <connect from="x5" to="ten"/><connect from="ten" to="ramp.1"/><connect from="tiny" to="ramp.2"/>
+      <connect from="ramp" to="z"/><connect from="z" to="dz"/><connect from="x5" to="zero"/>
+      <connect from="dz" to="copy.1"/><connect from="zero" to="copy.2"/><connect from="copy" to="huge"/>
+      <connect from="huge" to="tiny"/><log signal="z" name="z" every="0.01"/>)";
+    CHECK(check_parts(compile_text(diagram(blocks), fixed), true) > 5);
   }
   SECTION("blocks whose outputs read their own states") {
     // A chain of LuGre friction models, each driven by the last one's force: a part must

@@ -85,6 +85,27 @@ Table run(const CompiledModel& model, const SimulationOptions& options) {
   return table;
 }
 
+Outcome run_outcome(const CompiledModel& model, const SimulationOptions& options) {
+  char* buffer = nullptr;
+  std::size_t size = 0;
+  std::FILE* memory = open_memstream(&buffer, &size);
+  Outcome outcome;
+  {
+    CsvWriter csv(memory);
+    Simulation simulation(model, options);
+    outcome.parts = simulation.stage_parts();
+    try {
+      simulation.run(&csv);
+    } catch (const SimulationError& e) {
+      outcome.error = e.what();
+    }
+  }
+  std::fclose(memory);
+  outcome.csv.assign(buffer, size);
+  std::free(buffer);
+  return outcome;
+}
+
 SimulationError run_failure(const CompiledModel& model) {
   Simulation simulation(model);
   try {

@@ -33,6 +33,13 @@ struct Table {
 };
 
 Table run(const CompiledModel& model, const SimulationOptions& options = {});
+// The CSV a run writes and how it ends: "" or the SimulationError's text.
+struct Outcome {
+  std::string csv;
+  std::string error;
+  int parts = 1;
+};
+Outcome run_outcome(const CompiledModel& model, const SimulationOptions& options);
 // The SimulationError running `model` (logging nothing) stops with; throws
 // std::logic_error if the run ends normally, which fails the test that asked.
 SimulationError run_failure(const CompiledModel& model);

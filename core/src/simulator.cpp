@@ -41,10 +41,52 @@ void for_each_element(SignalSlice s, Visit&& visit) {
   for (int e = s.offset; e < s.offset + s.width; ++e) visit(static_cast<std::size_t>(e));
 }
 
+// Sorted, touching ranges joined.
+std::vector<StateRange> joined(std::vector<StateRange> ranges) {
+  std::sort(ranges.begin(), ranges.end(),
+            [](StateRange a, StateRange b) { return a.begin < b.begin; });
+  std::vector<StateRange> out;
+  for (const StateRange& r : ranges) {
+    if (!out.empty() && out.back().end == r.begin) {
+      out.back().end = r.end;
+    } else {
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+// The signals in `slices`, sorted and merged: touching ones, and those apart by a short gap
+// with no stale element in it (`stale_before[e]`: how many elements before e are stale), in
+// which a finiteness check costs less than another range.
+std::vector<SignalSlice> checked_ranges(std::vector<SignalSlice> slices,
+                                        const std::vector<int>& stale_before) {
+  constexpr int kCheckedGap = 8;
+  std::sort(slices.begin(), slices.end(),
+            [](const SignalSlice& a, const SignalSlice& b) { return a.offset < b.offset; });
+  std::vector<SignalSlice> out;
+  for (const SignalSlice& s : slices) {
+    if (s.width <= 0) continue;
+    if (!out.empty()) {
+      SignalSlice& last = out.back();
+      const int end = last.offset + last.width;
+      if (s.offset <= end ||
+          (s.offset - end <= kCheckedGap && stale_before[s.offset] == stale_before[end])) {
+        last.width = std::max(end, s.offset + s.width) - last.offset;
+        continue;
+      }
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
 // What a solver stage's calls write and read, element by element of the signal buffer: a
 // stage writes the minor outputs and, through the derivatives, the copies of the states at
 // the buffer's start (see Simulation::schedule_parts).
-class StageAccess {
+class Simulation::StageAccess {
  public:
   // `stage_blocks`, `derivative`: per stage call, its block and whether it is for its
   // derivatives.
@@ -68,6 +110,7 @@ class StageAccess {
     }
   }
 
+  int block_index(std::size_t c) const { return blocks_[c]; }
   const CompiledBlock& block(std::size_t c) const {
     return model_.blocks[static_cast<std::size_t>(blocks_[c])];
   }
@@ -117,23 +160,6 @@ class StageAccess {
   std::vector<char> derivative_;
   std::vector<int> writer_;
 };
-
-// Sorted, touching ranges joined.
-std::vector<StateRange> joined(std::vector<StateRange> ranges) {
-  std::sort(ranges.begin(), ranges.end(),
-            [](StateRange a, StateRange b) { return a.begin < b.begin; });
-  std::vector<StateRange> out;
-  for (const StateRange& r : ranges) {
-    if (!out.empty() && out.back().end == r.begin) {
-      out.back().end = r.end;
-    } else {
-      out.push_back(r);
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 // The continuous part as the solver sees it: at each stage, the continuous blocks' outputs
 // and then the derivatives of the blocks with continuous state.
@@ -226,8 +252,6 @@ Simulation::Simulation(const CompiledModel& model, const SimulationOptions& opti
   update_calls_ = schedule(model.update_blocks, Calls::kOther);
   for (int b : model.update_blocks) update_rates_.push_back(model.blocks[b].rate);
   crossing_calls_ = schedule(model.crossing_blocks, Calls::kOther);
-  schedule_parts(schedule_stage(minor), options.calls_per_part);
-  continuous_->count_parts();
   // What changes between hits (the state's copy, and the outputs computed at every step),
   // as a few ranges covering it: the signals in a short gap were checked when computed,
   // and checking them again costs less than a range more.
@@ -246,6 +270,8 @@ Simulation::Simulation(const CompiledModel& model, const SimulationOptions& opti
       every_step_outputs_.push_back(s);
     }
   }
+  schedule_parts(schedule_stage(minor), options.calls_per_part);
+  continuous_->count_parts();
   for (const LogColumn& column : model.logs) logs_every_step_ |= column.rate == kContinuousRate;
   for (const CompiledMetric& m : model.metrics) metrics_every_step_ |= !m.held;
   const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
@@ -255,6 +281,8 @@ Simulation::Simulation(const CompiledModel& model, const SimulationOptions& opti
   crossings_lo_.resize(crossings);
   crossings_hi_.resize(crossings);
   interpolated_.resize(continuous_state_.size());
+  captured_.resize(model.logs.size() + model.metrics.size());
+  major_hit_.resize(model.rates.size());
 }
 
 Simulation::~Simulation() = default;
@@ -337,7 +365,9 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
   // (CompiledModel::derivative_blocks), so the parts cover the state once.
   std::vector<int> part_of_call(calls);
   for (std::size_t c = 0, p = 0; p < cuts.size(); ++p) {
-    StagePart part{c, stage_runs_.size(), 0, {}, {}, {}, {}};
+    StagePart part;
+    part.first_call = c;
+    part.first_run = stage_runs_.size();
     for (; c < cuts[p]; ++c) {
       part_of_call[c] = static_cast<int>(p);
       if (c == part.first_call || (!access.derivative(c) && stage_runs_.back().derivatives > 0)) {
@@ -373,41 +403,241 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
       parts_[static_cast<std::size_t>(reader)].restores.push_back({static_cast<int>(e), slot[e]});
     });
   }
-  // Each update goes to the earliest part that writes what it reads, reads what it could
-  // write (its outputs) or calls its block: before that part's stages it still sees the
-  // hit's values, and it comes before every stage call that would see it.
-  std::vector<int> first_part(model_.blocks.size(), std::numeric_limits<int>::max());
-  std::vector<int> first_reader(slot.size(), std::numeric_limits<int>::max());
-  for (std::size_t c = 0; c < calls; ++c) {
-    int& first = first_part[static_cast<std::size_t>(stage_blocks[c])];
-    first = std::min(first, part_of_call[c]);
-    access.for_each_read(
-        c, [&](std::size_t e) { first_reader[e] = std::min(first_reader[e], part_of_call[c]); });
-  }
-  for (std::size_t u = 0; u < model_.update_blocks.size(); ++u) {
-    const CompiledBlock& b = model_.blocks[static_cast<std::size_t>(model_.update_blocks[u])];
-    int part = first_part[static_cast<std::size_t>(model_.update_blocks[u])];
-    for (const SignalSlice& in : b.inputs) {
-      for_each_element(in, [&](std::size_t e) {
-        const int w = access.writer(e);
-        if (w >= 0) part = std::min(part, part_of_call[static_cast<std::size_t>(w)]);
-      });
-    }
-    for (const SignalSlice& out : b.outputs) {
-      for_each_element(out, [&](std::size_t e) { part = std::min(part, first_reader[e]); });
-    }
-    if (part == std::numeric_limits<int>::max()) part = 0;
-    parts_[static_cast<std::size_t>(part)].updates.push_back(static_cast<int>(u));
-  }
+  schedule_major_steps(access, part_of_call);
   part_values_.clear();
 }
 
-void Simulation::deferred_updates(const StagePart& part) {
-  for (int u : part.updates) {
-    if (update_hit_[static_cast<std::size_t>(update_rates_[static_cast<std::size_t>(u)])]) {
-      call(update_calls_[static_cast<std::size_t>(u)], &Block::update);
-    }
+// A major step in parts (see call_part). Its outputs that a stage computes too are computed
+// at the step's first stage, in their part, where the stages have them in the cache anyway;
+// so are the hit's outputs of a discrete block that only stages read and that reads nothing
+// a stage computes (a delay), in the part of its first reader. Before the step, the major
+// step computes the rest: the other blocks, and the stage's blocks they read with direct
+// feedthrough. The stage's outputs left in the buffer are stale until their part's first
+// stage; each part checks and captures what it computes.
+void Simulation::schedule_major_steps(const StageAccess& access,
+                                      const std::vector<int>& part_of_call) {
+  parts_take_major_steps_ = false;
+  part_hit_calls_.clear();
+  part_hit_rates_.clear();
+  const std::size_t calls = stage_calls_.size(), blocks = model_.blocks.size();
+  const std::size_t elements = static_cast<std::size_t>(model_.signal_size);
+  std::vector<int> stale_before(elements + 1, 0);  // stale elements before each one
+  for (std::size_t e = 0; e < elements; ++e) {
+    const int w = access.writer(e);
+    stale_before[e + 1] =
+        stale_before[e] + (w >= 0 && !access.derivative(static_cast<std::size_t>(w)));
   }
+  const auto stale = [&](std::size_t e) { return stale_before[e + 1] != stale_before[e]; };
+  constexpr int kNone = std::numeric_limits<int>::max();
+  // Per block: whether a stage calls it for its outputs, and its parts' range.
+  std::vector<char> stage_output(blocks, 0);
+  std::vector<int> first_part(blocks, kNone), last_part(blocks, -1);
+  // Per element: the parts of the stage calls reading it.
+  std::vector<int> first_reader(elements, kNone), last_reader(elements, -1);
+  for (std::size_t c = 0; c < calls; ++c) {
+    const int p = part_of_call[c];
+    const auto b = static_cast<std::size_t>(access.block_index(c));
+    if (!access.derivative(c)) stage_output[b] = 1;
+    first_part[b] = std::min(first_part[b], p);
+    last_part[b] = std::max(last_part[b], p);
+    access.for_each_read(c, [&](std::size_t e) {
+      first_reader[e] = std::min(first_reader[e], p);
+      last_reader[e] = std::max(last_reader[e], p);
+    });
+  }
+  const auto feedthrough_drivers = [&](int b, auto&& visit) {
+    const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(b)];
+    for (std::size_t i = 0; i < cb.drivers.size(); ++i) {
+      if (cb.block->inputs()[i].feedthrough == Feedthrough::kDirect) visit(cb.drivers[i].block, i);
+    }
+  };
+  // The blocks of `major` (in order) not called by a stage for their outputs, and those
+  // that they read with feedthrough.
+  const auto rest = [&](const std::vector<int>& major) {
+    std::vector<char> kept(blocks, 0);
+    std::vector<int> work;
+    for (int b : major) {
+      if (!stage_output[static_cast<std::size_t>(b)]) {
+        kept[static_cast<std::size_t>(b)] = 1;
+        work.push_back(b);
+      }
+    }
+    while (!work.empty()) {
+      const int b = work.back();
+      work.pop_back();
+      feedthrough_drivers(b, [&](int d, std::size_t) {
+        if (!kept[static_cast<std::size_t>(d)]) {
+          kept[static_cast<std::size_t>(d)] = 1;
+          work.push_back(d);
+        }
+      });
+    }
+    std::vector<int> chosen;
+    for (int b : major) {
+      if (kept[static_cast<std::size_t>(b)] &&
+          model_.blocks[static_cast<std::size_t>(b)].computes_outputs)
+        chosen.push_back(b);
+    }
+    return chosen;
+  };
+  const std::vector<int> hit_rest = rest(model_.major_blocks);
+  between_hits_rest_calls_ = schedule(rest(model_.every_step_blocks), Calls::kOutputs);
+
+  // The discrete blocks that go into a part. Where they are in execution order must fall
+  // between the parts before and after, so that a part's fault is still the first.
+  std::vector<int> position(blocks, 0);
+  for (std::size_t i = 0; i < model_.execution_order.size(); ++i) {
+    position[static_cast<std::size_t>(model_.execution_order[i])] = static_cast<int>(i);
+  }
+  const std::size_t parts = parts_.size();
+  std::vector<int> earliest(parts + 1, kNone), latest(parts + 1, -1);  // of output blocks
+  for (std::size_t c = 0; c < calls; ++c) {
+    if (access.derivative(c)) continue;
+    const auto p = static_cast<std::size_t>(part_of_call[c]);
+    const int at = position[static_cast<std::size_t>(access.block_index(c))];
+    earliest[p] = std::min(earliest[p], at);
+    latest[p] = std::max(latest[p], at);
+  }
+  std::vector<int> latest_before(parts, -1), earliest_after(parts, kNone);
+  for (std::size_t p = 1; p < parts; ++p)
+    latest_before[p] = std::max(latest_before[p - 1], latest[p - 1]);
+  for (std::size_t p = parts - 1; p-- > 0;)
+    earliest_after[p] = std::min(earliest_after[p + 1], earliest[p + 1]);
+  std::vector<char> rest_driver(blocks, 0);
+  for (int b : hit_rest)
+    feedthrough_drivers(b,
+                        [&](int d, std::size_t) { rest_driver[static_cast<std::size_t>(d)] = 1; });
+  std::vector<int> moved_to(blocks, -1);
+  std::vector<std::vector<int>> moved(parts);
+  for (int b : hit_rest) {
+    const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(b)];
+    if (cb.rate < 0 || rest_driver[static_cast<std::size_t>(b)] ||
+        stage_output[static_cast<std::size_t>(b)])
+      continue;
+    int p = kNone;
+    for (const SignalSlice& out : cb.outputs) {
+      for_each_element(out, [&](std::size_t e) { p = std::min(p, first_reader[e]); });
+    }
+    if (p == kNone) continue;  // no stage reads it
+    const auto part = static_cast<std::size_t>(p);
+    if (position[static_cast<std::size_t>(b)] <= latest_before[part] ||
+        position[static_cast<std::size_t>(b)] >= earliest_after[part])
+      continue;
+    bool fresh = true;  // what it reads is still the step's start at the part's first stage
+    feedthrough_drivers(b, [&](int, std::size_t i) {
+      for_each_element(cb.inputs[i], [&](std::size_t e) {
+        const int w = access.writer(e);
+        if (w >= 0 && (!access.derivative(static_cast<std::size_t>(w)) ||
+                       part_of_call[static_cast<std::size_t>(w)] < p))
+          fresh = false;
+      });
+    });
+    if (!fresh) continue;
+    moved_to[static_cast<std::size_t>(b)] = p;
+    moved[part].push_back(b);
+  }
+  std::vector<int> hit_rest_kept;
+  for (int b : hit_rest) {
+    if (moved_to[static_cast<std::size_t>(b)] < 0) hit_rest_kept.push_back(b);
+  }
+  hit_rest_calls_ = schedule(hit_rest_kept, Calls::kOutputs);
+  hit_rest_rates_.clear();
+  for (int b : hit_rest_kept)
+    hit_rest_rates_.push_back(model_.blocks[static_cast<std::size_t>(b)].rate);
+  // Per element: the part computing it at the major step, or -1 (computed before the step).
+  std::vector<int> computed_in(elements, -1);
+  for (std::size_t e = 0; e < elements; ++e) {
+    if (stale(e)) computed_in[e] = part_of_call[static_cast<std::size_t>(access.writer(e))];
+  }
+  std::vector<std::vector<SignalSlice>> written(parts);
+  for (std::size_t p = 0; p < parts; ++p) {
+    StagePart& part = parts_[p];
+    part.first_hit_call = part_hit_calls_.size();
+    for (int b : moved[p]) {
+      part_hit_calls_.push_back(calls_[static_cast<std::size_t>(b)]);
+      part_hit_rates_.push_back(model_.blocks[static_cast<std::size_t>(b)].rate);
+      part.blocks.push_back(b);
+      for (const SignalSlice& out : model_.blocks[static_cast<std::size_t>(b)].outputs) {
+        written[p].push_back(out);
+        for_each_element(out, [&](std::size_t e) { computed_in[e] = static_cast<int>(p); });
+      }
+    }
+    part.end_hit_call = part_hit_calls_.size();
+  }
+  for (std::size_t c = 0; c < calls; ++c) {
+    if (access.derivative(c)) continue;
+    const auto p = static_cast<std::size_t>(part_of_call[c]);
+    parts_[p].blocks.push_back(access.block_index(c));
+    for (const SignalSlice& out : access.block(c).outputs) written[p].push_back(out);
+  }
+  for (std::size_t p = 0; p < parts; ++p) {
+    std::sort(parts_[p].blocks.begin(), parts_[p].blocks.end(), [&](int a, int b) {
+      return position[static_cast<std::size_t>(a)] < position[static_cast<std::size_t>(b)];
+    });
+    parts_[p].outputs = checked_ranges(std::move(written[p]), stale_before);
+  }
+  // Checked before the step: at a hit every signal but those computed in the parts (a
+  // moved block's output still holds its last hit's, checked then), between hits what
+  // changes between hits but those.
+  std::vector<SignalSlice> fresh, changing;
+  for (std::size_t e = 0; e < elements; ++e) {
+    if (!stale(e)) fresh.push_back({static_cast<int>(e), 1});
+  }
+  for (const SignalSlice& s : every_step_outputs_) {
+    for_each_element(s, [&](std::size_t e) {
+      if (!stale(e)) changing.push_back({static_cast<int>(e), 1});
+    });
+  }
+  hit_rest_checked_ = checked_ranges(std::move(fresh), stale_before);
+  between_hits_rest_checked_ = checked_ranges(std::move(changing), stale_before);
+  // The logged and measured signals: captured where they are computed.
+  rest_captures_.clear();
+  const auto capture = [&](int offset, int slot) {
+    const int p = computed_in[static_cast<std::size_t>(offset)];
+    (p < 0 ? rest_captures_ : parts_[static_cast<std::size_t>(p)].captures)
+        .push_back({offset, slot});
+  };
+  for (std::size_t i = 0; i < model_.logs.size(); ++i)
+    capture(model_.logs[i].offset, static_cast<int>(i));
+  for (std::size_t i = 0; i < model_.metrics.size(); ++i) {
+    capture(model_.metrics[i].offset, static_cast<int>(model_.logs.size() + i));
+  }
+  // Each of the hit's updates goes to the part that computes what it reads, reads what it
+  // could write (its outputs) and calls its block, after that part's outputs: it sees the
+  // hit's values there and comes before every stage call that would see it. It may read a
+  // state of that part or a later one (still the step's start). An update that would need
+  // two parts, or an earlier part's state, leaves the major steps whole.
+  for (std::size_t u = 0; u < model_.update_blocks.size(); ++u) {
+    const auto ub = static_cast<std::size_t>(model_.update_blocks[u]);
+    const CompiledBlock& b = model_.blocks[ub];
+    int lo = std::min(first_part[ub], moved_to[ub] < 0 ? kNone : moved_to[ub]);
+    int hi = std::max(last_part[ub], moved_to[ub]);
+    int last_state_part = kNone;  // the last part whose states it may read
+    for (const SignalSlice& in : b.inputs) {
+      for_each_element(in, [&](std::size_t e) {
+        const int w = access.writer(e);
+        if (w >= 0 && access.derivative(static_cast<std::size_t>(w))) {
+          last_state_part = std::min(last_state_part, part_of_call[static_cast<std::size_t>(w)]);
+        } else if (computed_in[e] >= 0) {
+          lo = std::min(lo, computed_in[e]);
+          hi = std::max(hi, computed_in[e]);
+        }
+      });
+    }
+    for (const SignalSlice& out : b.outputs) {
+      for_each_element(out, [&](std::size_t e) {
+        lo = std::min(lo, first_reader[e]);
+        hi = std::max(hi, last_reader[e]);
+      });
+    }
+    const int part = hi < 0 ? 0 : lo;
+    if ((hi >= 0 && lo != hi) || part > last_state_part) {
+      for (StagePart& p : parts_) p.updates.clear();
+      return;
+    }
+    parts_[static_cast<std::size_t>(part)].updates.push_back(static_cast<int>(u));
+  }
+  parts_take_major_steps_ = true;
 }
 
 void Simulation::call_part(const StagePart& part, int stage, bool outputs_current) {
@@ -415,10 +645,35 @@ void Simulation::call_part(const StagePart& part, int stage, bool outputs_curren
   if (part_values_.size() < values) part_values_.resize(values);  // at the first step only
   double* saved = part_values_.data() + static_cast<std::size_t>(stage) * shared_signals_;
   double* signals = signals_.data();
-  if (stage == 0 && updates_due_) deferred_updates(part);
   for (const SharedSignal& s : part.restores) signals[s.offset] = saved[s.slot];
-  call_runs(part.first_call, part.first_run, part.end_run, !outputs_current);
+  if (stage == 0 && major_due_) {
+    major_step_in_part(part);
+  } else {
+    call_runs(part.first_call, part.first_run, part.end_run, !outputs_current);
+  }
   for (const SharedSignal& s : part.saves) saved[s.slot] = signals[s.offset];
+}
+
+void Simulation::major_step_in_part(const StagePart& part) {
+  // The evaluation is the major step's: its time and state, major_step set.
+  for (std::size_t c = part.first_hit_call; c < part.end_hit_call; ++c) {
+    if (major_hit_[static_cast<std::size_t>(part_hit_rates_[c])])
+      call(part_hit_calls_[c], &Block::output);
+  }
+  call_runs(part.first_call, part.first_run, part.end_run, true, false);
+  double zero = 0;
+  for (const SignalSlice& s : part.outputs) {
+    zero += finite_sum(signals_.data() + s.offset, static_cast<std::size_t>(s.width));
+  }
+  if (zero != 0) [[unlikely]]
+    report_non_finite(part, major_time_);
+  for (const Capture& c : part.captures) captured_[c.slot] = signals_[c.offset];
+  for (int u : part.updates) {
+    if (major_hit_[static_cast<std::size_t>(update_rates_[static_cast<std::size_t>(u)])]) {
+      call(update_calls_[static_cast<std::size_t>(u)], &Block::update);
+    }
+  }
+  call_runs(part.first_call, part.first_run, part.end_run, false, true);
 }
 
 void Simulation::compute_outputs(double t) {
@@ -479,27 +734,33 @@ void Simulation::check_finite(double t, bool everything) const {
     report_non_finite(t);
 }
 
+void Simulation::check_outputs_finite(int b, double t) const {
+  const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(b)];
+  for (std::size_t p = 0; p < cb.outputs.size(); ++p) {
+    for (int i = 0; i < cb.outputs[p].width; ++i) {
+      const double v = signals_[static_cast<std::size_t>(cb.outputs[p].offset + i)];
+      if (std::isfinite(v)) continue;
+      std::ostringstream message;
+      message.precision(17);
+      message << "output '" << cb.block->outputs()[p].name << "'";
+      if (cb.outputs[p].width > 1) message << "[" << i << "]";
+      message << " of block '" << cb.name << "' (" << cb.type << ") is " << non_finite_name(v)
+              << " at t = " << t;
+      throw SimulationError(cb.where, message.str(), t);
+    }
+  }
+}
+
+void Simulation::report_non_finite(const StagePart& part, double t) const {
+  for (int b : part.blocks) check_outputs_finite(b, t);
+  throw SimulationError({model_.file, 0}, "a signal is not finite at t = " + time_text(t), t);
+}
+
 void Simulation::report_non_finite(double t) const {
   // In execution order the first non-finite output is where the fault started: every
   // block before it produced finite values.
-  auto check = [&](int b) {
-    const CompiledBlock& cb = model_.blocks[b];
-    for (std::size_t p = 0; p < cb.outputs.size(); ++p) {
-      for (int i = 0; i < cb.outputs[p].width; ++i) {
-        const double v = signals_[cb.outputs[p].offset + i];
-        if (std::isfinite(v)) continue;
-        std::ostringstream message;
-        message.precision(17);
-        message << "output '" << cb.block->outputs()[p].name << "'";
-        if (cb.outputs[p].width > 1) message << "[" << i << "]";
-        message << " of block '" << cb.name << "' (" << cb.type << ") is " << non_finite_name(v)
-                << " at t = " << t;
-        throw SimulationError(cb.where, message.str(), t);
-      }
-    }
-  };
-  for (int b : model_.constant_blocks) check(b);
-  for (int b : model_.major_blocks) check(b);
+  for (int b : model_.constant_blocks) check_outputs_finite(b, t);
+  for (int b : model_.major_blocks) check_outputs_finite(b, t);
   // Else a state no output shows (its copy heads the signal buffer).
   for (const CompiledBlock& cb : model_.blocks) {
     for (int i = 0; i < cb.continuous_size; ++i) {
@@ -534,7 +795,7 @@ void Simulation::write_row(LogSink& log, double t) {
   bool due = false;
   for (std::size_t i = 0; i < model_.logs.size(); ++i) {
     const LogColumn& column = model_.logs[i];
-    const bool now = column.rate == kContinuousRate || hit_[column.rate];
+    const bool now = column_due(column, hit_);
     row_[i] = now ? signals_[column.offset] : kNotDue;
     due |= now;
   }
@@ -702,7 +963,7 @@ void Simulation::add_metrics(double t, bool all) {
   // are still exact.
   for (std::size_t i = 0; i < metrics_.size(); ++i) {
     const CompiledMetric& m = model_.metrics[i];
-    if (all || !m.held || (m.rate >= 0 && hit_[m.rate])) metrics_[i].add(t, signals_[m.offset]);
+    if (metric_due(m, hit_, all)) metrics_[i].add(t, signals_[m.offset]);
   }
 }
 
@@ -719,6 +980,78 @@ void Simulation::major_step_between_hits(double t, LogSink* log, bool first) {
   if (metrics_every_step_ || first) add_metrics(t, first);
 }
 
+bool Simulation::begin_major_step_in_parts(double t, bool hit, LogSink* log, bool first) {
+  double* x = continuous_state_.data();
+  begin_evaluation(t, x, nullptr, true);
+  place_state(x);
+  if (hit) {
+    const int* rate = hit_rest_rates_.data();
+    for (BlockCall& c : hit_rest_calls_) {
+      const int r = *rate++;
+      if (r < 0 || hit_[static_cast<std::size_t>(r)]) call(c, &Block::output);
+    }
+  } else {
+    call_each(between_hits_rest_calls_, &Block::output);
+  }
+  double zero = 0;
+  for (const SignalSlice& s : hit ? hit_rest_checked_ : between_hits_rest_checked_) {
+    zero += finite_sum(signals_.data() + s.offset, static_cast<std::size_t>(s.width));
+  }
+  if (zero != 0) [[unlikely]]
+    return false;
+  for (const Capture& c : rest_captures_) captured_[c.slot] = signals_[c.offset];
+  major_due_ = true;
+  major_time_ = t;
+  major_first_ = first;
+  major_log_ = log;
+  if (hit) {
+    major_hit_.assign(hit_.begin(), hit_.end());
+  } else {
+    std::fill(major_hit_.begin(), major_hit_.end(), 0);
+  }
+  return true;
+}
+
+void Simulation::end_major_step_in_parts() {
+  major_due_ = false;
+  if (major_log_ != nullptr) {
+    bool due = false;
+    for (std::size_t i = 0; i < model_.logs.size(); ++i) {
+      const bool now = column_due(model_.logs[i], major_hit_);
+      row_[i] = now ? captured_[i] : kNotDue;
+      due |= now;
+    }
+    if (due) {
+      major_log_->row(major_time_, row_);
+      ++rows_;
+    }
+  }
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    if (metric_due(model_.metrics[i], major_hit_, major_first_)) {
+      metrics_[i].add(major_time_, captured_[model_.logs.size() + i]);
+    }
+  }
+}
+
+void Simulation::take_pending_major_step_whole() {
+  if (!major_due_) return;
+  major_due_ = false;
+  const double t = major_time_;
+  hit_ = major_hit_;
+  const bool hit = std::find(hit_.begin(), hit_.end(), 1) != hit_.end();
+  if (hit) {
+    compute_outputs(t);
+  } else {
+    begin_evaluation(t, continuous_state_.data(), nullptr, true);
+    place_state(continuous_state_.data());
+    call_each(every_step_calls_, &Block::output);
+  }
+  check_finite(t, hit);
+  if (major_log_ != nullptr) write_row(*major_log_, t);
+  add_metrics(t, major_first_);
+  std::fill(hit_.begin(), hit_.end(), 0);
+}
+
 RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   std::fill(signals_.begin(), signals_.end(), 0.0);
   std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
@@ -726,9 +1059,9 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   solver_ = make_solver(model_.solver, model_.continuous_state_size, model_.solver_settings);
   const bool adaptive = solver_->error_controlled() && model_.continuous_state_size > 0;
   hold_mode_ = adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;
-  updates_in_parts_ = !adaptive && solver_->integrates_in_parts() && stage_parts() > 1 &&
-                      model_.continuous_state_size > 0;
-  updates_due_ = false;
+  major_steps_in_parts_ = !adaptive && parts_take_major_steps_ && solver_->integrates_in_parts() &&
+                          stage_parts() > 1 && model_.continuous_state_size > 0;
+  major_due_ = false;
   const bool leaves_state_in_stage = solver_->leaves_state_in_stage();
   state_placed_ = false;
 
@@ -778,33 +1111,37 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     const bool any_hit = same_time(next_event, t);
     if (any_hit) {
       for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
+    }
+    // In parts, unless no step follows.
+    const bool in_parts = major_steps_in_parts_ && t < stop && !same_time(t, stop) &&
+                          !stop_requested_.load(std::memory_order_relaxed);
+    if (in_parts && begin_major_step_in_parts(t, any_hit, log, summary.major_steps == 0)) {
+      // The rest at the step's first stage.
+    } else if (any_hit) {
       compute_outputs(t);
       check_finite(t, true);
       if (log != nullptr) write_row(*log, t);
       add_metrics(t, summary.major_steps == 0);
       begin_evaluation(t, x, nullptr, true);
-      if (updates_in_parts_ && t < stop && !same_time(t, stop) &&
-          !stop_requested_.load(std::memory_order_relaxed)) {
-        update_hit_.assign(hit_.begin(), hit_.end());  // the step after makes them
-        updates_due_ = true;
-      } else {
-        const int* rate = update_rates_.data();
-        for (BlockCall& c : update_calls_) {
-          if (hit_[*rate++]) call(c, &Block::update);
-        }
+      const int* rate = update_rates_.data();
+      for (BlockCall& c : update_calls_) {
+        if (hit_[*rate++]) call(c, &Block::update);
       }
+    } else {
+      major_step_between_hits(t, log, summary.major_steps == 0);
+    }
+    if (any_hit) {
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
       }
       std::fill(hit_.begin(), hit_.end(), 0);
       next_event = earliest_hit();
-    } else {
-      major_step_between_hits(t, log, summary.major_steps == 0);
     }
     ++summary.major_steps;
     if (progress && summary.major_steps % 4096 == 0) progress(t);
     if (t >= stop || same_time(t, stop)) break;
     if (stop_requested_.load(std::memory_order_relaxed)) {
+      take_pending_major_step_whole();
       throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
     }
 
@@ -831,16 +1168,21 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
       if (model_.continuous_state_size > 0) {
         const double h = solver_->step(*continuous_, t, t_next - t, continuous_state_);
         state_placed_ = leaves_state_in_stage;
-        updates_due_ = false;
+        if (major_due_) end_major_step_in_parts();
         t = h < t_next - t ? t + h : t_next;
       } else {
         t = t_next;
       }
       if (t >= until || same_time(until, t)) break;  // as the hit test above
-      major_step_between_hits(t, log, false);
+      const bool between_in_parts = major_steps_in_parts_ && t < stop && !same_time(t, stop) &&
+                                    !stop_requested_.load(std::memory_order_relaxed);
+      if (!between_in_parts || !begin_major_step_in_parts(t, false, log, false)) {
+        major_step_between_hits(t, log, false);
+      }
       ++summary.major_steps;
       if (progress && summary.major_steps % 4096 == 0) progress(t);
       if (stop_requested_.load(std::memory_order_relaxed)) {
+        take_pending_major_step_whole();
         throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
       }
     }

@@ -6,10 +6,12 @@
 //                                                             but for those read only at hits)
 //     check every signal is finite                           (else SimulationError)
 //     log the columns due at t
-//     discrete updates of the blocks hit at t                (in parts: made in the
-//                                                             step from t, each before
-//                                                             the stages of its part)
+//     discrete updates of the blocks hit at t
 //     if t == stop: done
+//     (rk4 and heun on a model in parts: what the stages compute of the outputs, the
+//     delays' outputs, their checks, logged values and the updates are made at the first
+//     stage of the step from t, part after part, and the row logged after that step:
+//     schedule_major_steps. The numbers, rows and faults are the same.)
 //     fixed-step solver:
 //       t_next = min(next hit of any rate, next solver grid point, stop)
 //       integrate the continuous states from t to t_next    (minor steps: continuous
@@ -138,12 +140,16 @@ class Simulation {
   std::vector<int> schedule_stage(const std::vector<int>& minor_blocks);
   // Cuts the stage's calls into parts (see OdeSystem::part_count) of about `calls_per_part`.
   void schedule_parts(const std::vector<int>& stage_blocks, int calls_per_part);
+  class StageAccess;
+  // What the parts do of a major step (see call_part), or parts_take_major_steps_ false.
+  void schedule_major_steps(const StageAccess& access, const std::vector<int>& part_of_call);
   // The stage's runs [first_run, end_run), the first from stage call `first_call`: their
   // outputs (unless `outputs` is false: at a step's first stage they are current), and
-  // their derivatives.
-  // Inlined: the stage's pass is the solver's innermost loop, `outputs` a constant there.
+  // their derivatives (unless `derivatives` is false).
+  // Inlined: the stage's pass is the solver's innermost loop, the flags constants there.
   [[gnu::always_inline]] void call_runs(std::size_t first_call, std::size_t first_run,
-                                        std::size_t end_run, bool outputs) {
+                                        std::size_t end_run, bool outputs,
+                                        bool derivatives = true) {
     BlockCall* c = stage_calls_.data() + first_call;
     const StageRun* end_runs = stage_runs_.data() + end_run;
     for (const StageRun* run = stage_runs_.data() + first_run; run != end_runs; ++run) {
@@ -152,16 +158,30 @@ class Simulation {
       } else {
         c += run->outputs;
       }
-      for (BlockCall* end = c + run->derivatives; c != end; ++c) call(*c, &Block::derivatives);
+      if (derivatives) {
+        for (BlockCall* end = c + run->derivatives; c != end; ++c) call(*c, &Block::derivatives);
+      } else {
+        c += run->derivatives;
+      }
     }
   }
   // A solver stage's outputs and derivatives, in one pass.
   void call_stage() { call_runs(0, 0, stage_runs_.size(), true); }
   struct StagePart;
-  // A stage of a part: at stage 0 of a step (outputs current) its derivatives only, after
-  // the updates of the hit before it, if due.
+  // A stage of a part: at stage 0 of a step (outputs current) its derivatives only; after
+  // a major step taken in parts, first that step's outputs in the part, their check and
+  // captures, and the hit's updates.
   void call_part(const StagePart& part, int stage, bool outputs_current);
-  void deferred_updates(const StagePart& part);
+  void major_step_in_part(const StagePart& part);
+  // Integrated in parts, a major step at t computes only what the parts do not (see
+  // schedule_parts), checks and captures it, and leaves the rest to the step from t. False
+  // if a signal it checked is not finite: nothing is left pending then, and the major step
+  // is to be taken whole (its check reports the fault).
+  bool begin_major_step_in_parts(double t, bool hit, LogSink* log, bool first);
+  // After the step from a major step taken in parts: its row and metrics.
+  void end_major_step_in_parts();
+  // A major step taken in parts that a stop request overtook: taken whole after all.
+  void take_pending_major_step_whole();
   RunSummary run_steps(LogSink* log, const Progress& progress);
   void major_step_between_hits(double t, LogSink* log, bool first);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
@@ -174,7 +194,18 @@ class Simulation {
   // Throws SimulationError naming the first block, in execution order, whose output is
   // not finite (kept out of check_finite, which runs at every major step).
   [[noreturn, gnu::cold]] void report_non_finite(double t) const;
+  // The same for a fault in a part's outputs at a major step taken in parts: every signal
+  // computed before them was checked, so the first one is theirs.
+  [[noreturn, gnu::cold]] void report_non_finite(const StagePart& part, double t) const;
+  // Throws SimulationError if an output of block b is not finite.
+  void check_outputs_finite(int b, double t) const;
   void write_row(LogSink& log, double t);
+  bool column_due(const LogColumn& column, const std::vector<char>& hit) const {
+    return column.rate == kContinuousRate || hit[static_cast<std::size_t>(column.rate)];
+  }
+  bool metric_due(const CompiledMetric& m, const std::vector<char>& hit, bool all) const {
+    return all || !m.held || (m.rate >= 0 && hit[static_cast<std::size_t>(m.rate)]);
+  }
   // Continuous blocks' outputs at a stage (t, x), holding their modes.
   void minor_outputs(double t, double* x);
   void evaluate_crossings(double t, double* x, std::vector<double>& g);
@@ -217,20 +248,48 @@ class Simulation {
     int offset;  // in the signal buffer
     int slot;    // in part_values_, per stage
   };
+  // A logged or measured signal's value at a major step taken in parts.
+  struct Capture {
+    int offset;  // in the signal buffer
+    int slot;    // in captured_
+  };
   struct StagePart {
-    std::size_t first_call, first_run, end_run;
+    std::size_t first_call = 0, first_run = 0, end_run = 0;
     std::vector<StateRange> states;
     std::vector<SharedSignal> saves, restores;
-    std::vector<int> updates;  // in update_calls_: the updates due before its first stage
+    // For a major step taken in parts (see schedule_major_steps): the hit's outputs of
+    // discrete blocks it makes first ([first_hit_call, end_hit_call) in part_hit_calls_),
+    // what it and its output calls write (merged ranges, checked finite), the logged and
+    // measured signals among that, the hit's updates (in update_calls_) made after those
+    // outputs, and the blocks of those calls in execution order.
+    std::size_t first_hit_call = 0, end_hit_call = 0;
+    std::vector<SignalSlice> outputs;
+    std::vector<Capture> captures;
+    std::vector<int> updates;
+    std::vector<int> blocks;
   };
   std::vector<StagePart> parts_;
   int shared_signals_ = 0;
   std::vector<double> part_values_;  // per stage, per shared signal
-  // Integrated in parts, a hit's updates wait for the step after it, each part's made just
-  // before the part's first stage (see schedule_parts): `update_hit_` keeps the hit.
-  bool updates_in_parts_ = false;
-  bool updates_due_ = false;
-  std::vector<char> update_hit_;
+  // Integrated in parts, a major step's outputs that the stages compute too are computed at
+  // the step's first stage, part after part, not in a pass over the whole model before it
+  // (see schedule_parts); so are the hit's updates. `major_*`: that pending major step.
+  bool parts_take_major_steps_ = false;  // the model allows it (schedule_parts)
+  bool major_steps_in_parts_ = false;    // and this run does it
+  bool major_due_ = false;
+  double major_time_ = 0;
+  bool major_first_ = false;  // the run's first major step: every metric starts
+  LogSink* major_log_ = nullptr;
+  std::vector<char> major_hit_;  // hit_ at that step (all 0 between hits)
+  // The major step's calls that the parts do not make (with the rate of each, at a hit),
+  // the signals it checks, and the logged and measured ones it captures.
+  Schedule hit_rest_calls_, between_hits_rest_calls_;
+  std::vector<int> hit_rest_rates_;
+  std::vector<SignalSlice> hit_rest_checked_, between_hits_rest_checked_;
+  std::vector<Capture> rest_captures_;
+  std::vector<double> captured_;  // per log column, then per metric
+  Schedule part_hit_calls_;       // see StagePart
+  std::vector<int> part_hit_rates_;
   std::vector<SignalSlice> every_step_outputs_;  // what changes between hits, merged
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
