@@ -208,9 +208,13 @@ class Block {
   virtual void initialize(Context&) const {}
   // Computes the outputs (at every major step for continuous blocks, at each hit for
   // discrete ones, once for constant ones). Never called for a block whose outputs are all
-  // state outputs; state outputs are never written.
+  // state outputs; state outputs are never written. It may be called again at the same
+  // time, state and inputs (a solver stage, a large model's parts) and must then give the
+  // same outputs.
   virtual void output(Context& context) const = 0;
-  // Discrete blocks: the state update at a hit, after every block's outputs.
+  // Discrete blocks: the state update at a hit, after the outputs of every block at the hit
+  // (at least those of the block and of what it reads or is read by); it changes the
+  // block's discrete state only.
   virtual void update(Context&) const {}
   // Blocks with continuous state: writes dx/dt into context.derivatives(). Called after
   // output() at the same time and state, so output() may leave it an intermediate result
