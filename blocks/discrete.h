@@ -15,8 +15,22 @@ class UnitDelay final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void initialize(Context& c) const override;
-  void output(Context& c) const override { c.output(0) = c.discrete_state(); }
-  void update(Context& c) const override { c.discrete_state() = c.input(0); }
+  // A scalar as a scalar: Eigen's copy of a run-time size costs some thirty instructions,
+  // and a large model makes these calls at every hit.
+  void output(Context& c) const override {
+    if (c.output_width(0) == 1) {
+      c.output_value(0) = c.discrete_state()[0];
+    } else {
+      c.output(0) = c.discrete_state();
+    }
+  }
+  void update(Context& c) const override {
+    if (c.input_width(0) == 1) {
+      c.discrete_state()[0] = c.input_value(0);
+    } else {
+      c.discrete_state() = c.input(0);
+    }
+  }
 
  private:
   InitialState initial_;
@@ -26,7 +40,13 @@ class ZeroOrderHold final : public Block {
  public:
   // <block type="ZeroOrderHold" name="sampled" sample_time="Ts"/>
   explicit ZeroOrderHold(SampleTime sample_time);
-  void output(Context& c) const override { c.output(0) = c.input(0); }
+  void output(Context& c) const override {
+    if (c.output_width(0) == 1) {
+      c.output_value(0) = c.input_value(0);  // as UnitDelay's
+    } else {
+      c.output(0) = c.input(0);
+    }
+  }
 };
 
 void register_discrete_blocks(BlockRegistry& registry);
