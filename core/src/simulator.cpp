@@ -1105,6 +1105,11 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     return earliest;
   };
   double next_event = earliest_hit();
+  // A major step goes into the parts, unless no step follows it.
+  auto in_parts = [&](double at) {
+    return major_steps_in_parts_ && at < stop && !same_time(at, stop) &&
+           !stop_requested_.load(std::memory_order_relaxed);
+  };
   // hit_ is set only while a step's hits are handled, and all 0 between them.
   std::fill(hit_.begin(), hit_.end(), 0);
   for (;;) {
@@ -1112,10 +1117,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     if (any_hit) {
       for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
     }
-    // In parts, unless no step follows.
-    const bool in_parts = major_steps_in_parts_ && t < stop && !same_time(t, stop) &&
-                          !stop_requested_.load(std::memory_order_relaxed);
-    if (in_parts && begin_major_step_in_parts(t, any_hit, log, summary.major_steps == 0)) {
+    if (in_parts(t) && begin_major_step_in_parts(t, any_hit, log, summary.major_steps == 0)) {
       // The rest at the step's first stage.
     } else if (any_hit) {
       compute_outputs(t);
@@ -1174,9 +1176,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
         t = t_next;
       }
       if (t >= until || same_time(until, t)) break;  // as the hit test above
-      const bool between_in_parts = major_steps_in_parts_ && t < stop && !same_time(t, stop) &&
-                                    !stop_requested_.load(std::memory_order_relaxed);
-      if (!between_in_parts || !begin_major_step_in_parts(t, false, log, false)) {
+      if (!in_parts(t) || !begin_major_step_in_parts(t, false, log, false)) {
         major_step_between_hits(t, log, false);
       }
       ++summary.major_steps;

@@ -174,7 +174,7 @@ class Simulation {
   void call_part(const StagePart& part, int stage, bool outputs_current);
   void major_step_in_part(const StagePart& part);
   // Integrated in parts, a major step at t computes only what the parts do not (see
-  // schedule_parts), checks and captures it, and leaves the rest to the step from t. False
+  // schedule_major_steps), checks and captures it, and leaves the rest to the step from t. False
   // if a signal it checked is not finite: nothing is left pending then, and the major step
   // is to be taken whole (its check reports the fault).
   bool begin_major_step_in_parts(double t, bool hit, LogSink* log, bool first);
@@ -273,8 +273,8 @@ class Simulation {
   std::vector<double> part_values_;  // per stage, per shared signal
   // Integrated in parts, a major step's outputs that the stages compute too are computed at
   // the step's first stage, part after part, not in a pass over the whole model before it
-  // (see schedule_parts); so are the hit's updates. `major_*`: that pending major step.
-  bool parts_take_major_steps_ = false;  // the model allows it (schedule_parts)
+  // (see schedule_major_steps); so are the hit's updates. `major_*`: that pending major step.
+  bool parts_take_major_steps_ = false;  // the model allows it
   bool major_steps_in_parts_ = false;    // and this run does it
   bool major_due_ = false;
   double major_time_ = 0;
