@@ -125,6 +125,9 @@ class Simulation::StageAccess {
     for_each_element({b.continuous_offset, b.continuous_size}, visit);
   }
 
+  // Per element and block, the parts that write, read and call (see StageUse).
+  StageUse use(const std::vector<int>& part_of_call) const;
+
   // Where parts may begin, at least `part_calls` calls apart (the last part at least half
   // that): only where no call before the cut reads what a call after it writes. So a
   // feedback loop, whose integrator is read before its derivatives are called, stays in one
@@ -407,6 +410,66 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
   part_values_.clear();
 }
 
+// What a part needs to know of the stage's calls for a major step in parts: per element of
+// the signal buffer, the part whose stage call writes it (its output, or its state's copy)
+// and the parts whose stage calls read it; per block, whether a stage calls it for its
+// outputs, and the parts that call it.
+struct Simulation::StageUse {
+  static constexpr int kNone = std::numeric_limits<int>::max();
+  std::vector<int> writer_part;   // -1: no stage call writes it
+  std::vector<char> state_copy;   // written as a state's copy (by a derivative call)
+  std::vector<int> stale_before;  // elements before e written by a stage's output calls
+  std::vector<int> first_reader, last_reader;  // kNone and -1: none reads it
+  std::vector<char> stage_output;
+  std::vector<int> first_part, last_part;
+  // Left in the buffer by the last stage, until the part's first stage computes it.
+  bool stale(std::size_t e) const { return stale_before[e + 1] != stale_before[e]; }
+};
+
+Simulation::StageUse Simulation::StageAccess::use(const std::vector<int>& part_of_call) const {
+  const std::size_t elements = writer_.size(), blocks = model_.blocks.size();
+  StageUse use;
+  use.writer_part.assign(elements, -1);
+  use.state_copy.assign(elements, 0);
+  use.stale_before.assign(elements + 1, 0);
+  for (std::size_t e = 0; e < elements; ++e) {
+    const int w = writer_[e];
+    if (w >= 0) {
+      use.writer_part[e] = part_of_call[static_cast<std::size_t>(w)];
+      use.state_copy[e] = derivative_[static_cast<std::size_t>(w)];
+    }
+    use.stale_before[e + 1] = use.stale_before[e] + (w >= 0 && !use.state_copy[e]);
+  }
+  use.first_reader.assign(elements, StageUse::kNone);
+  use.last_reader.assign(elements, -1);
+  use.stage_output.assign(blocks, 0);
+  use.first_part.assign(blocks, StageUse::kNone);
+  use.last_part.assign(blocks, -1);
+  for (std::size_t c = 0; c < blocks_.size(); ++c) {
+    const int p = part_of_call[c];
+    const auto b = static_cast<std::size_t>(blocks_[c]);
+    if (!derivative(c)) use.stage_output[b] = 1;
+    use.first_part[b] = std::min(use.first_part[b], p);
+    use.last_part[b] = std::max(use.last_part[b], p);
+    for_each_read(c, [&](std::size_t e) {
+      use.first_reader[e] = std::min(use.first_reader[e], p);
+      use.last_reader[e] = std::max(use.last_reader[e], p);
+    });
+  }
+  return use;
+}
+
+namespace {
+
+template <typename Visit>
+void for_each_feedthrough_driver(const CompiledBlock& b, Visit&& visit) {
+  for (std::size_t i = 0; i < b.drivers.size(); ++i) {
+    if (b.block->inputs()[i].feedthrough == Feedthrough::kDirect) visit(b.drivers[i].block, i);
+  }
+}
+
+}  // namespace
+
 // A major step in parts (see call_part). Its outputs that a stage computes too are computed
 // at the step's first stage, in their part, where the stages have them in the cache anyway;
 // so are the hit's outputs of a discrete block that only stages read and that reads nothing
@@ -419,45 +482,16 @@ void Simulation::schedule_major_steps(const StageAccess& access,
   parts_take_major_steps_ = false;
   part_hit_calls_.clear();
   part_hit_rates_.clear();
-  const std::size_t calls = stage_calls_.size(), blocks = model_.blocks.size();
+  const StageUse use = access.use(part_of_call);
+  const std::size_t blocks = model_.blocks.size(), parts = parts_.size();
   const std::size_t elements = static_cast<std::size_t>(model_.signal_size);
-  std::vector<int> stale_before(elements + 1, 0);  // stale elements before each one
-  for (std::size_t e = 0; e < elements; ++e) {
-    const int w = access.writer(e);
-    stale_before[e + 1] =
-        stale_before[e] + (w >= 0 && !access.derivative(static_cast<std::size_t>(w)));
-  }
-  const auto stale = [&](std::size_t e) { return stale_before[e + 1] != stale_before[e]; };
-  constexpr int kNone = std::numeric_limits<int>::max();
-  // Per block: whether a stage calls it for its outputs, and its parts' range.
-  std::vector<char> stage_output(blocks, 0);
-  std::vector<int> first_part(blocks, kNone), last_part(blocks, -1);
-  // Per element: the parts of the stage calls reading it.
-  std::vector<int> first_reader(elements, kNone), last_reader(elements, -1);
-  for (std::size_t c = 0; c < calls; ++c) {
-    const int p = part_of_call[c];
-    const auto b = static_cast<std::size_t>(access.block_index(c));
-    if (!access.derivative(c)) stage_output[b] = 1;
-    first_part[b] = std::min(first_part[b], p);
-    last_part[b] = std::max(last_part[b], p);
-    access.for_each_read(c, [&](std::size_t e) {
-      first_reader[e] = std::min(first_reader[e], p);
-      last_reader[e] = std::max(last_reader[e], p);
-    });
-  }
-  const auto feedthrough_drivers = [&](int b, auto&& visit) {
-    const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(b)];
-    for (std::size_t i = 0; i < cb.drivers.size(); ++i) {
-      if (cb.block->inputs()[i].feedthrough == Feedthrough::kDirect) visit(cb.drivers[i].block, i);
-    }
-  };
   // The blocks of `major` (in order) not called by a stage for their outputs, and those
   // that they read with feedthrough.
   const auto rest = [&](const std::vector<int>& major) {
     std::vector<char> kept(blocks, 0);
     std::vector<int> work;
     for (int b : major) {
-      if (!stage_output[static_cast<std::size_t>(b)]) {
+      if (!use.stage_output[static_cast<std::size_t>(b)]) {
         kept[static_cast<std::size_t>(b)] = 1;
         work.push_back(b);
       }
@@ -465,12 +499,13 @@ void Simulation::schedule_major_steps(const StageAccess& access,
     while (!work.empty()) {
       const int b = work.back();
       work.pop_back();
-      feedthrough_drivers(b, [&](int d, std::size_t) {
-        if (!kept[static_cast<std::size_t>(d)]) {
-          kept[static_cast<std::size_t>(d)] = 1;
-          work.push_back(d);
-        }
-      });
+      for_each_feedthrough_driver(model_.blocks[static_cast<std::size_t>(b)],
+                                  [&](int d, std::size_t) {
+                                    if (!kept[static_cast<std::size_t>(d)]) {
+                                      kept[static_cast<std::size_t>(d)] = 1;
+                                      work.push_back(d);
+                                    }
+                                  });
     }
     std::vector<int> chosen;
     for (int b : major) {
@@ -482,72 +517,31 @@ void Simulation::schedule_major_steps(const StageAccess& access,
   };
   const std::vector<int> hit_rest = rest(model_.major_blocks);
   between_hits_rest_calls_ = schedule(rest(model_.every_step_blocks), Calls::kOutputs);
-
-  // The discrete blocks that go into a part. Where they are in execution order must fall
-  // between the parts before and after, so that a part's fault is still the first.
-  std::vector<int> position(blocks, 0);
+  std::vector<int> position(blocks, 0);  // in execution order
   for (std::size_t i = 0; i < model_.execution_order.size(); ++i) {
     position[static_cast<std::size_t>(model_.execution_order[i])] = static_cast<int>(i);
   }
-  const std::size_t parts = parts_.size();
-  std::vector<int> earliest(parts + 1, kNone), latest(parts + 1, -1);  // of output blocks
-  for (std::size_t c = 0; c < calls; ++c) {
-    if (access.derivative(c)) continue;
-    const auto p = static_cast<std::size_t>(part_of_call[c]);
-    const int at = position[static_cast<std::size_t>(access.block_index(c))];
-    earliest[p] = std::min(earliest[p], at);
-    latest[p] = std::max(latest[p], at);
-  }
-  std::vector<int> latest_before(parts, -1), earliest_after(parts, kNone);
-  for (std::size_t p = 1; p < parts; ++p)
-    latest_before[p] = std::max(latest_before[p - 1], latest[p - 1]);
-  for (std::size_t p = parts - 1; p-- > 0;)
-    earliest_after[p] = std::min(earliest_after[p + 1], earliest[p + 1]);
-  std::vector<char> rest_driver(blocks, 0);
-  for (int b : hit_rest)
-    feedthrough_drivers(b,
-                        [&](int d, std::size_t) { rest_driver[static_cast<std::size_t>(d)] = 1; });
-  std::vector<int> moved_to(blocks, -1);
-  std::vector<std::vector<int>> moved(parts);
-  for (int b : hit_rest) {
-    const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(b)];
-    if (cb.rate < 0 || rest_driver[static_cast<std::size_t>(b)] ||
-        stage_output[static_cast<std::size_t>(b)])
-      continue;
-    int p = kNone;
-    for (const SignalSlice& out : cb.outputs) {
-      for_each_element(out, [&](std::size_t e) { p = std::min(p, first_reader[e]); });
-    }
-    if (p == kNone) continue;  // no stage reads it
-    const auto part = static_cast<std::size_t>(p);
-    if (position[static_cast<std::size_t>(b)] <= latest_before[part] ||
-        position[static_cast<std::size_t>(b)] >= earliest_after[part])
-      continue;
-    bool fresh = true;  // what it reads is still the step's start at the part's first stage
-    feedthrough_drivers(b, [&](int, std::size_t i) {
-      for_each_element(cb.inputs[i], [&](std::size_t e) {
-        const int w = access.writer(e);
-        if (w >= 0 && (!access.derivative(static_cast<std::size_t>(w)) ||
-                       part_of_call[static_cast<std::size_t>(w)] < p))
-          fresh = false;
-      });
-    });
-    if (!fresh) continue;
-    moved_to[static_cast<std::size_t>(b)] = p;
-    moved[part].push_back(b);
-  }
+  const std::vector<int> moved_to = delays_into_parts(use, hit_rest, position);
   std::vector<int> hit_rest_kept;
   for (int b : hit_rest) {
     if (moved_to[static_cast<std::size_t>(b)] < 0) hit_rest_kept.push_back(b);
   }
   hit_rest_calls_ = schedule(hit_rest_kept, Calls::kOutputs);
   hit_rest_rates_.clear();
-  for (int b : hit_rest_kept)
+  for (int b : hit_rest_kept) {
     hit_rest_rates_.push_back(model_.blocks[static_cast<std::size_t>(b)].rate);
-  // Per element: the part computing it at the major step, or -1 (computed before the step).
-  std::vector<int> computed_in(elements, -1);
+  }
+
+  // Each part's calls at the major step: the delays' (in part_hit_calls_), then its stage
+  // output calls'; what they write, checked; their blocks in execution order, for a fault.
+  std::vector<int> computed_in(elements, -1);  // the part computing it, or -1: before
   for (std::size_t e = 0; e < elements; ++e) {
-    if (stale(e)) computed_in[e] = part_of_call[static_cast<std::size_t>(access.writer(e))];
+    if (use.stale(e)) computed_in[e] = use.writer_part[e];
+  }
+  std::vector<std::vector<int>> moved(parts);  // in execution order
+  for (int b : model_.execution_order) {
+    const int p = moved_to[static_cast<std::size_t>(b)];
+    if (p >= 0) moved[static_cast<std::size_t>(p)].push_back(b);
   }
   std::vector<std::vector<SignalSlice>> written(parts);
   for (std::size_t p = 0; p < parts; ++p) {
@@ -564,7 +558,7 @@ void Simulation::schedule_major_steps(const StageAccess& access,
     }
     part.end_hit_call = part_hit_calls_.size();
   }
-  for (std::size_t c = 0; c < calls; ++c) {
+  for (std::size_t c = 0; c < stage_calls_.size(); ++c) {
     if (access.derivative(c)) continue;
     const auto p = static_cast<std::size_t>(part_of_call[c]);
     parts_[p].blocks.push_back(access.block_index(c));
@@ -574,22 +568,23 @@ void Simulation::schedule_major_steps(const StageAccess& access,
     std::sort(parts_[p].blocks.begin(), parts_[p].blocks.end(), [&](int a, int b) {
       return position[static_cast<std::size_t>(a)] < position[static_cast<std::size_t>(b)];
     });
-    parts_[p].outputs = checked_ranges(std::move(written[p]), stale_before);
+    parts_[p].outputs = checked_ranges(std::move(written[p]), use.stale_before);
   }
+
   // Checked before the step: at a hit every signal but those computed in the parts (a
-  // moved block's output still holds its last hit's, checked then), between hits what
-  // changes between hits but those.
+  // delay's output still holds its last hit's, checked then), between hits what changes
+  // between hits but those.
   std::vector<SignalSlice> fresh, changing;
   for (std::size_t e = 0; e < elements; ++e) {
-    if (!stale(e)) fresh.push_back({static_cast<int>(e), 1});
+    if (!use.stale(e)) fresh.push_back({static_cast<int>(e), 1});
   }
   for (const SignalSlice& s : every_step_outputs_) {
     for_each_element(s, [&](std::size_t e) {
-      if (!stale(e)) changing.push_back({static_cast<int>(e), 1});
+      if (!use.stale(e)) changing.push_back({static_cast<int>(e), 1});
     });
   }
-  hit_rest_checked_ = checked_ranges(std::move(fresh), stale_before);
-  between_hits_rest_checked_ = checked_ranges(std::move(changing), stale_before);
+  hit_rest_checked_ = checked_ranges(std::move(fresh), use.stale_before);
+  between_hits_rest_checked_ = checked_ranges(std::move(changing), use.stale_before);
   // The logged and measured signals: captured where they are computed.
   rest_captures_.clear();
   const auto capture = [&](int offset, int slot) {
@@ -597,27 +592,91 @@ void Simulation::schedule_major_steps(const StageAccess& access,
     (p < 0 ? rest_captures_ : parts_[static_cast<std::size_t>(p)].captures)
         .push_back({offset, slot});
   };
-  for (std::size_t i = 0; i < model_.logs.size(); ++i)
+  for (std::size_t i = 0; i < model_.logs.size(); ++i) {
     capture(model_.logs[i].offset, static_cast<int>(i));
+  }
   for (std::size_t i = 0; i < model_.metrics.size(); ++i) {
     capture(model_.metrics[i].offset, static_cast<int>(model_.logs.size() + i));
   }
-  // Each of the hit's updates goes to the part that computes what it reads, reads what it
-  // could write (its outputs) and calls its block, after that part's outputs: it sees the
-  // hit's values there and comes before every stage call that would see it. It may read a
-  // state of that part or a later one (still the step's start). An update that would need
-  // two parts, or an earlier part's state, leaves the major steps whole.
+  parts_take_major_steps_ = place_updates(use, moved_to, computed_in);
+}
+
+// The discrete blocks of the hit's rest that go into a part (their part, or -1): read by
+// no block of the rest, read by a stage, reading nothing a stage computes (a state's copy
+// only of that part or a later one, still the step's start there) and, in execution
+// order, between the parts before and after theirs, so that a part's fault is still the
+// first in that order.
+std::vector<int> Simulation::delays_into_parts(const StageUse& use,
+                                               const std::vector<int>& hit_rest,
+                                               const std::vector<int>& position) const {
+  constexpr int kNone = StageUse::kNone;
+  const std::size_t blocks = model_.blocks.size(), parts = parts_.size();
+  std::vector<int> earliest(parts, kNone), latest(parts, -1);  // of the stage output blocks
+  for (std::size_t b = 0; b < blocks; ++b) {
+    if (!use.stage_output[b]) continue;
+    for (int p = use.first_part[b]; p <= use.last_part[b]; ++p) {
+      earliest[static_cast<std::size_t>(p)] =
+          std::min(earliest[static_cast<std::size_t>(p)], position[b]);
+      latest[static_cast<std::size_t>(p)] =
+          std::max(latest[static_cast<std::size_t>(p)], position[b]);
+    }
+  }
+  std::vector<int> latest_before(parts, -1), earliest_after(parts, kNone);
+  for (std::size_t p = 1; p < parts; ++p) {
+    latest_before[p] = std::max(latest_before[p - 1], latest[p - 1]);
+  }
+  for (std::size_t p = parts - 1; p-- > 0;) {
+    earliest_after[p] = std::min(earliest_after[p + 1], earliest[p + 1]);
+  }
+  std::vector<char> read_by_rest(blocks, 0);
+  for (int b : hit_rest) {
+    for_each_feedthrough_driver(
+        model_.blocks[static_cast<std::size_t>(b)],
+        [&](int d, std::size_t) { read_by_rest[static_cast<std::size_t>(d)] = 1; });
+  }
+  std::vector<int> moved_to(blocks, -1);
+  for (int b : hit_rest) {
+    const auto i = static_cast<std::size_t>(b);
+    const CompiledBlock& cb = model_.blocks[i];
+    if (cb.rate < 0 || read_by_rest[i] || use.stage_output[i]) continue;
+    int p = kNone;
+    for (const SignalSlice& out : cb.outputs) {
+      for_each_element(out, [&](std::size_t e) { p = std::min(p, use.first_reader[e]); });
+    }
+    if (p == kNone) continue;
+    const auto part = static_cast<std::size_t>(p);
+    if (position[i] <= latest_before[part] || position[i] >= earliest_after[part]) continue;
+    bool fresh = true;
+    for_each_feedthrough_driver(cb, [&](int, std::size_t port) {
+      for_each_element(cb.inputs[port], [&](std::size_t e) {
+        if (use.writer_part[e] >= 0 && (!use.state_copy[e] || use.writer_part[e] < p))
+          fresh = false;
+      });
+    });
+    if (fresh) moved_to[i] = p;
+  }
+  return moved_to;
+}
+
+// Each of the hit's updates goes to the part that computes what it reads, reads what it
+// could write (its outputs) and calls its block, after that part's outputs: it sees the
+// hit's values there and comes before every stage call that would see it. It may read a
+// state of that part or a later one (still the step's start). False if an update would
+// need two parts, or an earlier part's state: the major steps are then taken whole.
+bool Simulation::place_updates(const StageUse& use, const std::vector<int>& moved_to,
+                               const std::vector<int>& computed_in) {
+  constexpr int kNone = StageUse::kNone;
+  for (StagePart& p : parts_) p.updates.clear();
   for (std::size_t u = 0; u < model_.update_blocks.size(); ++u) {
     const auto ub = static_cast<std::size_t>(model_.update_blocks[u]);
     const CompiledBlock& b = model_.blocks[ub];
-    int lo = std::min(first_part[ub], moved_to[ub] < 0 ? kNone : moved_to[ub]);
-    int hi = std::max(last_part[ub], moved_to[ub]);
+    int lo = std::min(use.first_part[ub], moved_to[ub] < 0 ? kNone : moved_to[ub]);
+    int hi = std::max(use.last_part[ub], moved_to[ub]);
     int last_state_part = kNone;  // the last part whose states it may read
     for (const SignalSlice& in : b.inputs) {
       for_each_element(in, [&](std::size_t e) {
-        const int w = access.writer(e);
-        if (w >= 0 && access.derivative(static_cast<std::size_t>(w))) {
-          last_state_part = std::min(last_state_part, part_of_call[static_cast<std::size_t>(w)]);
+        if (use.writer_part[e] >= 0 && use.state_copy[e]) {
+          last_state_part = std::min(last_state_part, use.writer_part[e]);
         } else if (computed_in[e] >= 0) {
           lo = std::min(lo, computed_in[e]);
           hi = std::max(hi, computed_in[e]);
@@ -626,18 +685,18 @@ void Simulation::schedule_major_steps(const StageAccess& access,
     }
     for (const SignalSlice& out : b.outputs) {
       for_each_element(out, [&](std::size_t e) {
-        lo = std::min(lo, first_reader[e]);
-        hi = std::max(hi, last_reader[e]);
+        lo = std::min(lo, use.first_reader[e]);
+        hi = std::max(hi, use.last_reader[e]);
       });
     }
     const int part = hi < 0 ? 0 : lo;
     if ((hi >= 0 && lo != hi) || part > last_state_part) {
       for (StagePart& p : parts_) p.updates.clear();
-      return;
+      return false;
     }
     parts_[static_cast<std::size_t>(part)].updates.push_back(static_cast<int>(u));
   }
-  parts_take_major_steps_ = true;
+  return true;
 }
 
 void Simulation::call_part(const StagePart& part, int stage, bool outputs_current) {

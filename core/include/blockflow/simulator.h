@@ -141,8 +141,13 @@ class Simulation {
   // Cuts the stage's calls into parts (see OdeSystem::part_count) of about `calls_per_part`.
   void schedule_parts(const std::vector<int>& stage_blocks, int calls_per_part);
   class StageAccess;
+  struct StageUse;
   // What the parts do of a major step (see call_part), or parts_take_major_steps_ false.
   void schedule_major_steps(const StageAccess& access, const std::vector<int>& part_of_call);
+  std::vector<int> delays_into_parts(const StageUse& use, const std::vector<int>& hit_rest,
+                                     const std::vector<int>& position) const;
+  bool place_updates(const StageUse& use, const std::vector<int>& moved_to,
+                     const std::vector<int>& computed_in);
   // The stage's runs [first_run, end_run), the first from stage call `first_call`: their
   // outputs (unless `outputs` is false: at a step's first stage they are current), and
   // their derivatives (unless `derivatives` is false).
