@@ -247,6 +247,19 @@ TEST_CASE(
     };
     CHECK(metrics(1) == metrics(0));
     CHECK(metrics(8) == metrics(0));
+    // A stop requested while a major step waits for the parts: the same rows, the same
+    // message.
+    CompileOptions longer = fixed;
+    longer.stop = "5";
+    const CompiledModel stopped = compile_text(diagram(blocks), longer);
+    const Outcome whole = run_outcome(stopped, SimulationOptions{0}, true);
+    CHECK(whole.error.find("stopped on request at t = 4.09") != std::string::npos);
+    for (int calls : {1, 8}) {
+      const Outcome parted = run_outcome(stopped, SimulationOptions{calls}, true);
+      CHECK(parted.parts > 1);
+      CHECK(parted.csv == whole.csv);
+      CHECK(parted.error == whole.error);
+    }
   }
   SECTION("a fault as the whole model reports it") {
     // The chain of lags, into a loop that grows as exp(800 t) and overflows near t = 0.89

@@ -50,20 +50,32 @@ std::vector<double> Table::column(const std::string& name) const {
   throw std::invalid_argument("no column " + name);
 }
 
-Table run(const CompiledModel& model, const SimulationOptions& options) {
+namespace {
+
+// What `write` writes through a CsvWriter, as text.
+std::string csv_text(const std::function<void(CsvWriter&)>& write) {
   char* buffer = nullptr;
   std::size_t size = 0;
   std::FILE* memory = open_memstream(&buffer, &size);
-  Table table;
   {
     CsvWriter csv(memory);
+    write(csv);
+  }
+  std::fclose(memory);
+  std::string text(buffer, size);
+  std::free(buffer);
+  return text;
+}
+
+}  // namespace
+
+Table run(const CompiledModel& model, const SimulationOptions& options) {
+  Table table;
+  table.csv = csv_text([&](CsvWriter& csv) {
     Simulation simulation(model, options);
     table.summary = simulation.run(&csv);
     table.parts = simulation.stage_parts();
-  }
-  std::fclose(memory);
-  table.csv.assign(buffer, size);
-  std::free(buffer);
+  });
 
   std::istringstream lines(table.csv);
   std::string line;
@@ -85,24 +97,19 @@ Table run(const CompiledModel& model, const SimulationOptions& options) {
   return table;
 }
 
-Outcome run_outcome(const CompiledModel& model, const SimulationOptions& options) {
-  char* buffer = nullptr;
-  std::size_t size = 0;
-  std::FILE* memory = open_memstream(&buffer, &size);
+Outcome run_outcome(const CompiledModel& model, const SimulationOptions& options, bool stop) {
   Outcome outcome;
-  {
-    CsvWriter csv(memory);
+  outcome.csv = csv_text([&](CsvWriter& csv) {
     Simulation simulation(model, options);
     outcome.parts = simulation.stage_parts();
+    Simulation::Progress progress;
+    if (stop) progress = [&](double) { simulation.request_stop(); };
     try {
-      simulation.run(&csv);
+      simulation.run(&csv, progress);
     } catch (const SimulationError& e) {
       outcome.error = e.what();
     }
-  }
-  std::fclose(memory);
-  outcome.csv.assign(buffer, size);
-  std::free(buffer);
+  });
   return outcome;
 }
 

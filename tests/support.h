@@ -39,7 +39,9 @@ struct Outcome {
   std::string error;
   int parts = 1;
 };
-Outcome run_outcome(const CompiledModel& model, const SimulationOptions& options);
+// `stop`: request a stop at the run's first progress report (after 4 096 major steps).
+Outcome run_outcome(const CompiledModel& model, const SimulationOptions& options,
+                    bool stop = false);
 // The SimulationError running `model` (logging nothing) stops with; throws
 // std::logic_error if the run ends normally, which fails the test that asked.
 SimulationError run_failure(const CompiledModel& model);

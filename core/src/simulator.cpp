@@ -850,17 +850,22 @@ void Simulation::solver_failed(const SolverFailure& failure, double t) const {
   throw SimulationError(where, message, t);
 }
 
-void Simulation::write_row(LogSink& log, double t) {
+template <typename Value>
+void Simulation::log_row(LogSink& log, double t, const std::vector<char>& hit, Value value) {
   bool due = false;
   for (std::size_t i = 0; i < model_.logs.size(); ++i) {
     const LogColumn& column = model_.logs[i];
-    const bool now = column_due(column, hit_);
-    row_[i] = now ? signals_[column.offset] : kNotDue;
+    const bool now = column.rate == kContinuousRate || hit[static_cast<std::size_t>(column.rate)];
+    row_[i] = now ? value(i) : kNotDue;
     due |= now;
   }
   if (!due) return;
   log.row(t, row_);
   ++rows_;
+}
+
+void Simulation::write_row(LogSink& log, double t) {
+  log_row(log, t, hit_, [&](std::size_t i) { return signals_[model_.logs[i].offset]; });
 }
 
 // Multi-function Illinois on the dense output: the earliest sign change in (t, t + h].
@@ -1017,13 +1022,28 @@ RunSummary Simulation::run(LogSink* log, const Progress& progress) {
   }
 }
 
-void Simulation::add_metrics(double t, bool all) {
+template <typename Value>
+void Simulation::add_metric_values(double t, const std::vector<char>& hit, bool all, Value value) {
   // A held signal changes only at its hits: sampled there (and at the ends), its integrals
   // are still exact.
   for (std::size_t i = 0; i < metrics_.size(); ++i) {
     const CompiledMetric& m = model_.metrics[i];
-    if (metric_due(m, hit_, all)) metrics_[i].add(t, signals_[m.offset]);
+    if (all || !m.held || (m.rate >= 0 && hit[static_cast<std::size_t>(m.rate)])) {
+      metrics_[i].add(t, value(i));
+    }
   }
+}
+
+void Simulation::add_metrics(double t, bool all) {
+  add_metric_values(t, hit_, all,
+                    [&](std::size_t i) { return signals_[model_.metrics[i].offset]; });
+}
+
+void Simulation::major_step_at_hit(double t, LogSink* log, bool first) {
+  compute_outputs(t);
+  check_finite(t, true);
+  if (log != nullptr) write_row(*log, t);
+  add_metrics(t, first);
 }
 
 // Only the continuous blocks change between hits (most major steps of a plant that is
@@ -1074,40 +1094,21 @@ bool Simulation::begin_major_step_in_parts(double t, bool hit, LogSink* log, boo
 void Simulation::end_major_step_in_parts() {
   major_due_ = false;
   if (major_log_ != nullptr) {
-    bool due = false;
-    for (std::size_t i = 0; i < model_.logs.size(); ++i) {
-      const bool now = column_due(model_.logs[i], major_hit_);
-      row_[i] = now ? captured_[i] : kNotDue;
-      due |= now;
-    }
-    if (due) {
-      major_log_->row(major_time_, row_);
-      ++rows_;
-    }
+    log_row(*major_log_, major_time_, major_hit_, [&](std::size_t i) { return captured_[i]; });
   }
-  for (std::size_t i = 0; i < metrics_.size(); ++i) {
-    if (metric_due(model_.metrics[i], major_hit_, major_first_)) {
-      metrics_[i].add(major_time_, captured_[model_.logs.size() + i]);
-    }
-  }
+  add_metric_values(major_time_, major_hit_, major_first_,
+                    [&](std::size_t i) { return captured_[model_.logs.size() + i]; });
 }
 
 void Simulation::take_pending_major_step_whole() {
   if (!major_due_) return;
   major_due_ = false;
-  const double t = major_time_;
   hit_ = major_hit_;
-  const bool hit = std::find(hit_.begin(), hit_.end(), 1) != hit_.end();
-  if (hit) {
-    compute_outputs(t);
+  if (std::find(hit_.begin(), hit_.end(), 1) != hit_.end()) {
+    major_step_at_hit(major_time_, major_log_, major_first_);
   } else {
-    begin_evaluation(t, continuous_state_.data(), nullptr, true);
-    place_state(continuous_state_.data());
-    call_each(every_step_calls_, &Block::output);
+    major_step_between_hits(major_time_, major_log_, major_first_);
   }
-  check_finite(t, hit);
-  if (major_log_ != nullptr) write_row(*major_log_, t);
-  add_metrics(t, major_first_);
   std::fill(hit_.begin(), hit_.end(), 0);
 }
 
@@ -1179,10 +1180,7 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
     if (in_parts(t) && begin_major_step_in_parts(t, any_hit, log, summary.major_steps == 0)) {
       // The rest at the step's first stage.
     } else if (any_hit) {
-      compute_outputs(t);
-      check_finite(t, true);
-      if (log != nullptr) write_row(*log, t);
-      add_metrics(t, summary.major_steps == 0);
+      major_step_at_hit(t, log, summary.major_steps == 0);
       begin_evaluation(t, x, nullptr, true);
       const int* rate = update_rates_.data();
       for (BlockCall& c : update_calls_) {

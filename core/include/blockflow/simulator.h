@@ -188,6 +188,8 @@ class Simulation {
   // A major step taken in parts that a stop request overtook: taken whole after all.
   void take_pending_major_step_whole();
   RunSummary run_steps(LogSink* log, const Progress& progress);
+  // A major step's outputs, check, row and metrics, whole (the updates are the caller's).
+  void major_step_at_hit(double t, LogSink* log, bool first);
   void major_step_between_hits(double t, LogSink* log, bool first);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
   // `all`, every one (at the ends of the run).
@@ -204,13 +206,14 @@ class Simulation {
   [[noreturn, gnu::cold]] void report_non_finite(const StagePart& part, double t) const;
   // Throws SimulationError if an output of block b is not finite.
   void check_outputs_finite(int b, double t) const;
+  // The row of the columns due at t (those of the rates set in `hit`), if any is, with
+  // column i's value(i); write_row takes the signals themselves.
+  template <typename Value>
+  void log_row(LogSink& log, double t, const std::vector<char>& hit, Value value);
   void write_row(LogSink& log, double t);
-  bool column_due(const LogColumn& column, const std::vector<char>& hit) const {
-    return column.rate == kContinuousRate || hit[static_cast<std::size_t>(column.rate)];
-  }
-  bool metric_due(const CompiledMetric& m, const std::vector<char>& hit, bool all) const {
-    return all || !m.held || (m.rate >= 0 && hit[static_cast<std::size_t>(m.rate)]);
-  }
+  // As add_metrics, with metric i's value(i).
+  template <typename Value>
+  void add_metric_values(double t, const std::vector<char>& hit, bool all, Value value);
   // Continuous blocks' outputs at a stage (t, x), holding their modes.
   void minor_outputs(double t, double* x);
   void evaluate_crossings(double t, double* x, std::vector<double>& g);
