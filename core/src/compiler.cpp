@@ -412,8 +412,11 @@ class Compiler {
     for (const LogColumn& column : model_.logs) {
       if (column.rate == kContinuousRate) roots.push_back(column.block);
     }
-    for (const CompiledMetric& metric : model_.metrics) roots.push_back(metric.block);
+    std::vector<int> measured;
+    for (const CompiledMetric& metric : model_.metrics) measured.push_back(metric.block);
+    roots.insert(roots.end(), measured.begin(), measured.end());
     model_.every_step_blocks = continuous_closure(roots, [](int) { return false; });
+    model_.metric_blocks = continuous_closure(measured, [](int) { return false; });
   }
 
   int first_unknown_output() const {
@@ -627,16 +630,17 @@ class Compiler {
 
   void resolve_metrics() {
     std::unordered_set<std::string> names;
-    for (const MetricDefinition& m : diagram_.metrics) {
+    for (std::size_t i = 0; i < diagram_.metrics.size(); ++i) {
+      const MetricDefinition& m = diagram_.metrics[i];
       const std::string what = "metric '" + m.name + "'";
       if (!names.insert(m.name).second) throw DiagramError(m.where, what + " is defined twice");
       const std::optional<Reduction> reduction = parse_reduction(m.reduce);
       if (!reduction) {
         throw DiagramError(m.where, what + ": unknown reduce '" + m.reduce + "'" +
-                                        did_you_mean(m.reduce, all_reductions()) +
+                                        did_you_mean(m.reduce, all_reduction_names()) +
                                         " (reductions: " + reduction_names() + ")");
       }
-      const PortRef source = resolve_port(m.signal, true, m.where);
+      const PortRef source = resolve_port(flat_.metric_signals[i], true, m.where);
       const SignalSlice slice = model_.blocks[source.block].outputs[source.port];
       if (slice.width != 1) {
         throw DiagramError(m.where, what + ": signal '" + m.signal + "' is " +
@@ -651,34 +655,51 @@ class Compiler {
           throw DiagramError(m.where, what + ", " + name + ": " + e.what());
         }
       };
+      const std::string reduce = m.reduce;
+      if (!m.target.empty() && !takes_target(*reduction)) {
+        throw DiagramError(m.where, what +
+                                        ": target applies to the step-response reductions "
+                                        "(rise_time, settling_time, overshoot, peak_time, "
+                                        "steady_state_error), not to " +
+                                        reduce);
+      }
+      if (m.target.empty() && needs_target(*reduction)) {
+        throw DiagramError(m.where, what + ": " + reduce +
+                                        " needs target=, the value the signal should settle at");
+      }
+      if (!m.band.empty() && !takes_band(*reduction)) {
+        throw DiagramError(m.where,
+                           what + ": band applies to settling_time only, not to " + reduce);
+      }
       CompiledMetric c;
       c.name = m.name;
-      c.reduction = *reduction;
+      c.spec.reduction = *reduction;
       c.offset = slice.offset;
       c.block = source.block;
-      c.held = !model_.blocks[source.block].sample_time.is_continuous();
+      c.spec.held = !model_.blocks[source.block].sample_time.is_continuous();
       // Unbounded by default: the window is the whole run, however long.
-      c.from = bound(m.from, "from", -std::numeric_limits<double>::infinity());
-      c.to = bound(m.to, "to", std::numeric_limits<double>::infinity());
+      c.spec.from = bound(m.from, "from", -std::numeric_limits<double>::infinity());
+      c.spec.to = bound(m.to, "to", std::numeric_limits<double>::infinity());
+      c.spec.band = bound(m.band, "band", c.spec.band);
+      if (!m.target.empty()) c.spec.target = bound(m.target, "target", 0);
       c.where = m.where;
       // A window outside the run (say after --stop 2) leaves the metric without value; an
       // empty one is a mistake in the diagram.
-      if (!(c.from <= c.to)) {
-        throw DiagramError(m.where, what + ": the window [" + number_text(c.from) + ", " +
-                                        number_text(c.to) + "] is empty (from > to)");
+      if (!(c.spec.from <= c.spec.to)) {
+        throw DiagramError(m.where, what + ": the window [" + number_text(c.spec.from) + ", " +
+                                        number_text(c.spec.to) + "] is empty (from > to)");
+      }
+      if (!(c.spec.band > 0 && c.spec.band < 1)) {
+        throw DiagramError(m.where, what +
+                                        ": band must be between 0 and 1 (a fraction of the "
+                                        "step; got " +
+                                        number_text(c.spec.band) + ")");
+      }
+      if (c.spec.target && !std::isfinite(*c.spec.target)) {
+        throw DiagramError(m.where, what + ": target must be finite");
       }
       model_.metrics.push_back(std::move(c));
     }
-  }
-
-  static std::vector<std::string> all_reductions() {
-    std::vector<std::string> names;
-    for (auto r :
-         {Reduction::kMax, Reduction::kMin, Reduction::kMaxAbs, Reduction::kMean, Reduction::kRms,
-          Reduction::kFinal, Reduction::kIae, Reduction::kIse, Reduction::kItae}) {
-      names.emplace_back(reduction_name(r));
-    }
-    return names;
   }
 
   void check_figures() {

@@ -331,12 +331,23 @@ class Flattener {
     for (const ConnectionDefinition& c : d.connections) connect(i, c);
     for (const LogDefinition& log : d.logs) {
       FlatLog flat{log, instances_[i].scope};
-      const FlatPort source = resolve(signal(i, log.signal, log.where), log.where);
-      flat.definition.signal = out_.blocks[source.block].definition.name;
-      if (!source.port.empty()) flat.definition.signal += "." + source.port;
+      flat.definition.signal = flat_signal(i, log.signal, log.where);
       flat.definition.name = instances_[i].prefixed(log.name.empty() ? log.signal : log.name);
       out_.logs.push_back(std::move(flat));
     }
+    if (i == 0) {
+      for (const MetricDefinition& m : d.metrics) {
+        out_.metric_signals.push_back(flat_signal(i, m.signal, m.where));
+      }
+    }
+  }
+
+  // A signal named inside instance i, as the flat block's output it is ("plant.load.x").
+  std::string flat_signal(int i, const std::string& text, const SourceLocation& where) {
+    const FlatPort source = resolve(signal(i, text, where), where);
+    std::string flat = out_.blocks[source.block].definition.name;
+    if (!source.port.empty()) flat += "." + source.port;
+    return flat;
   }
 
   [[noreturn]] void unknown(int i, const std::string& head, const std::string& text,

@@ -41,6 +41,9 @@ struct FlatDiagram {
   std::vector<FlatBlock> blocks;
   std::vector<FlatConnection> connections;  // between blocks
   std::vector<FlatLog> logs;
+  // Per metric of the top-level diagram: its signal as a block's output by path, found
+  // as a log's is (a subsystem's outport, or a block inside one).
+  std::vector<std::string> metric_signals;
   std::vector<PluginRequirement> requirements;  // of every file and inline subsystem
   const ExpressionScope* root_scope = nullptr;
   std::vector<std::unique_ptr<ExpressionScope>> scopes;                   // one per instance

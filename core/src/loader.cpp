@@ -137,10 +137,11 @@ class Loader {
         d.logs.push_back({required(e, "signal"), optional(e, "name").value_or(""),
                           optional(e, "every").value_or(""), where(e)});
       } else if (name == "metric" && is_diagram) {
-        check_attributes(e, {"name", "signal", "reduce", "from", "to"});
+        check_attributes(e, {"name", "signal", "reduce", "from", "to", "band", "target"});
         no_children(e);
         d.metrics.push_back({required(e, "name"), required(e, "signal"), required(e, "reduce"),
                              optional(e, "from").value_or(""), optional(e, "to").value_or(""),
+                             optional(e, "band").value_or(""), optional(e, "target").value_or(""),
                              where(e)});
       } else if (name == "figure" && is_diagram) {
         figure(e, d);

@@ -276,7 +276,8 @@ Simulation::Simulation(const CompiledModel& model, const SimulationOptions& opti
   schedule_parts(schedule_stage(minor), options.calls_per_part);
   continuous_->count_parts();
   for (const LogColumn& column : model.logs) logs_every_step_ |= column.rate == kContinuousRate;
-  for (const CompiledMetric& m : model.metrics) metrics_every_step_ |= !m.held;
+  for (const CompiledMetric& m : model.metrics) metrics_every_step_ |= !m.spec.held;
+  metric_calls_ = schedule(model.metric_blocks, Calls::kOutputs);
   const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
   crossings_start_.resize(crossings);
   crossings_end_.resize(crossings);
@@ -998,7 +999,38 @@ double Simulation::integrate_adaptive(double t, double t_limit, LogSink* log, Ru
     }
   }
   if (log != nullptr) log_inside_step(t, h, t1, *log);
+  if (!steps_measured_.empty()) measure_inside_step(t, h, t1);
   return t1;
+}
+
+void Simulation::evaluate_measured(double time, double t0, double h, double t1) {
+  // At the step's end, the state the step reached (after a crossing, where it stopped).
+  double* x = continuous_state_.data();
+  if (model_.continuous_state_size > 0 && time != t1) {
+    solver_->interpolate((time - t0) / h, interpolated_);
+    x = interpolated_.data();
+  }
+  begin_evaluation(time, x, nullptr, false);
+  place_state(x);
+  call_each(metric_calls_, &Block::output);
+}
+
+void Simulation::measure_inside_step(double t0, double h, double t1) {
+  // The quarters once for every metric; what a metric needs besides (a peak it locates, a
+  // window's end inside the step) it asks for.
+  for (int k = 1; k <= 4; ++k) {
+    evaluate_measured(k == 4 ? t1 : t0 + k * (t1 - t0) / 4, t0, h, t1);
+    for (std::size_t j = 0; j < steps_measured_.size(); ++j) {
+      step_quarters_[j][k - 1] = signals_[model_.metrics[steps_measured_[j]].offset];
+    }
+  }
+  for (std::size_t j = 0; j < steps_measured_.size(); ++j) {
+    const int offset = model_.metrics[steps_measured_[j]].offset;
+    metrics_[steps_measured_[j]].add_step(t0, t1, step_quarters_[j], [&](double time) {
+      evaluate_measured(time, t0, h, t1);
+      return signals_[offset];
+    });
+  }
 }
 
 RunSummary Simulation::run(LogSink* log, const Progress& progress) {
@@ -1028,7 +1060,7 @@ void Simulation::add_metric_values(double t, const std::vector<char>& hit, bool 
   // are still exact.
   for (std::size_t i = 0; i < metrics_.size(); ++i) {
     const CompiledMetric& m = model_.metrics[i];
-    if (all || !m.held || (m.rate >= 0 && hit[static_cast<std::size_t>(m.rate)])) {
+    if (all || !m.spec.held || (m.rate >= 0 && hit[static_cast<std::size_t>(m.rate)])) {
       metrics_[i].add(t, value(i));
     }
   }
@@ -1144,9 +1176,12 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   rows_ = 0;
   row_.assign(model_.logs.size(), kNotDue);
   metrics_.clear();
-  for (const CompiledMetric& m : model_.metrics) {
-    metrics_.emplace_back(m.reduction, m.from, m.to, m.held);
+  steps_measured_.clear();
+  for (std::size_t i = 0; i < model_.metrics.size(); ++i) {
+    metrics_.emplace_back(model_.metrics[i].spec);
+    if (metrics_.back().uses_steps()) steps_measured_.push_back(static_cast<int>(i));
   }
+  step_quarters_.resize(steps_measured_.size());
   if (log != nullptr) {
     std::vector<std::string> names;
     for (const LogColumn& column : model_.logs) names.push_back(column.name);
@@ -1230,6 +1265,9 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
         if (major_due_) end_major_step_in_parts();
         t = h < t_next - t ? t + h : t_next;
       } else {
+        // Without states a continuous signal is known at any time: its metrics reduce the
+        // inside of the step too.
+        if (!steps_measured_.empty()) measure_inside_step(t, t_next - t, t_next);
         t = t_next;
       }
       if (t >= until || same_time(until, t)) break;  // as the hit test above

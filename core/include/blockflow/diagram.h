@@ -44,9 +44,11 @@ struct LogDefinition {
 struct MetricDefinition {
   std::string name;
   std::string signal;  // an output port reference, one element wide
-  std::string reduce;  // max, min, max_abs, mean, rms, final, iae, ise, itae
+  std::string reduce;  // max, min, ..., settling_time (see metrics.h)
   std::string from;    // expressions; empty: the run's start, its stop
   std::string to;
+  std::string band;    // settling_time's band (expression); empty: 0.02
+  std::string target;  // a step response's final value (expression); empty: the signal's last
   SourceLocation where;
 };
 

@@ -59,12 +59,10 @@ struct LogColumn {
 
 struct CompiledMetric {
   std::string name;
-  Reduction reduction = Reduction::kMax;
+  MetricSpec spec;             // the reduction, its window, and whether the signal is held
   int offset = 0;              // of the signal, in the signal buffer
   int block = 0;               // whose output it is
-  bool held = false;           // a discrete (or constant) signal: piecewise constant
   int rate = kContinuousRate;  // its block's: a held signal is sampled at its hits only
-  double from = 0, to = 0;
   SourceLocation where;
 };
 
@@ -99,6 +97,9 @@ struct CompiledModel {
   std::vector<int> continuous_blocks;  // continuous: computed at major steps with a hit
   std::vector<int> every_step_blocks;  // those of them needed at every major step
   std::vector<int> minor_blocks;       // those of them the solver's stages need
+  // Those of them that continuous metrics read: evaluated inside a step to reduce it
+  // (MetricAccumulator::add_step).
+  std::vector<int> metric_blocks;
   std::vector<int> derivative_blocks;  // with continuous state
   std::vector<int> update_blocks;      // discrete, with discrete state
   std::vector<int> crossing_blocks;    // continuous, with zero crossings

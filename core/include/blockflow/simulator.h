@@ -31,6 +31,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -225,6 +226,12 @@ class Simulation {
   void watch_stage(double t, double* x);
   static bool sign_changed(double a, double b);
   void log_inside_step(double t0, double h, double t1, LogSink& log);
+  // The metrics that reduce the inside of a step (MetricAccumulator::add_step), over the
+  // step (t0, t1] just taken, of size h before a crossing ended it at t1: the signals they
+  // read at its quarters, and wherever else they ask.
+  void measure_inside_step(double t0, double h, double t1);
+  // The measured signals at `time` in the step, from its dense output.
+  void evaluate_measured(double time, double t0, double h, double t1);
   [[noreturn]] void solver_failed(const SolverFailure& failure, double t) const;
 
   const CompiledModel& model_;
@@ -311,6 +318,9 @@ class Simulation {
   static constexpr double kNotDue = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> row_;  // the row being logged
   std::vector<MetricAccumulator> metrics_;
+  std::vector<int> steps_measured_;                   // the metrics that reduce the inside of steps
+  std::vector<std::array<double, 4>> step_quarters_;  // theirs, at a step's quarters
+  Schedule metric_calls_;            // what the metrics read, to evaluate inside a step
   bool logs_every_step_ = false;     // a log without `every`
   bool metrics_every_step_ = false;  // a metric of a continuous signal
   long rows_ = 0;
