@@ -31,7 +31,7 @@ struct DiagramOptions {
   std::string diagram;
   std::vector<std::string> plugins;            // shared libraries to load
   std::vector<std::string> sets;               // NAME=EXPR
-  std::string stop, solver, step, rtol, atol;  // empty: as the diagram says
+  std::string stop, solver, step, rtol, atol, max_step;  // empty: as the diagram says
   bool force = false;
 };
 void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options);

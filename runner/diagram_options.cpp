@@ -34,6 +34,8 @@ void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simula
     command.add_option("--step", options.step, "the fixed-step solvers' step [s] (expression)");
     command.add_option("--rtol", options.rtol, "relative tolerance of error-controlled solvers");
     command.add_option("--atol", options.atol, "absolute tolerance (one, or one per state)");
+    command.add_option("--max-step", options.max_step,
+                       "the longest step of error-controlled solvers [s] (expression)");
     command.add_flag("--force", options.force, "run even when it would take over 1e9 steps");
   }
 }
@@ -43,15 +45,17 @@ CompileOptions compile_options_of(const DiagramOptions& options) {
   for (const std::string& set : options.sets) {
     const std::size_t eq = set.find('=');
     if (eq == std::string::npos || eq == 0) {
-      throw DiagramError({"command line", 0}, "--set expects NAME=EXPR, got '" + set + "'");
+      throw DiagramError(SourceLocation::command_line(),
+                         "--set expects NAME=EXPR, got '" + set + "'");
     }
-    compile_options.parameter_overrides.emplace_back(set.substr(0, eq), set.substr(eq + 1));
+    compile_options.parameter_overrides.push_back({set.substr(0, eq), set.substr(eq + 1)});
   }
   if (!options.stop.empty()) compile_options.stop = options.stop;
   if (!options.solver.empty()) compile_options.solver = options.solver;
   if (!options.step.empty()) compile_options.step = options.step;
   if (!options.rtol.empty()) compile_options.rtol = options.rtol;
   if (!options.atol.empty()) compile_options.atol = options.atol;
+  if (!options.max_step.empty()) compile_options.max_step = options.max_step;
   compile_options.force = options.force;
   return compile_options;
 }

@@ -255,6 +255,12 @@ int run_run(const RunOptions& options) {
   const Clock::time_point began = Clock::now();
   CompiledModel model;
   if (!load_and_compile(options.diagram, model)) return kBadInput;
+  if (model.logs.empty() && model.metrics.empty() && !options.quiet) {
+    std::fprintf(stderr,
+                 "%s: warning: the diagram has no <log> and no <metric>: the CSV will hold the "
+                 "time column only (add <log signal=\"BLOCK\"/> for each signal to keep)\n",
+                 model.file.c_str());
+  }
 
   const std::string path = options.out.empty() ? model.name + ".csv" : options.out;
   CsvFile out;

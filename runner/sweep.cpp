@@ -187,7 +187,7 @@ RunResult run_point(const SweepJob& job, std::size_t i) {
   result.metrics.assign(job.metric_names.size(), std::numeric_limits<double>::quiet_NaN());
   CompileOptions options = job.options;
   for (std::size_t j = 0; j < job.names.size(); ++j) {
-    options.parameter_overrides.emplace_back(job.names[j], job.points[i][j]);
+    options.parameter_overrides.push_back({job.names[j], job.points[i][j], "--vary"});
   }
   try {
     const CompiledModel model = compile(*job.diagram, *job.registry, options);

@@ -120,7 +120,7 @@ int run_sweep(const SweepOptions& options) {
     // error line, not a CSV of failures.
     CompileOptions first = job.options;
     for (std::size_t j = 0; j < job.names.size(); ++j) {
-      first.parameter_overrides.emplace_back(job.names[j], job.points[0][j]);
+      first.parameter_overrides.push_back({job.names[j], job.points[0][j], "--vary"});
     }
     const CompiledModel model = compile(diagram, registry, first);
     for (const CompiledMetric& m : model.metrics) job.metric_names.push_back(m.name);

@@ -1,10 +1,51 @@
 // blockflow validate DIAGRAM [--verbose]: compile only, and show what was compiled.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+
+#include "blockflow/solver.h"
+#include "blockflow/text.h"
 
 #include "commands.h"
 
 namespace blockflow::runner {
+namespace {
+
+std::string plural(long n, const std::string& word) {
+  return n == 1 ? word : word + "s";
+}
+
+std::string g_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// What the run will use: an error-controlled solver's tolerances, a fixed step's size.
+std::string solver_text(const CompiledModel& model) {
+  std::string text = "solver " + model.solver;
+  if (!is_error_controlled(model.solver)) {
+    text += ", step " + g_text(model.step) + " s";
+    if (model.zero_crossing_size > 0) text += " (zero crossings not located: a fixed step)";
+    return text;
+  }
+  if (model.continuous_state_size == 0) {
+    // Nothing to integrate: the continuous blocks are computed on the step's grid.
+    return text + " (no continuous state: major steps every " + g_text(model.step) + " s)";
+  }
+  const SolverSettings& s = model.solver_settings;
+  std::vector<std::string> atol;
+  for (double a : s.atol) atol.push_back(g_text(a));
+  text += " (error control: rtol " + g_text(s.rtol) + ", atol " + join(atol, " ");
+  if (std::isfinite(s.max_step)) text += ", max step " + g_text(s.max_step) + " s";
+  if (s.initial_step > 0) text += ", first step " + g_text(s.initial_step) + " s";
+  text += model.zero_crossing_size == 0 ? ""
+          : model.zero_crossings        ? ", zero crossings located"
+                                        : ", zero crossings off";
+  return text + ")";
+}
+
+}  // namespace
 
 void setup_validate(CLI::App& app, ValidateOptions& options) {
   CLI::App* command =
@@ -18,16 +59,28 @@ int run_validate(const ValidateOptions& options) {
   if (!load_and_compile(options.diagram, model)) return kBadInput;
   std::size_t name_width = 5, type_width = 4;
   long signals = 0;  // output elements (the signal buffer also holds a copy of the state)
+  int discrete = 0, modes = 0;  // a continuous block's discrete state is its modes
   for (const CompiledBlock& b : model.blocks) {
     name_width = std::max(name_width, b.name.size());
     type_width = std::max(type_width, b.type.size());
     for (const SignalSlice& s : b.outputs) signals += s.width;
+    (b.sample_time.is_continuous() ? modes : discrete) += b.discrete_size;
   }
-  std::printf("%s: %zu blocks, %ld signals, %d continuous and %d discrete states, %zu rates\n",
-              model.name.c_str(), model.blocks.size(), signals, model.continuous_state_size,
-              model.discrete_state_size, model.rates.size());
-  std::printf("simulation: %g s to %g s, solver %s, step %g s\n", model.start_time, model.stop_time,
-              model.solver.c_str(), model.step);
+  std::string counts = std::to_string(model.blocks.size()) + " " +
+                       plural(static_cast<long>(model.blocks.size()), "block") + ", " +
+                       std::to_string(signals) + " " + plural(signals, "signal") + ", " +
+                       std::to_string(model.continuous_state_size) + " continuous and " +
+                       std::to_string(discrete) + " discrete " + plural(discrete, "state");
+  if (modes > 0) counts += ", " + std::to_string(modes) + " " + plural(modes, "mode");
+  if (model.zero_crossing_size > 0) {
+    counts += ", " + std::to_string(model.zero_crossing_size) + " zero-crossing " +
+              plural(model.zero_crossing_size, "function");
+  }
+  const long rates = static_cast<long>(model.rates.size());
+  counts += ", " + std::to_string(rates) + " " + plural(rates, "rate");
+  std::printf("%s: %s\n", model.name.c_str(), counts.c_str());
+  std::printf("simulation: %g s to %g s, %s\n", model.start_time, model.stop_time,
+              solver_text(model).c_str());
   auto print_block = [&](const CompiledBlock& b) {
     std::vector<std::string> widths;
     for (const SignalSlice& s : b.outputs) widths.push_back(std::to_string(s.width));

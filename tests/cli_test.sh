@@ -50,7 +50,7 @@ check "and no CSV" test ! -e bad.csv
 check "a missing file exits 2" test "$(status_of "$blockflow" run missing.xml)" = 2
 check "a bad option exits 2" test "$(status_of "$blockflow" run "$first" --stpo 1)" = 2
 check "a bad --set exits 2" test "$(status_of "$blockflow" run "$first" --set nothing)" = 2
-check "unknown --set names the parameter" grep -q "^command line: error: --set expects NAME=EXPR" err.txt
+check "unknown --set names the parameter" grep -q "^blockflow: error: --set expects NAME=EXPR" err.txt
 
 # A non-finite signal (a division by zero in a Product): exit 1, the block, port and time
 # named, the rows before it kept in FILE.partial with a last line saying why; no FILE.

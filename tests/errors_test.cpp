@@ -8,6 +8,7 @@
 #include <random>
 
 #include "blockflow/text.h"
+#include "library.h"
 #include "support.h"
 
 using namespace blockflow;
@@ -33,7 +34,20 @@ TEST_CASE("unknown element or attribute, with close matches", "[errors]") {
         "test.xml:2: error: unknown attribute 'stopp' of <simulation>; did you mean 'stop'?");
   CHECK(compile_error(diagram(R"(<block type="Sine" name="s" frequenzy="2"/>)")) ==
         "test.xml:3: error: block 's' (Sine) has no parameter 'frequenzy'; did you mean "
-        "'frequency'?");
+        "'frequency'? (parameters: amplitude, frequency, phase, bias)");
+}
+
+TEST_CASE("every block type lists its parameters after an unknown one", "[errors]") {
+  const BlockRegistry registry = builtin_registry();
+  for (const BlockType* type : registry.types()) {
+    INFO(type->name);
+    std::vector<std::string> names;
+    for (const ParameterSpec& spec : type->parameters) names.push_back(spec.name);
+    const std::string list =
+        names.empty() ? "; it takes none" : " (parameters: " + join(names, ", ") + ")";
+    CHECK(compile_error(diagram("<block type=\"" + type->name + "\" name=\"b\" zzzzzz=\"1\"/>")) ==
+          "test.xml:3: error: block 'b' (" + type->name + ") has no parameter 'zzzzzz'" + list);
+  }
 }
 
 TEST_CASE("unknown block type, with close matches", "[errors]") {
@@ -162,12 +176,12 @@ TEST_CASE("options from the command line are checked as well", "[errors]") {
   options.parameter_overrides = {{"tauu", "1"}};
   CHECK(compile_error(diagram(R"(<parameters><parameter name="tau" value="1"/></parameters>)"),
                       options) ==
-        "command line: error: --set tauu: diagram 'test' has no parameter 'tauu'; did you mean "
-        "'tau'?");
+        "blockflow: error: --set tauu: diagram 'test' has no parameter 'tauu'; did you mean "
+        "'tau'? (parameters: tau)");
   CompileOptions solver;
   solver.solver = "dopri";
   CHECK_THAT(compile_error(diagram(kSource), solver),
-             Catch::StartsWith("command line: error: unknown solver 'dopri'"));
+             Catch::StartsWith("blockflow: error: unknown solver 'dopri'"));
 }
 
 TEST_CASE("the text helpers behind the messages and the lists", "[errors][text]") {

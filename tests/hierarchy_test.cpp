@@ -79,7 +79,9 @@ TEST_CASE("hierarchy errors point at the file and line at fault", "[hierarchy][e
   <set name="taux" value="1"/>
 </subsystem>
 <connect from="c" to="lag.u"/></diagram>)") ==
-        here + ":4: error: subsystem 'lag' has no parameter 'taux'; did you mean 'tau'?");
+        here +
+            ":4: error: subsystem 'lag' has no parameter 'taux'; did you mean 'tau'? (parameters: "
+            "tau, k, rate)");
   // A missing file, on the line of the <subsystem>.
   CHECK_THAT(error_beside_data(head + R"(<subsystem name="m" file="missing.xml"/></diagram>)"),
              Catch::StartsWith(here + ":3: error: subsystem 'm': cannot open the file "
@@ -124,12 +126,12 @@ TEST_CASE("an override by an unknown path is an error", "[hierarchy][errors]") {
   CompileOptions options;
   options.parameter_overrides = {{"frist.tau", "1"}};
   CHECK(error_of(data("two_lags.xml"), options) ==
-        "command line: error: --set frist.tau: diagram 'two_lags' has no subsystem 'frist'; did "
+        "blockflow: error: --set frist.tau: diagram 'two_lags' has no subsystem 'frist'; did "
         "you mean 'first'?");
   options.parameter_overrides = {{"first.tao", "1"}};
   CHECK(error_of(data("two_lags.xml"), options) ==
-        "command line: error: --set first.tao: subsystem 'first' has no parameter 'tao'; did you "
-        "mean 'tau'?");
+        "blockflow: error: --set first.tao: subsystem 'first' has no parameter 'tao'; did you "
+        "mean 'tau'? (parameters: tau, k, rate)");
 }
 
 TEST_CASE("a 1000-instance subsystem array compiles quickly", "[hierarchy][scale]") {

@@ -92,7 +92,7 @@ TEST_CASE("the fixed PID at the RBF-PID's final gains does as well", "[paper]") 
   for (const char* gain : {"kp", "ki", "kd"}) {
     char text[32];
     std::snprintf(text, sizeof text, "%.17g", rbf.column(gain).back());
-    at_final_gains.parameter_overrides.emplace_back(gain, text);
+    at_final_gains.parameter_overrides.push_back({gain, text});
   }
   const Table fixed = run(compile_file(source_path("diagrams/pid_lugre.xml"), at_final_gains));
   const double a = stats(fixed).steady_max_abs, b = stats(rbf).steady_max_abs;

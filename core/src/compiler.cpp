@@ -725,7 +725,7 @@ class Compiler {
   double setting(const std::optional<std::string>& option, const std::optional<std::string>& file,
                  const char* name, double fallback) const {
     const SourceLocation where =
-        option ? SourceLocation{"command line", 0} : diagram_.simulation.where;
+        option ? SourceLocation::command_line() : diagram_.simulation.where;
     const std::optional<std::string>& text = option ? option : file;
     if (!text) return fallback;
     try {
@@ -739,7 +739,7 @@ class Compiler {
     const SimulationDefinition& sim = diagram_.simulation;
     const SourceLocation file_place = sim.where.file.empty() ? diagram_.where : sim.where;
     auto place = [&](const std::optional<std::string>& option) {
-      return option ? SourceLocation{"command line", 0} : file_place;
+      return option ? SourceLocation::command_line() : file_place;
     };
     model_.start_time = setting(std::nullopt, sim.start, "start", 0.0);
     model_.stop_time = setting(options_.stop, sim.stop, "stop", 10.0);
@@ -795,7 +795,10 @@ class Compiler {
         if (!(a >= 0)) throw DiagramError(place(options_.atol), "atol must not be negative");
       }
     }
-    s.max_step = setting(std::nullopt, sim.max_step, "max_step", s.max_step);
+    s.max_step = setting(options_.max_step, sim.max_step, "max_step", s.max_step);
+    if (options_.max_step && !(s.max_step > 0)) {
+      throw DiagramError(place(options_.max_step), "--max-step must be positive");
+    }
     s.initial_step = setting(std::nullopt, sim.initial_step, "initial_step", 0.0);
     if (!(s.max_step > 0) || s.initial_step < 0) {
       throw DiagramError(place(std::nullopt), "max_step and initial_step must be positive");

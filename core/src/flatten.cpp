@@ -100,15 +100,19 @@ std::set<std::string> identifiers(const std::string& expression) {
   return out;
 }
 
+// " (parameters: a, b)", or "; it has none": after a name that is not one of them.
+std::string parameter_list(const std::vector<std::string>& names) {
+  return names.empty() ? "; it has none" : " (parameters: " + join(names, ", ") + ")";
+}
+
 class Flattener {
  public:
-  explicit Flattener(const std::vector<std::pair<std::string, std::string>>& overrides) {
-    for (const auto& [path_and_name, expression] : overrides) {
-      const std::size_t dot = path_and_name.rfind('.');
-      const std::string path = dot == std::string::npos ? "" : path_and_name.substr(0, dot);
-      const std::string name =
-          dot == std::string::npos ? path_and_name : path_and_name.substr(dot + 1);
-      overrides_[path][name] = {expression, false};
+  explicit Flattener(const std::vector<ParameterOverride>& overrides) {
+    for (const ParameterOverride& o : overrides) {
+      const std::size_t dot = o.name.rfind('.');
+      const std::string path = dot == std::string::npos ? "" : o.name.substr(0, dot);
+      const std::string name = dot == std::string::npos ? o.name : o.name.substr(dot + 1);
+      overrides_[path][name] = {o.expression, o.option, false};
     }
   }
 
@@ -132,6 +136,7 @@ class Flattener {
  private:
   struct Override {
     std::string expression;
+    std::string option;  // --set, --vary
     bool used = false;
   };
   struct Pending {
@@ -153,8 +158,7 @@ class Flattener {
     for (const ParameterDefinition& set : sets) {
       if (std::find(names.begin(), names.end(), set.name) == names.end()) {
         throw DiagramError(set.where, instance.title() + " has no parameter '" + set.name + "'" +
-                                          did_you_mean(set.name, names) +
-                                          (names.empty() ? "; it has none" : ""));
+                                          did_you_mean(set.name, names) + parameter_list(names));
       }
     }
     std::set<std::string> seen;
@@ -170,8 +174,8 @@ class Flattener {
           try {
             scope->define(p.name, (parent ? *parent : *scope).scalar(o.expression));
           } catch (const std::invalid_argument& e) {
-            throw DiagramError({"command line", 0},
-                               "--set " + instance.prefixed(p.name) + ": " + e.what());
+            throw DiagramError(SourceLocation::command_line(),
+                               o.option + " " + instance.prefixed(p.name) + ": " + e.what());
           }
           continue;
         }
@@ -209,13 +213,13 @@ class Flattener {
         for (const Instance& i : instances_) {
           if (i.path == path) instance = &i;
         }
-        const SourceLocation command_line{"command line", 0};
+        const SourceLocation command_line = SourceLocation::command_line();
         if (instance == nullptr) {
           std::vector<std::string> paths;
           for (const Instance& i : instances_) {
             if (!i.path.empty()) paths.push_back(i.path);
           }
-          throw DiagramError(command_line, "--set " + full + ": diagram '" + diagram.name +
+          throw DiagramError(command_line, o.option + " " + full + ": diagram '" + diagram.name +
                                                "' has no subsystem '" + path + "'" +
                                                did_you_mean(path, paths));
         }
@@ -223,9 +227,9 @@ class Flattener {
         for (const ParameterDefinition& p : instance->definition->parameters) {
           declared.push_back(p.name);
         }
-        throw DiagramError(command_line, "--set " + full + ": " + instance->title() +
-                                             " has no parameter '" + name + "'" +
-                                             did_you_mean(name, declared));
+        throw DiagramError(
+            command_line, o.option + " " + full + ": " + instance->title() + " has no parameter '" +
+                              name + "'" + did_you_mean(name, declared) + parameter_list(declared));
       }
     }
   }
@@ -462,7 +466,7 @@ class Flattener {
 }  // namespace
 
 FlatDiagram flatten(const DiagramDefinition& diagram,
-                    const std::vector<std::pair<std::string, std::string>>& overrides) {
+                    const std::vector<ParameterOverride>& overrides) {
   return Flattener(overrides).run(diagram);
 }
 

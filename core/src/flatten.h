@@ -53,6 +53,6 @@ struct FlatDiagram {
 // `overrides`: NAME=EXPR for the diagram's parameters, PATH.NAME=EXPR for a subsystem's.
 // Throws DiagramError at the element at fault, in the file where it is.
 FlatDiagram flatten(const DiagramDefinition& diagram,
-                    const std::vector<std::pair<std::string, std::string>>& overrides);
+                    const std::vector<ParameterOverride>& overrides);
 
 }  // namespace blockflow::detail

@@ -21,7 +21,7 @@ ParameterValues evaluate_block_parameters(const BlockDefinition& block, const Bl
       for (const ParameterSpec& spec : type.parameters) names.push_back(spec.name);
       std::string message =
           describe(block) + " has no parameter '" + name + "'" + did_you_mean(name, names);
-      if (names.empty()) message += "; it takes none";
+      message += names.empty() ? "; it takes none" : " (parameters: " + join(names, ", ") + ")";
       throw DiagramError(block.where, message);
     }
   }

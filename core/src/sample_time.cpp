@@ -1,5 +1,6 @@
 #include "blockflow/sample_time.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -42,7 +43,22 @@ SampleTime SampleTime::periodic(const Eigen::VectorXd& value) {
 }
 
 SampleTime::SampleTime(Kind kind, double period, double offset)
-    : kind_(kind), period_(period), offset_(offset), divisor_(whole_rate(period)) {}
+    : kind_(kind), period_(period), offset_(offset), divisor_(whole_rate(period)) {
+  if (divisor_ > 0 || !(period > 0)) return;
+  // The fewest decimals that write both exactly, up to nine; the integers kept small
+  // enough that k times the period's stays exact for any run that can be asked for.
+  double scale = 1;
+  for (int decimals = 0; decimals <= 9; ++decimals, scale *= 10) {
+    const double p = std::round(period * scale), o = std::round(offset * scale);
+    if (p >= 1 && p < 1e6 && std::abs(period * scale - p) <= 1e-9 * p &&
+        std::abs(offset * scale - o) <= 1e-9 * std::max(1.0, o)) {
+      decimal_period_ = p;
+      decimal_offset_ = o;
+      decimal_scale_ = scale;
+      return;
+    }
+  }
+}
 
 std::int64_t SampleTime::first_hit_at_or_after(double t) const {
   std::int64_t k = static_cast<std::int64_t>(std::floor((t - offset_) / period_));

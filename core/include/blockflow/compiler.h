@@ -15,12 +15,13 @@ namespace blockflow {
 
 // Settings given outside the diagram (the runner's options); they win over the file's.
 struct CompileOptions {
-  std::vector<std::pair<std::string, std::string>> parameter_overrides;  // --set NAME=EXPR
+  std::vector<ParameterOverride> parameter_overrides;  // --set NAME=EXPR, --vary's values
   std::optional<std::string> stop;
   std::optional<std::string> solver;
   std::optional<std::string> step;
   std::optional<std::string> rtol;
   std::optional<std::string> atol;
+  std::optional<std::string> max_step;  // error-controlled solvers' longest step
   bool force = false;  // run even when the run would take more than 1e9 major steps
 };
 

@@ -39,6 +39,14 @@ struct LogDefinition {
   SourceLocation where;
 };
 
+// A diagram parameter set from outside the file: NAME=EXPR for the diagram's own,
+// PATH.NAME=EXPR for a subsystem's; `option` is what the user wrote it with, for errors.
+struct ParameterOverride {
+  std::string name;
+  std::string expression;
+  std::string option = "--set";
+};
+
 // <metric name="ss_error" signal="e" reduce="max_abs" from="10" to="20"/> (see metrics.h).
 // Read from the top-level diagram only, like <simulation>.
 struct MetricDefinition {

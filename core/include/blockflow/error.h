@@ -6,11 +6,13 @@
 
 namespace blockflow {
 
-// Where something was written: a file and a 1-based line, or a pseudo-file such as
-// "command line" (line 0) for options given to the runner.
+// Where something was written: a file and a 1-based line, or command_line() for the
+// runner's options, whose faults read `blockflow: error: ...` like its other errors.
 struct SourceLocation {
   std::string file;
   int line = 0;
+
+  static SourceLocation command_line() { return {"blockflow", 0}; }
 
   std::string to_string() const { return line > 0 ? file + ":" + std::to_string(line) : file; }
 };

@@ -30,8 +30,11 @@ class SampleTime {
   // The time of hit k, computed from k (never accumulated) so that hit times are exact
   // to the last bit and equal hits of different rates compare equal.
   double hit_time(std::int64_t k) const {
-    return (divisor_ > 0 ? static_cast<double>(k) / divisor_ : static_cast<double>(k) * period_) +
-           offset_;
+    if (divisor_ > 0) return static_cast<double>(k) / divisor_ + offset_;
+    if (decimal_scale_ > 0) {
+      return (static_cast<double>(k) * decimal_period_ + decimal_offset_) / decimal_scale_;
+    }
+    return static_cast<double>(k) * period_ + offset_;
   }
   // The first k whose hit is at or after t (within time_tolerance).
   std::int64_t first_hit_at_or_after(double t) const;
@@ -49,6 +52,10 @@ class SampleTime {
   // the correctly rounded k·period, and hit times print as written (0.003, not
   // 0.0030000000000000001).
   double divisor_;
+  // Else, for a period and offset of a few decimals (0.3 s, 2.5 s, 0.15 s offset 0.05 s):
+  // both times 10^d, whole numbers, and 10^d. Then (k·period·10^d + offset·10^d) / 10^d
+  // divides exact integers, correctly rounded: 0.9, not 0.8999999999999999. 0 otherwise.
+  double decimal_period_ = 0, decimal_offset_ = 0, decimal_scale_ = 0;
 };
 
 // Two times closer than this are the same instant (hits of different rates, the stop time).
