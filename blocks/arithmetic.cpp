@@ -1,6 +1,7 @@
 #include "arithmetic.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "blockflow/error.h"
 
@@ -250,7 +251,8 @@ void AbsOrSign::output(Context& c) const {
     } else if (c.major_step()) {
       mode[i] = s;
     }
-    y[i] = sign_ ? s : s * u[i];
+    // |u| itself unless the mode is held: s * u would make |-0| a negative zero.
+    y[i] = sign_ ? s : c.hold_mode() && mode[i] != 0 ? s * u[i] : std::abs(u[i]);
   }
 }
 
@@ -291,6 +293,18 @@ void register_arithmetic_blocks(BlockRegistry& registry) {
        [](const ParameterValues& p) {
          return std::make_unique<Saturation>(p.vector("lower"), p.vector("upper"));
        }});
+  registry.add({"Abs",
+                "the absolute value |u|, element-wise",
+                {},
+                {{"u", "any width"}},
+                {{"y", "|u|"}},
+                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(false); }});
+  registry.add({"Sign",
+                "the sign of u, element-wise: -1, 0 (at u = 0) or 1",
+                {},
+                {{"u", "any width"}},
+                {{"y", "sign(u)"}},
+                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(true); }});
 }
 
 }  // namespace blockflow::blocks

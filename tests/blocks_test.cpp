@@ -115,6 +115,18 @@ TEST_CASE("Saturation limits element-wise", "[blocks]") {
                  {"y[0]", "y[1]", "y[2]"}) == std::vector<double>{-1, 0.5, 2});
 }
 
+TEST_CASE("Abs and Sign element-wise, with sign(0) = 0 and |-0| = 0", "[blocks]") {
+  const Table t = run_text(diagram(R"(<block type="Constant" name="u" value="-2.5, 0, -0, 3"/>
+    <block type="Abs" name="a"/><block type="Sign" name="s"/>
+    <connect from="u" to="a"/><connect from="u" to="s"/>
+    <log signal="a" name="a"/><log signal="s" name="s"/>)",
+                                   R"(<simulation stop="0" step="1"/>)"));
+  CHECK(t.header == std::vector<std::string>{"time", "a[0]", "a[1]", "a[2]", "a[3]", "s[0]", "s[1]",
+                                             "s[2]", "s[3]"});
+  // As written: "-0" would be a negative zero.
+  CHECK(t.csv.substr(t.csv.find('\n') + 1) == "0,2.5,0,0,3,-1,0,0,1\n");
+}
+
 TEST_CASE("UnitDelay and ZeroOrderHold", "[blocks]") {
   const Table t = run_text(diagram(R"(
     <block type="Clock" name="t"/>

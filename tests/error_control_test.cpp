@@ -220,6 +220,54 @@ TEST_CASE("zero crossings: a saturated sine switches at the analytic times", "[s
   CHECK(off.summary.zero_crossings == 0);
 }
 
+TEST_CASE("zero crossings: Abs and Sign of a cosine switch at its zeros, under every solver",
+          "[solver][zc][blocks]") {
+  // cos 2 pi t is 0 at t = 1/4 and 3/4. Over [0, 1] the integral of |cos| is 2/pi; that of
+  // sign(cos) is t, then 1/2 - t, then t - 1. Each block holds its mode over a step, so the
+  // steps end at the zeros and the kinks cost no accuracy.
+  const std::string solver = GENERATE(as<std::string>{}, "dopri5", "bs23", "rosenbrock23");
+  const std::string type = GENERATE(as<std::string>{}, "Abs", "Sign");
+  INFO(type << " under " << solver);
+  const std::string body = R"(<block type="Sine" name="wave" frequency="1" phase="pi/2"/>
+    <block type=")" + type +
+                           R"(" name="b"/><block type="Integrator" name="area"/>
+    <connect from="wave" to="b"/><connect from="b" to="area"/><log signal="area" name="area"/>)";
+  const auto simulation = [&](const char* zero_crossings) {
+    return "<simulation stop=\"1\" solver=\"" + solver + "\" rtol=\"1e-8\" atol=\"1e-10\" " +
+           "zero_crossings=\"" + zero_crossings + "\"/>";
+  };
+  const auto sign_area = [](double t) { return t < 0.25 ? t : t < 0.75 ? 0.5 - t : t - 1; };
+  // The largest |area - closed form| over the steps, for Sign.
+  const auto sign_error = [&](const Table& t) {
+    double worst = 0;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      worst = std::max(worst, std::abs(t.column("area")[i] - sign_area(t.times()[i])));
+    }
+    return worst;
+  };
+
+  const Table t = run_with(body, simulation("on"));
+  CHECK(t.summary.zero_crossings == 2);
+  for (double zero : {0.25, 0.75}) {
+    double nearest = 1;
+    for (double step : t.times()) nearest = std::min(nearest, std::abs(step - zero));
+    INFO("zero at " << zero);
+    CHECK(nearest < 1e-9);
+  }
+  if (type == "Sign") {
+    CHECK(sign_error(t) < 1e-12);
+    // Without the crossings the same tolerances step over the switches: the check above
+    // can fail.
+    const Table off = run_with(body, simulation("off"));
+    CHECK(off.summary.zero_crossings == 0);
+    CHECK(sign_error(off) > 1e-10);
+  } else {
+    // rosenbrock23 is of order 2: its global error at this tolerance is some 1.3e-6.
+    CHECK(t.column("area").back() ==
+          Approx(2 / M_PI).margin(solver == "rosenbrock23" ? 1e-5 : 1e-8));
+  }
+}
+
 TEST_CASE("dense output logs at 'every' without shortening the steps", "[solver][adaptive]") {
   const Table t = run_with(R"(
     <block type="Integrator" name="x" initial="1"/>
