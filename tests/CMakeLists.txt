@@ -5,6 +5,7 @@ add_executable(blockflow_tests
   adaptive_test.cpp
   blocks_test.cpp
   custom_block_test.cpp
+  docs_test.cpp
   engine_test.cpp
   error_control_test.cpp
   errors_test.cpp
@@ -20,7 +21,10 @@ add_executable(blockflow_tests
 )
 target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks blockflow_twins
                       Catch2::Catch2)
-target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# BLOCKFLOW_BINARY: the runner, whose `blockflow blocks` pages tests/docs_test.cpp reads.
+target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   BLOCKFLOW_BINARY="$<TARGET_FILE:blockflow>")
+add_dependencies(blockflow_tests blockflow)
 # --warn NoTests: a name that reaches Catch mangled (CMake reads an unbalanced '[' in a
 # test's name as the start of a bracket argument) matches nothing, which must fail.
 catch_discover_tests(blockflow_tests EXTRA_ARGS --warn NoTests)

@@ -171,39 +171,6 @@ TEST_CASE("bad block parameters are errors at the block's line", "[blocks][error
       "have lengths 2 and 3; use one length, or scalars");
 }
 
-TEST_CASE("each type's spec sheet names the ports its blocks declare", "[blocks][registry]") {
-  const BlockRegistry registry = builtin_registry();
-  for (const BlockType* type : registry.types()) {
-    bool all_defaults = true;
-    for (const ParameterSpec& p : type->parameters) all_defaults &= p.default_value.has_value();
-    if (!all_defaults) continue;
-    ExpressionScope scope;
-    ParameterValues values;
-    for (const ParameterSpec& p : type->parameters) {
-      ParameterValues::Value v;
-      v.kind = p.kind;
-      v.text = *p.default_value;
-      if (p.kind != ParameterKind::kText) v.numbers = scope.matrix(v.text, &v.has_rows);
-      values.set(p.name, v);
-    }
-    const std::unique_ptr<Block> block = type->factory(values);
-    INFO(type->name);
-    // A sheet may describe numbered ports at once ("1, 2, ...").
-    const bool numbered =
-        type->outputs.size() == 1 && type->outputs[0].name.find(',') != std::string::npos;
-    if (!numbered) {
-      REQUIRE(block->outputs().size() == type->outputs.size());
-      for (std::size_t i = 0; i < type->outputs.size(); ++i) {
-        CHECK(block->outputs()[i].name == type->outputs[i].name);
-      }
-    }
-    if (type->inputs.size() == 1 && type->inputs[0].name.find(',') == std::string::npos) {
-      REQUIRE(block->inputs().size() == 1);
-      CHECK(block->inputs()[0].name == type->inputs[0].name);
-    }
-  }
-}
-
 TEST_CASE("expressions: numbers, parameters, vectors and matrices", "[expression]") {
   ExpressionScope scope;
   scope.define("tau", 0.5);
