@@ -12,6 +12,8 @@ namespace blockflow::blocks {
 RBFIdentifier::RBFIdentifier(SampleTime sample_time, RBFParameters p) : p_(std::move(p)) {
   const int m = p_.neurons;
   if (m < 1) throw BlockError("neurons must be at least 1 (got " + std::to_string(m) + ")");
+  // The rest of center0's check needs the input's width (configure()).
+  if (p_.center0.size() == 0) throw BlockError("center0 is empty; give 1, m or m*n values");
   if (p_.width0.size() != 1 && p_.width0.size() != m) {
     throw BlockError("width0 needs 1 or " + std::to_string(m) + " values");
   }

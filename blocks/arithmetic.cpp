@@ -22,6 +22,8 @@ std::string width_text(int w) {
 
 Gain::Gain(Eigen::MatrixXd gain, bool matrix)
     : scalar_(gain.size() == 1 ? gain(0, 0) : 0), matrix_(matrix) {
+  // An empty gain would make an output of width 0, which nothing downstream can take.
+  if (gain.size() == 0) throw BlockError("gain is empty; give a number, a vector or a matrix");
   if (matrix_ || gain.size() != 1) gain_ = std::make_unique<const Eigen::MatrixXd>(std::move(gain));
   declare_input("u");
   declare_output("y", matrix_ ? static_cast<int>(gain_->rows()) : kInheritedWidth);
@@ -177,14 +179,18 @@ void Product::output(Context& c) const {
 
 Saturation::Saturation(Eigen::VectorXd lower, Eigen::VectorXd upper)
     : lower_(std::move(lower)), upper_(std::move(upper)) {
+  // Lengths before any element is read: the loop below indexes both limits.
+  if (lower_.size() == 0) throw BlockError("lower is empty; give one limit, or one per element");
+  if (upper_.size() == 0) throw BlockError("upper is empty; give one limit, or one per element");
   const Eigen::Index n = std::max(lower_.size(), upper_.size());
+  if ((lower_.size() != 1 && lower_.size() != n) || (upper_.size() != 1 && upper_.size() != n)) {
+    throw BlockError("lower and upper have different lengths (" + std::to_string(lower_.size()) +
+                     " and " + std::to_string(upper_.size()) + "); use one length, or scalars");
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double lo = lower_[lower_.size() == 1 ? 0 : i];
-    const double hi = upper_[upper_.size() == 1 ? 0 : i];
-    if ((lower_.size() != 1 && lower_.size() != n) || (upper_.size() != 1 && upper_.size() != n)) {
-      throw BlockError("lower and upper have different lengths");
+    if (lower_[lower_.size() == 1 ? 0 : i] > upper_[upper_.size() == 1 ? 0 : i]) {
+      throw BlockError("lower is above upper");
     }
-    if (lo > hi) throw BlockError("lower is above upper");
   }
   declare_input("u");
   declare_output("y");

@@ -67,6 +67,7 @@ void Demux::output(Context& c) const {
 }
 
 Selector::Selector(std::vector<int> indices) : indices_(std::move(indices)) {
+  if (indices_.empty()) throw BlockError("indices is empty; give at least one index");
   declare_input("u");
   declare_output("y", static_cast<int>(indices_.size()));
   declare_sample_time(SampleTime::inherited());

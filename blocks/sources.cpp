@@ -9,8 +9,17 @@
 namespace blockflow::blocks {
 namespace {
 
-// Expands scalars against the longest vector; other lengths must agree.
-int common_length(std::initializer_list<const Eigen::VectorXd*> values, const char* what) {
+// Expands scalars against the longest vector; other lengths must agree. `names`, one per
+// value: an empty one is named before any length is compared.
+int common_length(std::initializer_list<const Eigen::VectorXd*> values,
+                  std::initializer_list<const char*> names, const char* what) {
+  const char* const* name = names.begin();
+  for (const Eigen::VectorXd* v : values) {
+    if (v->size() == 0) {
+      throw BlockError(std::string(*name) + " is empty; give one value, or one per element");
+    }
+    ++name;
+  }
   int n = 1;
   for (const Eigen::VectorXd* v : values) n = std::max(n, static_cast<int>(v->size()));
   for (const Eigen::VectorXd* v : values) {
@@ -30,6 +39,7 @@ double at(const Eigen::VectorXd& v, int i) {
 }  // namespace
 
 Constant::Constant(Eigen::VectorXd value) : value_(std::move(value)) {
+  if (value_.size() == 0) throw BlockError("value is empty; give one value, or one per element");
   declare_output("y", static_cast<int>(value_.size()));
   declare_sample_time(SampleTime::constant());
 }
@@ -40,7 +50,7 @@ void Constant::output(Context& c) const {
 
 Step::Step(double time, Eigen::VectorXd before, Eigen::VectorXd after)
     : time_(time), before_(std::move(before)), after_(std::move(after)) {
-  declare_output("y", common_length({&before_, &after_}, "before and after"));
+  declare_output("y", common_length({&before_, &after_}, {"before", "after"}, "before and after"));
   declare_sample_time(SampleTime::continuous());
 }
 
@@ -69,6 +79,7 @@ Sine::Sine(Eigen::VectorXd amplitude, Eigen::VectorXd frequency, Eigen::VectorXd
       phase_(std::move(phase)),
       bias_(std::move(bias)) {
   declare_output("y", common_length({&amplitude_, &omega_, &phase_, &bias_},
+                                    {"amplitude", "frequency", "phase", "bias"},
                                     "amplitude, frequency, phase and bias"));
   declare_sample_time(SampleTime::continuous());
 }

@@ -4,6 +4,12 @@
 
 namespace blockflow::blocks {
 
+InitialState::InitialState(Eigen::VectorXd initial) : initial_(std::move(initial)) {
+  if (initial_.size() == 0) {
+    throw BlockError("initial is empty; give one value, or one per element");
+  }
+}
+
 int InitialState::check(const Configuration& config) const {
   const int w = config.output_width(0);
   if (config.input_width(0) != w) {

@@ -8,7 +8,8 @@ namespace blockflow::blocks {
 
 class InitialState {
  public:
-  explicit InitialState(Eigen::VectorXd initial) : initial_(std::move(initial)) {}
+  // Throws BlockError for an empty `initial`.
+  explicit InitialState(Eigen::VectorXd initial);
 
   // A vector initial value fixes the width, which lets such a block start a feedback loop.
   int width_or(int input_width) const {

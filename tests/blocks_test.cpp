@@ -171,6 +171,43 @@ TEST_CASE("bad block parameters are errors at the block's line", "[blocks][error
       "have lengths 2 and 3; use one length, or scalars");
 }
 
+TEST_CASE("an empty or mismatched parameter vector is one error naming the block and parameter",
+          "[blocks][errors]") {
+  // Each used to read an element past the end (Saturation), or to come out as a signal of
+  // width 0 that nothing could use.
+  const auto error = [](const std::string& block) { return compile_error(diagram(block)); };
+  CHECK(error(R"(<block type="Saturation" name="s" lower=""/>)") ==
+        "test.xml:3: error: block 's' (Saturation): lower is empty; give one limit, or one per "
+        "element");
+  CHECK(error(R"(<block type="Saturation" name="s" upper=" "/>)") ==
+        "test.xml:3: error: block 's' (Saturation): upper is empty; give one limit, or one per "
+        "element");
+  CHECK(error(R"(<block type="Saturation" name="s" lower="-1, -2" upper="1, 2, 3"/>)") ==
+        "test.xml:3: error: block 's' (Saturation): lower and upper have different lengths (2 "
+        "and 3); use one length, or scalars");
+  CHECK(error(R"(<block type="Constant" name="k" value=""/>)") ==
+        "test.xml:3: error: block 'k' (Constant): value is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="Gain" name="g" gain=""/>)") ==
+        "test.xml:3: error: block 'g' (Gain): gain is empty; give a number, a vector or a matrix");
+  CHECK(error(R"(<block type="Selector" name="p" indices=""/>)") ==
+        "test.xml:3: error: block 'p' (Selector): indices is empty; give at least one index");
+  CHECK(error(R"(<block type="Step" name="r" after=""/>)") ==
+        "test.xml:3: error: block 'r' (Step): after is empty; give one value, or one per element");
+  CHECK(error(R"(<block type="Sine" name="w" frequency=""/>)") ==
+        "test.xml:3: error: block 'w' (Sine): frequency is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="Integrator" name="x" initial=""/>)") ==
+        "test.xml:3: error: block 'x' (Integrator): initial is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="UnitDelay" name="z" sample_time="0.1" initial=""/>)") ==
+        "test.xml:3: error: block 'z' (UnitDelay): initial is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="RBFIdentifier" name="id" sample_time="0.1" center0=""/>)") ==
+        "test.xml:3: error: block 'id' (RBFIdentifier): center0 is empty; give 1, m or m*n "
+        "values");
+}
+
 TEST_CASE("expressions: numbers, parameters, vectors and matrices", "[expression]") {
   ExpressionScope scope;
   scope.define("tau", 0.5);
