@@ -183,13 +183,14 @@ TEST_CASE(
     }
     return most;
   };
-  SECTION("the shipped diagrams") {
+  SECTION("the shipped diagrams that split") {
+    // Only these two are cut at any number of calls per part; the others (the paper's two,
+    // mass_spring_damper, multirate) run whole whatever the option, so running them "in
+    // parts" compared a run with itself.
     for (const char* file :
-         {"diagrams/pid_lugre.xml", "diagrams/rbf_pid_lugre.xml",
-          "diagrams/examples/first_order.xml", "diagrams/examples/mass_spring_damper.xml",
-          "diagrams/examples/multirate.xml", "diagrams/examples/servo_reversals.xml"}) {
+         {"diagrams/examples/first_order.xml", "diagrams/examples/servo_reversals.xml"}) {
       INFO(file);
-      check_parts(compile_file(source_path(file), fixed));
+      CHECK(check_parts(compile_file(source_path(file), fixed)) > 1);
     }
   }
   SECTION("chains of lags") {
