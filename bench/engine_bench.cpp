@@ -1,6 +1,6 @@
 // The engine against hand-written C++ (issue: performance). One workload per process, so
 // that the peak RSS printed is the workload's own:
-//   engine_bench w1 | w1-floor | w2 | w4 | lags N | scale chain|fan N [whole]
+//   engine_bench w1 | w1-floor | w2 | w4 | lags N | scale chain|fan N [whole] | subsystems N
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
 // Times are medians of 7 repetitions (3 for the scale runs), a ratio the median of
 // the ratios of runs made in turns; "check" is the agreement the run was checked to.
@@ -340,6 +340,35 @@ int scale_ratio(const std::string& shape, int small, int large) {
   return same ? 0 : 1;
 }
 
+// N instances of the file subsystem tests/data/hierarchy/lag.xml (a Sum, a Gain and an
+// Integrator each, its own tau) driven by one sine: parse, flatten and compile.
+int subsystems(int n) {
+  std::string xml = "<diagram name=\"array\" format=\"1\">\n<block type=\"Sine\" name=\"s\"/>\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "lag" + std::to_string(i);
+    xml += "<subsystem name=\"" + name + "\" file=\"lag.xml\"><set name=\"tau\" value=\"" +
+           std::to_string(0.1 + i * 1e-3) + "\"/></subsystem>\n<connect from=\"s\" to=\"" + name +
+           ".u\"/>\n";
+  }
+  xml += "<log signal=\"lag" + std::to_string(n - 1) + ".y\" name=\"y\"/></diagram>\n";
+  // Beside the subsystem's file, so that file="lag.xml" resolves.
+  const std::string path =
+      std::string(BLOCKFLOW_SOURCE_DIR) + "/tests/data/hierarchy/generated.xml";
+  const BlockRegistry registry = builtin_registry();
+  CompiledModel model;
+  const double seconds = median_seconds(
+      kRepetitions, [&] { model = compile(load_diagram_text(xml, path), registry); });
+  const std::size_t blocks = model.blocks.size();
+  char check[96];
+  std::snprintf(check, sizeof check, "%zu blocks, %d states (steps_per_s: blocks per s)", blocks,
+                model.continuous_state_size);
+  report("subsystem array N=" + std::to_string(n) + " (load and compile)", seconds, 0, 0,
+         static_cast<double>(blocks), check);
+  const bool right =
+      blocks == static_cast<std::size_t>(3 * n + 1) && model.continuous_state_size == n;
+  return right ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -357,11 +386,12 @@ int main(int argc, char** argv) {
   if (what == "scale" && argc > 3) {
     return scale(argv[2], std::atoi(argv[3]), argc > 4 && std::string(argv[4]) == "whole");
   }
+  if (what == "subsystems" && argc > 2) return subsystems(std::atoi(argv[2]));
   if (what == "scale-ratio" && argc > 4) {
     return scale_ratio(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
   }
   std::fprintf(stderr,
                "usage: engine_bench w1|w1-floor|w2|w4|lags N|scale chain|fan N [whole]|"
-               "scale-ratio chain|fan N1 N2\n");
+               "scale-ratio chain|fan N1 N2|subsystems N\n");
   return 2;
 }

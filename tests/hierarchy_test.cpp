@@ -1,7 +1,6 @@
 // Subsystems: flattening, parameter scopes, paths, and errors in the file at fault.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <fstream>
 
 #include "blockflow/diagram.h"
@@ -132,7 +131,8 @@ TEST_CASE("an override by an unknown path is an error", "[hierarchy][errors]") {
         "mean 'tau'?");
 }
 
-TEST_CASE("a 1000-instance subsystem array compiles quickly", "[hierarchy][scale]") {
+// How long it takes is a benchmark row (scripts/bench: engine_bench subsystems 1000).
+TEST_CASE("a 1000-instance subsystem array flattens to 1000 copies", "[hierarchy][scale]") {
   std::string xml = "<diagram name=\"array\" format=\"1\">\n<block type=\"Sine\" name=\"s\"/>\n";
   for (int i = 0; i < 1000; ++i) {
     const std::string name = "lag" + std::to_string(i);
@@ -141,12 +141,7 @@ TEST_CASE("a 1000-instance subsystem array compiles quickly", "[hierarchy][scale
            ".u\"/>\n";
   }
   xml += "<log signal=\"lag999.y\" name=\"y\"/></diagram>\n";
-  const auto began = std::chrono::steady_clock::now();
   const CompiledModel m = compile_beside_data(xml);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  WARN("1000 instances of lag.xml (" << m.blocks.size() << " blocks) compiled in " << seconds
-                                     << " s");
   CHECK(m.blocks.size() == 4001);
   CHECK(m.continuous_state_size == 1000);
 }
