@@ -46,20 +46,33 @@ TEST_CASE("LuGre at constant velocity settles on the Stribeck curve", "[blocks][
   }
 }
 
-TEST_CASE("the Stribeck decay skips exp only where exp gives exactly 0", "[blocks][lugre]") {
-  // LuGreFriction computes exp(-s) as 0 for s > 746 without calling it.
-  for (double s = 745.0; s < 760.0; s += 1.0 / 1024) {
-    INFO("s = " << s);
-    if (s > 746) REQUIRE(std::exp(-s) == 0.0);
+TEST_CASE("LuGre gives the formula's bits at every velocity, past the Stribeck cut too",
+          "[blocks][lugre]") {
+  // The block takes exp(-(v/vs)²) as 0 beyond (v/vs)² = 746 without calling exp; its force
+  // and dz/dt must still be eqs. (2)-(4) with libm's exp, bit for bit, on both sides of the
+  // cut and in the Coulomb regime, where the Stribeck term is below an ulp of Fc.
+  blocks::LuGreFriction friction(kPaper);
+  BlockHarness h(friction, {1});
+  long compared = 0;
+  for (double s = 0; s < 800; s += 1.0 / 64) {
+    for (double direction : {1.0, -1.0}) {
+      const double v = direction * std::sqrt(s) * kPaper.vs;
+      for (double z : {-1e-3, 2e-4}) {
+        h.continuous_state[0] = z;
+        h.set_input(0, {v});
+        h.output();
+        h.derivatives();
+        const double ratio = v / kPaper.vs;
+        const double g = kPaper.Fc + (kPaper.Fs - kPaper.Fc) * std::exp(-(ratio * ratio));
+        const double zdot = v - kPaper.sigma0 * std::abs(v) * z / g;
+        INFO("s = " << s << ", v = " << v << ", z = " << z);
+        REQUIRE(h.derivative[0] == zdot);
+        REQUIRE(h.value(0) == kPaper.sigma0 * z + kPaper.sigma1 * zdot + kPaper.sigma2 * v);
+        ++compared;
+      }
+    }
   }
-  CHECK(std::exp(-745.0) > 0.0);  // the cut is not too early to matter
-  // And the block agrees with the formula on both sides of the cut: v/vs = sqrt(s).
-  for (double s : {740.0, 745.5, 746.5, 800.0}) {
-    const double v = std::sqrt(s) * kPaper.vs;
-    INFO("s = " << s);
-    const std::string text = std::to_string(v);
-    CHECK(settled_friction(text) == Approx(stribeck(std::stod(text))).epsilon(1e-9));
-  }
+  CHECK(compared == 4 * 800 * 64);
 }
 
 TEST_CASE("LuGre pre-sliding: a small displacement meets a spring of stiffness sigma0",
