@@ -340,9 +340,9 @@ int scale_ratio(const std::string& shape, int small, int large) {
   return same ? 0 : 1;
 }
 
-// N instances of the file subsystem tests/data/hierarchy/lag.xml (a Sum, a Gain and an
-// Integrator each, its own tau) driven by one sine: parse, flatten and compile.
-int subsystems(int n) {
+// N instances of the file subsystem tests/data/hierarchy/lag.xml, each with its own tau,
+// driven by one sine: parse, flatten and compile.
+CompiledModel subsystem_array(int n, const BlockRegistry& registry) {
   std::string xml = "<diagram name=\"array\" format=\"1\">\n<block type=\"Sine\" name=\"s\"/>\n";
   for (int i = 0; i < n; ++i) {
     const std::string name = "lag" + std::to_string(i);
@@ -354,18 +354,24 @@ int subsystems(int n) {
   // Beside the subsystem's file, so that file="lag.xml" resolves.
   const std::string path =
       std::string(BLOCKFLOW_SOURCE_DIR) + "/tests/data/hierarchy/generated.xml";
+  return compile(load_diagram_text(xml, path), registry);
+}
+
+int subsystems(int n) {
   const BlockRegistry registry = builtin_registry();
   CompiledModel model;
-  const double seconds = median_seconds(
-      kRepetitions, [&] { model = compile(load_diagram_text(xml, path), registry); });
+  const double seconds =
+      median_seconds(kRepetitions, [&] { model = subsystem_array(n, registry); });
+  // The check: n copies of one instance's blocks and state, beside the sine.
+  const CompiledModel one = subsystem_array(1, registry);
   const std::size_t blocks = model.blocks.size();
-  char check[96];
-  std::snprintf(check, sizeof check, "%zu blocks, %d states (steps_per_s: blocks per s)", blocks,
-                model.continuous_state_size);
+  const bool right = blocks == 1 + n * (one.blocks.size() - 1) &&
+                     model.continuous_state_size == n * one.continuous_state_size;
+  char check[128];
+  std::snprintf(check, sizeof check, "%zu blocks; %d states%s (steps_per_s: blocks per s)", blocks,
+                model.continuous_state_size, right ? "" : "; NOT n copies of one instance");
   report("subsystem array N=" + std::to_string(n) + " (load and compile)", seconds, 0, 0,
          static_cast<double>(blocks), check);
-  const bool right =
-      blocks == static_cast<std::size_t>(3 * n + 1) && model.continuous_state_size == n;
   return right ? 0 : 1;
 }
 
