@@ -1,6 +1,7 @@
 #include "arithmetic.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "blockflow/error.h"
 
@@ -21,6 +22,8 @@ std::string width_text(int w) {
 
 Gain::Gain(Eigen::MatrixXd gain, bool matrix)
     : scalar_(gain.size() == 1 ? gain(0, 0) : 0), matrix_(matrix) {
+  // An empty gain would make an output of width 0, which nothing downstream can take.
+  if (gain.size() == 0) throw BlockError("gain is empty; give a number, a vector or a matrix");
   if (matrix_ || gain.size() != 1) gain_ = std::make_unique<const Eigen::MatrixXd>(std::move(gain));
   declare_input("u");
   declare_output("y", matrix_ ? static_cast<int>(gain_->rows()) : kInheritedWidth);
@@ -176,14 +179,18 @@ void Product::output(Context& c) const {
 
 Saturation::Saturation(Eigen::VectorXd lower, Eigen::VectorXd upper)
     : lower_(std::move(lower)), upper_(std::move(upper)) {
+  // Lengths before any element is read: the loop below indexes both limits.
+  if (lower_.size() == 0) throw BlockError("lower is empty; give one limit, or one per element");
+  if (upper_.size() == 0) throw BlockError("upper is empty; give one limit, or one per element");
   const Eigen::Index n = std::max(lower_.size(), upper_.size());
+  if ((lower_.size() != 1 && lower_.size() != n) || (upper_.size() != 1 && upper_.size() != n)) {
+    throw BlockError("lower and upper have different lengths (" + std::to_string(lower_.size()) +
+                     " and " + std::to_string(upper_.size()) + "); use one length, or scalars");
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double lo = lower_[lower_.size() == 1 ? 0 : i];
-    const double hi = upper_[upper_.size() == 1 ? 0 : i];
-    if ((lower_.size() != 1 && lower_.size() != n) || (upper_.size() != 1 && upper_.size() != n)) {
-      throw BlockError("lower and upper have different lengths");
+    if (lower_[lower_.size() == 1 ? 0 : i] > upper_[upper_.size() == 1 ? 0 : i]) {
+      throw BlockError("lower is above upper");
     }
-    if (lo > hi) throw BlockError("lower is above upper");
   }
   declare_input("u");
   declare_output("y");
@@ -250,7 +257,8 @@ void AbsOrSign::output(Context& c) const {
     } else if (c.major_step()) {
       mode[i] = s;
     }
-    y[i] = sign_ ? s : s * u[i];
+    // |u| itself unless the mode is held: s * u would make |-0| a negative zero.
+    y[i] = sign_ ? s : c.hold_mode() && mode[i] != 0 ? s * u[i] : std::abs(u[i]);
   }
 }
 
@@ -291,6 +299,18 @@ void register_arithmetic_blocks(BlockRegistry& registry) {
        [](const ParameterValues& p) {
          return std::make_unique<Saturation>(p.vector("lower"), p.vector("upper"));
        }});
+  registry.add({"Abs",
+                "the absolute value |u|, element-wise",
+                {},
+                {{"u", "any width"}},
+                {{"y", "|u|"}},
+                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(false); }});
+  registry.add({"Sign",
+                "the sign of u, element-wise: -1, 0 (at u = 0) or 1",
+                {},
+                {{"u", "any width"}},
+                {{"y", "sign(u)"}},
+                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(true); }});
 }
 
 }  // namespace blockflow::blocks

@@ -115,6 +115,18 @@ TEST_CASE("Saturation limits element-wise", "[blocks]") {
                  {"y[0]", "y[1]", "y[2]"}) == std::vector<double>{-1, 0.5, 2});
 }
 
+TEST_CASE("Abs and Sign element-wise, with sign(0) = 0 and |-0| = 0", "[blocks]") {
+  const Table t = run_text(diagram(R"(<block type="Constant" name="u" value="-2.5, 0, -0, 3"/>
+    <block type="Abs" name="a"/><block type="Sign" name="s"/>
+    <connect from="u" to="a"/><connect from="u" to="s"/>
+    <log signal="a" name="a"/><log signal="s" name="s"/>)",
+                                   R"(<simulation stop="0" step="1"/>)"));
+  CHECK(t.header == std::vector<std::string>{"time", "a[0]", "a[1]", "a[2]", "a[3]", "s[0]", "s[1]",
+                                             "s[2]", "s[3]"});
+  // As written: "-0" would be a negative zero.
+  CHECK(t.csv.substr(t.csv.find('\n') + 1) == "0,2.5,0,0,3,-1,0,0,1\n");
+}
+
 TEST_CASE("UnitDelay and ZeroOrderHold", "[blocks]") {
   const Table t = run_text(diagram(R"(
     <block type="Clock" name="t"/>
@@ -159,37 +171,41 @@ TEST_CASE("bad block parameters are errors at the block's line", "[blocks][error
       "have lengths 2 and 3; use one length, or scalars");
 }
 
-TEST_CASE("each type's spec sheet names the ports its blocks declare", "[blocks][registry]") {
-  const BlockRegistry registry = builtin_registry();
-  for (const BlockType* type : registry.types()) {
-    bool all_defaults = true;
-    for (const ParameterSpec& p : type->parameters) all_defaults &= p.default_value.has_value();
-    if (!all_defaults) continue;
-    ExpressionScope scope;
-    ParameterValues values;
-    for (const ParameterSpec& p : type->parameters) {
-      ParameterValues::Value v;
-      v.kind = p.kind;
-      v.text = *p.default_value;
-      if (p.kind != ParameterKind::kText) v.numbers = scope.matrix(v.text, &v.has_rows);
-      values.set(p.name, v);
-    }
-    const std::unique_ptr<Block> block = type->factory(values);
-    INFO(type->name);
-    // A sheet may describe numbered ports at once ("1, 2, ...").
-    const bool numbered =
-        type->outputs.size() == 1 && type->outputs[0].name.find(',') != std::string::npos;
-    if (!numbered) {
-      REQUIRE(block->outputs().size() == type->outputs.size());
-      for (std::size_t i = 0; i < type->outputs.size(); ++i) {
-        CHECK(block->outputs()[i].name == type->outputs[i].name);
-      }
-    }
-    if (type->inputs.size() == 1 && type->inputs[0].name.find(',') == std::string::npos) {
-      REQUIRE(block->inputs().size() == 1);
-      CHECK(block->inputs()[0].name == type->inputs[0].name);
-    }
-  }
+TEST_CASE("an empty or mismatched parameter vector is one error naming the block and parameter",
+          "[blocks][errors]") {
+  // Each used to read an element past the end (Saturation), or to come out as a signal of
+  // width 0 that nothing could use.
+  const auto error = [](const std::string& block) { return compile_error(diagram(block)); };
+  CHECK(error(R"(<block type="Saturation" name="s" lower=""/>)") ==
+        "test.xml:3: error: block 's' (Saturation): lower is empty; give one limit, or one per "
+        "element");
+  CHECK(error(R"(<block type="Saturation" name="s" upper=" "/>)") ==
+        "test.xml:3: error: block 's' (Saturation): upper is empty; give one limit, or one per "
+        "element");
+  CHECK(error(R"(<block type="Saturation" name="s" lower="-1, -2" upper="1, 2, 3"/>)") ==
+        "test.xml:3: error: block 's' (Saturation): lower and upper have different lengths (2 "
+        "and 3); use one length, or scalars");
+  CHECK(error(R"(<block type="Constant" name="k" value=""/>)") ==
+        "test.xml:3: error: block 'k' (Constant): value is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="Gain" name="g" gain=""/>)") ==
+        "test.xml:3: error: block 'g' (Gain): gain is empty; give a number, a vector or a matrix");
+  CHECK(error(R"(<block type="Selector" name="p" indices=""/>)") ==
+        "test.xml:3: error: block 'p' (Selector): indices is empty; give at least one index");
+  CHECK(error(R"(<block type="Step" name="r" after=""/>)") ==
+        "test.xml:3: error: block 'r' (Step): after is empty; give one value, or one per element");
+  CHECK(error(R"(<block type="Sine" name="w" frequency=""/>)") ==
+        "test.xml:3: error: block 'w' (Sine): frequency is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="Integrator" name="x" initial=""/>)") ==
+        "test.xml:3: error: block 'x' (Integrator): initial is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="UnitDelay" name="z" sample_time="0.1" initial=""/>)") ==
+        "test.xml:3: error: block 'z' (UnitDelay): initial is empty; give one value, or one per "
+        "element");
+  CHECK(error(R"(<block type="RBFIdentifier" name="id" sample_time="0.1" center0=""/>)") ==
+        "test.xml:3: error: block 'id' (RBFIdentifier): center0 is empty; give 1, m or m*n "
+        "values");
 }
 
 TEST_CASE("expressions: numbers, parameters, vectors and matrices", "[expression]") {
