@@ -67,7 +67,7 @@ int run_blocks(const BlocksOptions& options) {
   if (type == nullptr) {
     std::vector<std::string> names;
     for (const BlockType* t : registry.types()) names.push_back(t->name);
-    std::fprintf(stderr, "command line: error: unknown block type '%s'%s\n", options.type.c_str(),
+    std::fprintf(stderr, "blockflow: error: unknown block type '%s'%s\n", options.type.c_str(),
                  did_you_mean(options.type, names).c_str());
     return kBadInput;
   }

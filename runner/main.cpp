@@ -24,8 +24,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);
-    return status == 0 ? kSuccess : kBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help: the help, on standard output
+    // One line, with the prefix of blockflow's other errors (CLI11's own text is two).
+    std::fprintf(stderr, "blockflow: error: %s (see blockflow %s--help)\n", e.what(),
+                 app.get_subcommands().empty()
+                     ? ""
+                     : (app.get_subcommands().front()->get_name() + " ").c_str());
+    return kBadInput;
   }
 
   try {

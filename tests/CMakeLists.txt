@@ -33,6 +33,10 @@ catch_discover_tests(blockflow_tests EXTRA_ARGS --warn NoTests)
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:blockflow>
          ${PROJECT_SOURCE_DIR})
 
+# What the runner says: error prefixes, options, validate, warnings, grid times.
+add_test(NAME cli_messages COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_messages_test.sh
+         $<TARGET_FILE:blockflow> ${PROJECT_SOURCE_DIR})
+
 # Plots, the diagram's picture, metrics and sweeps, through the runner.
 add_test(NAME pictures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pictures_test.sh
          $<TARGET_FILE:blockflow> ${PROJECT_SOURCE_DIR})

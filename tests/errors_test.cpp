@@ -193,6 +193,14 @@ TEST_CASE("the text helpers behind the messages and the lists", "[errors][text]"
   CHECK(number_text(0.1) == "0.1");
   CHECK(number_text(1e-05) == "1e-05");
   CHECK(did_you_mean("Gian", {"Gain", "Sum"}) == "; did you mean 'Gain'?");
+  // An abbreviation, when nothing is a letter or two off.
+  const List sine{"amplitude", "frequency", "phase", "bias"};
+  CHECK(did_you_mean("freq", sine) == "; did you mean 'frequency'?");
+  CHECK(did_you_mean("ph", sine).empty());  // too short to say
+  CHECK(did_you_mean("in", {"initial", "inputs"}).empty());
+  CHECK(did_you_mean("ini", {"initial", "inputs"}) == "; did you mean 'initial'?");
+  CHECK(did_you_mean("lim", {"limit_low", "limit_high"}) ==
+        "; did you mean 'limit_low' or 'limit_high'?");
 }
 
 TEST_CASE("double_to_chars writes exactly what std::to_chars writes", "[text][csv]") {

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# What the runner says: one prefix for its errors, the options it takes, what validate
+# shows, the warnings it gives and the times it writes.
+# Usage: cli_messages_test.sh BLOCKFLOW SOURCE_DIR
+set -u
+blockflow=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/check.sh"
+cd "$work"
+
+first=$src/diagrams/examples/first_order.xml
+one_line() { test "$(wc -l <err.txt)" = 1; }
+
+# A sine beside an integrator under dopri5: the solver takes its own steps.
+cat >sine.xml <<'XML'
+<diagram name="sine" format="1">
+  <simulation stop="1" solver="dopri5" rtol="1e-3"/>
+  <block type="Sine" name="s"/>
+  <block type="Integrator" name="x"/>
+  <connect from="s" to="x"/>
+  <log signal="x"/>
+  <metric name="peak" signal="s" reduce="max"/>
+</diagram>
+XML
+
+# --max-step bounds an error-controlled solver's steps, for run and for sweep.
+"$blockflow" run sine.xml -o free.csv 2>free.txt >/dev/null
+"$blockflow" run sine.xml -o bounded.csv --max-step 0.01 2>bounded.txt >/dev/null
+check "--max-step 0.01 takes at least 100 steps" grep -q "in 10[0-9] major steps" bounded.txt
+check "without it, far fewer" grep -Eq "in [0-9]{1,2} major steps" free.txt
+check "--max-step -1 exits 2" test "$(status_of "$blockflow" run sine.xml --max-step -1)" = 2
+check "naming the option" test "$(cat err.txt)" = "blockflow: error: --max-step must be positive"
+check "sweep takes --max-step" test "$(status_of "$blockflow" sweep sine.xml --vary 'x.initial=0' -o s.csv --max-step 0.01 -q)" = 2
+check "(x.initial is no diagram parameter: the sweep got as far as compiling)" grep -q "^blockflow: error: --vary x.initial:" err.txt
+
+# An unknown block parameter: a close match, and the parameters there are.
+cat >freq.xml <<'XML'
+<diagram name="freq" format="1">
+  <block type="Sine" name="y" freq="2"/>
+</diagram>
+XML
+check "an unknown parameter exits 2" test "$(status_of "$blockflow" run freq.xml)" = 2
+check "with a did-you-mean and the list" test "$(cat err.txt)" = "freq.xml:2: error: block 'y' (Sine) has no parameter 'freq'; did you mean 'frequency'? (parameters: amplitude, frequency, phase, bias)"
+
+# --vary's faults name --vary, not --set; --set's name --set.
+check "--vary cc exits 2" test "$(status_of "$blockflow" sweep "$first" --vary cc=1,2 -o s.csv)" = 2
+check "naming --vary" test "$(cat err.txt)" = "blockflow: error: --vary cc: diagram 'first_order' has no parameter 'cc' (parameters: tau, Ts)"
+check "--set cc exits 2" test "$(status_of "$blockflow" run "$first" --set cc=1)" = 2
+check "naming --set" test "$(cat err.txt)" = "blockflow: error: --set cc: diagram 'first_order' has no parameter 'cc' (parameters: tau, Ts)"
+
+# Every fault that is not a diagram's reads "blockflow: error:", on one line.
+for args in "run" "run $first --bogus" "frob" "run $first --stop" "sweep $first --vary tau=1 --jobs 0" \
+  "run $first --set x" "run $first --stop abc" "blocks Gian" "run $first --solver dopri"; do
+  # shellcheck disable=SC2086
+  status=$(status_of "$blockflow" $args)
+  check "'$args' exits 2" test "$status" = 2
+  check "'$args': one line, blockflow: error:" bash -c "grep -q '^blockflow: error: ' err.txt && test \$(wc -l <err.txt) = 1"
+done
+
+# validate shows what the run will use.
+"$blockflow" validate "$src/diagrams/examples/servo_reversals.xml" >out.txt
+check "error control: its tolerances" grep -q "^simulation: 0 s to 2 s, solver dopri5 (error control: rtol 1e-08, atol 1e-11, zero crossings located)$" out.txt
+check "error control: no fixed step" bash -c "! grep -q 'step 0.001' out.txt"
+"$blockflow" validate "$first" >out.txt
+check "a Step's mode is a mode, not a discrete state; one rate is '1 rate'" grep -q "^first_order: 5 blocks, 5 signals, 1 continuous and 0 discrete states, 1 mode, 1 zero-crossing function, 1 rate$" out.txt
+check "a fixed step, and that it does not locate crossings" grep -q "^simulation: 0 s to 5 s, solver rk4, step 0.001 s (zero crossings not located: a fixed step)$" out.txt
+"$blockflow" validate sine.xml --max-step 0.1 >out.txt
+check "validate takes --max-step and shows it" grep -q "max step 0.1 s" out.txt
+
+# A diagram that keeps nothing: a warning, not a silent CSV of times.
+cat >silent.xml <<'XML'
+<diagram name="silent" format="1">
+  <simulation stop="1" step="0.1"/>
+  <block type="Sine" name="s"/>
+</diagram>
+XML
+check "a run that logs nothing still exits 0" test "$(status_of "$blockflow" run silent.xml)" = 0
+check "but warns" grep -q "^silent.xml: warning: the diagram has no <log> and no <metric>" err.txt
+check "--quiet silences it" test "$(status_of "$blockflow" run silent.xml -q)" = 0 -a ! -s err.txt
+
+# Grid times print as written: every="0.3" gives 0.9, not 0.8999999999999999.
+for solver in rk4 dopri5; do
+  cat >every.xml <<XML
+<diagram name="every" format="1">
+  <simulation stop="2" solver="$solver" step="0.001"/>
+  <block type="Clock" name="t"/>
+  <block type="Integrator" name="x"/>
+  <connect from="t" to="x"/>
+  <log signal="x" every="0.3"/>
+  <log signal="t" name="slow" every="0.15"/>
+</diagram>
+XML
+  "$blockflow" run every.xml -o every.csv -q
+  check "$solver: the hits of 0.3 are 0.3 ... 1.8" test "$(awk -F, 'NR > 1 && $2 != "" {print $1}' every.csv | tr '\n' ' ')" = "0 0.3 0.6 0.9 1.2 1.5 1.8 "
+  check "$solver: those of 0.15 too" test "$(awk -F, 'NR > 1 && $3 != "" {print $1}' every.csv | sed -n 7,8p | tr '\n' ' ')" = "0.9 1.05 "
+  "$blockflow" run every.xml -o again.csv -q
+  check "$solver: and the run is deterministic" cmp -s every.csv again.csv
+done
+
+echo "$failures failed"
+test "$failures" = 0
