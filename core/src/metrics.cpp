@@ -289,13 +289,13 @@ void MetricAccumulator::refine_extremes(double a, double b, const std::array<dou
     const double curvature = y0 - 2 * y1 + y2;
     if (!(curvature < 0)) continue;
     const double vertex = k0 + 1 + (y0 - y2) / (2 * curvature);  // in quarters
-    const double lo = std::max(0, best - 1), hi = std::min(4, best + 1);
+    const int lo = std::max(0, best - 1), hi = std::min(4, best + 1);
     if (!(vertex > lo && vertex < hi)) continue;
     const double peak = y1 - (y2 - y0) * (y2 - y0) / (8 * curvature);
     const double so_far = sense > 0 ? max_ : -min_;
     if (!(peak > so_far)) continue;
     const auto [t, g] = brent_minimum([&](double time) { return -sense * at(time); },
-                                      quarter(a, b, lo), quarter(a, b, static_cast<int>(hi)));
+                                      quarter(a, b, lo), quarter(a, b, hi));
     const double v = -sense * g;
     if (sense > 0 && v > max_) max_ = v, max_t_ = t;
     if (sense < 0 && v < min_) min_ = v, min_t_ = t;

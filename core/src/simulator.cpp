@@ -1016,6 +1016,12 @@ void Simulation::evaluate_measured(double time, double t0, double h, double t1) 
 }
 
 void Simulation::measure_inside_step(double t0, double h, double t1) {
+  bool due = false;  // a window overlaps the step
+  for (int m : steps_measured_) {
+    const MetricSpec& spec = model_.metrics[static_cast<std::size_t>(m)].spec;
+    due |= spec.from < t1 && spec.to > t0;
+  }
+  if (!due) return;
   // The quarters once for every metric; what a metric needs besides (a peak it locates, a
   // window's end inside the step) it asks for.
   for (int k = 1; k <= 4; ++k) {
