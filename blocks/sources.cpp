@@ -61,7 +61,9 @@ void Step::configure(Configuration& config) {
 
 void Step::output(Context& c) const {
   double& stepped = c.discrete_state()[0];
-  bool after = c.time() >= time_;
+  // A solver's stage at the step time itself belongs to the step that ends there: it sees
+  // the value before (a fixed-step method keeps its order when the time is a grid point).
+  bool after = c.major_step() ? c.time() >= time_ : c.time() > time_;
   if (c.hold_mode()) {
     after = stepped != 0;
   } else if (c.major_step()) {

@@ -1,7 +1,8 @@
 // Sources: blocks without inputs.
 //   Constant  y = value                                   (constant: computed once)
 //   Step      y = before for t < time, after for t >= time (continuous; a zero crossing
-//             at t = time)
+//             at t = time; a solver stage at t = time belongs to the step ending there,
+//             and sees before)
 //   Sine      y = amplitude*sin(2*pi*frequency*t + phase) + bias   (frequency in Hz)
 //   Clock     y = t
 // Vector parameters give vector outputs; scalars expand against vectors.

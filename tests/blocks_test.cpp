@@ -47,6 +47,25 @@ TEST_CASE("sources: Constant, Step, Sine, Clock", "[blocks]") {
   }
 }
 
+TEST_CASE("a Step at a grid point keeps a fixed-step solver's order", "[blocks][solvers]") {
+  // x' = step(t - 1), y' = x: x(2) = 1, y(2) = 1/2, polynomials on each side of the step,
+  // which rk4 and heun integrate exactly if no stage of the step ending at 1 sees the new
+  // value (it did: x(2) came out h/6 too large under rk4, h/2 under heun).
+  for (const char* solver : {"rk4", "heun"}) {
+    INFO(solver);
+    const Table t = run_text(
+        diagram(R"(
+      <block type="Step" name="u" time="1"/>
+      <block type="Integrator" name="x"/>
+      <block type="Integrator" name="y"/>
+      <connect from="u" to="x"/><connect from="x" to="y"/>
+      <log signal="x"/><log signal="y"/>)",
+                std::string(R"(<simulation stop="2" step="1e-3" solver=")") + solver + R"("/>)"));
+    CHECK(std::abs(t.column("x").back() - 1) < 1e-12);
+    CHECK(std::abs(t.column("y").back() - 0.5) < 1e-12);
+  }
+}
+
 TEST_CASE("Gain: scalar, element-wise vector and matrix", "[blocks]") {
   const std::string source = R"(<block type="Constant" name="u" value="1, 2"/>)";
   CHECK(last_row(source + R"(<block type="Gain" name="g" gain="3"/>
