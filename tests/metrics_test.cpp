@@ -187,7 +187,9 @@ TEST_CASE("integrals use the dense output: Boole's rule on each step's quarters"
   const Table t = sine_run(R"(<metric name="ise" signal="s" reduce="ise"/>
       <metric name="iae" signal="s" reduce="iae" from="0" to="1.3"/>
       <metric name="mean" signal="s" reduce="mean" from="0.13" to="0.77"/>
-      <metric name="rms" signal="s" reduce="rms"/>)",
+      <metric name="rms" signal="s" reduce="rms"/>
+      <metric name="final" signal="s" reduce="final" to="0.77"/>
+      <metric name="sse" signal="s" reduce="steady_state_error" target="1" to="0.77"/>)",
                            0.1, 1, 1.3, 2);
   const std::vector<MetricValue>& m = t.summary.metrics;
   const double ise = 4 * (0.5 - std::sin(2 * w) / (4 * w));
@@ -196,6 +198,9 @@ TEST_CASE("integrals use the dense output: Boole's rule on each step's quarters"
   // The window [0.13, 0.77] ends inside steps: it is integrated from and to there.
   const double mean = 2 * (std::cos(w * 0.13) - std::cos(w * 0.77)) / (w * 0.64);
   CHECK(std::abs(m[2].value - mean) < 1e-6);
+  // The last value is the one at `to`, not at the last step before it.
+  CHECK(m[4].value == Approx(2 * std::sin(w * 0.77)).epsilon(1e-14));
+  CHECK(m[5].value == Approx(1 - 2 * std::sin(w * 0.77)).epsilon(1e-14));
 
   // |sin 2 pi t| turns at each half period: iae is integrated piece by piece.
   const Table u = sine_run(R"(<metric name="iae" signal="s" reduce="iae"/>

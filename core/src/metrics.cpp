@@ -190,7 +190,15 @@ bool MetricAccumulator::keeps_trajectory() const {
 }
 
 bool MetricAccumulator::uses_steps() const {
-  return !spec_.held && (integrates() || tracks_extremes() || keeps_trajectory());
+  return !spec_.held;
+}
+
+bool MetricAccumulator::wants_step(double t0, double t1) const {
+  if (spec_.held) return false;
+  if (integrates() || tracks_extremes() || keeps_trajectory()) {
+    return spec_.from < t1 && spec_.to > t0;
+  }
+  return spec_.to > t0 && spec_.to < t1;  // the last value is the one at `to`
 }
 
 double MetricAccumulator::integrand(double t, double v) const {
@@ -304,7 +312,17 @@ void MetricAccumulator::refine_extremes(double a, double b, const std::array<dou
 
 void MetricAccumulator::add_step(double t0, double t1, const std::array<double, 4>& quarters,
                                  const Signal& at) {
-  if (!uses_steps()) return;
+  if (!wants_step(t0, t1)) return;
+  if (!(integrates() || tracks_extremes() || keeps_trajectory())) {
+    if (samples_ == 0) {  // the window lies inside the step
+      first_t_ = std::max(t0, spec_.from);
+      first_v_ = at(first_t_);
+    }
+    last_t_ = spec_.to;
+    last_v_ = at(spec_.to);
+    ++samples_;
+    return;
+  }
   const double a = std::max(t0, spec_.from), b = std::min(t1, spec_.to);
   if (!(a < b)) return;
   // The signal at the quarters of the part [a, b] of the step inside the window.

@@ -966,6 +966,7 @@ double Simulation::integrate_adaptive(double t, double t_limit, LogSink* log, Ru
     solver_failed(failure, t);
   }
   double t1 = h >= t_limit - t ? t_limit : t + h;
+  bool at_crossing = false;
   if (locate) {
     // The bracket's high end: the step's end, or where a stage saw a sign change.
     minor_outputs(t1, continuous_state_.data());
@@ -994,11 +995,17 @@ double Simulation::integrate_adaptive(double t, double t_limit, LogSink* log, Ru
       if (theta < 1) {
         solver_->interpolate(theta, continuous_state_);
         t1 = t + theta * h;
+        at_crossing = true;
       }
       ++summary.zero_crossings;
     }
   }
   if (log != nullptr) log_inside_step(t, h, t1, *log);
+  // A step that ends within rounding of a log's next hit ends on it, so that the row is at
+  // the hit's time (0.0006, not 0.0006000000000000001). Not one ended just past a crossing.
+  for (std::size_t r = 0; r < model_.rates.size() && !at_crossing; ++r) {
+    if (same_time(next_hit_[r], t1) && next_hit_[r] <= t_limit) t1 = next_hit_[r];
+  }
   if (!steps_measured_.empty()) measure_inside_step(t, h, t1);
   return t1;
 }
@@ -1016,11 +1023,8 @@ void Simulation::evaluate_measured(double time, double t0, double h, double t1) 
 }
 
 void Simulation::measure_inside_step(double t0, double h, double t1) {
-  bool due = false;  // a window overlaps the step
-  for (int m : steps_measured_) {
-    const MetricSpec& spec = model_.metrics[static_cast<std::size_t>(m)].spec;
-    due |= spec.from < t1 && spec.to > t0;
-  }
+  bool due = false;
+  for (int m : steps_measured_) due |= metrics_[static_cast<std::size_t>(m)].wants_step(t0, t1);
   if (!due) return;
   // The quarters once for every metric; what a metric needs besides (a peak it locates, a
   // window's end inside the step) it asks for.

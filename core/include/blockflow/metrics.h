@@ -84,8 +84,11 @@ class MetricAccumulator {
   // `at(t)` its value at any t in [t0, t1]. Its value at t0 is the one add() was given.
   using Signal = std::function<double(double)>;
   void add_step(double t0, double t1, const std::array<double, 4>& quarters, const Signal& at);
-  // Whether add_step changes the value (not for a held signal, final, steady_state_error).
+  // Whether add_step may change the value (never for a held signal).
   bool uses_steps() const;
+  // Whether it would for the step (t0, t1]: the window overlaps it (final and
+  // steady_state_error: the window ends inside it).
+  bool wants_step(double t0, double t1) const;
 
   // NaN when no sample fell inside the window, or the value is undefined: a time average
   // over a single instant, a step response without a step (yf = y0) or that never gets
