@@ -29,8 +29,8 @@ BlockRegistry make_registry(const std::vector<std::string>& plugins);
 // Options shared by the commands that compile a diagram.
 struct DiagramOptions {
   std::string diagram;
-  std::vector<std::string> plugins;            // shared libraries to load
-  std::vector<std::string> sets;               // NAME=EXPR
+  std::vector<std::string> plugins;                      // shared libraries to load
+  std::vector<std::string> sets;                         // NAME=EXPR
   std::string stop, solver, step, rtol, atol, max_step;  // empty: as the diagram says
   bool force = false;
 };
@@ -41,6 +41,9 @@ CompileOptions compile_options_of(const DiagramOptions& options);
 CompiledModel load_and_compile(const DiagramOptions& options);
 // The same, printing a DiagramError as its one line; false then.
 bool load_and_compile(const DiagramOptions& options, CompiledModel& model);
+// A warning for each solver option given that the model's solver does not use (--step
+// under an error-controlled solver, --rtol, --atol, --max-step under a fixed-step one).
+void warn_unused_solver_options(const DiagramOptions& options, const CompiledModel& model);
 
 struct RunOptions {
   DiagramOptions diagram;

@@ -66,6 +66,27 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
   return compile(load_diagram_file(options.diagram), registry, compile_options);
 }
 
+void warn_unused_solver_options(const DiagramOptions& options, const CompiledModel& model) {
+  if (is_error_controlled(model.solver)) {
+    if (!options.step.empty()) {
+      std::fprintf(stderr,
+                   "blockflow: warning: --step is for the fixed-step solvers; %s takes steps of "
+                   "its own (--max-step bounds them)\n",
+                   model.solver.c_str());
+    }
+    return;
+  }
+  std::vector<std::string> unused;
+  if (!options.rtol.empty()) unused.push_back("--rtol");
+  if (!options.atol.empty()) unused.push_back("--atol");
+  if (!options.max_step.empty()) unused.push_back("--max-step");
+  if (unused.empty()) return;
+  std::fprintf(stderr,
+               "blockflow: warning: %s %s for the error-controlled solvers; %s takes fixed steps "
+               "(--step)\n",
+               join(unused, ", ").c_str(), unused.size() == 1 ? "is" : "are", model.solver.c_str());
+}
+
 bool load_and_compile(const DiagramOptions& options, CompiledModel& model) {
   try {
     model = load_and_compile(options);

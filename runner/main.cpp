@@ -1,6 +1,11 @@
 // blockflow: validate, run, plot, draw, sweep and list block diagrams.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
+
+#include "blockflow/text.h"
 
 #include "commands.h"
 
@@ -21,15 +26,39 @@ int main(int argc, char** argv) {
   setup_graph(app, graph);
   setup_sweep(app, sweep);
 
+  std::vector<std::string> commands;
+  for (const CLI::App* command : app.get_subcommands({})) commands.push_back(command->get_name());
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+    std::fprintf(stderr, "blockflow: error: unknown command '%s'%s (commands: %s)\n", argv[1],
+                 blockflow::did_you_mean(argv[1], commands).c_str(),
+                 blockflow::join(commands, ", ").c_str());
+    return kBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help: the help, on standard output
     // One line, with the prefix of blockflow's other errors (CLI11's own text is two).
-    std::fprintf(stderr, "blockflow: error: %s (see blockflow %s--help)\n", e.what(),
-                 app.get_subcommands().empty()
-                     ? ""
-                     : (app.get_subcommands().front()->get_name() + " ").c_str());
+    const CLI::App* command = app.get_subcommands().empty() ? nullptr : app.get_subcommands()[0];
+    const std::string help =
+        " (see blockflow " + (command ? command->get_name() + " " : std::string()) + "--help)";
+    if (command != nullptr && dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+      // An option the command does not have: a close one, as for a diagram's names.
+      for (const std::string& extra : command->remaining()) {
+        if (extra.rfind("--", 0) != 0) continue;
+        std::vector<std::string> options;
+        for (const CLI::Option* option : command->get_options()) {
+          for (const std::string& name : option->get_lnames()) options.push_back("--" + name);
+        }
+        const std::string name = extra.substr(0, extra.find('='));
+        std::fprintf(stderr, "blockflow: error: %s has no option '%s'%s%s\n",
+                     command->get_name().c_str(), name.c_str(),
+                     blockflow::did_you_mean(name, options).c_str(), help.c_str());
+        return kBadInput;
+      }
+    }
+    std::fprintf(stderr, "blockflow: error: %s%s\n", e.what(), help.c_str());
     return kBadInput;
   }
 

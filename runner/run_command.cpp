@@ -255,10 +255,11 @@ int run_run(const RunOptions& options) {
   const Clock::time_point began = Clock::now();
   CompiledModel model;
   if (!load_and_compile(options.diagram, model)) return kBadInput;
+  if (!options.quiet) warn_unused_solver_options(options.diagram, model);
   if (model.logs.empty() && model.metrics.empty() && !options.quiet) {
     std::fprintf(stderr,
-                 "%s: warning: the diagram has no <log> and no <metric>: the CSV will hold the "
-                 "time column only (add <log signal=\"BLOCK\"/> for each signal to keep)\n",
+                 "%s: warning: the diagram has no <log> and no <metric>: the CSV will hold its "
+                 "header only (add <log signal=\"BLOCK\"/> for each signal to keep)\n",
                  model.file.c_str());
   }
 

@@ -123,6 +123,7 @@ int run_sweep(const SweepOptions& options) {
       first.parameter_overrides.push_back({job.names[j], job.points[0][j], "--vary"});
     }
     const CompiledModel model = compile(diagram, registry, first);
+    if (!options.quiet) warn_unused_solver_options(options.diagram, model);
     for (const CompiledMetric& m : model.metrics) job.metric_names.push_back(m.name);
     if (job.metric_names.empty() && !options.quiet) {
       std::fprintf(stderr,

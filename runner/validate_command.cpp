@@ -57,6 +57,7 @@ void setup_validate(CLI::App& app, ValidateOptions& options) {
 int run_validate(const ValidateOptions& options) {
   CompiledModel model;
   if (!load_and_compile(options.diagram, model)) return kBadInput;
+  warn_unused_solver_options(options.diagram, model);
   std::size_t name_width = 5, type_width = 4;
   long signals = 0;  // output elements (the signal buffer also holds a copy of the state)
   int discrete = 0, modes = 0;  // a continuous block's discrete state is its modes

@@ -59,6 +59,20 @@ for args in "run" "run $first --bogus" "frob" "run $first --stop" "sweep $first 
   check "'$args': one line, blockflow: error:" bash -c "grep -q '^blockflow: error: ' err.txt && test \$(wc -l <err.txt) = 1"
 done
 
+# A misspelt command or option gets its close match; a bad option value names the option.
+check "a misspelt command" test "$(status_of "$blockflow" rn "$first")" = 2
+check "gets its match and the commands" test "$(cat err.txt)" = "blockflow: error: unknown command 'rn'; did you mean 'run'? (commands: run, validate, blocks, plot, graph, sweep)"
+check "a misspelt option" test "$(status_of "$blockflow" run "$first" --max-stp 0.1)" = 2
+check "gets its match" test "$(cat err.txt)" = "blockflow: error: run has no option '--max-stp'; did you mean '--max-step'? (see blockflow run --help)"
+check "--max-step abc exits 2" test "$(status_of "$blockflow" run "$first" --max-step abc)" = 2
+check "blaming the option, not the diagram" test "$(cat err.txt)" = "blockflow: error: --max-step: unknown parameter 'abc' in 'abc'"
+
+# Solver options the run's solver does not use are said to be unused.
+status_of "$blockflow" run "$first" -o unused.csv --rtol 1e-3 --max-step 1 >/dev/null
+check "--rtol and --max-step under rk4" grep -q "^blockflow: warning: --rtol, --max-step are for the error-controlled solvers; rk4 takes fixed steps (--step)$" err.txt
+status_of "$blockflow" run sine.xml -o unused.csv --step 0.1 >/dev/null
+check "--step under dopri5" grep -q "^blockflow: warning: --step is for the fixed-step solvers; dopri5 takes steps of its own (--max-step bounds them)$" err.txt
+
 # validate shows what the run will use.
 "$blockflow" validate "$src/diagrams/examples/servo_reversals.xml" >out.txt
 check "error control: its tolerances" grep -q "^simulation: 0 s to 2 s, solver dopri5 (error control: rtol 1e-08, atol 1e-11, zero crossings located)$" out.txt
@@ -77,7 +91,8 @@ cat >silent.xml <<'XML'
 </diagram>
 XML
 check "a run that logs nothing still exits 0" test "$(status_of "$blockflow" run silent.xml)" = 0
-check "but warns" grep -q "^silent.xml: warning: the diagram has no <log> and no <metric>" err.txt
+check "but warns" grep -q "^silent.xml: warning: the diagram has no <log> and no <metric>: the CSV will hold its header only" err.txt
+check "(the header, indeed)" test "$(cat silent.csv)" = "time"
 check "--quiet silences it" test "$(status_of "$blockflow" run silent.xml -q)" = 0 -a ! -s err.txt
 
 # Grid times print as written: every="0.3" gives 0.9, not 0.8999999999999999.
@@ -97,6 +112,21 @@ XML
   check "$solver: those of 0.15 too" test "$(awk -F, 'NR > 1 && $3 != "" {print $1}' every.csv | sed -n 7,8p | tr '\n' ' ')" = "0.9 1.05 "
   "$blockflow" run every.xml -o again.csv -q
   check "$solver: and the run is deterministic" cmp -s every.csv again.csv
+done
+
+# A step of an error-controlled solver that ends within rounding of a log's hit ends on it.
+cat >fine.xml <<'XML'
+<diagram name="fine" format="1">
+  <simulation stop="0.1"/>
+  <block type="Sine" name="s"/>
+  <block type="Integrator" name="x"/>
+  <connect from="s" to="x"/>
+  <log signal="x" every="0.0003"/>
+</diagram>
+XML
+for solver in dopri5 bs23 rk4; do
+  "$blockflow" run fine.xml --solver $solver -o fine.csv -q
+  check "$solver: every 0.0003: every time as the decimal it is" test "$(awk -F, 'NR > 1 && length($1) > 7' fine.csv | wc -l)" = 0
 done
 
 echo "$failures failed"

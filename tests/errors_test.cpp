@@ -100,7 +100,7 @@ TEST_CASE("a name used by a block and a subsystem or port", "[errors]") {
 TEST_CASE("from/to naming an unknown block or port", "[errors]") {
   const std::string blocks = kSource + "\n" + R"(<block type="Gain" name="g"/>)" + "\n";
   CHECK(compile_error(diagram(blocks + R"(<connect from="ss" to="g"/>)")) ==
-        "test.xml:5: error: unknown block or subsystem 'ss' in 'ss'; did you mean 's'?");
+        "test.xml:5: error: unknown block or subsystem 'ss'; did you mean 's'?");
   CHECK(compile_error(diagram(blocks + R"(<connect from="s" to="g.x"/>)")) ==
         "test.xml:5: error: block 'g' (Gain) has no input 'x'; its inputs: u");
   CHECK(compile_error(diagram(blocks + R"(<connect from="s.2" to="g"/>)")) ==

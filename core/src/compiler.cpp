@@ -731,7 +731,11 @@ class Compiler {
     try {
       return scope_->scalar(*text);
     } catch (const std::invalid_argument& e) {
-      throw DiagramError(where, std::string("simulation ") + name + ": " + e.what());
+      // Named as the user wrote it: --max-step on the command line, max_step in the file.
+      std::string option_name = std::string("--") + name;
+      std::replace(option_name.begin(), option_name.end(), '_', '-');
+      throw DiagramError(
+          where, (option ? option_name : std::string("simulation ") + name) + ": " + e.what());
     }
   }
 
@@ -782,7 +786,9 @@ class Compiler {
         const Eigen::VectorXd v = scope_->vector(*atol);
         s.atol.assign(v.data(), v.data() + v.size());
       } catch (const std::invalid_argument& e) {
-        throw DiagramError(place(options_.atol), std::string("simulation atol: ") + e.what());
+        throw DiagramError(
+            place(options_.atol),
+            std::string(options_.atol ? "--atol: " : "simulation atol: ") + e.what());
       }
       const int n = model_.continuous_state_size;
       if (s.atol.empty() || (s.atol.size() != 1 && static_cast<int>(s.atol.size()) != n)) {

@@ -362,7 +362,8 @@ class Flattener {
     std::sort(known.begin(), known.end());  // the suggestion must not depend on hashing
     for (const auto& [name, c] : in.children) known.push_back(name);
     for (const PortDefinition& p : in.definition->inports) known.push_back(p.name);
-    throw DiagramError(where, "unknown block or subsystem '" + head + "' in '" + text + "'" +
+    throw DiagramError(where, "unknown block or subsystem '" + head + "'" +
+                                  (head == text ? "" : " in '" + text + "'") +
                                   did_you_mean(head, known));
   }
 
