@@ -3,6 +3,7 @@ add_executable(blockflow
   blocks_command.cpp
   diagram_options.cpp
   external_tools.cpp
+  output_file.cpp
   graph_command.cpp
   main.cpp
   plot.cpp

@@ -70,6 +70,7 @@ struct PlotOptions {
   std::vector<std::string> panels;   // each "a,b": one panel
   std::vector<std::string> yranges;  // "LO:HI": one for every panel, or one per panel
   std::string out, title, ylabel;
+  std::string format;  // png, svg or pdf; "": from out
   int width = 1000, height = 0;
 };
 void setup_plot(CLI::App& app, PlotOptions& options);

@@ -3,8 +3,9 @@
 // The compiled diagram as Graphviz DOT, written by Boost.Graph's write_graphviz: a record
 // per block (type, name, parameters as written, sample time), filled by sample time; an
 // edge per connection, labelled with the ports; subsystems as clusters unless --flatten.
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <map>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 #include "blockflow/text.h"
 #include "commands.h"
 #include "external_tools.h"
+#include "output_file.h"
 
 namespace blockflow::runner {
 namespace {
@@ -204,17 +206,8 @@ int run_graph(const GraphOptions& options) {
     return kSuccess;
   }
   const std::string ext = extension_of(options.out);
-  const std::string partial = options.out + ".partial";
   if (ext == "dot" || ext == "gv") {
-    std::ofstream out(partial);
-    out << dot;
-    out.close();
-    if (!out || std::rename(partial.c_str(), options.out.c_str()) != 0) {
-      std::remove(partial.c_str());
-      std::fprintf(stderr, "%s: error: cannot write the graph\n", options.out.c_str());
-      return kSimulationFailed;
-    }
-    return kSuccess;
+    return OutputFile::write_whole(options.out, dot, "the graph") ? kSuccess : kSimulationFailed;
   }
   if (ext != "svg" && ext != "png" && ext != "pdf") {
     std::fprintf(stderr,
@@ -232,16 +225,24 @@ int run_graph(const GraphOptions& options) {
                  ext.c_str());
     return kBadInput;
   }
+  OutputFile out(options.out);
+  const std::string written = out.error().empty() ? out.path_for_program() : "";
+  if (written.empty()) {
+    std::fprintf(stderr, "blockflow: error: cannot write the graph to %s: %s\n",
+                 options.out.c_str(),
+                 out.error().empty() ? "cannot make a temporary file" : out.error().c_str());
+    return kSimulationFailed;
+  }
   std::string message;
-  if (run_program(program, {"-T" + ext, "-o", partial}, dot, message) != 0) {
-    std::remove(partial.c_str());
+  if (run_program(program, {"-T" + ext, "-o", written}, dot, message) != 0) {
+    out.discard();
     std::fprintf(stderr, "blockflow: error: dot failed drawing %s%s%s\n", options.out.c_str(),
                  message.empty() ? "" : ": ", message.c_str());
     return kSimulationFailed;
   }
-  if (std::rename(partial.c_str(), options.out.c_str()) != 0) {
-    std::remove(partial.c_str());
-    std::fprintf(stderr, "%s: error: cannot write the graph\n", options.out.c_str());
+  if (!out.commit()) {
+    std::fprintf(stderr, "blockflow: error: cannot write the graph to %s: %s\n",
+                 options.out.c_str(), std::strerror(errno));
     return kSimulationFailed;
   }
   std::fprintf(stderr, "wrote %s\n", options.out.c_str());

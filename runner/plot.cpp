@@ -1,17 +1,28 @@
 #include "plot.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
+#include <string_view>
+#include <thread>
 
 #include "blockflow/text.h"
 #include "external_tools.h"
+#include "output_file.h"
 
 namespace blockflow::runner {
 namespace {
@@ -100,60 +111,220 @@ std::vector<Curve> curves_of(const PlotRequest& r, const Panel& panel,
   return curves;
 }
 
-std::string terminal_for(const std::string& out, int width, int height) {
-  const std::string ext = extension_of(out);
-  const std::string size = std::to_string(width) + "," + std::to_string(height);
-  if (ext == "png") return "pngcairo size " + size + " font \",10\" noenhanced";
-  if (ext == "svg") return "svg size " + size + " font \"sans,10\" noenhanced background \"white\"";
-  if (ext == "pdf") {
-    return "pdfcairo size " + std::to_string(width / 100.0) + "in," +
-           std::to_string(height / 100.0) + "in font \",9\" noenhanced";
+// png, svg or pdf: the request's format, or its file's extension ("-": png).
+std::string format_of(const PlotRequest& r) {
+  std::string format = r.format;
+  if (format.empty()) format = r.out == "-" ? "png" : extension_of(r.out);
+  if (format != "png" && format != "svg" && format != "pdf") {
+    if (!r.format.empty()) {
+      throw PlotError("blockflow: error: cannot plot as '" + r.format + "': png, svg or pdf");
+    }
+    throw PlotError("blockflow: error: cannot plot to '" + r.out +
+                    "': write FILE.png, FILE.svg or FILE.pdf");
   }
-  throw PlotError("blockflow: error: cannot plot to '" + out +
-                  "': write FILE.png, FILE.svg or FILE.pdf");
+  return format;
 }
 
-std::string script_for(const PlotRequest& r, const std::vector<std::vector<std::string>>& columns,
-                       const std::string& partial) {
+std::string terminal_for(const std::string& format, int width, int height) {
+  const std::string size = std::to_string(width) + "," + std::to_string(height);
+  if (format == "png") return "pngcairo size " + size + " font \",10\" noenhanced";
+  if (format == "svg") {
+    return "svg size " + size + " font \"sans,10\" noenhanced background \"white\"";
+  }
+  return "pdfcairo size " + std::to_string(width / 100.0) + "in," + std::to_string(height / 100.0) +
+         "in font \",9\" noenhanced";
+}
+
+// A column's samples: the rows where its cell is empty (a log not due) are left out, as
+// gnuplot leaves them out of a line.
+struct Series {
+  std::vector<double> t, y;
+};
+
+double parsed(const char* begin, const char* end, bool& ok) {
+  double value = 0;
+  const auto [at, error] = std::from_chars(begin, end, value);
+  ok = error == std::errc() && at == end && std::isfinite(value);
+  return value;
+}
+
+// The series of `wanted` columns (by index after time) of a blockflow CSV, read once.
+std::map<std::size_t, Series> read_series(const std::string& file,
+                                          const std::set<std::size_t>& wanted) {
+  // Mapped, not copied: a figure's CSV is often tens of megabytes.
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  struct stat info {};
+  if (fd < 0 || fstat(fd, &info) != 0) {
+    const int saved = errno;
+    if (fd >= 0) ::close(fd);
+    throw PlotError(file + ": error: cannot read: " + std::strerror(saved));
+  }
+  const std::size_t size = static_cast<std::size_t>(info.st_size);
+  void* mapped = size == 0 ? nullptr : mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);
+  if (mapped == MAP_FAILED) {
+    throw PlotError(file + ": error: cannot read: " + std::strerror(errno));
+  }
+  struct Unmap {
+    void* at;
+    std::size_t size;
+    ~Unmap() {
+      if (at != nullptr) munmap(at, size);
+    }
+  } unmap{mapped, size};
+  const std::string_view text(static_cast<const char*>(mapped), size);
+  std::map<std::size_t, Series> series;
+  const auto rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  for (std::size_t w : wanted) {
+    series[w].t.reserve(rows);
+    series[w].y.reserve(rows);
+  }
+  const std::size_t last = wanted.empty() ? 0 : *wanted.rbegin();
+  std::size_t begin = text.find('\n');  // past the header
+  while (begin != std::string_view::npos && begin < text.size()) {
+    ++begin;
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string_view::npos) end = text.size();
+    const char* row = text.data() + begin;
+    const char* row_end = text.data() + end;
+    if (row_end > row && row_end[-1] == '\r') --row_end;
+    begin = end;
+    if (row == row_end || *row == '#') continue;  // "# blockflow: incomplete: ..."
+    const char* comma = std::find(row, row_end, ',');
+    bool ok = false;
+    const double t = parsed(row, comma, ok);
+    if (!ok) continue;
+    for (std::size_t column = 0; comma != row_end && column <= last; ++column) {
+      const char* cell = comma + 1;
+      comma = std::find(cell, row_end, ',');
+      if (cell == comma || wanted.count(column) == 0) continue;
+      const double y = parsed(cell, comma, ok);
+      if (!ok) continue;
+      Series& s = series[column];
+      s.t.push_back(t);
+      s.y.push_back(y);
+    }
+  }
+  return series;
+}
+
+void append_number(std::string& out, double value) {
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);  // exact, shortest
+  out.append(text, result.ptr);
+}
+
+bool every_sample() {
+  const char* hook = std::getenv("BLOCKFLOW_PLOT_EVERY_SAMPLE");
+  return hook != nullptr && std::string(hook) == "1";
+}
+
+// A request checked, before any data is read: its files' columns, its curves, its format.
+struct Prepared {
+  std::vector<std::vector<std::string>> columns;  // per file
+  std::vector<std::vector<Curve>> curves;         // per panel
+  std::string format;
+};
+
+// Every column a request's curves draw: what read_series reads, per file.
+using Wanted = std::map<std::string, std::set<std::size_t>>;
+using Data = std::map<std::string, std::map<std::size_t, Series>>;
+
+std::size_t index_of(const std::vector<std::string>& names, const std::string& column) {
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), column) - names.begin());
+}
+
+Prepared prepare(const PlotRequest& r, Wanted& wanted) {
+  if (r.csv_files.empty()) throw PlotError("blockflow: error: no CSV file to plot");
+  if (r.panels.empty()) throw PlotError("blockflow: error: nothing to plot");
+  if (!(r.width > 0 && r.width <= 20000 && r.height >= 0 && r.height <= 20000)) {
+    throw PlotError("blockflow: error: the picture's size must be 1 to 20000 pixels a side");
+  }
+  Prepared p;
+  for (const std::string& file : r.csv_files) p.columns.push_back(columns_of(file));
+  for (const Panel& panel : r.panels) p.curves.push_back(curves_of(r, panel, p.columns));
+  p.format = format_of(r);
+  for (const auto& panel : p.curves) {
+    for (const Curve& c : panel) {
+      wanted[r.csv_files[c.file]].insert(index_of(p.columns[c.file], c.column));
+    }
+  }
+  return p;
+}
+
+// The whole gnuplot script: each curve's points as an inline data block (decimated), then
+// the panels. `output` is where gnuplot writes.
+std::string script_for(const PlotRequest& r, const Prepared& prepared, const Data& data,
+                       const std::string& output) {
   const int height = r.height > 0 ? r.height : default_height(r.panels.size());
-  std::ostringstream s;
-  s << "set terminal " << terminal_for(r.out, r.width, height) << "\n"
-    << "set output " << gnuplot_string(partial) << "\n"
-    << "set datafile separator \",\"\n"
-    << "set datafile columnheaders\n"
-    << "set grid\nset key top right\n";
+  const std::vector<std::vector<Curve>>& curves = prepared.curves;
+  auto series_of = [&](const Curve& c) -> const Series& {
+    return data.at(r.csv_files[c.file]).at(index_of(prepared.columns[c.file], c.column));
+  };
+
+  std::string s;
+  s += "set terminal " + terminal_for(prepared.format, r.width, height) + "\n";
+  s += "set datafile separator \",\"\n";
+  // The data blocks: the panel's time span split in columns, kColumnsPerPixel a pixel of
+  // the picture's width (the plot area is narrower, so a column is at most a quarter pixel).
+  const long columns_wide = static_cast<long>(kColumnsPerPixel) * r.width;
+  int block = 0;
+  for (const std::vector<Curve>& panel : curves) {
+    double x0 = INFINITY, x1 = -INFINITY;
+    for (const Curve& c : panel) {
+      const Series& d = series_of(c);
+      if (!d.t.empty()) x0 = std::min(x0, d.t.front()), x1 = std::max(x1, d.t.back());
+    }
+    for (const Curve& c : panel) {
+      const Series& d = series_of(c);
+      s += "$d" + std::to_string(block++) + " << EOD\n";
+      auto point = [&](std::size_t i) {
+        append_number(s, d.t[i]);
+        s += ',';
+        append_number(s, d.y[i]);
+        s += '\n';
+      };
+      if (every_sample()) {
+        for (std::size_t i = 0; i < d.t.size(); ++i) point(i);
+      } else {
+        for (std::size_t i : decimated(d.t, d.y, x0, x1, columns_wide)) point(i);
+      }
+      s += "EOD\n";
+    }
+  }
+  s += "set output " + gnuplot_string(output) + "\n";
+  s += "set grid\nset key top right\n";
   const bool stacked = r.panels.size() > 1;
   if (stacked) {
-    s << "set multiplot layout " << r.panels.size() << ",1";
-    if (!r.title.empty()) s << " title " << gnuplot_string(r.title);
-    s << "\n";
+    s += "set multiplot layout " + std::to_string(r.panels.size()) + ",1";
+    if (!r.title.empty()) s += " title " + gnuplot_string(r.title);
+    s += "\n";
   } else if (!r.title.empty()) {
-    s << "set title " << gnuplot_string(r.title) << "\n";
+    s += "set title " + gnuplot_string(r.title) + "\n";
   }
+  block = 0;
   for (std::size_t p = 0; p < r.panels.size(); ++p) {
     const Panel& panel = r.panels[p];
-    if (stacked) s << "set title " << gnuplot_string(panel.title) << "\n";
-    s << "set ylabel " << gnuplot_string(panel.ylabel) << "\n";
+    if (stacked) s += "set title " + gnuplot_string(panel.title) + "\n";
+    s += "set ylabel " + gnuplot_string(panel.ylabel) + "\n";
     if (panel.yrange) {
-      s << "set yrange [" << number_text(panel.yrange->first) << ":"
-        << number_text(panel.yrange->second) << "]\n";
+      s += "set yrange [" + number_text(panel.yrange->first) + ":" +
+           number_text(panel.yrange->second) + "]\n";
     } else {
-      s << "set autoscale y\n";
+      s += "set autoscale y\n";
     }
-    s << "set xlabel " << gnuplot_string(p + 1 == r.panels.size() ? "t [s]" : "") << "\n";
-    std::string curves;
-    for (const Curve& curve : curves_of(r, panel, columns)) {
-      if (!curves.empty()) curves += ", \\\n     ";
-      // A column by name: rows where it is empty (not due) are skipped, not zero.
-      curves += gnuplot_string(r.csv_files[curve.file]) +
-                " using 1:" + gnuplot_string(curve.column) + " with lines lw 1.5 title " +
-                gnuplot_string(curve.title);
+    s += "set xlabel " + gnuplot_string(p + 1 == r.panels.size() ? "t [s]" : "") + "\n";
+    std::string plot;
+    for (const Curve& curve : curves[p]) {
+      if (!plot.empty()) plot += ", \\\n     ";
+      plot += "$d" + std::to_string(block++) + " using 1:2 with lines lw 1.5 title " +
+              gnuplot_string(curve.title);
     }
-    s << "plot " << curves << "\n";
+    s += "plot " + plot + "\n";
   }
-  if (stacked) s << "unset multiplot\n";
-  s << "set output\n";
-  return s.str();
+  if (stacked) s += "unset multiplot\n";
+  s += "set output\n";
+  return s;
 }
 
 }  // namespace
@@ -162,38 +333,131 @@ int default_height(std::size_t panels) {
   return panels <= 1 ? 600 : 600 + 260 * static_cast<int>(panels - 1);
 }
 
-void draw(const PlotRequest& r) {
-  if (r.csv_files.empty()) throw PlotError("blockflow: error: no CSV file to plot");
-  if (r.panels.empty()) throw PlotError("blockflow: error: nothing to plot");
-  if (!(r.width > 0 && r.width <= 20000 && r.height >= 0 && r.height <= 20000)) {
-    throw PlotError("blockflow: error: the picture's size must be 1 to 20000 pixels a side");
+std::vector<std::size_t> decimated(const std::vector<double>& x, const std::vector<double>& y,
+                                   double x0, double x1, long columns) {
+  std::vector<std::size_t> kept;
+  const std::size_t n = x.size();
+  if (n <= 4 || !(x1 > x0) || columns < 1) {
+    for (std::size_t i = 0; i < n; ++i) kept.push_back(i);
+    return kept;
   }
-  std::vector<std::vector<std::string>> columns;
-  for (const std::string& file : r.csv_files) columns.push_back(columns_of(file));
-  const std::string partial = r.out + ".partial";
-  const std::string script = script_for(r, columns, partial);  // checks the extension first
+  const double scale = static_cast<double>(columns) / (x1 - x0);
+  auto column_of = [&](double t) {
+    return std::clamp(static_cast<long>(std::floor((t - x0) * scale)), 0L, columns - 1);
+  };
+  for (std::size_t first = 0; first < n;) {
+    const long column = column_of(x[first]);
+    std::size_t last = first, low = first, high = first;
+    while (last + 1 < n && column_of(x[last + 1]) == column) {
+      ++last;
+      if (y[last] < y[low]) low = last;
+      if (y[last] > y[high]) high = last;
+    }
+    std::size_t keep[4] = {first, std::min(low, high), std::max(low, high), last};
+    for (std::size_t i : keep) {
+      if (kept.empty() || kept.back() != i) kept.push_back(i);
+    }
+    first = last + 1;
+  }
+  return kept;
+}
 
+namespace {
+
+// gnuplot draws one prepared request, its data read; throws PlotError.
+void render(const PlotRequest& r, const Prepared& prepared, const Data& data) {
   const std::string gnuplot = find_program("gnuplot", "BLOCKFLOW_GNUPLOT");
   if (gnuplot.empty()) {
     throw PlotError(
         "blockflow: error: plotting needs gnuplot, which is not installed (not on PATH); "
         "install it, e.g. apt-get install gnuplot-nox");
   }
+  const std::string shown = r.out == "-" ? "standard output" : r.out;
+  OutputFile out(r.out);
+  if (!out.error().empty()) {
+    throw PlotError("blockflow: error: cannot write " + shown + ": " + out.error());
+  }
+  const std::string written = out.path_for_program();
+  if (written.empty()) throw PlotError("blockflow: error: cannot make a temporary file");
+  // Throws for an unknown column; `out` then removes what it made.
+  const std::string script = script_for(r, prepared, data, written);
+  // A file, not standard input: gnuplot reads its standard input a byte at a time.
+  std::string script_file =
+      (std::filesystem::temp_directory_path() / "blockflow-plot-XXXXXX").string();
+  const int fd = mkstemp(script_file.data());
+  bool written_script = fd >= 0;
+  if (fd >= 0) {
+    written_script = write(fd, script.data(), script.size()) == static_cast<ssize_t>(script.size());
+    written_script = close(fd) == 0 && written_script;
+  }
+  if (!written_script) {
+    if (fd >= 0) std::remove(script_file.c_str());
+    throw PlotError("blockflow: error: cannot write gnuplot's script to " +
+                    std::filesystem::temp_directory_path().string() + ": " + std::strerror(errno));
+  }
   std::string message;
-  if (run_program(gnuplot, {"-"}, script, message) != 0) {
-    std::remove(partial.c_str());
-    throw PlotError("blockflow: error: gnuplot failed drawing " + r.out +
+  const int status = run_program(gnuplot, {script_file}, "", message);
+  std::remove(script_file.c_str());
+  if (status != 0) {
+    out.discard();
+    throw PlotError("blockflow: error: gnuplot failed drawing " + shown +
                     (message.empty() ? "" : ": " + message));
   }
   struct stat info {};
-  if (stat(partial.c_str(), &info) != 0 || info.st_size == 0) {
-    std::remove(partial.c_str());
-    throw PlotError("blockflow: error: gnuplot wrote nothing to " + r.out);
+  if (stat(written.c_str(), &info) != 0 || info.st_size == 0) {
+    out.discard();
+    throw PlotError("blockflow: error: gnuplot wrote nothing to " + shown);
   }
-  if (std::rename(partial.c_str(), r.out.c_str()) != 0) {
-    std::remove(partial.c_str());
-    throw PlotError(r.out + ": error: cannot write: " + std::strerror(errno));
+  if (!out.commit()) {
+    throw PlotError("blockflow: error: cannot write " + shown + ": " + std::strerror(errno));
   }
+}
+
+}  // namespace
+
+std::vector<std::string> draw_all(const std::vector<PlotRequest>& requests) {
+  std::vector<std::string> errors(requests.size());
+  std::vector<Prepared> prepared(requests.size());
+  Wanted wanted;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    try {
+      prepared[i] = prepare(requests[i], wanted);
+    } catch (const PlotError& e) {
+      errors[i] = e.what();
+    }
+  }
+  // Each CSV read once, for every picture drawn from it.
+  Data data;
+  for (const auto& [file, columns] : wanted) {
+    try {
+      data[file] = read_series(file, columns);
+    } catch (const PlotError& e) {
+      for (std::size_t i = 0; i < requests.size(); ++i) {
+        const auto& files = requests[i].csv_files;
+        if (errors[i].empty() && std::find(files.begin(), files.end(), file) != files.end()) {
+          errors[i] = e.what();
+        }
+      }
+    }
+  }
+  std::vector<std::thread> drawing;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    if (!errors[i].empty()) continue;
+    drawing.emplace_back([&, i] {
+      try {
+        render(requests[i], prepared[i], data);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    });
+  }
+  for (std::thread& t : drawing) t.join();
+  return errors;
+}
+
+void draw(const PlotRequest& request) {
+  const std::vector<std::string> errors = draw_all({request});
+  if (!errors[0].empty()) throw PlotError(errors[0]);
 }
 
 PlotRequest figure_request(const FigureDefinition& figure, const std::string& csv,

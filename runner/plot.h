@@ -30,13 +30,29 @@ struct Panel {
 struct PlotRequest {
   std::vector<std::string> csv_files;  // several: each signal drawn from each file
   std::vector<Panel> panels;           // stacked, sharing the time axis
-  std::string out;                     // FILE.png, FILE.svg or FILE.pdf
+  std::string out;                     // FILE.png, FILE.svg, FILE.pdf, or "-": standard output
+  std::string format;                  // png, svg or pdf; "": out's extension (png for "-")
   std::string title;
   int width = 1000, height = 0;  // pixels (for PDF, 1/100 inch); height 0: from the panels
 };
 
-// Writes request.out, complete or not at all; throws PlotError.
+// Writes request.out, complete or not at all (output_file.h: through symlinks, directly
+// into a FIFO or device); throws PlotError. gnuplot gets each curve decimated to the first,
+// last, least and greatest sample of each of kColumnsPerPixel columns per pixel of the
+// picture's width, which draws the picture of every sample at a fraction of the cost.
+// BLOCKFLOW_PLOT_EVERY_SAMPLE=1 (a test hook) gives gnuplot every sample instead.
 void draw(const PlotRequest& request);
+// Several pictures at once: each CSV read once, one gnuplot process per picture, run
+// concurrently (gnuplot's start-up and encoding are most of a small picture's time).
+// Returns per request "" or its one error line.
+std::vector<std::string> draw_all(const std::vector<PlotRequest>& requests);
+inline constexpr int kColumnsPerPixel = 4;
+
+// The indices of the samples min/max decimation keeps of (x[i], y[i]), x ascending: per
+// column of [x.front(), x.back()] split in `columns`, its first, last, least and greatest,
+// in order.
+std::vector<std::size_t> decimated(const std::vector<double>& x, const std::vector<double>& y,
+                                   double x0, double x1, long columns);
 
 // The request that draws a diagram's <figure> from the run's CSV, into `directory`.
 PlotRequest figure_request(const FigureDefinition& figure, const std::string& csv,

@@ -16,7 +16,10 @@ void setup_plot(CLI::App& app, PlotOptions& options) {
                       "columns to draw, comma-separated; repeat for stacked panels "
                       "(default: every column of the first file)");
   command->add_option("--out,-o", options.out,
-                      "FILE.png, FILE.svg or FILE.pdf (default: the first CSV's name, .png)");
+                      "FILE.png, FILE.svg or FILE.pdf, or '-': standard output (default: the "
+                      "first CSV's name, .png)");
+  command->add_option("--format", options.format,
+                      "png, svg or pdf (default: --out's extension; png for '-')");
   command->add_option("--title", options.title, "the picture's title");
   command->add_option("--ylabel", options.ylabel, "the y axis' label (of every panel)");
   command->add_option("--yrange", options.yranges,
@@ -32,13 +35,15 @@ int run_plot(const PlotOptions& options) {
   request.width = options.width;
   request.height = options.height;
   request.out = options.out;
+  request.format = options.format;
   if (request.out.empty()) {
     const std::string& first = options.csv_files.front();
     const std::size_t dot = first.rfind('.');
     const std::size_t slash = first.rfind('/');
     const bool has_extension =
         dot != std::string::npos && (slash == std::string::npos || dot > slash);
-    request.out = (has_extension ? first.substr(0, dot) : first) + ".png";
+    request.out = (has_extension ? first.substr(0, dot) : first) + "." +
+                  (options.format.empty() ? "png" : options.format);
   }
   if (options.panels.empty()) {
     Panel every_column;
@@ -83,7 +88,7 @@ int run_plot(const PlotOptions& options) {
     std::fprintf(stderr, "%s\n", e.what());
     return kBadInput;
   }
-  std::fprintf(stderr, "wrote %s\n", request.out.c_str());
+  std::fprintf(stderr, "wrote %s\n", request.out == "-" ? "standard output" : request.out.c_str());
   return kSuccess;
 }
 

@@ -16,6 +16,7 @@
 #include "blockflow/text.h"
 #include "commands.h"
 #include "external_tools.h"
+#include "output_file.h"
 #include "plot.h"
 
 namespace blockflow::runner {
@@ -57,54 +58,6 @@ std::string time_text(double t) {
   return text;
 }
 
-// The CSV of a run: written as FILE.partial and renamed to FILE only once the run has
-// finished, so that FILE is never a truncated result. "-" is standard output.
-class CsvFile {
- public:
-  CsvFile() = default;
-  CsvFile(const CsvFile&) = delete;
-  CsvFile& operator=(const CsvFile&) = delete;
-  ~CsvFile() {
-    if (file_ != nullptr && file_ != stdout) std::fclose(file_);
-  }
-
-  bool open(const std::string& path) {
-    if (path == "-") {
-      file_ = stdout;
-      name_ = "standard output";
-      return true;
-    }
-    path_ = path;
-    name_ = path + ".partial";
-    file_ = std::fopen(name_.c_str(), "w");
-    return file_ != nullptr;
-  }
-  std::FILE* stream() const { return file_; }
-  // Where the rows are now: FILE.partial, or standard output.
-  const std::string& name() const { return name_; }
-  bool is_file() const { return file_ != stdout; }
-
-  // The run finished: FILE.partial becomes FILE.
-  bool commit() {
-    if (!is_file()) return std::fflush(stdout) == 0;
-    const bool closed = std::fclose(file_) == 0;
-    file_ = nullptr;
-    if (!closed || std::rename(name_.c_str(), path_.c_str()) != 0) return false;
-    name_ = path_;
-    return true;
-  }
-  // The run did not finish: a last line says why, and FILE.partial stays.
-  void abandon(const std::string& why) {
-    std::fprintf(file_, "# blockflow: incomplete: %s\n", why.c_str());
-    std::fflush(file_);
-  }
-
- private:
-  std::FILE* file_ = nullptr;
-  std::string path_;
-  std::string name_;
-};
-
 // While in scope, SIGINT and SIGTERM stop the simulation at its next major step (with
 // SimulationStopped) instead of killing the process, so the rows so far are kept.
 class StopOnSignals {
@@ -144,19 +97,22 @@ const char* signal_name(int signal) {
   return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a request to stop";
 }
 
-// The diagram's figures and --plot, from the CSV just written.
-int draw_pictures(const RunOptions& options, const CompiledModel& model, const std::string& csv) {
-  if (csv == "-") {
-    if (!options.plot.empty() || (!model.figures.empty() && !options.no_figures)) {
-      std::fprintf(stderr, "blockflow: note: no pictures drawn: the CSV went to standard output\n");
+// The diagram's figures and --plot, from the CSV just written; drawn concurrently.
+int draw_pictures(const RunOptions& options, const CompiledModel& model, const OutputFile& csv) {
+  const bool figures = !options.no_figures && !model.figures.empty();
+  if (!csv.readable_after()) {
+    if (!options.plot.empty() || figures) {
+      std::fprintf(stderr, "blockflow: note: no pictures drawn: the CSV went to %s\n",
+                   csv.to_standard_output() ? "standard output"
+                                            : (csv.path() + ", which cannot be read back").c_str());
     }
     return kSuccess;
   }
-  const std::size_t slash = csv.rfind('/');
-  const std::string directory = slash == std::string::npos ? "" : csv.substr(0, slash);
+  const std::string& path = csv.path();
+  const std::size_t slash = path.rfind('/');
+  const std::string directory = slash == std::string::npos ? "" : path.substr(0, slash);
   std::vector<PlotRequest> requests;
   // The diagram's figures are a bonus: without gnuplot, a note. --plot was asked for.
-  const bool figures = !options.no_figures && !model.figures.empty();
   if (figures && options.plot.empty() && find_program("gnuplot", "BLOCKFLOW_GNUPLOT").empty()) {
     std::fprintf(stderr,
                  "blockflow: note: the diagram's figures were not drawn: gnuplot is not "
@@ -165,24 +121,28 @@ int draw_pictures(const RunOptions& options, const CompiledModel& model, const s
   }
   if (figures) {
     for (const FigureDefinition& figure : model.figures) {
-      requests.push_back(figure_request(figure, csv, directory));
+      requests.push_back(figure_request(figure, path, directory));
     }
   }
   if (!options.plot.empty()) {
     PlotRequest all;
-    all.csv_files = {csv};
+    all.csv_files = {path};
     all.panels = {Panel{}};
     all.out = options.plot;
     all.title = model.name;
     requests.push_back(std::move(all));
   }
-  for (const PlotRequest& request : requests) {
-    try {
-      draw(request);
-      if (!options.quiet) std::fprintf(stderr, "drew %s\n", request.out.c_str());
-    } catch (const PlotError& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      return kSimulationFailed;
+  const std::vector<std::string> errors = draw_all(requests);
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    if (!errors[i].empty()) {
+      std::fprintf(stderr, "%s\n", errors[i].c_str());
+      return kSimulationFailed;  // one error line: the first
+    }
+  }
+  if (!options.quiet) {
+    for (const PlotRequest& request : requests) {
+      std::fprintf(stderr, "drew %s\n",
+                   request.out == "-" ? "standard output" : request.out.c_str());
     }
   }
   return kSuccess;
@@ -227,13 +187,7 @@ bool write_metrics_json(const std::string& path, const std::string& diagram,
             (std::isnan(metrics[i].value) ? std::string("null") : number_text(metrics[i].value));
   }
   json += "}}\n";
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  const bool ok = f != nullptr && std::fwrite(json.data(), 1, json.size(), f) == json.size();
-  if (f != nullptr && std::fclose(f) != 0) return false;
-  if (!ok)
-    std::fprintf(stderr, "%s: error: cannot write the metrics: %s\n", path.c_str(),
-                 std::strerror(errno));
-  return ok;
+  return OutputFile::write_whole(path, json, "the metrics");
 }
 
 void setup_run(CLI::App& app, RunOptions& options) {
@@ -241,14 +195,16 @@ void setup_run(CLI::App& app, RunOptions& options) {
   add_diagram_options(*command, options.diagram, true);
   command->add_option("--out,-o", options.out,
                       "the CSV file ('-': standard output; default: <diagram name>.csv); "
-                      "written as FILE.partial, renamed to FILE when the run finishes");
+                      "written as FILE.partial, renamed to FILE when the run finishes "
+                      "(through a symlink; a FIFO or device is written directly)");
   command->add_flag("--quiet,-q", options.quiet, "print nothing but errors");
   command->add_option("--plot", options.plot,
-                      "also draw every logged signal into FILE.png, .svg or .pdf (gnuplot)");
+                      "also draw every logged signal into FILE.png, .svg or .pdf (gnuplot; "
+                      "'-': a PNG on standard output)");
   command->add_flag("--no-figures", options.no_figures,
                     "do not draw the diagram's <figure>s (drawn next to the CSV by default)");
   command->add_option("--metrics-json", options.metrics_json,
-                      "write the diagram's metrics to FILE as JSON");
+                      "write the diagram's metrics to FILE as JSON ('-': standard output)");
 }
 
 int run_run(const RunOptions& options) {
@@ -257,10 +213,18 @@ int run_run(const RunOptions& options) {
   if (!load_and_compile(options.diagram, model)) return kBadInput;
 
   const std::string path = options.out.empty() ? model.name + ".csv" : options.out;
-  CsvFile out;
-  if (!out.open(path)) {
-    std::fprintf(stderr, "%s: error: cannot write the CSV file: %s\n", out.name().c_str(),
-                 std::strerror(errno));
+  // Two results on standard output would be one unreadable stream.
+  const int on_stdout = (path == "-") + (options.plot == "-") + (options.metrics_json == "-");
+  if (on_stdout > 1) {
+    std::fprintf(stderr,
+                 "blockflow: error: only one of --out, --plot and --metrics-json can be '-' "
+                 "(standard output)\n");
+    return kBadInput;
+  }
+  OutputFile out(path);
+  if (out.open() == nullptr) {
+    std::fprintf(stderr, "blockflow: error: cannot write the CSV to %s: %s\n", out.where().c_str(),
+                 out.error().empty() ? std::strerror(errno) : out.error().c_str());
     return kBadInput;
   }
 
@@ -284,20 +248,26 @@ int run_run(const RunOptions& options) {
       status = kSimulationFailed;
     }
     if (!csv.flush()) {
-      std::fprintf(stderr, "%s: error: writing the CSV failed\n", out.name().c_str());
+      std::fprintf(stderr, "%s: error: writing the CSV failed\n", out.where().c_str());
       if (why.empty()) why = "writing the CSV failed";
       status = status == kSuccess ? kSimulationFailed : status;
     }
     if (!why.empty()) {
-      out.abandon(why);
-      std::fprintf(stderr, "blockflow: %s; %s holds the %ld rows before it%s\n",
-                   status > 128 ? why.c_str() : "the simulation did not finish", out.name().c_str(),
-                   csv.rows(), out.is_file() ? (" and " + path + " was not written").c_str() : "");
+      // The last line says why, in the .partial as in a pipe: no reader takes it for whole.
+      std::fprintf(out.stream(), "# blockflow: incomplete: %s\n", why.c_str());
+      const std::string where = out.where();
+      out.keep_partial();
+      std::fprintf(
+          stderr, "blockflow: %s; %s holds the %ld rows before it%s\n",
+          status > 128 ? why.c_str() : "the simulation did not finish", where.c_str(), csv.rows(),
+          out.kind() == OutputFile::Kind::kReplace ? (" and " + path + " was not written").c_str()
+                                                   : ", then a last line saying it is incomplete");
       return status;
     }
   }
+  const std::string partial = out.where();
   if (!out.commit()) {
-    std::fprintf(stderr, "%s: error: writing the CSV failed: %s\n", out.name().c_str(),
+    std::fprintf(stderr, "%s: error: writing the CSV failed: %s\n", partial.c_str(),
                  std::strerror(errno));
     return kSimulationFailed;
   }
@@ -318,15 +288,15 @@ int run_run(const RunOptions& options) {
                  "%s: simulated %g s to %g s in %ld major steps (%s) in %.3f s; wrote %ld rows "
                  "to %s\n",
                  model.name.c_str(), model.start_time, summary.end_time, summary.major_steps,
-                 solver.c_str(), seconds_since(began), summary.rows, out.name().c_str());
-    // The metrics are results: on standard output, unless the CSV is there.
-    print_metrics(path == "-" ? stderr : stdout, summary.metrics);
+                 solver.c_str(), seconds_since(began), summary.rows, out.where().c_str());
+    // The metrics are results: on standard output, unless something else is there.
+    print_metrics(on_stdout > 0 ? stderr : stdout, summary.metrics);
   }
   if (!options.metrics_json.empty() &&
       !write_metrics_json(options.metrics_json, model.name, summary.metrics)) {
     return kSimulationFailed;
   }
-  return draw_pictures(options, model, path);
+  return draw_pictures(options, model, out);
 }
 
 }  // namespace blockflow::runner

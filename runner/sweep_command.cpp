@@ -9,6 +9,7 @@
 
 #include "blockflow/simulator.h"
 #include "commands.h"
+#include "output_file.h"
 #include "sweep.h"
 
 namespace blockflow::runner {
@@ -49,20 +50,6 @@ class SweepProgress {
   double last_ = -1;
 };
 
-bool write_file(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  std::FILE* f = std::fopen(partial.c_str(), "w");
-  bool ok = f != nullptr && std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (f != nullptr) ok = std::fclose(f) == 0 && ok;
-  ok = ok && std::rename(partial.c_str(), path.c_str()) == 0;
-  if (!ok) {
-    std::fprintf(stderr, "%s: error: cannot write the sweep's CSV: %s\n", path.c_str(),
-                 std::strerror(errno));
-    std::remove(partial.c_str());
-  }
-  return ok;
-}
-
 }  // namespace
 
 void setup_sweep(CLI::App& app, SweepOptions& options) {
@@ -85,7 +72,7 @@ void setup_sweep(CLI::App& app, SweepOptions& options) {
       ->check(CLI::Range(1, 4096));
   command->add_option("--out,-o", options.out,
                       "the CSV: one row per run, the varied values, the metrics and a status "
-                      "(default sweep.csv)");
+                      "(default sweep.csv; '-': standard output)");
   command->add_flag("--quiet,-q", options.quiet, "print nothing but errors");
 }
 
@@ -155,13 +142,15 @@ int run_sweep(const SweepOptions& options) {
     results = run_points(job, threads, std::ref(progress));
 #endif
   }
-  if (!write_file(options.out, sweep_csv(job, results))) return kSimulationFailed;
+  if (!OutputFile::write_whole(options.out, sweep_csv(job, results), "the sweep's CSV")) {
+    return kSimulationFailed;
+  }
   std::size_t failed = 0;
   for (const RunResult& r : results) failed += r.status != "ok";
   if (!options.quiet) {
     std::fprintf(stderr, "%s: %zu runs (%zu failed) on %s in %.3f s; wrote %s\n",
                  diagram.name.c_str(), results.size(), failed, where.c_str(), seconds_since(began),
-                 options.out.c_str());
+                 options.out == "-" ? "standard output" : options.out.c_str());
   }
   if (failed > 0) {
     for (std::size_t i = 0; i < results.size(); ++i) {

@@ -105,6 +105,57 @@ check "a solver failure exits 1" test "$(status_of "$blockflow" run blowup.xml)"
 check "naming the state's block" grep -q "^blowup.xml:3: error: dopri5 failed: .* of block 'x' (Integrator)" err.txt
 check "and keeping the rows in blowup.csv.partial" test "$(wc -l <blowup.csv.partial)" -gt 10
 
+# Output files (issue 19 §1): a symlink is written through, a FIFO directly, '-' is stdout.
+mkdir -p links/sub
+echo old >links/real.csv
+ln -s ../real.csv links/sub/rel_link     # relative target, from the link's directory
+ln -s sub/rel_link links/chain           # a chain of two links
+check "run -o a link chain exits 0" test "$(status_of "$blockflow" run "$first" -q --stop 0.01 -o links/chain)" = 0
+check "...the chain's links stay links" test -L links/chain -a -L links/sub/rel_link
+check "...the final target gets the CSV" test "$(head -1 links/real.csv)" = "time,y,y_sampled"
+check "...and no .partial anywhere" test -z "$(find links -name '*.partial')"
+ln -s nowhere.csv links/dangling
+check "a dangling link: written through" test "$(status_of "$blockflow" run "$first" -q --stop 0.01 -o links/dangling)" = 0
+check "...the link stays a link" test -L links/dangling
+check "...its target is made" test "$(head -1 links/nowhere.csv)" = "time,y,y_sampled"
+check "a failed run through a link" test "$(status_of "$blockflow" run "$src/tests/data/divide_by_zero.xml" -o links/chain)" = 1
+check "...leaves the .partial beside the final target" test -f links/real.csv.partial -a ! -e links/chain.partial
+check "...and the link and its old target as they were" bash -c "test -L links/chain && head -1 links/real.csv | grep -qx time,y,y_sampled"
+check "...said on stderr" grep -q "links/sub/../real.csv.partial holds the 4 rows before it and links/chain was not written" err.txt
+ln -s /dev/null null_link
+check "run -o a link to /dev/null exits 0" test "$(status_of "$blockflow" run "$first" -q --stop 0.01 -o null_link)" = 0
+check "...the link stays a link" test -L null_link
+check "...and /dev/null a device" test -c /dev/null
+# A FIFO's reader ends at its EOF once the writer is gone; one left waiting (nothing
+# opened the FIFO, or it was replaced by a file) is let go, so that a bug fails, not hangs.
+finish_reader() {  # PID FIFO
+  if [ -p "$2" ]; then exec 3<>"$2"; exec 3>&-; else kill "$1" 2>/dev/null; fi
+  wait "$1" 2>/dev/null
+}
+mkfifo pipe.csv
+cat pipe.csv >from_pipe.csv &
+reader=$!
+check "run -o FIFO exits 0" test "$(status_of "$blockflow" run "$first" --stop 0.01 -o pipe.csv)" = 0
+finish_reader "$reader" pipe.csv
+check "...the FIFO stays a FIFO" test -p pipe.csv
+check "...the reader gets the CSV" test "$(wc -l <from_pipe.csv)" = 12
+check "...no .partial beside it" test ! -e pipe.csv.partial
+cat pipe.csv >from_pipe.csv &
+reader=$!
+check "a failed run into a FIFO exits 1" test "$(status_of "$blockflow" run "$src/tests/data/divide_by_zero.xml" -o pipe.csv)" = 1
+finish_reader "$reader" pipe.csv
+check "...the stream's last line says it is incomplete" bash -c "tail -1 from_pipe.csv | grep -q '^# blockflow: incomplete: .*is +Inf at t = 1'"
+check "...still a FIFO" test -p pipe.csv
+check "--metrics-json through a link" bash -c "ln -s m_real.json m_link.json && '$blockflow' run '$src/diagrams/pid_lugre.xml' --stop 0.5 -q --no-figures -o m.csv --metrics-json m_link.json && test -L m_link.json && grep -q max_abs_e m_real.json"
+check "--metrics-json - writes JSON on stdout" bash -c "'$blockflow' run '$src/diagrams/pid_lugre.xml' --stop 0.5 --no-figures -o m.csv --metrics-json - 2>/dev/null | grep -q '^{\"diagram\": \"pid_lugre\"'"
+check "two results on stdout: exit 2" test "$(status_of "$blockflow" run "$first" -o - --metrics-json -)" = 2
+check "...said on one line" test "$(wc -l <err.txt)" = 1
+check "--metrics-json into an unwritable place: exit 1, no file" bash -c "! '$blockflow' run '$first' -q -o m2.csv --metrics-json nodir/m.json 2>/dev/null && test ! -e nodir"
+"$blockflow" run "$first" -q --stop 0.01 -o hm.csv --metrics-json hm.json
+ln hm.json hm_old.json
+check "--metrics-json replaces the file whole (an old hard link keeps the old JSON)" bash -c \
+  "'$blockflow' run '$src/diagrams/pid_lugre.xml' --stop 0.5 -q --no-figures -o hm.csv --metrics-json hm.json && grep -q max_abs_e hm.json && ! grep -q max_abs_e hm_old.json"
+
 # validate and blocks.
 check "validate exits 0" test "$(status_of "$blockflow" validate --verbose "$first")" = 0
 check "validate shows sample times" grep -q "sampled .*discrete 0.01" out.txt

@@ -51,14 +51,15 @@ cp pid.csv other.csv
 check "two files, one signal qualified" test "$(status_of "$blockflow" plot pid.csv other.csv \
   -s pid:yd,y -o both.png --width 800 --height 500)" = 0
 check "--width and --height" test "$(png_size both.png)" = 800x500
-# --yrange reaches gnuplot's script: a wrapper keeps a copy of what it reads.
-printf '#!/bin/sh\ntee "%s/script.gp" | "%s" "$@"\n' "$work" "$(command -v gnuplot)" >tee_gnuplot
+# --yrange reaches gnuplot's script: a wrapper keeps a copy of the script it is given.
+printf '#!/bin/sh\ncp "$1" "%s/script.gp"\nexec "%s" "$@"\n' "$work" "$(command -v gnuplot)" >tee_gnuplot
 chmod +x tee_gnuplot
 check "--yrange once per panel" test "$(BLOCKFLOW_GNUPLOT=$work/tee_gnuplot status_of \
   "$blockflow" plot pid.csv -s e -s y --yrange=-0.5:0.5 --yrange 0:1 -o ranges.png)" = 0
 check "...each panel its own" test "$(grep 'set yrange' script.gp | tr '\n' ' ')" = \
   "set yrange [-0.5:0.5] set yrange [0:1] "
-check "...the second panel's curve after its range" grep -q "using 1:\"y\"" script.gp
+check "...the second panel's curve after its range" \
+  bash -c "sed -n '/set yrange \[0:1\]/,\$p' script.gp | grep -q 'title \"y\"'"
 check "three --yrange for two panels: exit 2" test "$(status_of "$blockflow" plot pid.csv -s e \
   -s y --yrange 0:1 --yrange 0:2 --yrange 0:3)" = 2
 check "a reversed --yrange: exit 2" test "$(status_of "$blockflow" plot pid.csv --yrange 1:0)" = 2
