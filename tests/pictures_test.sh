@@ -133,5 +133,49 @@ check "...says why" grep -q "needs a positive step and a <= b" err.txt
 check "zip of unequal lists: exit 2" test "$(status_of "$blockflow" sweep \
   "$src/diagrams/pid_lugre.xml" --vary kp=1,2 --vary kd=1 --zip -o r.csv)" = 2
 
+# --- output files (issue 19 §1): links written through, FIFOs directly, '-' on stdout ---
+finish_reader() {  # PID FIFO: as in cli_test.sh, a reader left waiting is let go
+  if [ -p "$2" ]; then exec 3<>"$2"; exec 3>&-; else kill "$1" 2>/dev/null; fi
+  wait "$1" 2>/dev/null
+}
+sweep_small=("$blockflow" sweep "$src/diagrams/pid_lugre.xml" --stop 0.5 --vary kp=1,2 -q)
+check "sweep -o - writes the CSV on stdout" bash -c "$(printf '%q ' "${sweep_small[@]}") -o - | head -1 | grep -q '^run,kp,'"
+check "...and no file named -" test ! -e ./-
+echo old >sweep_real.csv
+ln -s sweep_real.csv sweep_link.csv
+check "sweep -o LINK" test "$(status_of "${sweep_small[@]}" -o sweep_link.csv)" = 0
+check "...the link stays a link" test -L sweep_link.csv
+check "...its target holds the sweep" test "$(wc -l <sweep_real.csv)" = 3
+mkfifo sweep_pipe.csv
+cat sweep_pipe.csv >sweep_from_pipe.csv &
+reader=$!
+check "sweep -o FIFO" test "$(status_of "${sweep_small[@]}" -o sweep_pipe.csv)" = 0
+finish_reader "$reader" sweep_pipe.csv
+check "...still a FIFO, the reader got the CSV" bash -c "test -p sweep_pipe.csv && test \"\$(wc -l <sweep_from_pipe.csv)\" = 3"
+
+echo old >fig_real.png
+ln -s fig_real.png pid_tracking_link.png
+sed 's/file="pid_tracking.png"/file="pid_tracking_link.png"/' "$src/diagrams/pid_lugre.xml" >linked_figure.xml
+sed -i "s|file=\"servo_lugre.xml\"|file=\"$src/diagrams/servo_lugre.xml\"|" linked_figure.xml
+check "a <figure> through a link" test "$(status_of "$blockflow" run linked_figure.xml --stop 1 -q -o linked.csv)" = 0
+check "...the link stays a link, its target the PNG" bash -c "test -L pid_tracking_link.png && test \"\$(od -An -tx1 -N4 fig_real.png | tr -d ' ')\" = 89504e47"
+check "plot -o - writes a PNG on stdout" bash -c "'$blockflow' plot pid.csv -s e -o - 2>/dev/null | od -An -tx1 -N4 | tr -d ' ' | grep -qx 89504e47"
+check "plot -o - --format svg" bash -c "'$blockflow' plot pid.csv -s e -o - --format svg 2>/dev/null | grep -q '<svg'"
+check "plot --format pdf names the default file" bash -c "'$blockflow' plot pid.csv -s e --format pdf 2>/dev/null && test \"\$(head -c 5 pid.pdf)\" = %PDF-"
+check "a failing plot to stdout writes nothing there" bash -c "! '$blockflow' plot pid.csv -s nosuch -o - 2>/dev/null | grep -q ."
+mkfifo plot_pipe.png
+cat plot_pipe.png >plot_from_pipe.png &
+reader=$!
+check "plot -o FIFO" test "$(status_of "$blockflow" plot pid.csv -s e -o plot_pipe.png)" = 0
+finish_reader "$reader" plot_pipe.png
+check "...still a FIFO, the reader got the PNG" bash -c "test -p plot_pipe.png && test \"\$(od -An -tx1 -N4 plot_from_pipe.png | tr -d ' ')\" = 89504e47"
+check "run --plot - writes a PNG on stdout" bash -c "'$blockflow' run '$src/diagrams/pid_lugre.xml' --stop 0.5 --no-figures -o p.csv --plot - 2>/dev/null | od -An -tx1 -N4 | tr -d ' ' | grep -qx 89504e47"
+ln -s graph_real.dot graph_link.dot
+check "graph -o LINK.dot" test "$(status_of "$blockflow" graph "$src/diagrams/pid_lugre.xml" -o graph_link.dot)" = 0
+check "...the link stays a link, its target the DOT" bash -c "test -L graph_link.dot && grep -q digraph graph_real.dot"
+ln -s graph_real.svg graph_link.svg
+check "graph -o LINK.svg (drawn by dot)" test "$(status_of "$blockflow" graph "$src/diagrams/pid_lugre.xml" -o graph_link.svg)" = 0
+check "...the link stays a link, its target the SVG" bash -c "test -L graph_link.svg && grep -q '<svg' graph_real.svg"
+
 echo "$failures failed"
 [ "$failures" -eq 0 ]
