@@ -38,34 +38,49 @@ std::string find_program(const std::string& name, const char* override) {
   return "";
 }
 
-int run_program(const std::string& program, const std::vector<std::string>& args,
-                const std::string& input, std::string& message) {
+StartedProgram::StartedProgram(const std::string& program, const std::vector<std::string>& args) {
   char errors[] = "/tmp/blockflow-tool-XXXXXX";
   const int fd = mkstemp(errors);
   if (fd < 0) {
-    message = "cannot make a temporary file";
-    return -1;
+    failure_ = "cannot make a temporary file";
+    return;
   }
   close(fd);
+  errors_ = errors;
   std::string command = "exec " + shell_quoted(program);
   for (const std::string& arg : args) {
     command += ' ';  // appended, not " " + ...: g++ 12 warns wrongly on that
     command += shell_quoted(arg);
   }
   command += " >/dev/null 2>";
-  command += shell_quoted(errors);
-  int status = -1;
-  if (std::FILE* pipe = popen(command.c_str(), "w")) {
-    std::fwrite(input.data(), 1, input.size(), pipe);
-    status = pclose(pipe);
-  }
+  command += shell_quoted(errors_);
+  pipe_ = popen(command.c_str(), "we");  // "e": no other child inherits this pipe
+  if (pipe_ == nullptr) failure_ = "cannot start " + program;
+}
+
+StartedProgram::~StartedProgram() {
+  if (pipe_ != nullptr) pclose(pipe_);
+  if (!errors_.empty()) std::remove(errors_.c_str());
+}
+
+int StartedProgram::finish(const std::string& input, std::string& message) {
+  message = failure_;
+  if (pipe_ == nullptr) return -1;
+  std::fwrite(input.data(), 1, input.size(), pipe_);
+  const int status = pclose(pipe_);
+  pipe_ = nullptr;
   message.clear();
-  std::ifstream in(errors);
+  std::ifstream in(errors_);
   for (std::string line; std::getline(in, line);) {
     if (line.find_first_not_of(" \t^") != std::string::npos) message = line;
   }
-  std::remove(errors);
   return status;
+}
+
+int run_program(const std::string& program, const std::vector<std::string>& args,
+                const std::string& input, std::string& message) {
+  StartedProgram started(program, args);
+  return started.finish(input, message);
 }
 
 }  // namespace blockflow::runner

@@ -2,6 +2,7 @@
 // simulating never needs them.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,26 @@ namespace blockflow::runner {
 // The path of `name` on PATH, or the value of the environment variable `override` when
 // set; "" when absent.
 std::string find_program(const std::string& name, const char* override);
+
+// A program started now and given its standard input later, so that its start-up (gnuplot's
+// takes a good part of a small picture's time) overlaps the caller's work meanwhile. Its
+// standard output is dropped.
+class StartedProgram {
+ public:
+  StartedProgram(const std::string& program, const std::vector<std::string>& args);
+  ~StartedProgram();  // not finished: its standard input closed, and waited for
+  StartedProgram(const StartedProgram&) = delete;
+  StartedProgram& operator=(const StartedProgram&) = delete;
+
+  // Writes `input` to it, closes its standard input and waits. Returns its exit status (0:
+  // success); `message` gets the last line it printed on its standard error.
+  int finish(const std::string& input, std::string& message);
+
+ private:
+  std::FILE* pipe_ = nullptr;
+  std::string errors_;  // its standard error, a temporary file
+  std::string failure_;
+};
 
 // Runs program with args, `input` on its standard input; its standard output is dropped.
 // Returns its exit status (0: success); `message` gets the last line it printed on its

@@ -160,7 +160,8 @@ std::map<std::size_t, Series> read_series(const std::string& file,
     throw PlotError(file + ": error: cannot read: " + std::strerror(saved));
   }
   const std::size_t size = static_cast<std::size_t>(info.st_size);
-  void* mapped = size == 0 ? nullptr : mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  void* mapped =
+      size == 0 ? nullptr : mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
   ::close(fd);
   if (mapped == MAP_FAILED) {
     throw PlotError(file + ": error: cannot read: " + std::strerror(errno));
@@ -175,20 +176,26 @@ std::map<std::size_t, Series> read_series(const std::string& file,
   const std::string_view text(static_cast<const char*>(mapped), size);
   std::map<std::size_t, Series> series;
   const auto rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-  for (std::size_t w : wanted) {
-    series[w].t.reserve(rows);
-    series[w].y.reserve(rows);
-  }
   const std::size_t last = wanted.empty() ? 0 : *wanted.rbegin();
-  std::size_t begin = text.find('\n');  // past the header
-  while (begin != std::string_view::npos && begin < text.size()) {
-    ++begin;
-    std::size_t end = text.find('\n', begin);
-    if (end == std::string_view::npos) end = text.size();
-    const char* row = text.data() + begin;
-    const char* row_end = text.data() + end;
+  std::vector<Series*> by_column(last + 1, nullptr);  // by index after time; null: not drawn
+  for (std::size_t w : wanted) {
+    Series& s = series[w];
+    s.t.reserve(rows);
+    s.y.reserve(rows);
+    by_column[w] = &s;
+  }
+  const char* at = text.data();
+  const char* const end = at + text.size();
+  auto line_end = [&](const char* from) {
+    const void* newline = std::memchr(from, '\n', static_cast<std::size_t>(end - from));
+    return newline == nullptr ? end : static_cast<const char*>(newline);
+  };
+  at = line_end(at);  // past the header
+  while (at < end) {
+    const char* row = at + 1;
+    at = line_end(row);
+    const char* row_end = at;
     if (row_end > row && row_end[-1] == '\r') --row_end;
-    begin = end;
     if (row == row_end || *row == '#') continue;  // "# blockflow: incomplete: ..."
     const char* comma = std::find(row, row_end, ',');
     bool ok = false;
@@ -197,12 +204,12 @@ std::map<std::size_t, Series> read_series(const std::string& file,
     for (std::size_t column = 0; comma != row_end && column <= last; ++column) {
       const char* cell = comma + 1;
       comma = std::find(cell, row_end, ',');
-      if (cell == comma || wanted.count(column) == 0) continue;
+      Series* s = by_column[column];
+      if (s == nullptr || cell == comma) continue;
       const double y = parsed(cell, comma, ok);
       if (!ok) continue;
-      Series& s = series[column];
-      s.t.push_back(t);
-      s.y.push_back(y);
+      s->t.push_back(t);
+      s->y.push_back(y);
     }
   }
   return series;
@@ -266,7 +273,8 @@ std::string script_for(const PlotRequest& r, const Prepared& prepared, const Dat
   s += "set terminal " + terminal_for(prepared.format, r.width, height) + "\n";
   s += "set datafile separator \",\"\n";
   // The data blocks: the panel's time span split in columns, kColumnsPerPixel a pixel of
-  // the picture's width (the plot area is narrower, so a column is at most a quarter pixel).
+  // the picture's width (the plot area is narrower, so a column is at most half a pixel:
+  // 4 a pixel measured no closer to the picture of every sample than 2).
   const long columns_wide = static_cast<long>(kColumnsPerPixel) * r.width;
   int block = 0;
   for (const std::vector<Curve>& panel : curves) {
@@ -353,9 +361,14 @@ std::vector<std::size_t> decimated(const std::vector<double>& x, const std::vect
       if (y[last] < y[low]) low = last;
       if (y[last] > y[high]) high = last;
     }
-    std::size_t keep[4] = {first, std::min(low, high), std::max(low, high), last};
+    // The extremes' neighbours too: a one-sample spike keeps its steep flanks (without
+    // them its flanks would lean across the column, and anti-aliasing would show it).
+    const std::size_t a = std::min(low, high), b = std::max(low, high);
+    const std::size_t keep[8] = {
+        first, a > first ? a - 1 : a, a,   std::min(a + 1, last), b > first ? b - 1 : b,
+        b,     std::min(b + 1, last), last};
     for (std::size_t i : keep) {
-      if (kept.empty() || kept.back() != i) kept.push_back(i);
+      if (kept.empty() || kept.back() < i) kept.push_back(i);
     }
     first = last + 1;
   }
@@ -365,7 +378,8 @@ std::vector<std::size_t> decimated(const std::vector<double>& x, const std::vect
 namespace {
 
 // gnuplot draws one prepared request, its data read; throws PlotError.
-void render(const PlotRequest& r, const Prepared& prepared, const Data& data) {
+void render(const PlotRequest& r, const Prepared& prepared, const Data& data,
+            std::unique_ptr<StartedProgram> started) {
   const std::string gnuplot = find_program("gnuplot", "BLOCKFLOW_GNUPLOT");
   if (gnuplot.empty()) {
     throw PlotError(
@@ -395,8 +409,10 @@ void render(const PlotRequest& r, const Prepared& prepared, const Data& data) {
     throw PlotError("blockflow: error: cannot write gnuplot's script to " +
                     std::filesystem::temp_directory_path().string() + ": " + std::strerror(errno));
   }
+  if (started == nullptr)
+    started = std::make_unique<StartedProgram>(gnuplot, std::vector<std::string>{});
   std::string message;
-  const int status = run_program(gnuplot, {script_file}, "", message);
+  const int status = started->finish("load " + gnuplot_string(script_file) + "\n", message);
   std::remove(script_file.c_str());
   if (status != 0) {
     out.discard();
@@ -416,6 +432,21 @@ void render(const PlotRequest& r, const Prepared& prepared, const Data& data) {
 }  // namespace
 
 std::vector<std::string> draw_all(const std::vector<PlotRequest>& requests) {
+  StartedGnuplots gnuplots(requests.size());  // starting up while the data is read
+  return gnuplots.draw(requests);
+}
+
+StartedGnuplots::StartedGnuplots(std::size_t count) {
+  const std::string gnuplot = find_program("gnuplot", "BLOCKFLOW_GNUPLOT");
+  if (gnuplot.empty()) return;
+  for (std::size_t i = 0; i < count; ++i) {
+    started_.push_back(std::make_unique<StartedProgram>(gnuplot, std::vector<std::string>{}));
+  }
+}
+
+StartedGnuplots::~StartedGnuplots() = default;
+
+std::vector<std::string> StartedGnuplots::draw(const std::vector<PlotRequest>& requests) {
   std::vector<std::string> errors(requests.size());
   std::vector<Prepared> prepared(requests.size());
   Wanted wanted;
@@ -440,12 +471,17 @@ std::vector<std::string> draw_all(const std::vector<PlotRequest>& requests) {
       }
     }
   }
+  std::vector<std::unique_ptr<StartedProgram>> started(requests.size());
+  for (std::size_t i = 0; i < requests.size() && !started_.empty(); ++i) {
+    started[i] = std::move(started_.back());
+    started_.pop_back();
+  }
   std::vector<std::thread> drawing;
   for (std::size_t i = 0; i < requests.size(); ++i) {
     if (!errors[i].empty()) continue;
     drawing.emplace_back([&, i] {
       try {
-        render(requests[i], prepared[i], data);
+        render(requests[i], prepared[i], data, std::move(started[i]));
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }

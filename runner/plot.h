@@ -3,12 +3,14 @@
 // needs it.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "blockflow/diagram.h"
+#include "external_tools.h"
 
 namespace blockflow::runner {
 
@@ -37,20 +39,36 @@ struct PlotRequest {
 };
 
 // Writes request.out, complete or not at all (output_file.h: through symlinks, directly
-// into a FIFO or device); throws PlotError. gnuplot gets each curve decimated to the first,
-// last, least and greatest sample of each of kColumnsPerPixel columns per pixel of the
-// picture's width, which draws the picture of every sample at a fraction of the cost.
+// into a FIFO or device); throws PlotError. gnuplot gets each curve decimated: per column
+// (kColumnsPerPixel per pixel of the picture's width) the first, last, least and greatest
+// sample and the extremes' neighbours, which draws the picture of every sample (up to
+// anti-aliasing: tests/pictures_test.sh) at a fraction of the cost.
 // BLOCKFLOW_PLOT_EVERY_SAMPLE=1 (a test hook) gives gnuplot every sample instead.
 void draw(const PlotRequest& request);
 // Several pictures at once: each CSV read once, one gnuplot process per picture, run
 // concurrently (gnuplot's start-up and encoding are most of a small picture's time).
 // Returns per request "" or its one error line.
 std::vector<std::string> draw_all(const std::vector<PlotRequest>& requests);
-inline constexpr int kColumnsPerPixel = 4;
+
+// gnuplot processes started ahead of the pictures they will draw: made before a run, they
+// start up (fonts, terminals: some 0.1 s each) while the simulation runs.
+class StartedGnuplots {
+ public:
+  explicit StartedGnuplots(std::size_t count);  // none when gnuplot is not installed
+  ~StartedGnuplots();
+  StartedGnuplots(const StartedGnuplots&) = delete;
+  StartedGnuplots& operator=(const StartedGnuplots&) = delete;
+  // draw_all, with these processes first, then new ones.
+  std::vector<std::string> draw(const std::vector<PlotRequest>& requests);
+
+ private:
+  std::vector<std::unique_ptr<StartedProgram>> started_;
+};
+inline constexpr int kColumnsPerPixel = 2;
 
 // The indices of the samples min/max decimation keeps of (x[i], y[i]), x ascending: per
-// column of [x.front(), x.back()] split in `columns`, its first, last, least and greatest,
-// in order.
+// column of [x0, x1] split in `columns`, its first, last, least and greatest and the
+// samples beside those two, ascending.
 std::vector<std::size_t> decimated(const std::vector<double>& x, const std::vector<double>& y,
                                    double x0, double x1, long columns);
 

@@ -98,7 +98,8 @@ const char* signal_name(int signal) {
 }
 
 // The diagram's figures and --plot, from the CSV just written; drawn concurrently.
-int draw_pictures(const RunOptions& options, const CompiledModel& model, const OutputFile& csv) {
+int draw_pictures(const RunOptions& options, const CompiledModel& model, const OutputFile& csv,
+                  StartedGnuplots& gnuplots) {
   const bool figures = !options.no_figures && !model.figures.empty();
   if (!csv.readable_after()) {
     if (!options.plot.empty() || figures) {
@@ -132,7 +133,7 @@ int draw_pictures(const RunOptions& options, const CompiledModel& model, const O
     all.title = model.name;
     requests.push_back(std::move(all));
   }
-  const std::vector<std::string> errors = draw_all(requests);
+  const std::vector<std::string> errors = gnuplots.draw(requests);
   for (std::size_t i = 0; i < requests.size(); ++i) {
     if (!errors[i].empty()) {
       std::fprintf(stderr, "%s\n", errors[i].c_str());
@@ -228,6 +229,11 @@ int run_run(const RunOptions& options) {
     return kBadInput;
   }
 
+  // The pictures' gnuplots start up while the simulation runs.
+  const bool figures = !options.no_figures && !model.figures.empty();
+  StartedGnuplots gnuplots(
+      !out.readable_after() ? 0 : (figures ? model.figures.size() : 0) + !options.plot.empty());
+
   int status = kSuccess;
   std::string why;  // the run did not finish: why, for the last line of the .partial
   RunSummary summary;
@@ -296,7 +302,7 @@ int run_run(const RunOptions& options) {
       !write_metrics_json(options.metrics_json, model.name, summary.metrics)) {
     return kSimulationFailed;
   }
-  return draw_pictures(options, model, out);
+  return draw_pictures(options, model, out, gnuplots);
 }
 
 }  // namespace blockflow::runner

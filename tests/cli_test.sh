@@ -123,9 +123,10 @@ check "...leaves the .partial beside the final target" test -f links/real.csv.pa
 check "...and the link and its old target as they were" bash -c "test -L links/chain && head -1 links/real.csv | grep -qx time,y,y_sampled"
 check "...said on stderr" grep -q "links/sub/../real.csv.partial holds the 4 rows before it and links/chain was not written" err.txt
 ln -s /dev/null null_link
+null_was=$(stat -c %F /dev/null)  # as found: another program may have damaged it
 check "run -o a link to /dev/null exits 0" test "$(status_of "$blockflow" run "$first" -q --stop 0.01 -o null_link)" = 0
 check "...the link stays a link" test -L null_link
-check "...and /dev/null a device" test -c /dev/null
+check "...and /dev/null as it was (a device)" test "$(stat -c %F /dev/null)" = "$null_was"
 # A FIFO's reader ends at its EOF once the writer is gone; one left waiting (nothing
 # opened the FIFO, or it was replaced by a file) is let go, so that a bug fails, not hangs.
 finish_reader() {  # PID FIFO

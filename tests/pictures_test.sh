@@ -51,8 +51,15 @@ cp pid.csv other.csv
 check "two files, one signal qualified" test "$(status_of "$blockflow" plot pid.csv other.csv \
   -s pid:yd,y -o both.png --width 800 --height 500)" = 0
 check "--width and --height" test "$(png_size both.png)" = 800x500
-# --yrange reaches gnuplot's script: a wrapper keeps a copy of the script it is given.
-printf '#!/bin/sh\ncp "$1" "%s/script.gp"\nexec "%s" "$@"\n' "$work" "$(command -v gnuplot)" >tee_gnuplot
+# --yrange reaches gnuplot's script: a wrapper keeps a copy of the script it is told to load
+# (blockflow starts gnuplot early and then writes `load "SCRIPT"` to it).
+cat >tee_gnuplot <<EOF
+#!/bin/sh
+input=\$(cat)
+script=\${input#load \"}
+cp "\${script%\"}" "$work/script.gp"
+printf '%s\\n' "\$input" | exec "$(command -v gnuplot)" "\$@"
+EOF
 chmod +x tee_gnuplot
 check "--yrange once per panel" test "$(BLOCKFLOW_GNUPLOT=$work/tee_gnuplot status_of \
   "$blockflow" plot pid.csv -s e -s y --yrange=-0.5:0.5 --yrange 0:1 -o ranges.png)" = 0
@@ -77,6 +84,45 @@ check "...said on one line" test "$(wc -l <err.txt)" = 1
 check "without gnuplot: exit 2" test "$(BLOCKFLOW_GNUPLOT=/nonexistent status_of "$blockflow" \
   plot pid.csv -o y.png)" = 2
 check "...telling how to install it" grep -q "apt-get install gnuplot-nox" err.txt
+
+# --- decimation (issue 19 §5): gnuplot gets per column of half a pixel the first, last,
+# least and greatest sample and the extremes' neighbours; the picture is the one of every
+# sample. Compared pixel by pixel, decoded by gnuplot itself. Not bit-identical: gnuplot
+# rounds every sample to its terminal grid, so 200 000 samples draw a line microscopically
+# jagged, whose anti-aliased edge is darker here and there (measured: at most 76 levels
+# of 255, on edge pixels); a feature lost (a one-sample spike) differs by 255 (the curve is
+# 148,0,211 on white). The axes are fixed, so that the control differs by its spikes only.
+# 200 001 rows: a damped sine, a step, one-sample spikes, a chirp, and a column logged
+# every tenth row (its empty cells skipped, not drawn as zeros).
+awk 'BEGIN { print "time,y,slow"; pi = 3.141592653589793
+  for (i = 0; i <= 200000; i++) { t = i * 5e-4
+    y = exp(-t / 30) * sin(2 * pi * t / 9) + (t > 40 ? 0.5 : 0) + (i % 14600 == 7000 ? 0.8 : 0)
+    if (t > 70 && t < 80) y += 0.3 * sin(2 * pi * (t - 70) * (t - 70))
+    if (i % 10 == 0) printf "%.4f,%.17g,%.17g\n", t, y, cos(t / 5); else printf "%.4f,%.17g,\n", t, y } }' >signal.csv
+awk -F, 'NR == 1 || $1 * 2000 % 14600 != 7000' signal.csv >no_spikes.csv  # the control
+pixels() {  # PNG -> "x y r g b" per pixel
+  gnuplot -e "set table '$2'; plot '$1' binary filetype=png using 1:2:3 with rgbimage; unset table"
+}
+largest_difference() {  # two PNGs of one size -> the largest difference of a channel
+  pixels "$1" a.txt && pixels "$2" b.txt &&
+    paste -d' ' a.txt b.txt | awk '$1 !~ /#/ && NF == 14 { for (k = 3; k <= 5; k++) {
+      d = $k - $(k + 7); if (d < 0) d = -d; if (d > m) m = d } } END { print m + 0 }'
+}
+check "plot the test signal, decimated" test "$(BLOCKFLOW_GNUPLOT=$work/tee_gnuplot status_of \
+  "$blockflow" plot signal.csv --yrange=-1.5:2.5 -o decimated.png)" = 0
+points=$(grep -c '^[0-9]' script.gp)
+check "...gnuplot got its points inline, at most 8 a column" test "$points" -gt 0 -a "$points" -le $((2 * 8 * 2000))
+check "...of 200 001 samples" test "$(wc -l <signal.csv)" = 200002
+check "plot it with every sample (test hook BLOCKFLOW_PLOT_EVERY_SAMPLE=1)" test \
+  "$(BLOCKFLOW_PLOT_EVERY_SAMPLE=1 status_of "$blockflow" plot signal.csv --yrange=-1.5:2.5 \
+  -o every.png)" = 0
+check "...both 1000x600" test "$(png_size decimated.png) $(png_size every.png)" = "1000x600 1000x600"
+difference=$(largest_difference decimated.png every.png)
+echo "decimated against every sample: largest channel difference $difference"
+check "...the same picture, anti-aliased edges within 96 levels" test "$difference" -le 96
+check "control: a picture without the one-sample spikes" test "$(status_of "$blockflow" plot \
+  no_spikes.csv --yrange=-1.5:2.5 -o no_spikes.png)" = 0
+check "...differs from it by far more" test "$(largest_difference no_spikes.png every.png)" -ge 128
 
 # --- graph ---------------------------------------------------------------------------
 check "graph writes DOT" test "$(status_of "$blockflow" graph "$src/diagrams/rbf_pid_lugre.xml" \
