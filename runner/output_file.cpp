@@ -97,7 +97,7 @@ OutputFile::~OutputFile() {
 
 std::string OutputFile::where() const {
   if (kind_ == Kind::kStandardOutput) return "standard output";
-  if (kind_ == Kind::kReplace && !committed_) return partial_;
+  if (kind_ == Kind::kReplace && !committed_ && error_.empty()) return partial_;
   return path_;
 }
 

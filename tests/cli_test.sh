@@ -152,6 +152,11 @@ check "--metrics-json - writes JSON on stdout" bash -c "'$blockflow' run '$src/d
 check "two results on stdout: exit 2" test "$(status_of "$blockflow" run "$first" -o - --metrics-json -)" = 2
 check "...said on one line" test "$(wc -l <err.txt)" = 1
 check "--metrics-json into an unwritable place: exit 1, no file" bash -c "! '$blockflow' run '$first' -q -o m2.csv --metrics-json nodir/m.json 2>/dev/null && test ! -e nodir"
+mkdir adir
+check "a directory as --out: exit 2" test "$(status_of "$blockflow" run "$first" -o adir)" = 2
+check "...one line saying so" grep -qx "blockflow: error: cannot write the CSV to adir: is a directory" err.txt
+ln -s loop_b loop_a && ln -s loop_a loop_b
+check "a loop of links: exit 2, one line" bash -c "test \"\$('$blockflow' run '$first' -o loop_a 2>&1 | wc -l)\" = 1 && test -L loop_a"
 "$blockflow" run "$first" -q --stop 0.01 -o hm.csv --metrics-json hm.json
 ln hm.json hm_old.json
 check "--metrics-json replaces the file whole (an old hard link keeps the old JSON)" bash -c \
