@@ -1,7 +1,9 @@
 #include "external_tools.h"
 
+#include <pthread.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -66,8 +68,19 @@ StartedProgram::~StartedProgram() {
 int StartedProgram::finish(const std::string& input, std::string& message) {
   message = failure_;
   if (pipe_ == nullptr) return -1;
+  // A program that died early (started before a long run, killed meanwhile) must fail
+  // this picture, not kill blockflow with SIGPIPE: blocked here, and consumed if raised.
+  sigset_t pipe_signal, previous;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_signal, &previous);
   std::fwrite(input.data(), 1, input.size(), pipe_);
+  std::fflush(pipe_);
   const int status = pclose(pipe_);
+  const timespec now{0, 0};
+  while (sigtimedwait(&pipe_signal, nullptr, &now) == SIGPIPE) {
+  }
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   pipe_ = nullptr;
   message.clear();
   std::ifstream in(errors_);

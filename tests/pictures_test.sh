@@ -37,6 +37,15 @@ check "...the note says how to get them" grep -q "figures were not drawn: gnuplo
 check "...but --plot without gnuplot fails" test "$(BLOCKFLOW_GNUPLOT=/nonexistent \
   status_of "$blockflow" run "$src/diagrams/pid_lugre.xml" -o nognuplot.csv --plot n.png)" = 1
 
+# gnuplot is started before the run; one that is gone by the time it gets its script fails
+# the figure (one line, exit 1), not blockflow (SIGPIPE).
+printf '#!/bin/sh\nexit 3\n' >dead_gnuplot
+chmod +x dead_gnuplot
+check "a gnuplot that died early: exit 1" test "$(BLOCKFLOW_GNUPLOT=$work/dead_gnuplot \
+  status_of "$blockflow" run "$src/diagrams/pid_lugre.xml" --stop 0.5 -q -o dead.csv)" = 1
+check "...one line, naming the figure" grep -qx "blockflow: error: gnuplot failed drawing pid_tracking.png" err.txt
+check "...no .partial left" test ! -e pid_tracking.png.partial
+
 # --- plot ----------------------------------------------------------------------------
 check "plot a CSV to PNG" test "$(status_of "$blockflow" plot pid.csv --signals yd,y \
   --signals e -o two.png --title "two panels")" = 0
