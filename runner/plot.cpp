@@ -149,9 +149,48 @@ double parsed(const char* begin, const char* end, bool& ok) {
 }
 
 // The series of `wanted` columns (by index after time) of a blockflow CSV, read once.
+// The rows from `at` (the start of a line) to `end`: the series of the wanted columns.
+std::map<std::size_t, Series> parse_rows(const char* at, const char* const end,
+                                         const std::set<std::size_t>& wanted) {
+  std::map<std::size_t, Series> series;
+  const auto rows = static_cast<std::size_t>(std::count(at, end, '\n')) + 1;
+  const std::size_t last = wanted.empty() ? 0 : *wanted.rbegin();
+  std::vector<Series*> by_column(last + 1, nullptr);  // by index after time; null: not drawn
+  for (std::size_t w : wanted) {
+    Series& s = series[w];
+    s.t.reserve(rows);
+    s.y.reserve(rows);
+    by_column[w] = &s;
+  }
+  while (at < end) {
+    const char* row = at;
+    const void* newline = std::memchr(row, '\n', static_cast<std::size_t>(end - row));
+    const char* row_end = newline == nullptr ? end : static_cast<const char*>(newline);
+    at = row_end + 1;
+    if (row_end > row && row_end[-1] == '\r') --row_end;
+    if (row == row_end || *row == '#') continue;  // "# blockflow: incomplete: ..."
+    const char* comma = std::find(row, row_end, ',');
+    bool ok = false;
+    const double t = parsed(row, comma, ok);
+    if (!ok) continue;
+    for (std::size_t column = 0; comma != row_end && column <= last; ++column) {
+      const char* cell = comma + 1;
+      comma = std::find(cell, row_end, ',');
+      Series* s = by_column[column];
+      if (s == nullptr || cell == comma) continue;
+      const double y = parsed(cell, comma, ok);
+      if (!ok) continue;
+      s->t.push_back(t);
+      s->y.push_back(y);
+    }
+  }
+  return series;
+}
+
+// The series of `wanted` columns (by index after time) of a blockflow CSV, read once,
+// mapped, its rows parsed in parallel parts (a figure waits for this after the run).
 std::map<std::size_t, Series> read_series(const std::string& file,
                                           const std::set<std::size_t>& wanted) {
-  // Mapped, not copied: a figure's CSV is often tens of megabytes.
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   struct stat info {};
   if (fd < 0 || fstat(fd, &info) != 0) {
@@ -173,43 +212,37 @@ std::map<std::size_t, Series> read_series(const std::string& file,
       if (at != nullptr) munmap(at, size);
     }
   } unmap{mapped, size};
-  const std::string_view text(static_cast<const char*>(mapped), size);
-  std::map<std::size_t, Series> series;
-  const auto rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-  const std::size_t last = wanted.empty() ? 0 : *wanted.rbegin();
-  std::vector<Series*> by_column(last + 1, nullptr);  // by index after time; null: not drawn
-  for (std::size_t w : wanted) {
-    Series& s = series[w];
-    s.t.reserve(rows);
-    s.y.reserve(rows);
-    by_column[w] = &s;
+  const char* const begin = static_cast<const char*>(mapped);
+  const char* const end = begin + size;
+  const char* at = size == 0 ? end : std::find(begin, end, '\n');  // past the header
+  if (at != end) ++at;
+  // Parts of at least 4 MB, at line boundaries, one thread each.
+  const std::size_t most = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+  const std::size_t parts =
+      std::clamp<std::size_t>(static_cast<std::size_t>(end - at) / (4u << 20), 1, most);
+  std::vector<const char*> bounds{at};
+  for (std::size_t p = 1; p < parts; ++p) {
+    const char* cut = at + static_cast<std::size_t>(end - at) * p / parts;
+    cut = std::find(std::max(cut, bounds.back()), end, '\n');
+    bounds.push_back(cut == end ? end : cut + 1);
   }
-  const char* at = text.data();
-  const char* const end = at + text.size();
-  auto line_end = [&](const char* from) {
-    const void* newline = std::memchr(from, '\n', static_cast<std::size_t>(end - from));
-    return newline == nullptr ? end : static_cast<const char*>(newline);
-  };
-  at = line_end(at);  // past the header
-  while (at < end) {
-    const char* row = at + 1;
-    at = line_end(row);
-    const char* row_end = at;
-    if (row_end > row && row_end[-1] == '\r') --row_end;
-    if (row == row_end || *row == '#') continue;  // "# blockflow: incomplete: ..."
-    const char* comma = std::find(row, row_end, ',');
-    bool ok = false;
-    const double t = parsed(row, comma, ok);
-    if (!ok) continue;
-    for (std::size_t column = 0; comma != row_end && column <= last; ++column) {
-      const char* cell = comma + 1;
-      comma = std::find(cell, row_end, ',');
-      Series* s = by_column[column];
-      if (s == nullptr || cell == comma) continue;
-      const double y = parsed(cell, comma, ok);
-      if (!ok) continue;
-      s->t.push_back(t);
-      s->y.push_back(y);
+  bounds.push_back(end);
+  std::vector<std::map<std::size_t, Series>> parsed_parts(parts);
+  {
+    std::vector<std::thread> threads;
+    for (std::size_t p = 1; p < parts; ++p) {
+      threads.emplace_back(
+          [&, p] { parsed_parts[p] = parse_rows(bounds[p], bounds[p + 1], wanted); });
+    }
+    parsed_parts[0] = parse_rows(bounds[0], bounds[1], wanted);
+    for (std::thread& t : threads) t.join();
+  }
+  std::map<std::size_t, Series> series = std::move(parsed_parts[0]);
+  for (std::size_t p = 1; p < parts; ++p) {
+    for (auto& [column, part] : parsed_parts[p]) {
+      Series& whole = series[column];
+      whole.t.insert(whole.t.end(), part.t.begin(), part.t.end());
+      whole.y.insert(whole.y.end(), part.y.begin(), part.y.end());
     }
   }
   return series;
