@@ -41,28 +41,29 @@ std::string find_program(const std::string& name, const char* override) {
 }
 
 StartedProgram::StartedProgram(const std::string& program, const std::vector<std::string>& args) {
+  // Its standard error goes to a file unlinked at once: nothing is left behind, whatever
+  // ends blockflow (a reader that stops early on `plot -o - | head`).
   char errors[] = "/tmp/blockflow-tool-XXXXXX";
-  const int fd = mkstemp(errors);
-  if (fd < 0) {
+  errors_ = mkstemp(errors);
+  if (errors_ < 0) {
     failure_ = "cannot make a temporary file";
     return;
   }
-  close(fd);
-  errors_ = errors;
+  std::remove(errors);
   std::string command = "exec " + shell_quoted(program);
   for (const std::string& arg : args) {
     command += ' ';  // appended, not " " + ...: g++ 12 warns wrongly on that
     command += shell_quoted(arg);
   }
-  command += " >/dev/null 2>";
-  command += shell_quoted(errors_);
+  command += " >/dev/null 2>&";
+  command += std::to_string(errors_);
   pipe_ = popen(command.c_str(), "we");  // "e": no other child inherits this pipe
   if (pipe_ == nullptr) failure_ = "cannot start " + program;
 }
 
 StartedProgram::~StartedProgram() {
   if (pipe_ != nullptr) pclose(pipe_);
-  if (!errors_.empty()) std::remove(errors_.c_str());
+  if (errors_ >= 0) close(errors_);
 }
 
 int StartedProgram::finish(const std::string& input, std::string& message) {
@@ -83,8 +84,14 @@ int StartedProgram::finish(const std::string& input, std::string& message) {
   pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   pipe_ = nullptr;
   message.clear();
-  std::ifstream in(errors_);
-  for (std::string line; std::getline(in, line);) {
+  std::string text;
+  char buffer[4096];
+  lseek(errors_, 0, SEEK_SET);
+  for (ssize_t n; (n = read(errors_, buffer, sizeof buffer)) > 0;) {
+    text.append(buffer, static_cast<std::size_t>(n));
+  }
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
     if (line.find_first_not_of(" \t^") != std::string::npos) message = line;
   }
   return status;

@@ -28,7 +28,7 @@ class StartedProgram {
 
  private:
   std::FILE* pipe_ = nullptr;
-  std::string errors_;  // its standard error, a temporary file
+  int errors_ = -1;  // its standard error: a temporary file, already unlinked
   std::string failure_;
 };
 

@@ -21,10 +21,13 @@ std::string directory_of(const std::string& path) {
   return slash == 0 ? "/" : path.substr(0, slash);
 }
 
-// Copies the file `from` to `to`; false (errno set) on failure.
+// Moves the temporary file `from` into `to`; false (errno set) on failure. Unlinked once
+// open: a reader that stops early (`| head`) ends blockflow by SIGPIPE, as it would `cat`,
+// and must not leave the file behind.
 bool copy_into(const std::string& from, std::FILE* to) {
   std::FILE* in = std::fopen(from.c_str(), "rb");
   if (in == nullptr) return false;
+  std::remove(from.c_str());
   char buffer[1 << 16];
   bool ok = true;
   for (std::size_t n; ok && (n = std::fread(buffer, 1, sizeof buffer, in)) > 0;) {
