@@ -1,7 +1,9 @@
 #include "external_tools.h"
 
+#include <pthread.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -38,34 +40,67 @@ std::string find_program(const std::string& name, const char* override) {
   return "";
 }
 
-int run_program(const std::string& program, const std::vector<std::string>& args,
-                const std::string& input, std::string& message) {
+StartedProgram::StartedProgram(const std::string& program, const std::vector<std::string>& args) {
+  // Its standard error goes to a file unlinked at once: nothing is left behind, whatever
+  // ends blockflow (a reader that stops early on `plot -o - | head`).
   char errors[] = "/tmp/blockflow-tool-XXXXXX";
-  const int fd = mkstemp(errors);
-  if (fd < 0) {
-    message = "cannot make a temporary file";
-    return -1;
+  errors_ = mkstemp(errors);
+  if (errors_ < 0) {
+    failure_ = "cannot make a temporary file";
+    return;
   }
-  close(fd);
+  std::remove(errors);
   std::string command = "exec " + shell_quoted(program);
   for (const std::string& arg : args) {
     command += ' ';  // appended, not " " + ...: g++ 12 warns wrongly on that
     command += shell_quoted(arg);
   }
-  command += " >/dev/null 2>";
-  command += shell_quoted(errors);
-  int status = -1;
-  if (std::FILE* pipe = popen(command.c_str(), "w")) {
-    std::fwrite(input.data(), 1, input.size(), pipe);
-    status = pclose(pipe);
+  command += " >/dev/null 2>&";
+  command += std::to_string(errors_);
+  pipe_ = popen(command.c_str(), "we");  // "e": no other child inherits this pipe
+  if (pipe_ == nullptr) failure_ = "cannot start " + program;
+}
+
+StartedProgram::~StartedProgram() {
+  if (pipe_ != nullptr) pclose(pipe_);
+  if (errors_ >= 0) close(errors_);
+}
+
+int StartedProgram::finish(const std::string& input, std::string& message) {
+  message = failure_;
+  if (pipe_ == nullptr) return -1;
+  // A program that died early (started before a long run, killed meanwhile) must fail
+  // this picture, not kill blockflow with SIGPIPE: blocked here, and consumed if raised.
+  sigset_t pipe_signal, previous;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_signal, &previous);
+  std::fwrite(input.data(), 1, input.size(), pipe_);
+  std::fflush(pipe_);
+  const int status = pclose(pipe_);
+  const timespec now{0, 0};
+  while (sigtimedwait(&pipe_signal, nullptr, &now) == SIGPIPE) {
   }
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  pipe_ = nullptr;
   message.clear();
-  std::ifstream in(errors);
-  for (std::string line; std::getline(in, line);) {
+  std::string text;
+  char buffer[4096];
+  lseek(errors_, 0, SEEK_SET);
+  for (ssize_t n; (n = read(errors_, buffer, sizeof buffer)) > 0;) {
+    text.append(buffer, static_cast<std::size_t>(n));
+  }
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
     if (line.find_first_not_of(" \t^") != std::string::npos) message = line;
   }
-  std::remove(errors);
   return status;
+}
+
+int run_program(const std::string& program, const std::vector<std::string>& args,
+                const std::string& input, std::string& message) {
+  StartedProgram started(program, args);
+  return started.finish(input, message);
 }
 
 }  // namespace blockflow::runner
