@@ -40,7 +40,8 @@ std::string find_program(const std::string& name, const char* override) {
   return "";
 }
 
-StartedProgram::StartedProgram(const std::string& program, const std::vector<std::string>& args) {
+StartedProgram::StartedProgram(const std::string& program, const std::vector<std::string>& args,
+                               const std::string& first_input, bool meek) {
   // Its standard error goes to a file unlinked at once: nothing is left behind, whatever
   // ends blockflow (a reader that stops early on `plot -o - | head`).
   char errors[] = "/tmp/blockflow-tool-XXXXXX";
@@ -50,7 +51,7 @@ StartedProgram::StartedProgram(const std::string& program, const std::vector<std
     return;
   }
   std::remove(errors);
-  std::string command = "exec " + shell_quoted(program);
+  std::string command = (meek ? "exec nice -n 19 " : "exec ") + shell_quoted(program);
   for (const std::string& arg : args) {
     command += ' ';  // appended, not " " + ...: g++ 12 warns wrongly on that
     command += shell_quoted(arg);
@@ -58,7 +59,15 @@ StartedProgram::StartedProgram(const std::string& program, const std::vector<std
   command += " >/dev/null 2>&";
   command += std::to_string(errors_);
   pipe_ = popen(command.c_str(), "we");  // "e": no other child inherits this pipe
-  if (pipe_ == nullptr) failure_ = "cannot start " + program;
+  if (pipe_ == nullptr) {
+    failure_ = "cannot start " + program;
+    return;
+  }
+  if (!first_input.empty()) {
+    // Less than a pipe's buffer: written without waiting for the program to read it.
+    std::fwrite(first_input.data(), 1, first_input.size(), pipe_);
+    std::fflush(pipe_);
+  }
 }
 
 StartedProgram::~StartedProgram() {

@@ -17,7 +17,11 @@ std::string find_program(const std::string& name, const char* override);
 // standard output is dropped.
 class StartedProgram {
  public:
-  StartedProgram(const std::string& program, const std::vector<std::string>& args);
+  // `first_input` goes to it at once: work it can do while it waits for the rest. `meek`:
+  // at the lowest priority (nice 19), so that it works on idle cores only, never slowing
+  // the caller's work that it overlaps.
+  StartedProgram(const std::string& program, const std::vector<std::string>& args,
+                 const std::string& first_input = "", bool meek = false);
   ~StartedProgram();  // not finished: its standard input closed, and waited for
   StartedProgram(const StartedProgram&) = delete;
   StartedProgram& operator=(const StartedProgram&) = delete;

@@ -137,10 +137,6 @@ std::string terminal_for(const std::string& format, int width, int height) {
 
 // A column's samples: the rows where its cell is empty (a log not due) are left out, as
 // gnuplot leaves them out of a line.
-struct Series {
-  std::vector<double> t, y;
-};
-
 double parsed(const char* begin, const char* end, bool& ok) {
   double value = 0;
   const auto [at, error] = std::from_chars(begin, end, value);
@@ -268,7 +264,7 @@ struct Prepared {
 
 // Every column a request's curves draw: what read_series reads, per file.
 using Wanted = std::map<std::string, std::set<std::size_t>>;
-using Data = std::map<std::string, std::map<std::size_t, Series>>;
+using Data = SeriesByFile;
 
 std::size_t index_of(const std::vector<std::string>& names, const std::string& column) {
   return static_cast<std::size_t>(std::find(names.begin(), names.end(), column) - names.begin());
@@ -374,6 +370,35 @@ int default_height(std::size_t panels) {
   return panels <= 1 ? 600 : 600 + 260 * static_cast<int>(panels - 1);
 }
 
+namespace {
+
+// The samples [first, last] of one column: appends the indices decimation keeps.
+void keep_of_column(const std::vector<double>& y, std::size_t first, std::size_t last,
+                    std::vector<std::size_t>& kept) {
+  std::size_t low = first, high = first;
+  for (std::size_t i = first + 1; i <= last; ++i) {
+    if (y[i] < y[low]) low = i;
+    if (y[i] > y[high]) high = i;
+  }
+  // The extremes' neighbours too: a one-sample spike keeps its steep flanks (without
+  // them its flanks would lean across the column, and anti-aliasing would show it).
+  const std::size_t a = std::min(low, high), b = std::max(low, high);
+  const std::size_t keep[8] = {
+      first, a > first ? a - 1 : a, a,   std::min(a + 1, last), b > first ? b - 1 : b,
+      b,     std::min(b + 1, last), last};
+  for (std::size_t i : keep) {
+    if (kept.empty() || kept.back() < i) kept.push_back(i);
+  }
+}
+
+// The column of [x0, x1] split in `columns` that x falls in.
+long column_of(double x, double x0, double x1, long columns) {
+  const double scale = static_cast<double>(columns) / (x1 - x0);
+  return std::clamp(static_cast<long>(std::floor((x - x0) * scale)), 0L, columns - 1);
+}
+
+}  // namespace
+
 std::vector<std::size_t> decimated(const std::vector<double>& x, const std::vector<double>& y,
                                    double x0, double x1, long columns) {
   std::vector<std::size_t> kept;
@@ -382,30 +407,98 @@ std::vector<std::size_t> decimated(const std::vector<double>& x, const std::vect
     for (std::size_t i = 0; i < n; ++i) kept.push_back(i);
     return kept;
   }
-  const double scale = static_cast<double>(columns) / (x1 - x0);
-  auto column_of = [&](double t) {
-    return std::clamp(static_cast<long>(std::floor((t - x0) * scale)), 0L, columns - 1);
-  };
   for (std::size_t first = 0; first < n;) {
-    const long column = column_of(x[first]);
-    std::size_t last = first, low = first, high = first;
-    while (last + 1 < n && column_of(x[last + 1]) == column) {
-      ++last;
-      if (y[last] < y[low]) low = last;
-      if (y[last] > y[high]) high = last;
-    }
-    // The extremes' neighbours too: a one-sample spike keeps its steep flanks (without
-    // them its flanks would lean across the column, and anti-aliasing would show it).
-    const std::size_t a = std::min(low, high), b = std::max(low, high);
-    const std::size_t keep[8] = {
-        first, a > first ? a - 1 : a, a,   std::min(a + 1, last), b > first ? b - 1 : b,
-        b,     std::min(b + 1, last), last};
-    for (std::size_t i : keep) {
-      if (kept.empty() || kept.back() < i) kept.push_back(i);
-    }
+    const long column = column_of(x[first], x0, x1, columns);
+    std::size_t last = first;
+    while (last + 1 < n && column_of(x[last + 1], x0, x1, columns) == column) ++last;
+    keep_of_column(y, first, last, kept);
     first = last + 1;
   }
   return kept;
+}
+
+// One logged column's decimation as its samples come: those of the current column of
+// the picture are held, and decimated as decimated() does once the next column begins
+// (decimated() keeps the same samples of the result: the pictures draw it unchanged).
+class PictureData::Column {
+ public:
+  Column(double x0, double x1, long columns) : x0_(x0), x1_(x1), columns_(columns) {}
+  void add(double t, double y) {
+    // A run of no length: nothing to split, every sample kept.
+    const long column = x1_ > x0_ ? column_of(t, x0_, x1_, columns_) : -1;
+    if (!held_.t.empty() && column != column_) flush();
+    column_ = column;
+    held_.t.push_back(t);
+    held_.y.push_back(y);
+  }
+  Series finish() {
+    flush();
+    return std::move(kept_);
+  }
+
+ private:
+  void flush() {
+    if (held_.t.empty()) return;
+    indices_.clear();
+    if (column_ < 0) {
+      for (std::size_t i = 0; i < held_.t.size(); ++i) indices_.push_back(i);
+    } else {
+      keep_of_column(held_.y, 0, held_.t.size() - 1, indices_);
+    }
+    for (std::size_t i : indices_) {
+      kept_.t.push_back(held_.t[i]);
+      kept_.y.push_back(held_.y[i]);
+    }
+    held_.t.clear();
+    held_.y.clear();
+  }
+
+  double x0_, x1_;
+  long columns_;
+  long column_ = 0;
+  Series held_, kept_;
+  std::vector<std::size_t> indices_;
+};
+
+PictureData::PictureData(const std::vector<PlotRequest>& requests, std::string file, double start,
+                         double stop)
+    : file_(std::move(file)), start_(start), stop_(stop) {
+  int width = 1;
+  for (const PlotRequest& r : requests) {
+    width = std::max(width, r.width);
+    for (const Panel& panel : r.panels) {
+      every_column_ |= panel.signals.empty();
+      wanted_.insert(wanted_.end(), panel.signals.begin(), panel.signals.end());
+    }
+  }
+  columns_wide_ = static_cast<long>(kColumnsPerPixel) * width;
+}
+
+PictureData::~PictureData() = default;
+
+void PictureData::columns(const std::vector<std::string>& names) {
+  columns_.clear();
+  for (const std::string& name : names) {
+    const bool drawn =
+        every_column_ || std::find(wanted_.begin(), wanted_.end(), name) != wanted_.end();
+    columns_.push_back(drawn ? std::make_unique<Column>(start_, stop_, columns_wide_) : nullptr);
+  }
+}
+
+void PictureData::row(double time, std::span<const double> values) {
+  for (std::size_t i = 0; i < columns_.size() && i < values.size(); ++i) {
+    // A column not due is empty in the CSV: left out of its line, as gnuplot leaves it.
+    if (columns_[i] != nullptr && !std::isnan(values[i])) columns_[i]->add(time, values[i]);
+  }
+}
+
+SeriesByFile PictureData::series() {
+  SeriesByFile by_file;
+  std::map<std::size_t, Series>& series = by_file[file_];
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (columns_[i] != nullptr) series[i] = columns_[i]->finish();
+  }
+  return by_file;
 }
 
 namespace {
@@ -472,14 +565,21 @@ std::vector<std::string> draw_all(const std::vector<PlotRequest>& requests) {
 StartedGnuplots::StartedGnuplots(std::size_t count) {
   const std::string gnuplot = find_program("gnuplot", "BLOCKFLOW_GNUPLOT");
   if (gnuplot.empty()) return;
+  // A picture drawn to nowhere first: cairo, pango and the fonts load (about 0.04 s) while
+  // the simulation runs, not once the picture's data is there.
+  const std::string warm_up =
+      "set terminal pngcairo size 64,64 font \",10\" noenhanced\nset output \"/dev/null\"\n"
+      "plot 0 notitle\nset output\nreset\n";
   for (std::size_t i = 0; i < count; ++i) {
-    started_.push_back(std::make_unique<StartedProgram>(gnuplot, std::vector<std::string>{}));
+    started_.push_back(
+        std::make_unique<StartedProgram>(gnuplot, std::vector<std::string>{}, warm_up, true));
   }
 }
 
 StartedGnuplots::~StartedGnuplots() = default;
 
-std::vector<std::string> StartedGnuplots::draw(const std::vector<PlotRequest>& requests) {
+std::vector<std::string> StartedGnuplots::draw(const std::vector<PlotRequest>& requests,
+                                               const SeriesByFile& known) {
   std::vector<std::string> errors(requests.size());
   std::vector<Prepared> prepared(requests.size());
   Wanted wanted;
@@ -490,9 +590,10 @@ std::vector<std::string> StartedGnuplots::draw(const std::vector<PlotRequest>& r
       errors[i] = e.what();
     }
   }
-  // Each CSV read once, for every picture drawn from it.
-  Data data;
+  // Each CSV read once, for every picture drawn from it (unless its rows are known).
+  Data data = known;
   for (const auto& [file, columns] : wanted) {
+    if (known.count(file) != 0) continue;
     try {
       data[file] = read_series(file, columns);
     } catch (const PlotError& e) {

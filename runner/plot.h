@@ -3,6 +3,7 @@
 // needs it.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "blockflow/diagram.h"
+#include "blockflow/log_sink.h"
 #include "external_tools.h"
 
 namespace blockflow::runner {
@@ -50,6 +52,53 @@ void draw(const PlotRequest& request);
 // Returns per request "" or its one error line.
 std::vector<std::string> draw_all(const std::vector<PlotRequest>& requests);
 
+// A curve's samples, in time order.
+struct Series {
+  std::vector<double> t, y;
+};
+// Per CSV file, per column (by its index after `time`): what the pictures draw.
+using SeriesByFile = std::map<std::string, std::map<std::size_t, Series>>;
+
+// The rows of a run as they are logged, kept decimated for the pictures of `requests`
+// (drawn from the CSV `file` the run writes, over [start, stop]), so that the pictures
+// need not read the CSV back: beside the CSV's writer, a LogSink of its own.
+class PictureData final : public LogSink {
+ public:
+  PictureData(const std::vector<PlotRequest>& requests, std::string file, double start,
+              double stop);
+  ~PictureData() override;
+  void columns(const std::vector<std::string>& names) override;
+  void row(double time, std::span<const double> values) override;
+  // The decimated series, once the run has ended.
+  SeriesByFile series();
+
+ private:
+  class Column;
+  std::vector<std::string> wanted_;  // column names; none: every column
+  bool every_column_ = false;
+  std::string file_;
+  double start_, stop_;
+  long columns_wide_;
+  std::vector<std::unique_ptr<Column>> columns_;  // per logged column; null: not drawn
+};
+
+// Both of two sinks, row for row.
+class BothSinks final : public LogSink {
+ public:
+  BothSinks(LogSink& a, LogSink& b) : a_(a), b_(b) {}
+  void columns(const std::vector<std::string>& names) override {
+    a_.columns(names);
+    b_.columns(names);
+  }
+  void row(double time, std::span<const double> values) override {
+    a_.row(time, values);
+    b_.row(time, values);
+  }
+
+ private:
+  LogSink &a_, &b_;
+};
+
 // gnuplot processes started ahead of the pictures they will draw: made before a run, they
 // start up (fonts, terminals: some 0.1 s each) while the simulation runs.
 class StartedGnuplots {
@@ -58,8 +107,9 @@ class StartedGnuplots {
   ~StartedGnuplots();
   StartedGnuplots(const StartedGnuplots&) = delete;
   StartedGnuplots& operator=(const StartedGnuplots&) = delete;
-  // draw_all, with these processes first, then new ones.
-  std::vector<std::string> draw(const std::vector<PlotRequest>& requests);
+  // draw_all, with these processes first, then new ones; a file in `known` is not read.
+  std::vector<std::string> draw(const std::vector<PlotRequest>& requests,
+                                const SeriesByFile& known = {});
 
  private:
   std::vector<std::unique_ptr<StartedProgram>> started_;

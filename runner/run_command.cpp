@@ -97,17 +97,18 @@ const char* signal_name(int signal) {
   return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a request to stop";
 }
 
-// The diagram's figures and --plot, from the CSV just written; drawn concurrently.
-int draw_pictures(const RunOptions& options, const CompiledModel& model, const OutputFile& csv,
-                  StartedGnuplots& gnuplots) {
+// The pictures a run draws from its CSV: the diagram's figures and --plot; none (and a
+// note why) if the CSV cannot be read back, or the figures alone and gnuplot is missing.
+std::vector<PlotRequest> picture_requests(const RunOptions& options, const CompiledModel& model,
+                                          const OutputFile& csv) {
   const bool figures = !options.no_figures && !model.figures.empty();
   if (!csv.readable_after()) {
     if (!options.plot.empty() || figures) {
-      std::fprintf(stderr, "blockflow: note: no pictures drawn: the CSV went to %s\n",
+      std::fprintf(stderr, "blockflow: note: no pictures drawn: the CSV goes to %s\n",
                    csv.to_standard_output() ? "standard output"
                                             : (csv.path() + ", which cannot be read back").c_str());
     }
-    return kSuccess;
+    return {};
   }
   const std::string& path = csv.path();
   const std::size_t slash = path.rfind('/');
@@ -118,7 +119,7 @@ int draw_pictures(const RunOptions& options, const CompiledModel& model, const O
     std::fprintf(stderr,
                  "blockflow: note: the diagram's figures were not drawn: gnuplot is not "
                  "installed (apt-get install gnuplot-nox)\n");
-    return kSuccess;
+    return {};
   }
   if (figures) {
     for (const FigureDefinition& figure : model.figures) {
@@ -133,7 +134,14 @@ int draw_pictures(const RunOptions& options, const CompiledModel& model, const O
     all.title = model.name;
     requests.push_back(std::move(all));
   }
-  const std::vector<std::string> errors = gnuplots.draw(requests);
+  return requests;
+}
+
+// The pictures, drawn concurrently from the rows kept as the run logged them.
+int draw_pictures(const RunOptions& options, const std::vector<PlotRequest>& requests,
+                  PictureData& data, StartedGnuplots& gnuplots) {
+  if (requests.empty()) return kSuccess;
+  const std::vector<std::string> errors = gnuplots.draw(requests, data.series());
   for (std::size_t i = 0; i < requests.size(); ++i) {
     if (!errors[i].empty()) {
       std::fprintf(stderr, "%s\n", errors[i].c_str());
@@ -236,21 +244,23 @@ int run_run(const RunOptions& options) {
     return kBadInput;
   }
 
-  // The pictures' gnuplots start up while the simulation runs.
-  const bool figures = !options.no_figures && !model.figures.empty();
-  StartedGnuplots gnuplots(
-      !out.readable_after() ? 0 : (figures ? model.figures.size() : 0) + !options.plot.empty());
+  // The pictures' gnuplots start up while the simulation runs, which keeps their data.
+  const std::vector<PlotRequest> pictures = picture_requests(options, model, out);
+  StartedGnuplots gnuplots(pictures.size());
+  PictureData picture_data(pictures, out.path(), model.start_time, model.stop_time);
 
   int status = kSuccess;
   std::string why;  // the run did not finish: why, for the last line of the .partial
   RunSummary summary;
   {
     CsvWriter csv(out.stream());
+    BothSinks csv_and_pictures(csv, picture_data);
+    LogSink& sink = pictures.empty() ? static_cast<LogSink&>(csv) : csv_and_pictures;
     Simulation simulation(model);
     ProgressBar progress(model.start_time, model.stop_time, began);
     try {
       const StopOnSignals signals(simulation);
-      summary = simulation.run(&csv, std::ref(progress));
+      summary = simulation.run(&sink, std::ref(progress));
     } catch (const SimulationStopped& e) {
       const int signal = StopOnSignals::received();
       why = std::string("interrupted by ") + signal_name(signal) + " at t = " + time_text(e.time());
@@ -309,7 +319,7 @@ int run_run(const RunOptions& options) {
       !write_metrics_json(options.metrics_json, model.name, summary.metrics)) {
     return kSimulationFailed;
   }
-  return draw_pictures(options, model, out, gnuplots);
+  return draw_pictures(options, pictures, picture_data, gnuplots);
 }
 
 }  // namespace blockflow::runner

@@ -61,12 +61,13 @@ check "two files, one signal qualified" test "$(status_of "$blockflow" plot pid.
   -s pid:yd,y -o both.png --width 800 --height 500)" = 0
 check "--width and --height" test "$(png_size both.png)" = 800x500
 # --yrange reaches gnuplot's script: a wrapper keeps a copy of the script it is told to load
-# (blockflow starts gnuplot early and then writes `load "SCRIPT"` to it).
+# (blockflow starts gnuplot early, has it draw a warm-up picture to /dev/null, and then
+# writes `load "SCRIPT"` to it).
 cat >tee_gnuplot <<EOF
 #!/bin/sh
 input=\$(cat)
-script=\${input#load \"}
-cp "\${script%\"}" "$work/script.gp"
+script=\$(printf '%s\\n' "\$input" | sed -n 's/^load "\\(.*\\)"\$/\\1/p')
+cp "\$script" "$work/script.gp"
 printf '%s\\n' "\$input" | exec "$(command -v gnuplot)" "\$@"
 EOF
 chmod +x tee_gnuplot
@@ -129,6 +130,29 @@ check "...both 1000x600" test "$(png_size decimated.png) $(png_size every.png)" 
 difference=$(largest_difference decimated.png every.png)
 echo "decimated against every sample: largest channel difference $difference"
 check "...the same picture, anti-aliased edges within 96 levels" test "$difference" -le 96
+# A run's figures are decimated as the rows are logged, not from the CSV read back: the
+# points gnuplot gets are the ones `plot` of that CSV gives it.
+cat >figure.xml <<'XML'
+<diagram name="figure" format="1">
+  <simulation stop="100" step="1e-3"/>
+  <block type="Sine" name="s" frequency="0.37"/>
+  <block type="Step" name="u" time="41.3" after="0.4"/>
+  <block type="Sum" name="y"/>
+  <connect from="s" to="y.1"/><connect from="u" to="y.2"/>
+  <log signal="y"/><log signal="s" every="0.01"/>
+  <figure name="f" file="figure.png"><plot signals="y, s"/></figure>
+</diagram>
+XML
+data_blocks() { sed -n '/^\$d[0-9]* << EOD$/,/^EOD$/p' script.gp; }
+check "a run's figure" test "$(BLOCKFLOW_GNUPLOT=$work/tee_gnuplot status_of "$blockflow" run \
+  figure.xml -o figure.csv -q)" = 0
+data_blocks >from_run.txt
+check "...the CSV plotted" test "$(BLOCKFLOW_GNUPLOT=$work/tee_gnuplot status_of "$blockflow" plot \
+  figure.csv -s y,s -o plotted.png)" = 0
+data_blocks >from_csv.txt
+check "...the same points, decimated" test "$(grep -c , from_run.txt)" -gt 1000 -a \
+  "$(grep -c , from_run.txt)" -lt 20000
+check "...as the rows came or from the CSV" cmp -s from_run.txt from_csv.txt
 check "control: a picture without the one-sample spikes" test "$(status_of "$blockflow" plot \
   no_spikes.csv --yrange=-1.5:2.5 -o no_spikes.png)" = 0
 check "...differs from it by far more" test "$(largest_difference no_spikes.png every.png)" -ge 128
