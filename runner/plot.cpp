@@ -56,7 +56,7 @@ std::string stem_of(const std::string& path) {
 // The columns after `time` of a CSV written by blockflow.
 std::vector<std::string> columns_of(const std::string& file) {
   std::ifstream in(file);
-  if (!in) throw PlotError(file + ": error: cannot read: " + std::strerror(errno));
+  if (!in) throw PlotError("blockflow: error: cannot read " + file + ": " + std::strerror(errno));
   std::string header;
   std::getline(in, header);
   std::vector<std::string> columns;
@@ -192,14 +192,14 @@ std::map<std::size_t, Series> read_series(const std::string& file,
   if (fd < 0 || fstat(fd, &info) != 0) {
     const int saved = errno;
     if (fd >= 0) ::close(fd);
-    throw PlotError(file + ": error: cannot read: " + std::strerror(saved));
+    throw PlotError("blockflow: error: cannot read " + file + ": " + std::strerror(saved));
   }
   const std::size_t size = static_cast<std::size_t>(info.st_size);
   void* mapped =
       size == 0 ? nullptr : mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
   ::close(fd);
   if (mapped == MAP_FAILED) {
-    throw PlotError(file + ": error: cannot read: " + std::strerror(errno));
+    throw PlotError("blockflow: error: cannot read " + file + ": " + std::strerror(errno));
   }
   struct Unmap {
     void* at;

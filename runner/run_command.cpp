@@ -271,7 +271,7 @@ int run_run(const RunOptions& options) {
       status = kSimulationFailed;
     }
     if (!csv.flush()) {
-      std::fprintf(stderr, "%s: error: writing the CSV failed\n", out.where().c_str());
+      std::fprintf(stderr, "blockflow: error: writing the CSV to %s failed\n", out.where().c_str());
       if (why.empty()) why = "writing the CSV failed";
       status = status == kSuccess ? kSimulationFailed : status;
     }
@@ -290,7 +290,7 @@ int run_run(const RunOptions& options) {
   }
   const std::string partial = out.where();
   if (!out.commit()) {
-    std::fprintf(stderr, "%s: error: writing the CSV failed: %s\n", partial.c_str(),
+    std::fprintf(stderr, "blockflow: error: writing the CSV to %s failed: %s\n", partial.c_str(),
                  std::strerror(errno));
     return kSimulationFailed;
   }
