@@ -11,7 +11,6 @@ source "$(dirname "${BASH_SOURCE[0]}")/check.sh"
 cd "$work"
 
 first=$src/diagrams/examples/first_order.xml
-one_line() { test "$(wc -l <err.txt)" = 1; }
 
 # A sine beside an integrator under dopri5: the solver takes its own steps.
 cat >sine.xml <<'XML'
