@@ -12,7 +12,7 @@ namespace {
 // Expands scalars against the longest vector; other lengths must agree. `names`, one per
 // value: an empty one is named before any length is compared.
 int common_length(std::initializer_list<const Eigen::VectorXd*> values,
-                  std::initializer_list<const char*> names, const char* what) {
+                  std::initializer_list<const char*> names) {
   const char* const* name = names.begin();
   for (const Eigen::VectorXd* v : values) {
     if (v->size() == 0) {
@@ -24,9 +24,13 @@ int common_length(std::initializer_list<const Eigen::VectorXd*> values,
   for (const Eigen::VectorXd* v : values) n = std::max(n, static_cast<int>(v->size()));
   for (const Eigen::VectorXd* v : values) {
     if (v->size() != 1 && v->size() != n) {
-      throw BlockError(std::string(what) + ": parameters have lengths " +
-                       std::to_string(v->size()) + " and " + std::to_string(n) +
-                       "; use one length, or scalars");
+      std::string all;  // "amplitude, frequency, phase and bias"
+      for (const char* const* each = names.begin(); each != names.end(); ++each) {
+        if (each != names.begin()) all += each + 1 == names.end() ? " and " : ", ";
+        all += *each;
+      }
+      throw BlockError(all + ": parameters have lengths " + std::to_string(v->size()) + " and " +
+                       std::to_string(n) + "; use one length, or scalars");
     }
   }
   return n;
@@ -39,8 +43,7 @@ double at(const Eigen::VectorXd& v, int i) {
 }  // namespace
 
 Constant::Constant(Eigen::VectorXd value) : value_(std::move(value)) {
-  if (value_.size() == 0) throw BlockError("value is empty; give one value, or one per element");
-  declare_output("y", static_cast<int>(value_.size()));
+  declare_output("y", common_length({&value_}, {"value"}));
   declare_sample_time(SampleTime::constant());
 }
 
@@ -50,7 +53,7 @@ void Constant::output(Context& c) const {
 
 Step::Step(double time, Eigen::VectorXd before, Eigen::VectorXd after)
     : time_(time), before_(std::move(before)), after_(std::move(after)) {
-  declare_output("y", common_length({&before_, &after_}, {"before", "after"}, "before and after"));
+  declare_output("y", common_length({&before_, &after_}, {"before", "after"}));
   declare_sample_time(SampleTime::continuous());
 }
 
@@ -81,8 +84,7 @@ Sine::Sine(Eigen::VectorXd amplitude, Eigen::VectorXd frequency, Eigen::VectorXd
       phase_(std::move(phase)),
       bias_(std::move(bias)) {
   declare_output("y", common_length({&amplitude_, &omega_, &phase_, &bias_},
-                                    {"amplitude", "frequency", "phase", "bias"},
-                                    "amplitude, frequency, phase and bias"));
+                                    {"amplitude", "frequency", "phase", "bias"}));
   declare_sample_time(SampleTime::continuous());
 }
 

@@ -135,8 +135,7 @@ std::string terminal_for(const std::string& format, int width, int height) {
          "in font \",9\" noenhanced";
 }
 
-// A column's samples: the rows where its cell is empty (a log not due) are left out, as
-// gnuplot leaves them out of a line.
+// A CSV cell's number; `ok` false for an empty or unreadable one.
 double parsed(const char* begin, const char* end, bool& ok) {
   double value = 0;
   const auto [at, error] = std::from_chars(begin, end, value);
@@ -144,8 +143,9 @@ double parsed(const char* begin, const char* end, bool& ok) {
   return value;
 }
 
-// The series of `wanted` columns (by index after time) of a blockflow CSV, read once.
-// The rows from `at` (the start of a line) to `end`: the series of the wanted columns.
+// The rows from `at` (the start of a line) to `end`: the series of the `wanted` columns (by
+// index after time). A row whose cell is empty (a log not due) is left out of that
+// column's series, as gnuplot leaves it out of a line.
 std::map<std::size_t, Series> parse_rows(const char* at, const char* const end,
                                          const std::set<std::size_t>& wanted) {
   std::map<std::size_t, Series> series;
@@ -184,7 +184,8 @@ std::map<std::size_t, Series> parse_rows(const char* at, const char* const end,
 }
 
 // The series of `wanted` columns (by index after time) of a blockflow CSV, read once,
-// mapped, its rows parsed in parallel parts (a figure waits for this after the run).
+// mapped, its rows parsed in parallel parts (`plot` of a long CSV waits for this; a run's
+// figures do not read their CSV back: PictureData).
 std::map<std::size_t, Series> read_series(const std::string& file,
                                           const std::set<std::size_t>& wanted) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);

@@ -114,8 +114,10 @@ class StartedGnuplots {
  private:
   std::vector<std::unique_ptr<StartedProgram>> started_;
 };
-inline constexpr int kColumnsPerPixel = 2;
 
+// Decimation's columns per pixel of the picture's width (1 drew further from the picture
+// of every sample, 4 no closer: tests/pictures_test.sh).
+inline constexpr int kColumnsPerPixel = 2;
 // The indices of the samples min/max decimation keeps of (x[i], y[i]), x ascending: per
 // column of [x0, x1] split in `columns`, its first, last, least and greatest and the
 // samples beside those two, ascending.

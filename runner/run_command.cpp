@@ -165,9 +165,9 @@ void print_metrics(std::FILE* out, const std::vector<MetricValue>& metrics) {
   if (metrics.empty()) return;
   std::fprintf(out, "%-*s  %s\n", static_cast<int>(width), "metric", "value");
   for (const MetricValue& m : metrics) {
-    std::fprintf(
-        out, "%-*s  %s\n", static_cast<int>(width), m.name.c_str(),
-        std::isnan(m.value) ? "n/a (no sample in its window)" : number_text(m.value).c_str());
+    std::fprintf(out, "%-*s  %s\n", static_cast<int>(width), m.name.c_str(),
+                 std::isnan(m.value) ? "n/a (no sample in its window, or undefined)"
+                                     : number_text(m.value).c_str());
   }
 }
 

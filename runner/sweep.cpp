@@ -182,13 +182,18 @@ std::vector<std::vector<std::string>> sweep_points(const std::vector<Variation>&
   return points;
 }
 
-RunResult run_point(const SweepJob& job, std::size_t i) {
-  RunResult result;
-  result.metrics.assign(job.metric_names.size(), std::numeric_limits<double>::quiet_NaN());
+CompileOptions point_options(const SweepJob& job, std::size_t i) {
   CompileOptions options = job.options;
   for (std::size_t j = 0; j < job.names.size(); ++j) {
     options.parameter_overrides.push_back({job.names[j], job.points[i][j], "--vary"});
   }
+  return options;
+}
+
+RunResult run_point(const SweepJob& job, std::size_t i) {
+  RunResult result;
+  result.metrics.assign(job.metric_names.size(), std::numeric_limits<double>::quiet_NaN());
+  const CompileOptions options = point_options(job, i);
   try {
     const CompiledModel model = compile(*job.diagram, *job.registry, options);
     Simulation simulation(model);

@@ -56,6 +56,8 @@ struct SweepJob {
   std::vector<std::vector<std::string>> points;
 };
 
+// The compile options of point i: the command line's, and the point's values as --vary's.
+CompileOptions point_options(const SweepJob& job, std::size_t i);
 // Compiles and runs point i.
 RunResult run_point(const SweepJob& job, std::size_t i);
 

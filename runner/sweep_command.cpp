@@ -105,11 +105,7 @@ int run_sweep(const SweepOptions& options) {
     job.registry = &registry;
     // The first point first: a typo in a name, or a diagram that does not compile, is one
     // error line, not a CSV of failures.
-    CompileOptions first = job.options;
-    for (std::size_t j = 0; j < job.names.size(); ++j) {
-      first.parameter_overrides.push_back({job.names[j], job.points[0][j], "--vary"});
-    }
-    const CompiledModel model = compile(diagram, registry, first);
+    const CompiledModel model = compile(diagram, registry, point_options(job, 0));
     if (!options.quiet) warn_unused_solver_options(options.diagram, model);
     for (const CompiledMetric& m : model.metrics) job.metric_names.push_back(m.name);
     if (job.metric_names.empty() && !options.quiet) {

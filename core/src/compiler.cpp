@@ -655,21 +655,17 @@ class Compiler {
           throw DiagramError(m.where, what + ", " + name + ": " + e.what());
         }
       };
-      const std::string reduce = m.reduce;
       if (!m.target.empty() && !takes_target(*reduction)) {
-        throw DiagramError(m.where, what +
-                                        ": target applies to the step-response reductions "
-                                        "(rise_time, settling_time, overshoot, peak_time, "
-                                        "steady_state_error), not to " +
-                                        reduce);
+        throw DiagramError(m.where, what + ": target applies to the step-response reductions (" +
+                                        target_reduction_names() + "), not to " + m.reduce);
       }
       if (m.target.empty() && needs_target(*reduction)) {
-        throw DiagramError(m.where, what + ": " + reduce +
+        throw DiagramError(m.where, what + ": " + m.reduce +
                                         " needs target=, the value the signal should settle at");
       }
       if (!m.band.empty() && !takes_band(*reduction)) {
         throw DiagramError(m.where,
-                           what + ": band applies to settling_time only, not to " + reduce);
+                           what + ": band applies to settling_time only, not to " + m.reduce);
       }
       CompiledMetric c;
       c.name = m.name;
@@ -802,12 +798,14 @@ class Compiler {
       }
     }
     s.max_step = setting(options_.max_step, sim.max_step, "max_step", s.max_step);
-    if (options_.max_step && !(s.max_step > 0)) {
-      throw DiagramError(place(options_.max_step), "--max-step must be positive");
+    if (!(s.max_step > 0)) {
+      throw DiagramError(
+          place(options_.max_step),
+          std::string(options_.max_step ? "--max-step" : "max_step") + " must be positive");
     }
     s.initial_step = setting(std::nullopt, sim.initial_step, "initial_step", 0.0);
-    if (!(s.max_step > 0) || s.initial_step < 0) {
-      throw DiagramError(place(std::nullopt), "max_step and initial_step must be positive");
+    if (s.initial_step < 0) {
+      throw DiagramError(place(std::nullopt), "initial_step must not be negative");
     }
     if (sim.zero_crossings && *sim.zero_crossings != "on" && *sim.zero_crossings != "off") {
       throw DiagramError(place(std::nullopt),

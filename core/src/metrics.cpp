@@ -150,6 +150,16 @@ bool takes_target(Reduction r) {
   return r == Reduction::kRiseTime || r == Reduction::kSettlingTime || r == Reduction::kOvershoot ||
          r == Reduction::kPeakTime || r == Reduction::kSteadyStateError;
 }
+std::string target_reduction_names() {
+  std::string names;
+  for (const auto& [reduction, name] : kNames) {
+    if (!takes_target(reduction)) continue;
+    if (!names.empty()) names += ", ";
+    names += name;
+  }
+  return names;
+}
+
 bool needs_target(Reduction r) {
   return r == Reduction::kSteadyStateError;
 }
@@ -258,21 +268,24 @@ double MetricAccumulator::boole(double a, double b, const std::array<double, 5>&
 double MetricAccumulator::integral_over(double a, double b, const std::array<double, 5>& f,
                                         const Signal& at) const {
   const bool kinks = spec_.reduction == Reduction::kIae || spec_.reduction == Reduction::kItae;
-  // |e| turns where e changes sign: integrated piece by piece, each piece smooth.
-  std::vector<double> ends{a};
+  // |e| turns where e changes sign: integrated piece by piece, each piece smooth. At most
+  // one root between two quarters: the ends of at most five pieces, on the stack (this runs
+  // at every step).
+  std::array<double, 6> ends{a};
+  std::size_t count = 1;
   for (int k = 0; kinks && k < 4; ++k) {
     if ((f[k] < 0 && f[k + 1] > 0) || (f[k] > 0 && f[k + 1] < 0)) {
-      ends.push_back(root_between(at, quarter(a, b, k), f[k], quarter(a, b, k + 1), f[k + 1]));
+      ends[count++] = root_between(at, quarter(a, b, k), f[k], quarter(a, b, k + 1), f[k + 1]);
     }
   }
-  if (ends.size() == 1) return boole(a, b, f);
-  ends.push_back(b);
+  if (count == 1) return boole(a, b, f);
+  ends[count++] = b;
   double sum = 0;
-  for (std::size_t p = 0; p + 1 < ends.size(); ++p) {
+  for (std::size_t p = 0; p + 1 < count; ++p) {
     const double lo = ends[p], hi = ends[p + 1];
     std::array<double, 5> g{};
     g[0] = p == 0 ? f[0] : 0.0;  // zero at a root: |e| is 0 there
-    g[4] = p + 2 == ends.size() ? f[4] : 0.0;
+    g[4] = p + 2 == count ? f[4] : 0.0;
     for (int k = 1; k < 4; ++k) g[k] = at(quarter(lo, hi, k));
     sum += boole(lo, hi, g);
   }

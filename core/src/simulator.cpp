@@ -1034,12 +1034,16 @@ void Simulation::measure_inside_step(double t0, double h, double t1) {
       step_quarters_[j][k - 1] = signals_[model_.metrics[steps_measured_[j]].offset];
     }
   }
+  // Through std::ref: a std::function of the lambda itself would allocate (it captures more
+  // than fits inside), at every step.
+  int offset = 0;
+  auto at = [&](double time) {
+    evaluate_measured(time, t0, h, t1);
+    return signals_[offset];
+  };
   for (std::size_t j = 0; j < steps_measured_.size(); ++j) {
-    const int offset = model_.metrics[steps_measured_[j]].offset;
-    metrics_[steps_measured_[j]].add_step(t0, t1, step_quarters_[j], [&](double time) {
-      evaluate_measured(time, t0, h, t1);
-      return signals_[offset];
-    });
+    offset = model_.metrics[steps_measured_[j]].offset;
+    metrics_[steps_measured_[j]].add_step(t0, t1, step_quarters_[j], std::ref(at));
   }
 }
 

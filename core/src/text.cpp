@@ -54,15 +54,10 @@ std::vector<std::string> close_matches(std::string_view name,
   for (std::size_t i = 0; i < scored.size() && i < 3 && scored[i].first == scored[0].first; ++i) {
     out.push_back(scored[i].second);
   }
+  if (!out.empty() || name.size() < 3) return out;
   // Else an abbreviation: "freq" for 'frequency', "amp" for 'amplitude'.
-  for (std::size_t i = 0; out.empty() && name.size() >= 3 && i < candidates.size(); ++i) {
-    if (candidates[i].size() > name.size() && candidates[i].starts_with(name)) {
-      for (std::size_t j = i; j < candidates.size() && out.size() < 3; ++j) {
-        if (candidates[j].size() > name.size() && candidates[j].starts_with(name)) {
-          out.push_back(candidates[j]);
-        }
-      }
-    }
+  for (const std::string& c : candidates) {
+    if (out.size() < 3 && c.size() > name.size() && c.starts_with(name)) out.push_back(c);
   }
   return out;
 }

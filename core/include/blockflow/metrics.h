@@ -59,6 +59,8 @@ std::string reduction_names();
 // What a reduction is measured against: the step-response ones take target= (and
 // steady_state_error needs it), settling_time alone takes band=.
 bool takes_target(Reduction reduction);
+// "rise_time, settling_time, ...": those that take target=, for error messages.
+std::string target_reduction_names();
 bool needs_target(Reduction reduction);
 bool takes_band(Reduction reduction);
 
@@ -82,6 +84,7 @@ class MetricAccumulator {
   // The signal on the step (t0, t1] just taken, before add(t1, ...): `quarters` its values
   // at t0 + k (t1 - t0) / 4 for k = 1..4 (the last one its limit from the left at t1), and
   // `at(t)` its value at any t in [t0, t1]. Its value at t0 is the one add() was given.
+  // (A caller at every step passes std::ref of its callable: no allocation.)
   using Signal = std::function<double(double)>;
   void add_step(double t0, double t1, const std::array<double, 4>& quarters, const Signal& at);
   // Whether add_step may change the value (never for a held signal).
