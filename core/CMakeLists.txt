@@ -7,6 +7,8 @@ add_library(blockflow_core SHARED
   src/csv_writer.cpp
   src/log_sink.cpp
   src/metrics.cpp
+  src/algebraic_loop_solver.cpp
+  src/algebraic_loops.cpp
   src/execution_order.cpp
   src/expression.cpp
   src/flatten.cpp

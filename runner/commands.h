@@ -32,11 +32,15 @@ struct DiagramOptions {
   std::vector<std::string> plugins;                      // shared libraries to load
   std::vector<std::string> sets;                         // NAME=EXPR
   std::string stop, solver, step, rtol, atol, max_step;  // empty: as the diagram says
+  std::string algebraic_loops;                           // "solve", "error"; empty: the diagram's
   bool force = false;
 };
 void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options);
 // The compile options the command line asks for; throws DiagramError for a bad --set.
 CompileOptions compile_options_of(const DiagramOptions& options);
+// The compiler's warnings, one line each on stderr (even under --quiet: a solved algebraic
+// loop changes what a run costs and may hide a modelling error).
+void print_warnings(const CompiledModel& model);
 // Loads and compiles; throws DiagramError.
 CompiledModel load_and_compile(const DiagramOptions& options);
 // The same, printing a DiagramError as its one line; false then.

@@ -27,6 +27,8 @@ void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simula
   command.add_option("diagram", options.diagram, "the diagram file (XML)")->required();
   add_plugin_option(command, options.plugins);
   command.add_option("--set", options.sets, "override a diagram parameter: NAME=EXPR");
+  command.add_option("--algebraic-loops", options.algebraic_loops,
+                     "solve (by Newton's method, the default) or error (refuse the diagram)");
   if (simulation_options) {
     command.add_option("--stop", options.stop, "stop time [s] (expression)");
     command.add_option("--solver", options.solver,
@@ -56,6 +58,7 @@ CompileOptions compile_options_of(const DiagramOptions& options) {
   if (!options.rtol.empty()) compile_options.rtol = options.rtol;
   if (!options.atol.empty()) compile_options.atol = options.atol;
   if (!options.max_step.empty()) compile_options.max_step = options.max_step;
+  if (!options.algebraic_loops.empty()) compile_options.algebraic_loops = options.algebraic_loops;
   compile_options.force = options.force;
   return compile_options;
 }
@@ -87,9 +90,16 @@ void warn_unused_solver_options(const DiagramOptions& options, const CompiledMod
                join(unused, ", ").c_str(), unused.size() == 1 ? "is" : "are", model.solver.c_str());
 }
 
+void print_warnings(const CompiledModel& model) {
+  for (const CompileWarning& w : model.warnings) {
+    std::fprintf(stderr, "%s: warning: %s\n", w.where.to_string().c_str(), w.message.c_str());
+  }
+}
+
 bool load_and_compile(const DiagramOptions& options, CompiledModel& model) {
   try {
     model = load_and_compile(options);
+    print_warnings(model);
     return true;
   } catch (const DiagramError& e) {
     std::fprintf(stderr, "%s\n", e.what());

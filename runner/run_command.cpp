@@ -307,6 +307,10 @@ int run_run(const RunOptions& options) {
       }
       solver += ", " + std::to_string(summary.zero_crossings) + " zero crossings";
     }
+    if (!model.algebraic_loops.empty()) {
+      solver += "; algebraic loops: " + std::to_string(summary.algebraic_solves) + " solves, " +
+                std::to_string(summary.newton_iterations) + " Newton iterations";
+    }
     std::fprintf(stderr,
                  "%s: simulated %g s to %g s in %ld major steps (%s) in %.3f s; wrote %ld rows "
                  "to %s\n",

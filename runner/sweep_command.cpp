@@ -106,6 +106,7 @@ int run_sweep(const SweepOptions& options) {
     // The first point first: a typo in a name, or a diagram that does not compile, is one
     // error line, not a CSV of failures.
     const CompiledModel model = compile(diagram, registry, point_options(job, 0));
+    print_warnings(model);  // once, for the first point's model
     if (!options.quiet) warn_unused_solver_options(options.diagram, model);
     for (const CompiledMetric& m : model.metrics) job.metric_names.push_back(m.name);
     if (job.metric_names.empty() && !options.quiet) {

@@ -3,6 +3,7 @@ include(Catch)
 add_executable(blockflow_tests
   ${PROJECT_SOURCE_DIR}/examples/blocks/first_order_lag.cpp
   adaptive_test.cpp
+  algebraic_loop_test.cpp
   blocks_test.cpp
   custom_block_test.cpp
   docs_test.cpp

@@ -136,7 +136,9 @@ TEST_CASE("width mismatch", "[errors]") {
         "gain matrix has 3 columns");
 }
 
-TEST_CASE("an algebraic loop is rejected, naming every block in it", "[errors]") {
+TEST_CASE("an algebraic loop is refused on request, in cycle order", "[errors]") {
+  CompileOptions refuse;
+  refuse.algebraic_loops = "error";
   CHECK(compile_error(diagram(R"(
 <block type="Sine" name="r"/>
 <block type="Sum" name="e" signs="+-"/>
@@ -145,14 +147,19 @@ TEST_CASE("an algebraic loop is rejected, naming every block in it", "[errors]")
 <connect from="r" to="e.1"/>
 <connect from="e" to="k"/>
 <connect from="k" to="h"/>
-<connect from="h" to="e.2"/>)")) ==
-        "test.xml:5: error: algebraic loop through blocks 'e', 'k', 'h': each feeds the next "
-        "directly; break it with a block that has state (UnitDelay, Integrator)");
+<connect from="h" to="e.2"/>)"),
+                      refuse) ==
+        "test.xml:5: error: algebraic loop e.y → k.u → k.y → h.u → h.y → e.2: each output "
+        "depends directly on the input before it; break it with a block whose output depends "
+        "on its state only (a delay, an integrator), or let it be solved "
+        "(algebraic_loops=\"solve\")");
   CHECK(compile_error(diagram(R"(
 <block type="Gain" name="self" gain="2"/>
-<connect from="self" to="self"/>)")) ==
-        "test.xml:4: error: algebraic loop through blocks 'self': each feeds the next directly; "
-        "break it with a block that has state (UnitDelay, Integrator)");
+<connect from="self" to="self"/>)"),
+                      refuse) ==
+        "test.xml:4: error: algebraic loop self.y → self.u: each output depends directly on the "
+        "input before it; break it with a block whose output depends on its state only (a "
+        "delay, an integrator), or let it be solved (algebraic_loops=\"solve\")");
 }
 
 TEST_CASE("non-positive sample time or step, negative stop, unknown solver", "[errors]") {

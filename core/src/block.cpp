@@ -42,15 +42,22 @@ int Block::declare_input(std::string name, int width, Feedthrough feedthrough) {
   return static_cast<int>(declarations_->inputs.size()) - 1;
 }
 
-int Block::declare_output(std::string name, int width) {
+int Block::declare_output(std::string name, int width, DependsOn depends_on) {
   check_port("outputs", declarations_->outputs.size(), width);
-  declarations_->outputs.push_back({std::move(name), width, Feedthrough::kDirect});
+  for (int input : depends_on.indices()) {
+    if (input < 0 || input >= kMaxPorts) {
+      throw BlockError("output '" + name + "' depends on input " + std::to_string(input) +
+                       ", which cannot exist");
+    }
+  }
+  declarations_->outputs.push_back(
+      {std::move(name), width, Feedthrough::kDirect, kNotState, std::move(depends_on)});
   return static_cast<int>(declarations_->outputs.size()) - 1;
 }
 
 int Block::declare_state_output(std::string name, int first_state, int width) {
   if (first_state < 0) throw BlockError("a state output starts at a negative state element");
-  const int port = declare_output(std::move(name), width);
+  const int port = declare_output(std::move(name), width, DependsOn::nothing());
   declarations_->outputs[port].state = first_state;
   return port;
 }

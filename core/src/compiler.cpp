@@ -15,9 +15,11 @@
 #include <deque>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "algebraic_loops.h"
 #include "blockflow/expression.h"
 #include "blockflow/solver.h"
 #include "flatten.h"
@@ -74,6 +76,7 @@ class Compiler {
     resolve_settings();
     resolve_metrics();
     check_figures();
+    plan_algebraic_loops();
     derive_schedules();
     select_minor_blocks();
     select_every_step_blocks();
@@ -265,28 +268,218 @@ class Compiler {
     }
   }
 
-  void sort_blocks() {
-    std::vector<std::pair<int, int>> edges;
-    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
-      const auto& inputs = model_.blocks[b].block->inputs();
-      for (std::size_t p = 0; p < inputs.size(); ++p) {
-        if (inputs[p].feedthrough == Feedthrough::kDirect) {
-          edges.emplace_back(drivers_[b][p].block, static_cast<int>(b));
+  // What each output depends on at the same instant (its declaration resolved against the
+  // block's inputs), and what each block's call of output() reads: the inputs its computed
+  // outputs depend on (a block without outputs runs for its effect: its direct inputs).
+  void resolve_dependences() {
+    const std::size_t n = model_.blocks.size();
+    depends_.resize(n);
+    reads_.resize(n);
+    for (std::size_t b = 0; b < n; ++b) {
+      const Block& block = *model_.blocks[b].block;
+      const auto& inputs = block.inputs();
+      reads_[b].assign(inputs.size(), 0);
+      for (std::size_t o = 0; o < block.outputs().size(); ++o) {
+        const PortDeclaration& out = block.outputs()[o];
+        std::vector<int> on;
+        if (out.state == kNotState) {
+          if (out.depends_on.on_direct_inputs()) {
+            for (std::size_t p = 0; p < inputs.size(); ++p) {
+              if (inputs[p].feedthrough == Feedthrough::kDirect) on.push_back(static_cast<int>(p));
+            }
+          }
+          for (int p : out.depends_on.indices()) {
+            if (p >= static_cast<int>(inputs.size())) {
+              fail_at_block(static_cast<int>(b),
+                            output_name(static_cast<int>(b), static_cast<int>(o)) +
+                                " depends on input " + std::to_string(p) + ", but the block has " +
+                                std::to_string(inputs.size()) + " inputs");
+            }
+            on.push_back(p);
+          }
+          std::sort(on.begin(), on.end());
+          on.erase(std::unique(on.begin(), on.end()), on.end());
+        }
+        for (int p : on) reads_[b][static_cast<std::size_t>(p)] = 1;
+        depends_[b].push_back(std::move(on));
+      }
+      if (block.outputs().empty()) {
+        for (std::size_t p = 0; p < inputs.size(); ++p) {
+          reads_[b][p] = inputs[p].feedthrough == Feedthrough::kDirect;
         }
       }
     }
-    ExecutionOrder sorted = sort_by_feedthrough(static_cast<int>(model_.blocks.size()), edges);
-    if (!sorted.loops.empty()) {
-      const std::vector<int>& loop = sorted.loops.front();
-      std::vector<std::string> quoted;
-      for (int b : loop) quoted.push_back("'" + model_.blocks[b].name + "'");
-      const std::string names = join(quoted, ", ");
-      fail_at_block(loop.front(),
-                    "algebraic loop through blocks " + names +
-                        ": each feeds the next directly; break it with a block that has state "
-                        "(UnitDelay, Integrator)");
+  }
+
+  // A block whose computed outputs depend on different inputs may be called once per
+  // output, each where it is due (see Block::output), when that breaks a cycle through it.
+  bool may_split(int b) const {
+    const CompiledBlock& cb = model_.blocks[b];
+    const std::vector<int>* first = nullptr;
+    for (std::size_t o = 0; o < depends_[b].size(); ++o) {
+      if (cb.block->outputs()[o].state != kNotState) continue;
+      if (first != nullptr && depends_[b][o] != *first) return true;
+      first = &depends_[b][o];
     }
-    model_.execution_order = std::move(sorted.order);
+    return false;
+  }
+
+  // The graph of output calls: block b's whole call is vertex b; a block split by output
+  // has one vertex per computed output (b for its first). Edges from a driver's call to
+  // each call that reads the output at the same instant; a state output is read where the
+  // state is, and needs no call.
+  struct CallGraph {
+    std::vector<int> block_of;                    // per vertex
+    std::vector<std::vector<int>> output_vertex;  // per split block, per output
+    std::vector<std::pair<int, int>> edges;
+    std::vector<detail::FeedthroughEdge> labels;  // per edge: the ports it joins
+  };
+  CallGraph call_graph(const std::vector<char>& split) const {
+    const std::size_t n = model_.blocks.size();
+    CallGraph g;
+    g.block_of.resize(n);
+    g.output_vertex.resize(n);
+    for (std::size_t b = 0; b < n; ++b) g.block_of[b] = static_cast<int>(b);
+    for (std::size_t b = 0; b < n; ++b) {
+      if (!split[b]) continue;
+      bool first = true;
+      for (std::size_t o = 0; o < depends_[b].size(); ++o) {
+        int vertex = -1;
+        if (model_.blocks[b].block->outputs()[o].state == kNotState) {
+          vertex = first ? static_cast<int>(b) : static_cast<int>(g.block_of.size());
+          if (!first) g.block_of.push_back(static_cast<int>(b));
+          first = false;
+        }
+        g.output_vertex[b].push_back(vertex);
+      }
+    }
+    auto vertex_of_output = [&](PortRef d) {
+      return split[d.block] ? g.output_vertex[d.block][d.port] : d.block;
+    };
+    auto add = [&](PortRef driver, int reader_vertex, int reader, int input) {
+      if (model_.blocks[driver.block].block->outputs()[driver.port].state != kNotState) return;
+      g.edges.emplace_back(vertex_of_output(driver), reader_vertex);
+      g.labels.push_back({driver.block, driver.port, reader, input});
+    };
+    for (std::size_t b = 0; b < n; ++b) {
+      const int reader = static_cast<int>(b);
+      if (!split[b]) {
+        for (std::size_t p = 0; p < reads_[b].size(); ++p) {
+          if (reads_[b][p]) add(drivers_[b][p], reader, reader, static_cast<int>(p));
+        }
+        continue;
+      }
+      for (std::size_t o = 0; o < depends_[b].size(); ++o) {
+        const int vertex = g.output_vertex[b][o];
+        if (vertex < 0) continue;
+        for (int p : depends_[b][o])
+          add(drivers_[b][static_cast<std::size_t>(p)], vertex, reader, p);
+      }
+    }
+    return g;
+  }
+
+  // Sorts the output calls by direct feedthrough. A cycle through a block whose outputs
+  // depend on different inputs may be none when its outputs are called apart: such blocks
+  // in cycles are split, and split back (whole, inside the loop) if a cycle remains through
+  // them. What cycles remain are algebraic loops: refused, or solved (plan_algebraic_loops).
+  void sort_blocks() {
+    const bool refuse_loops = algebraic_loops_refused();
+    resolve_dependences();
+    const std::size_t n = model_.blocks.size();
+    std::vector<char> split(n, 0);
+    CallGraph graph = call_graph(split);
+    ExecutionOrder sorted = sort_by_feedthrough(static_cast<int>(n), graph.edges);
+    bool tried_splitting = false;
+    while (!sorted.loops.empty()) {
+      bool changed = false;
+      if (!tried_splitting) {
+        tried_splitting = true;
+        for (const std::vector<int>& loop : sorted.loops) {
+          for (int v : loop) {
+            if (may_split(v)) split[static_cast<std::size_t>(v)] = changed = true;
+          }
+        }
+      } else {
+        for (const std::vector<int>& loop : sorted.loops) {
+          for (int v : loop) {
+            const int b = graph.block_of[static_cast<std::size_t>(v)];
+            if (split[static_cast<std::size_t>(b)]) {
+              split[static_cast<std::size_t>(b)] = 0;
+              changed = true;
+            }
+          }
+        }
+      }
+      if (!changed) break;
+      graph = call_graph(split);
+      sorted = sort_by_feedthrough(static_cast<int>(graph.block_of.size()), graph.edges);
+    }
+    for (int v : sorted.order)
+      model_.execution_order.push_back(graph.block_of[static_cast<std::size_t>(v)]);
+    // Each loop from the block written first (its messages' place and the start of its
+    // cycle), the loops in the order they were written.
+    auto written_before = [&](int a, int b) {
+      const SourceLocation &wa = definition(a).where, &wb = definition(b).where;
+      return std::tie(wa.file, wa.line, a) < std::tie(wb.file, wb.line, b);
+    };
+    loops_.clear();
+    for (const std::vector<int>& loop : sorted.loops) {
+      std::vector<int> blocks;
+      for (int v : loop) blocks.push_back(graph.block_of[static_cast<std::size_t>(v)]);
+      std::sort(blocks.begin(), blocks.end());
+      std::iter_swap(blocks.begin(),
+                     std::min_element(blocks.begin(), blocks.end(), written_before));
+      std::sort(blocks.begin() + 1, blocks.end());
+      loops_.push_back(std::move(blocks));
+    }
+    std::sort(loops_.begin(), loops_.end(),
+              [&](const std::vector<int>& a, const std::vector<int>& b) {
+                return written_before(a.front(), b.front());
+              });
+    edges_ = std::move(graph.labels);
+    if (!loops_.empty() && refuse_loops) {
+      // Every loop, each on its own line.
+      std::string text;
+      for (const std::vector<int>& loop : loops_) {
+        if (!text.empty()) {
+          text += '\n';
+          text += definition(loop.front()).where.to_string();
+          text += ": error: ";
+        }
+        text += "algebraic loop ";
+        text += cycle_text(loop);
+        text +=
+            ": each output depends directly on the input before it; break it with a block "
+            "whose output depends on its state only (a delay, an integrator), or let it be "
+            "solved (algebraic_loops=\"solve\")";
+      }
+      throw DiagramError(definition(loops_.front().front()).where, text);
+    }
+  }
+
+  bool algebraic_loops_refused() const {
+    const std::optional<std::string>& mode =
+        options_.algebraic_loops ? options_.algebraic_loops : diagram_.simulation.algebraic_loops;
+    if (mode && *mode != "solve" && *mode != "error") {
+      throw DiagramError(
+          options_.algebraic_loops ? SourceLocation::command_line() : diagram_.simulation.where,
+          std::string(options_.algebraic_loops ? "--algebraic-loops" : "algebraic_loops") +
+              " is 'solve' or 'error', not '" + *mode + "'");
+    }
+    return mode.value_or("solve") == "error";
+  }
+
+  // "a.y → b.u → b.y → a.u": a cycle of the loop, from its first block.
+  std::string cycle_text(const std::vector<int>& loop) const {
+    std::string text;
+    for (const detail::FeedthroughEdge& e : detail::cycle_of(loop, edges_)) {
+      if (!text.empty()) text += " → ";
+      text += model_.blocks[e.from].name + "." +
+              model_.blocks[e.from].block->outputs()[e.from_port].name + " → " +
+              model_.blocks[e.to].name + "." + model_.blocks[e.to].block->inputs()[e.to_port].name;
+    }
+    return text;
   }
 
   void propagate_widths() {
@@ -373,7 +566,7 @@ class Compiler {
       const bool all = reads_all(b);
       const auto& inputs = model_.blocks[b].block->inputs();
       for (std::size_t p = 0; p < inputs.size(); ++p) {
-        if (all || inputs[p].feedthrough == Feedthrough::kDirect) need(drivers_[b][p].block);
+        if (all || reads_[b][p]) need(drivers_[b][p].block);
       }
     }
     std::vector<int> closure;
@@ -523,11 +716,14 @@ class Compiler {
       // A block without outputs runs for its effect.
       if (widths_[b].empty()) cb.computes_outputs = true;
     };
-    for (int b : model_.execution_order) {
-      if (model_.blocks[b].sample_time.is_continuous()) place(b);
-    }
-    for (int b : model_.execution_order) {
-      if (!model_.blocks[b].sample_time.is_continuous()) place(b);
+    std::vector<char> placed(model_.blocks.size(), 0);  // a block called apart appears again
+    for (bool continuous : {true, false}) {
+      for (int b : model_.execution_order) {
+        if (!placed[b] && model_.blocks[b].sample_time.is_continuous() == continuous) {
+          placed[b] = 1;
+          place(b);
+        }
+      }
     }
     model_.signal_size = static_cast<int>(offset);
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
@@ -841,6 +1037,7 @@ class Compiler {
       if (column.rate >= 0) column.rate = add_rate(found[column.rate]);
     }
     model_.rate_runs_blocks.assign(model_.rates.size(), 0);
+    std::vector<char> seen(model_.blocks.size(), 0);
     for (int b : model_.execution_order) {
       CompiledBlock& cb = model_.blocks[b];
       cb.rate = rate_of(cb.sample_time);
@@ -853,6 +1050,8 @@ class Compiler {
         model_.continuous_blocks.push_back(b);
         model_.has_continuous_part = true;
       }
+      // The other calls once per block, where its last output call is.
+      if (seen[b]++) continue;
       if (cb.continuous_size > 0) model_.derivative_blocks.push_back(b);
       if (cb.rate >= 0 && cb.discrete_size > 0) model_.update_blocks.push_back(b);
       if (cb.rate == kContinuousRate && cb.zero_crossing_count > 0) {
@@ -861,6 +1060,68 @@ class Compiler {
       if (cb.rate >= 0) model_.rate_runs_blocks[cb.rate] = 1;
     }
     for (CompiledMetric& metric : model_.metrics) metric.rate = model_.blocks[metric.block].rate;
+  }
+
+  // Each loop cut where the fewest signal elements are guessed, its blocks put in the order
+  // one pass evaluates them (in execution_order too), and a warning for each.
+  void plan_algebraic_loops() {
+    model_.loop_of_block.assign(model_.blocks.size(), -1);
+    for (const std::vector<int>& members : loops_) {
+      const int index = static_cast<int>(model_.algebraic_loops.size());
+      AlgebraicLoop loop;
+      loop.where = definition(members.front()).where;
+      // Named in cycle order, then any blocks of the loop that cycle misses.
+      std::vector<int> named;
+      for (const detail::FeedthroughEdge& e : detail::cycle_of(members, edges_))
+        named.push_back(e.from);
+      for (int b : members) {
+        if (std::find(named.begin(), named.end(), b) == named.end()) named.push_back(b);
+      }
+      std::vector<std::string> quoted;
+      for (int b : named) quoted.push_back("'" + model_.blocks[b].name + "'");
+      for (int b : members) {
+        if (model_.blocks[b].sample_time != model_.blocks[members.front()].sample_time) {
+          fail_at_block(b, "algebraic loop " + cycle_text(members) + " runs at two rates (" +
+                               describe(members.front()) + " and " + describe(b) +
+                               "); a loop is solved at one rate");
+        }
+        model_.loop_of_block[b] = index;
+      }
+      loop.names = join(quoted, ", ");
+      const detail::LoopCut cut =
+          detail::cut_loop(members, edges_, [&](int b, int port) { return widths_[b][port]; });
+      loop.blocks = cut.order;
+      for (const auto& [b, port] : cut.outputs) {
+        loop.cuts.push_back({b, port});
+        loop.cut_signals.push_back(model_.blocks[b].outputs[port]);
+        loop.elements += widths_[b][port];
+      }
+      // The loop's blocks, side by side in execution_order, in its own order.
+      auto first =
+          std::find(model_.execution_order.begin(), model_.execution_order.end(), members.front());
+      for (int b : members) {
+        first = std::min(
+            first, std::find(model_.execution_order.begin(), model_.execution_order.end(), b));
+      }
+      std::copy(loop.blocks.begin(), loop.blocks.end(), first);
+      model_.warnings.push_back({loop.where, "algebraic loop through " + loop.names + " (" +
+                                                 std::to_string(loop.elements) + " signal element" +
+                                                 (loop.elements == 1 ? "" : "s") +
+                                                 ") solved by Newton's method"});
+      model_.algebraic_loops.push_back(std::move(loop));
+    }
+    const SimulationDefinition& sim = diagram_.simulation;
+    model_.algebraic_tolerance =
+        setting(std::nullopt, sim.algebraic_tolerance, "algebraic_tolerance", 1e-12);
+    if (!(model_.algebraic_tolerance > 0) || model_.algebraic_tolerance >= 1) {
+      throw DiagramError(sim.where, "algebraic_tolerance must be in (0, 1)");
+    }
+    const double iterations =
+        setting(std::nullopt, sim.algebraic_iterations, "algebraic_iterations", 50);
+    if (!(iterations >= 1 && iterations <= 1e6) || iterations != std::floor(iterations)) {
+      throw DiagramError(sim.where, "algebraic_iterations must be a whole number from 1 to 1e6");
+    }
+    model_.algebraic_iterations = static_cast<int>(iterations);
   }
 
   const DiagramDefinition& diagram_;
@@ -873,6 +1134,10 @@ class Compiler {
   std::vector<std::vector<PortRef>> drivers_;  // per block, per input
   std::vector<std::vector<int>> consumers_;    // per block: blocks it drives (repeats allowed)
   std::vector<std::vector<int>> widths_;       // per block, per output
+  std::vector<std::vector<std::vector<int>>> depends_;  // per block, per output: its inputs
+  std::vector<std::vector<char>> reads_;        // per block, per input: read by its output call
+  std::vector<detail::FeedthroughEdge> edges_;  // of the feedthrough graph
+  std::vector<std::vector<int>> loops_;         // algebraic loops: their blocks, sorted
 };
 
 }  // namespace

@@ -32,11 +32,30 @@ ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<
   for (std::vector<int>& m : members) {
     if (m.size() > 1) {
       std::erase(m, -1);
-      result.loops.push_back(std::move(m));
+      result.loops.push_back(m);
     }
   }
   std::sort(result.loops.begin(), result.loops.end());
-  if (!result.loops.empty()) return result;
+  if (!result.loops.empty()) {
+    // Each loop as one vertex: the graph of the components has no cycle, and its order,
+    // each component's blocks in index order, puts a loop's blocks side by side, after
+    // what they read from outside it.
+    Graph condensed(static_cast<std::size_t>(count));
+    for (const auto& [from, to] : edges) {
+      if (component[from] != component[to]) {
+        boost::add_edge(component[to], component[from], condensed);
+      }
+    }
+    std::vector<int> components;
+    components.reserve(static_cast<std::size_t>(count));
+    boost::topological_sort(condensed, std::back_inserter(components));
+    for (int c : components) {
+      std::vector<int>& m = members[static_cast<std::size_t>(c)];
+      std::erase(m, -1);
+      result.order.insert(result.order.end(), m.begin(), m.end());
+    }
+    return result;
+  }
 
   // topological_sort emits vertices in reverse topological order, searching from them in
   // index order. On the reversed graph that is each block right after the blocks it reads

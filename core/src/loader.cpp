@@ -234,7 +234,8 @@ class Loader {
 
   void simulation(const XMLElement* e, DiagramDefinition& d) {
     check_attributes(e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step",
-                         "initial_step", "zero_crossings"});
+                         "initial_step", "zero_crossings", "algebraic_loops",
+                         "algebraic_tolerance", "algebraic_iterations"});
     no_children(e);
     SimulationDefinition& s = d.simulation;
     s.start = optional(e, "start");
@@ -246,6 +247,9 @@ class Loader {
     s.max_step = optional(e, "max_step");
     s.initial_step = optional(e, "initial_step");
     s.zero_crossings = optional(e, "zero_crossings");
+    s.algebraic_loops = optional(e, "algebraic_loops");
+    s.algebraic_tolerance = optional(e, "algebraic_tolerance");
+    s.algebraic_iterations = optional(e, "algebraic_iterations");
     s.where = where(e);
   }
 

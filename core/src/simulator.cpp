@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "algebraic_loop_solver.h"
 #include "blockflow/error.h"
 
 namespace blockflow {
@@ -243,6 +244,14 @@ Simulation::Simulation(const CompiledModel& model, const SimulationOptions& opti
     calls_.push_back({model.blocks[i].block.get(),
                       Context(ports_.data() + placed[i].outputs, placed[i].states, &evaluation_)});
   }
+  for (const AlgebraicLoop& loop : model.algebraic_loops) {
+    std::vector<detail::AlgebraicLoopSolver::Member> members;
+    for (int b : loop.blocks) members.push_back({calls_[b].block, calls_[b].context});
+    loop_solvers_.push_back(std::make_unique<detail::AlgebraicLoopSolver>(
+        loop, std::move(members), signals_.data(), model.algebraic_tolerance,
+        model.algebraic_iterations, &calling_block_));
+    loop_calls_.push_back({loop_solvers_.back().get(), calls_[loop.blocks.front()].context});
+  }
   constant_calls_ = schedule(model.constant_blocks, Calls::kOutputs);
   std::vector<int> major;
   major_calls_ = schedule(model.major_blocks, Calls::kOutputs, &major);
@@ -295,7 +304,17 @@ Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks, Calls 
                                           std::vector<int>* chosen) const {
   Schedule schedule;
   schedule.reserve(blocks.size());
+  std::vector<char> loop_called(loop_calls_.size(), 0);
   for (int b : blocks) {
+    const int loop = model_.loop_of_block.empty() ? -1 : model_.loop_of_block[b];
+    if (calls == Calls::kOutputs && loop >= 0) {
+      // The loop's call, where its first block is: it computes all of them.
+      if (!loop_called[loop]++) {
+        schedule.push_back(loop_calls_[loop]);
+        if (chosen != nullptr) chosen->push_back(b);
+      }
+      continue;
+    }
     if (calls == Calls::kOther || model_.blocks[b].computes_outputs) {
       schedule.push_back(calls_[b]);
       if (chosen != nullptr) chosen->push_back(b);
@@ -316,6 +335,11 @@ std::vector<int> Simulation::schedule_stage(const std::vector<int>& minor_blocks
   std::vector<int> position(model_.blocks.size(), -1);  // in minor_calls_
   for (std::size_t i = 0; i < minor_blocks.size(); ++i) {
     position[static_cast<std::size_t>(minor_blocks[i])] = static_cast<int>(i);
+  }
+  for (const AlgebraicLoop& loop : model_.algebraic_loops) {  // one call computes them all
+    int called = -1;
+    for (int b : loop.blocks) called = std::max(called, position[static_cast<std::size_t>(b)]);
+    for (int b : loop.blocks) position[static_cast<std::size_t>(b)] = called;
   }
   // due[i]: the derivative calls that may go once the first i minor calls are made.
   std::vector<std::vector<int>> due(minor_calls_.size() + 1);
@@ -354,6 +378,11 @@ void Simulation::schedule_parts(const std::vector<int>& stage_blocks, int calls_
   parts_.clear();
   const std::size_t calls = stage_calls_.size();
   if (calls_per_part <= 0 || calls < 2 * static_cast<std::size_t>(calls_per_part)) return;
+  // A loop's call, or a block called once per output, writes what the parts' bookkeeping
+  // attributes to one call of one block: such models are integrated whole.
+  if (!model_.algebraic_loops.empty() || model_.execution_order.size() != model_.blocks.size()) {
+    return;
+  }
   std::vector<char> derivative(calls, 0);
   for (std::size_t c = 0; const StageRun& run : stage_runs_) {
     c += static_cast<std::size_t>(run.outputs);
@@ -1049,8 +1078,14 @@ void Simulation::measure_inside_step(double t0, double h, double t1) {
 
 RunSummary Simulation::run(LogSink* log, const Progress& progress) {
   calling_block_ = nullptr;
+  for (auto& loop : loop_solvers_) loop->restart();
   try {
-    return run_steps(log, progress);
+    RunSummary summary = run_steps(log, progress);
+    for (const auto& loop : loop_solvers_) {
+      summary.algebraic_solves += loop->solves();
+      summary.newton_iterations += loop->iterations();
+    }
+    return summary;
   } catch (const SimulationError&) {
     throw;
   } catch (...) {

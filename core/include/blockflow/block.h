@@ -47,6 +47,29 @@ enum class Feedthrough {
 
 inline constexpr int kNotState = -1;
 
+// Which of its block's inputs an output's value at an instant depends on (its direct
+// feedthrough), as Drake and Simulink resolve it per output port: the engine orders the
+// outputs and finds algebraic loops from these, so a block whose state output is fed back
+// to an input another output reads directly is no loop.
+class DependsOn {
+ public:
+  // Every input declared Feedthrough::kDirect (the default).
+  static DependsOn direct_inputs() { return DependsOn(true, {}); }
+  // The block's states only (an integrator's, a delay's output).
+  static DependsOn nothing() { return DependsOn(false, {}); }
+  // These inputs (0-based indices), whatever their Feedthrough.
+  static DependsOn inputs(std::vector<int> indices) { return DependsOn(false, std::move(indices)); }
+
+  bool on_direct_inputs() const { return direct_inputs_; }
+  const std::vector<int>& indices() const { return indices_; }
+
+ private:
+  DependsOn(bool direct_inputs, std::vector<int> indices)
+      : direct_inputs_(direct_inputs), indices_(std::move(indices)) {}
+  bool direct_inputs_;
+  std::vector<int> indices_;
+};
+
 struct PortDeclaration {
   std::string name;
   int width = kInheritedWidth;
@@ -54,6 +77,8 @@ struct PortDeclaration {
   // Outputs only: the element of the block's continuous state at which a state output
   // starts (see Block::declare_state_output), or kNotState.
   int state = kNotState;
+  // Outputs only: what it depends on (a state output: nothing).
+  DependsOn depends_on = DependsOn::direct_inputs();
 };
 
 // Where a port's values live in the run's signal buffer.
@@ -210,7 +235,11 @@ class Block {
   // discrete ones, once for constant ones). Never called for a block whose outputs are all
   // state outputs; state outputs are never written. It may be called again at the same
   // time, state and inputs (a solver stage, a large model's parts) and must then give the
-  // same outputs.
+  // same outputs. A block whose outputs depend on different inputs (declare_output's
+  // depends_on), with a path from one output back to an input another one depends on, is
+  // called at each output's place in the order: a call before its inputs are computed
+  // reads their values of the previous evaluation, and the outputs it then writes from
+  // them are written again by the call after.
   virtual void output(Context& context) const = 0;
   // Discrete blocks: the state update at a hit, after the outputs of every block at the hit
   // (at least those of the block and of what it reads or is read by); it changes the
@@ -229,7 +258,11 @@ class Block {
   // Each returns the port's 0-based index.
   int declare_input(std::string name, int width = kInheritedWidth,
                     Feedthrough feedthrough = Feedthrough::kDirect);
-  int declare_output(std::string name, int width = kInheritedWidth);
+  // An output's value depends on the inputs in `depends_on` at the same instant. A block
+  // whose outputs depend on different inputs may have output() called more than once in one
+  // evaluation: where each output is due (see output()).
+  int declare_output(std::string name, int width = kInheritedWidth,
+                     DependsOn depends_on = DependsOn::direct_inputs());
   // An output that is the block's continuous state from element `first_state` on, as wide
   // as the port: y = x[first_state, first_state + width). Its readers read the state where
   // the engine keeps it, so output() does not write it and a solver stage copies nothing

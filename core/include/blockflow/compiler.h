@@ -21,7 +21,8 @@ struct CompileOptions {
   std::optional<std::string> step;
   std::optional<std::string> rtol;
   std::optional<std::string> atol;
-  std::optional<std::string> max_step;  // error-controlled solvers' longest step
+  std::optional<std::string> max_step;         // error-controlled solvers' longest step
+  std::optional<std::string> algebraic_loops;  // "solve" or "error"
   bool force = false;  // run even when the run would take more than 1e9 major steps
 };
 
@@ -29,9 +30,10 @@ struct CompileOptions {
 CompiledModel compile(const DiagramDefinition& diagram, const BlockRegistry& registry,
                       const CompileOptions& options = {});
 
-// Blocks sorted so that every block comes after the blocks that drive its direct-feedthrough
-// inputs; `edges` are (driver, consumer) pairs. `loops` lists each algebraic loop found
-// (its blocks, in index order); the order is meaningful only when there are none.
+// Vertices (a model's output calls) sorted so that every one comes after those whose
+// outputs it reads at the same instant; `edges` are (driver, reader) pairs. `loops` lists
+// each algebraic loop found (its vertices, in index order); with loops, the order holds
+// each loop's vertices side by side, after everything the loop reads from outside it.
 struct ExecutionOrder {
   std::vector<int> order;
   std::vector<std::vector<int>> loops;

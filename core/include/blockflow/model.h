@@ -66,6 +66,24 @@ struct CompiledMetric {
   SourceLocation where;
 };
 
+// A cycle of direct feedthrough (an algebraic loop), solved at each evaluation by Newton's
+// method: the values of the cut outputs are the unknowns; one pass over the blocks, in
+// order, computes them again from a guess, and the solution is where they agree.
+struct AlgebraicLoop {
+  std::vector<int> blocks;               // in the order one pass evaluates them
+  std::vector<PortRef> cuts;             // the outputs whose values are guessed
+  std::vector<SignalSlice> cut_signals;  // theirs, in the signal buffer
+  int elements = 0;                      // signal elements guessed: the unknowns
+  std::string names;                     // "'sum', 'gain'", for messages
+  SourceLocation where;                  // its first block's
+};
+
+// A warning of the compiler's, printed by the runner even under --quiet.
+struct CompileWarning {
+  SourceLocation where;
+  std::string message;
+};
+
 struct CompiledModel {
   std::string name;
   std::string file;
@@ -104,6 +122,13 @@ struct CompiledModel {
   std::vector<int> update_blocks;      // discrete, with discrete state
   std::vector<int> crossing_blocks;    // continuous, with zero crossings
   bool has_continuous_part = false;    // any continuous block: the solver grid is used
+  // Blocks whose outputs are called apart (see Block::output) appear in execution_order
+  // once per call; every other list holds a block once.
+  std::vector<AlgebraicLoop> algebraic_loops;
+  std::vector<int> loop_of_block;      // per block: its loop in algebraic_loops, or -1
+  double algebraic_tolerance = 1e-12;  // on each unknown, relative to max(1, |value|)
+  int algebraic_iterations = 50;       // Newton iterations per solve, at most
+  std::vector<CompileWarning> warnings;
 };
 
 }  // namespace blockflow

@@ -47,12 +47,18 @@
 
 namespace blockflow {
 
+namespace detail {
+class AlgebraicLoopSolver;
+}
+
 struct RunSummary {
   double end_time = 0;
   long major_steps = 0;
   long rows = 0;
   SolverStats solver;                // steps, evaluations, Jacobians, factorisations
   long zero_crossings = 0;           // located and stepped to
+  long algebraic_solves = 0;         // of the model's algebraic loops, all together
+  long newton_iterations = 0;        // theirs
   std::vector<MetricValue> metrics;  // the model's, in order
 };
 
@@ -123,7 +129,7 @@ class Simulation {
     try {
       (call.block->*method)(call.context, std::forward<Extra>(extra)...);
     } catch (...) {
-      calling_block_ = call.block;
+      if (calling_block_ == nullptr) calling_block_ = call.block;  // else a loop's block
       throw;
     }
   }
@@ -306,6 +312,9 @@ class Simulation {
   Schedule part_hit_calls_;       // see StagePart
   std::vector<int> part_hit_rates_;
   std::vector<SignalSlice> every_step_outputs_;  // what changes between hits, merged
+  // One per algebraic loop: in the schedules, its call stands for the loop's blocks.
+  std::vector<std::unique_ptr<detail::AlgebraicLoopSolver>> loop_solvers_;
+  std::vector<BlockCall> loop_calls_;
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
   bool hold_mode_ = false;  // at stages: locating zero crossings

@@ -1,0 +1,66 @@
+// The run's side of an algebraic loop (see AlgebraicLoop in model.h): at each evaluation,
+// Newton's method on the loop's cut signals. It takes the place of the loop's blocks in the
+// Simulation's schedules, as one call, so that no schedule needs to know about loops.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "blockflow/block.h"
+#include "blockflow/model.h"
+
+namespace blockflow::detail {
+
+class AlgebraicLoopSolver final : public Block {
+ public:
+  struct Member {
+    const Block* block;
+    Context context;
+  };
+  // `members`: the loop's blocks, in its order, as the run calls them; `faulty`: where the
+  // block whose code throws is recorded (the Simulation's), if nothing is yet.
+  AlgebraicLoopSolver(const AlgebraicLoop& loop, std::vector<Member> members, double* signals,
+                      double tolerance, int iterations, const Block** faulty);
+
+  // Solves the loop at the evaluation `context` is part of, from the cut signals' values
+  // of the previous evaluation: every block's outputs are then those of the solution.
+  void output(Context& context) const override;
+
+  // Before a run: no Jacobian, no counts (the guesses start from the zeroed signals).
+  void restart() {
+    have_jacobian_ = false;
+    solves_ = iterations_ = 0;
+  }
+  long solves() const { return solves_; }
+  long iterations() const { return iterations_; }
+
+ private:
+  // One pass at the guess z: every block in order, each cut output put back to its guess
+  // once written (later blocks read the guess); residual = what the pass computed - z.
+  void pass(const Eigen::VectorXd& z, Eigen::VectorXd& residual) const;
+  // The Jacobian of the residual at z (residual: its value there), by forward differences.
+  void factor_jacobian(const Eigen::VectorXd& z, const Eigen::VectorXd& residual) const;
+  bool converged(const Eigen::VectorXd& z, const Eigen::VectorXd& residual) const;
+  [[noreturn]] void fail(const Context& context, const std::string& why,
+                         const Eigen::VectorXd& residual, int iterations) const;
+
+  const AlgebraicLoop& loop_;
+  std::vector<Member> members_;
+  // Per member: the cut outputs it writes, as [first, end) in cuts_.
+  std::vector<std::pair<int, int>> writes_;
+  std::vector<SignalSlice> cuts_;  // in members' order
+  double* signals_;
+  double tolerance_;
+  int max_iterations_;
+  const Block** faulty_;
+  // Per run, as the Simulation that owns the solver is.
+  mutable Eigen::VectorXd z_, residual_, trial_, trial_residual_, step_;
+  mutable Eigen::MatrixXd jacobian_;
+  mutable Eigen::FullPivLU<Eigen::MatrixXd> lu_;
+  mutable bool have_jacobian_ = false;
+  mutable long solves_ = 0;
+  mutable long iterations_ = 0;
+};
+
+}  // namespace blockflow::detail
