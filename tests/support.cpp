@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "blockflow/csv_writer.h"
+#include "blockflow/detail/context_layout.h"
 #include "blockflow/diagram.h"
 #include "library.h"
 
@@ -150,6 +151,8 @@ BlockHarness::BlockHarness(Block& block, const std::vector<int>& input_widths) :
   continuous_state.assign(static_cast<std::size_t>(config.continuous_state_size()), 0.0);
   derivative.assign(continuous_state.size(), 0.0);
   discrete_state.assign(static_cast<std::size_t>(config.discrete_state_size()), 0.0);
+  modes.assign(static_cast<std::size_t>(config.mode_count()), 0.0);
+  scratch.assign(static_cast<std::size_t>(config.scratch_size()), 0.0);
 }
 
 void BlockHarness::set_input(int port, const std::vector<double>& values) {
@@ -166,20 +169,31 @@ double BlockHarness::value(int port, int element) const {
   return signals[outputs_[port].offset + element];
 }
 
-void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
+Context BlockHarness::context(std::vector<SignalSlice>& ports, detail::Evaluation& evaluation,
+                              double t) {
   // Built per call: the vectors may have been reassigned by the test since the last one.
-  std::vector<SignalSlice> ports(2);  // the shared empty states
-  const Context::Placement placed =
-      Context::place(ports, inputs_, outputs_, {0, static_cast<int>(continuous_state.size())},
-                     {0, static_cast<int>(discrete_state.size())});
-  Context::Evaluation evaluation;
+  ports.assign(detail::kSharedStateSlices, {});
+  const auto whole = [](const std::vector<double>& v) {
+    return SignalSlice{0, static_cast<int>(v.size())};
+  };
+  const detail::Placement placed =
+      detail::place(ports, inputs_, outputs_,
+                    {whole(continuous_state), whole(discrete_state), whole(modes), whole(scratch)});
   evaluation.time = t;
   evaluation.state = continuous_state.data();
   evaluation.derivatives = derivative.data();
   evaluation.signals = signals.data();
   evaluation.discrete_state = discrete_state.data();
-  Context context(ports.data() + placed.outputs, placed.states, &evaluation);
-  (block_.*method)(context);
+  evaluation.modes = modes.data();
+  evaluation.scratch = scratch.data();
+  return detail::ContextAccess::context(ports.data(), placed, &evaluation);
+}
+
+void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
+  std::vector<SignalSlice> ports;
+  detail::Evaluation evaluation;
+  Context c = context(ports, evaluation, t);
+  (block_.*method)(c);
 }
 
 }  // namespace blockflow::testing

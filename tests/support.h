@@ -64,10 +64,12 @@ class BlockHarness {
   void update(double t = 0) { call(&Block::update, t); }
   void derivatives(double t = 0) { call(&Block::derivatives, t); }
 
-  std::vector<double> signals, continuous_state, derivative, discrete_state;
+  std::vector<double> signals, continuous_state, derivative, discrete_state, modes, scratch;
 
  private:
   void call(void (Block::*method)(Context&) const, double t);
+  // The block's Context at t, for `evaluation` and `ports` to outlive.
+  Context context(std::vector<SignalSlice>& ports, detail::Evaluation& evaluation, double t);
   Block& block_;
   std::vector<SignalSlice> inputs_, outputs_;
 };

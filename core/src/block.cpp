@@ -1,7 +1,9 @@
 #include "blockflow/block.h"
 
 #include <algorithm>
+#include <iterator>
 
+#include "blockflow/detail/context_layout.h"
 #include "blockflow/error.h"
 
 namespace blockflow {
@@ -20,21 +22,24 @@ void check_port(const char* what, std::size_t count, int width) {
 
 }  // namespace
 
-Context::Placement Context::place(std::vector<SignalSlice>& ports,
-                                  std::span<const SignalSlice> inputs,
-                                  std::span<const SignalSlice> outputs, SignalSlice continuous,
-                                  SignalSlice discrete) {
+namespace detail {
+
+Placement place(std::vector<SignalSlice>& ports, std::span<const SignalSlice> inputs,
+                std::span<const SignalSlice> outputs, const BlockStates& states) {
   ports.insert(ports.end(), inputs.rbegin(), inputs.rend());
   const std::size_t first_output = ports.size();
   ports.insert(ports.end(), outputs.begin(), outputs.end());
-  std::size_t states = 0;  // the shared empty pair
-  if (continuous.width > 0 || discrete.width > 0) {
-    states = ports.size();
-    ports.push_back(continuous);
-    ports.push_back(discrete);
+  std::size_t first_state = 0;  // the shared empty ones
+  const SignalSlice own[] = {states.continuous, states.discrete, states.modes, states.scratch};
+  static_assert(std::size(own) == kSharedStateSlices);
+  if (std::any_of(std::begin(own), std::end(own), [](SignalSlice s) { return s.width > 0; })) {
+    first_state = ports.size();
+    ports.insert(ports.end(), std::begin(own), std::end(own));
   }
-  return {first_output, static_cast<int>(states) - static_cast<int>(first_output)};
+  return {first_output, static_cast<int>(first_state) - static_cast<int>(first_output)};
 }
+
+}  // namespace detail
 
 int Block::declare_input(std::string name, int width, Feedthrough feedthrough) {
   check_port("inputs", declarations_->inputs.size(), width);

@@ -115,21 +115,21 @@ void BlockArena::drop(BlockArena* arena) noexcept {
   if (arena->references_.fetch_sub(1, std::memory_order_acq_rel) == 1) delete arena;
 }
 
-// --- Block's allocation functions --------------------------------------------------------
+// --- Block's allocation functions (inherited from detail::ArenaAllocated) ----------------
 
-void* Block::operator new(std::size_t size) {
+void* detail::ArenaAllocated::operator new(std::size_t size) {
   return BlockArena::allocate(size, __STDCPP_DEFAULT_NEW_ALIGNMENT__);
 }
 
-void* Block::operator new(std::size_t size, std::align_val_t alignment) {
+void* detail::ArenaAllocated::operator new(std::size_t size, std::align_val_t alignment) {
   return BlockArena::allocate(size, static_cast<std::size_t>(alignment));
 }
 
-void Block::operator delete(void* object) noexcept {
+void detail::ArenaAllocated::operator delete(void* object) noexcept {
   BlockArena::release(object);
 }
 
-void Block::operator delete(void* object, std::align_val_t) noexcept {
+void detail::ArenaAllocated::operator delete(void* object, std::align_val_t) noexcept {
   BlockArena::release(object);
 }
 

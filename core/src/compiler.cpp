@@ -407,7 +407,7 @@ class Compiler {
     std::vector<int> roots = model_.minor_blocks;
     for (int b : model_.continuous_blocks) {
       const CompiledBlock& cb = model_.blocks[b];
-      if (cb.discrete_size > 0 || cb.outputs.empty()) roots.push_back(b);
+      if (cb.mode_count > 0 || cb.discrete_size > 0 || cb.outputs.empty()) roots.push_back(b);
     }
     for (const LogColumn& column : model_.logs) {
       if (column.rate == kContinuousRate) roots.push_back(column.block);
@@ -481,6 +481,10 @@ class Compiler {
           append(model_.continuous_state_size, cb.continuous_size, "continuous states");
       cb.discrete_size = config.discrete_state_size();
       cb.discrete_offset = append(model_.discrete_state_size, cb.discrete_size, "discrete states");
+      cb.mode_count = config.mode_count();
+      cb.mode_offset = append(model_.mode_count, cb.mode_count, "modes");
+      cb.scratch_size = config.scratch_size();
+      cb.scratch_offset = append(model_.scratch_size, cb.scratch_size, "scratch elements");
       cb.zero_crossing_count = config.zero_crossing_count();
       cb.zero_crossing_offset =
           append(model_.zero_crossing_size, cb.zero_crossing_count, "zero crossings");

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "blockflow/detail/context_layout.h"
 #include "blockflow/error.h"
 
 namespace blockflow {
@@ -208,7 +209,7 @@ class Simulation::Continuous final : public OdeSystem {
   // Out of the solver's innermost loop: a stage of an error-controlled solver that
   // locates zero crossings also looks for a sign change.
   [[gnu::noinline]] void watch_stage() {
-    const Context::Evaluation stage = s_.evaluation_;
+    const detail::Evaluation stage = s_.evaluation_;
     s_.watch_stage(stage.time, stage.state);
     s_.evaluation_ = stage;
   }
@@ -221,27 +222,36 @@ Simulation::Simulation(const CompiledModel& model, const SimulationOptions& opti
       signals_(static_cast<std::size_t>(model.signal_size), 0.0),
       continuous_state_(static_cast<std::size_t>(model.continuous_state_size), 0.0),
       discrete_state_(static_cast<std::size_t>(model.discrete_state_size), 0.0),
+      modes_(static_cast<std::size_t>(model.mode_count), 0.0),
+      scratch_(static_cast<std::size_t>(model.scratch_size), 0.0),
       hit_(model.rates.size(), 0),
       continuous_(std::make_unique<Continuous>(*this)) {
   // Every block's ports side by side, so that the Contexts can point into one array (laid
-  // out by Context::place, after the empty slices of the blocks without states).
-  std::size_t ports = 2;
-  for (const CompiledBlock& b : model.blocks) ports += b.inputs.size() + b.outputs.size() + 2;
+  // out by detail::place, after the empty slices of the blocks without states).
+  using detail::kSharedStateSlices;
+  std::size_t ports = kSharedStateSlices;
+  for (const CompiledBlock& b : model.blocks) {
+    ports += b.inputs.size() + b.outputs.size() + kSharedStateSlices;
+  }
   ports_.reserve(ports);
-  ports_.resize(2);
-  std::vector<Context::Placement> placed;
+  ports_.resize(kSharedStateSlices);
+  std::vector<detail::Placement> placed;
   placed.reserve(model.blocks.size());
   for (const CompiledBlock& b : model.blocks) {
-    placed.push_back(Context::place(ports_, b.inputs, b.outputs,
-                                    {b.continuous_offset, b.continuous_size},
-                                    {b.discrete_offset, b.discrete_size}));
+    placed.push_back(detail::place(ports_, b.inputs, b.outputs,
+                                   {{b.continuous_offset, b.continuous_size},
+                                    {b.discrete_offset, b.discrete_size},
+                                    {b.mode_offset, b.mode_count},
+                                    {b.scratch_offset, b.scratch_size}}));
   }
   evaluation_.signals = signals_.data();
   evaluation_.discrete_state = discrete_state_.data();
+  evaluation_.modes = modes_.data();
+  evaluation_.scratch = scratch_.data();
   calls_.reserve(model.blocks.size());
   for (std::size_t i = 0; i < model.blocks.size(); ++i) {
     calls_.push_back({model.blocks[i].block.get(),
-                      Context(ports_.data() + placed[i].outputs, placed[i].states, &evaluation_)});
+                      detail::ContextAccess::context(ports_.data(), placed[i], &evaluation_)});
   }
   constant_calls_ = schedule(model.constant_blocks, Calls::kOutputs);
   std::vector<int> major;
@@ -1162,6 +1172,8 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   std::fill(signals_.begin(), signals_.end(), 0.0);
   std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
   std::fill(discrete_state_.begin(), discrete_state_.end(), 0.0);
+  std::fill(modes_.begin(), modes_.end(), 0.0);  // "no mode yet", as the blocks read it
+  std::fill(scratch_.begin(), scratch_.end(), 0.0);
   solver_ = make_solver(model_.solver, model_.continuous_state_size, model_.solver_settings);
   const bool adaptive = solver_->error_controlled() && model_.continuous_state_size > 0;
   hold_mode_ = adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;

@@ -14,20 +14,20 @@
 //     double k_;
 //   };
 //
-// A block holds its parameters only. Everything that changes during a run (states, held
-// outputs) lives in the per-run state the Context points into, so one compiled block serves
-// many runs, on several threads at once: the run-time methods are const.
+// A block holds its parameters only. Everything that changes during a run (states, modes,
+// scratch, held outputs) lives in the per-run state the Context points into, so one compiled
+// block serves many runs, on several threads at once: the run-time methods are const.
 #pragma once
 
 #include <cstdint>
 #include <memory>
-#include <new>
 #include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "blockflow/detail/block_internals.h"
 #include "blockflow/sample_time.h"
 
 namespace blockflow {
@@ -63,6 +63,17 @@ struct SignalSlice {
 };
 
 // A block's view of the run at one evaluation: time, inputs, outputs and its own states.
+//
+// What a block keeps from one call to the next lives in the run, in one of three kinds:
+//   continuous_state()  x, which the solver integrates from derivatives(): set by
+//                       initialize() only
+//   discrete_state()    x(k) of a discrete block: set by initialize(), changed by update()
+//                       only, read by output()
+//   modes()             what output() chose at the last major step (a saturation's limit,
+//                       a sign), held while hold_mode() is true
+// and scratch() is none of them: what output() leaves for derivatives() or update() of the
+// same evaluation, which follow it (an intermediate result computed once). Each is as large
+// as configure() declared.
 class Context {
  public:
   using ConstVector = Eigen::Map<const Eigen::VectorXd>;
@@ -96,56 +107,29 @@ class Context {
   Vector derivatives() const {
     return Vector(evaluation_->derivatives + continuous_offset_, ports_[states_].width);
   }
-  Vector discrete_state() const {
-    const SignalSlice& s = ports_[states_ + 1];
-    return Vector(evaluation_->discrete_state + s.offset, s.width);
-  }
+  Vector discrete_state() const { return slice_of(evaluation_->discrete_state, kDiscrete); }
+  Vector modes() const { return slice_of(evaluation_->modes, kModes); }
+  Vector scratch() const { return slice_of(evaluation_->scratch, kScratch); }
 
-  // --- Engine side ---------------------------------------------------------------------
-  // What the Contexts of every block share. The first fields change from one evaluation
-  // to the next: `state` and `derivatives` are the whole continuous state (and its
-  // derivative) the call sees (a solver stage's, or the run's); `derivatives` may be null
-  // outside derivative calls. The others are fixed for a run.
-  struct Evaluation {
-    double time = 0;
-    double* state = nullptr;
-    double* derivatives = nullptr;
-    bool major_step = true;
-    bool hold_mode = false;
-    double* signals = nullptr;  // the signal buffer, which the ports are slices of
-    double* discrete_state = nullptr;
-  };
-  // Built once per block for a run and read at every call, so it is small: a run of
-  // 100 000 blocks reads its Contexts from memory at every pass. `ports` points at the
-  // block's outputs in the run's array of slices, with its inputs just before them, last
-  // first (input i at ports[-1 - i]: no count to read); ports[states] and ports[states + 1]
-  // are its continuous and discrete state, as slices of the run's state vectors (for a
-  // block without states, two empty slices the blocks share). The continuous state's offset
-  // is also kept here, in what would be padding: an element of the state (x[0], dx[1]) is
-  // then found without reading its slice.
-  //
-  // place() appends one block's slices to `ports` in that order; `ports` must begin with
-  // the two shared empty slices. The block's Context is then
-  // Context(ports.data() + placed.outputs, placed.states, evaluation), once `ports` no
-  // longer moves.
-  struct Placement {
-    std::size_t outputs;  // index of its first output in `ports`
-    int states;           // its states, relative to that
-  };
-  static Placement place(std::vector<SignalSlice>& ports, std::span<const SignalSlice> inputs,
-                         std::span<const SignalSlice> outputs, SignalSlice continuous,
-                         SignalSlice discrete);
-  Context(const SignalSlice* ports, int states, const Evaluation* evaluation)
+ private:
+  friend struct detail::ContextAccess;
+  Context(const SignalSlice* ports, int states, const detail::Evaluation* evaluation)
       : ports_(ports),
         evaluation_(evaluation),
         states_(states),
         continuous_offset_(ports[states].offset) {}
 
- private:
   const SignalSlice& input_slice(int port) const { return ports_[-1 - port]; }
+  // The block's slices after its ports, in this order (see detail/context_layout.h).
+  enum Kept { kContinuous, kDiscrete, kModes, kScratch };
+  // The block's part of one of the run's per-block vectors.
+  Vector slice_of(double* run_vector, Kept kind) const {
+    const SignalSlice& s = ports_[states_ + kind];
+    return Vector(run_vector + s.offset, s.width);
+  }
 
   const SignalSlice* ports_;
-  const Evaluation* evaluation_;
+  const detail::Evaluation* evaluation_;
   int states_;
   int continuous_offset_;
 };
@@ -161,13 +145,17 @@ class Configuration {
   int input_count() const { return static_cast<int>(inputs_.size()); }
   int output_count() const { return static_cast<int>(outputs_.size()); }
 
+  // What the block keeps from one call to the next, and its scratch (see Context).
   void set_continuous_state_size(int n) { continuous_size_ = n; }
-  // Discrete state also holds a continuous block's modes (see Context::hold_mode).
   void set_discrete_state_size(int n) { discrete_size_ = n; }
+  void set_mode_count(int n) { mode_count_ = n; }
+  void set_scratch_size(int n) { scratch_size_ = n; }
   // Functions of the inputs and states whose sign changes the engine locates in time.
   void set_zero_crossing_count(int n) { zero_crossing_count_ = n; }
   int continuous_state_size() const { return continuous_size_; }
   int discrete_state_size() const { return discrete_size_; }
+  int mode_count() const { return mode_count_; }
+  int scratch_size() const { return scratch_size_; }
   int zero_crossing_count() const { return zero_crossing_count_; }
 
  private:
@@ -175,19 +163,17 @@ class Configuration {
   std::span<const int> outputs_;
   int continuous_size_ = 0;
   int discrete_size_ = 0;
+  int mode_count_ = 0;
+  int scratch_size_ = 0;
   int zero_crossing_count_ = 0;
 };
 
-class Block {
+// Its allocation functions place a compiled model's blocks side by side (block_arena.h).
+class Block : public detail::ArenaAllocated {
  public:
   virtual ~Block() = default;
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
-  // A compiled model's blocks are placed side by side (see block_arena.h).
-  static void* operator new(std::size_t size);
-  static void* operator new(std::size_t size, std::align_val_t alignment);
-  static void operator delete(void* object) noexcept;
-  static void operator delete(void* object, std::align_val_t alignment) noexcept;
 
   const std::vector<PortDeclaration>& inputs() const { return declarations_->inputs; }
   const std::vector<PortDeclaration>& outputs() const { return declarations_->outputs; }
@@ -204,7 +190,15 @@ class Block {
   virtual void configure(Configuration& config);
 
   // --- Run time --------------------------------------------------------------------------
-  // Sets the initial states.
+  // What each call may change of the run, besides what it reads (see Context):
+  //   initialize     the continuous and discrete states
+  //   output         the outputs; the modes at a major step; the scratch
+  //   update         the discrete state
+  //   derivatives    the derivatives
+  // and nothing else: the engine calls them in whatever order and as often as its schedules
+  // need, relying on that.
+  //
+  // Sets the initial states, at the start of each run (modes and scratch start at 0).
   virtual void initialize(Context&) const {}
   // Computes the outputs (at every major step for continuous blocks, at each hit for
   // discrete ones, once for constant ones). Never called for a block whose outputs are all
@@ -212,13 +206,12 @@ class Block {
   // time, state and inputs (a solver stage, a large model's parts) and must then give the
   // same outputs.
   virtual void output(Context& context) const = 0;
-  // Discrete blocks: the state update at a hit, after the outputs of every block at the hit
-  // (at least those of the block and of what it reads or is read by); it changes the
-  // block's discrete state only.
+  // Discrete blocks with discrete state: the update x(k) -> x(k+1) at a hit, after the
+  // outputs of every block at the hit (at least those of the block and of what it reads or
+  // is read by), so after the block's own output() there: it may read the scratch that left.
   virtual void update(Context&) const {}
   // Blocks with continuous state: writes dx/dt into context.derivatives(). Called after
-  // output() at the same time and state, so output() may leave it an intermediate result
-  // in the discrete state.
+  // output() at the same time and state: it may read the scratch that left.
   virtual void derivatives(Context&) const {}
   // Blocks that declared zero crossings: writes each function's value into g. A sign
   // change between two major steps makes the engine end the step where it happens.

@@ -45,6 +45,10 @@ struct CompiledBlock {
   int continuous_size = 0;
   int discrete_offset = 0;
   int discrete_size = 0;
+  int mode_offset = 0;
+  int mode_count = 0;
+  int scratch_offset = 0;
+  int scratch_size = 0;
   int zero_crossing_offset = 0;
   int zero_crossing_count = 0;
   bool computes_outputs = true;  // false: its outputs are all state outputs; never called
@@ -82,6 +86,8 @@ struct CompiledModel {
   int signal_size = 0;
   int continuous_state_size = 0;
   int discrete_state_size = 0;
+  int mode_count = 0;
+  int scratch_size = 0;
   int zero_crossing_size = 0;
 
   double start_time = 0;

@@ -238,11 +238,12 @@ class Simulation {
   std::vector<double> signals_;
   std::vector<double> continuous_state_;
   std::vector<double> discrete_state_;
-  std::vector<char> hit_;  // per rate: hit at the current major step
+  std::vector<double> modes_, scratch_;  // per run, as the states (see Context)
+  std::vector<char> hit_;                // per rate: hit at the current major step
   // Every block's inputs and outputs, side by side, and the states of those that have them
   // (see Context).
   std::vector<SignalSlice> ports_;
-  Context::Evaluation evaluation_;
+  detail::Evaluation evaluation_;
   std::vector<BlockCall> calls_;  // per block, in model order
   // The model's schedules (see CompiledModel), as calls.
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
