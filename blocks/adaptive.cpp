@@ -35,8 +35,10 @@ void RBFIdentifier::configure(Configuration& config) {
     throw BlockError("center0 needs 1, " + std::to_string(m) + " (one per neuron) or " +
                      std::to_string(m * n_) + " (neurons x inputs) values");
   }
-  // Parameters at k-1 and k-2, then the scratch of one step: w, b, c at k, h, |X - c|².
-  config.set_discrete_state_size(static_cast<int>(3 * m * (2 + n_) + 2 * m));
+  // The parameters at k-1 and k-2; what output() computes of them at k for update() to
+  // take, with its forward pass (h, |X - c|²), is scratch.
+  config.set_discrete_state_size(static_cast<int>(2 * m * (2 + n_)));
+  config.set_scratch_size(static_cast<int>(m * (2 + n_) + 2 * m));
 }
 
 void RBFIdentifier::initialize(Context& c) const {
@@ -55,8 +57,8 @@ void RBFIdentifier::initialize(Context& c) const {
   }
 }
 
-// One learning step, in output(): its outputs, and the new parameters kept in the state's
-// scratch part for update() to take (it follows output() at the same hit).
+// One learning step, in output(): its outputs, and the new parameters left in the scratch
+// for update() to take (it follows output() at the same hit).
 void RBFIdentifier::output(Context& c) const {
   const int m = p_.neurons, n = n_;
   const double eta = p_.eta, alpha = p_.alpha;
@@ -117,7 +119,7 @@ RBFIdentifier::State RBFIdentifier::state(const Context& c) const {
   s.b2 = s.b1 + m;
   s.c1 = s.b2 + m;
   s.c2 = s.c1 + m * n;
-  s.w_next = s.c2 + m * n;
+  s.w_next = c.scratch().data();
   s.b_next = s.w_next + m;
   s.c_next = s.b_next + m;
   s.h = s.c_next + m * n;

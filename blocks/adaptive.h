@@ -50,13 +50,13 @@ class RBFIdentifier final : public Block {
   void update(Context& c) const override;
 
   // Discrete state, in order: w(k-1), w(k-2), b(k-1), b(k-2) (m each), c(k-1), c(k-2)
-  // (m·n each, neuron-major); then the scratch of one step.
+  // (m·n each, neuron-major). Scratch: w, b, c at k, then h and |X - c|² (m each).
 
  private:
   struct State {
-    double *w1, *w2, *b1, *b2, *c1, *c2;  // at k-1 and k-2
-    double *w_next, *b_next, *c_next;     // at k, from output(), for update()
-    double *h, *distance2;                // the forward pass
+    double *w1, *w2, *b1, *b2, *c1, *c2;  // at k-1 and k-2: the discrete state
+    double *w_next, *b_next, *c_next;     // at k, from output(), for update(): scratch
+    double *h, *distance2;                // the forward pass: scratch
   };
   State state(const Context& c) const;
 

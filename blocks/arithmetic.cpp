@@ -199,7 +199,7 @@ Saturation::Saturation(Eigen::VectorXd lower, Eigen::VectorXd upper)
 
 void Saturation::configure(Configuration& config) {
   const int u = config.input_width(0);
-  config.set_discrete_state_size(u);      // per element: -1 at lower, 0 between, +1 at upper
+  config.set_mode_count(u);               // per element: -1 at lower, 0 between, +1 at upper
   config.set_zero_crossing_count(2 * u);  // u - lower and u - upper
   for (const Eigen::VectorXd* limit : {&lower_, &upper_}) {
     if (limit->size() != 1 && limit->size() != u) {
@@ -212,7 +212,7 @@ void Saturation::configure(Configuration& config) {
 void Saturation::output(Context& c) const {
   const auto u = c.input(0);
   auto y = c.output(0);
-  auto mode = c.discrete_state();
+  auto mode = c.modes();
   for (int i = 0; i < y.size(); ++i) {
     const double lo = lower_[lower_.size() == 1 ? 0 : i];
     const double hi = upper_[upper_.size() == 1 ? 0 : i];
@@ -242,14 +242,14 @@ AbsOrSign::AbsOrSign(bool sign) : sign_(sign) {
 }
 
 void AbsOrSign::configure(Configuration& config) {
-  config.set_discrete_state_size(config.input_width(0));  // sign(u) per element, as a mode
+  config.set_mode_count(config.input_width(0));           // sign(u) per element
   config.set_zero_crossing_count(config.input_width(0));  // at u = 0
 }
 
 void AbsOrSign::output(Context& c) const {
   const auto u = c.input(0);
   auto y = c.output(0);
-  auto mode = c.discrete_state();
+  auto mode = c.modes();
   for (int i = 0; i < u.size(); ++i) {
     double s = u[i] > 0 ? 1 : u[i] < 0 ? -1 : 0;
     if (c.hold_mode() && mode[i] != 0) {  // from exactly 0 the sign is whatever u takes

@@ -47,7 +47,8 @@ LuGreFriction::LuGreFriction(const LuGreParameters& p) : p_(p) {
 
 void LuGreFriction::configure(Configuration& config) {
   config.set_continuous_state_size(1);
-  config.set_discrete_state_size(2);  // the direction of sliding sign(v) (a mode), and dz/dt
+  config.set_mode_count(1);           // the direction of sliding, sign(v)
+  config.set_scratch_size(1);         // dz/dt, from output() for derivatives()
   config.set_zero_crossing_count(1);  // |v| has a kink at v = 0
 }
 
@@ -69,7 +70,7 @@ inline double LuGreFriction::bristle_rate(double v, double z, double speed) cons
 // |v|, or while the engine locates a zero crossing, v times the direction held since the
 // last major step: smooth through v = 0 until the step is ended there.
 inline double LuGreFriction::speed(const Context& c, double v) const {
-  double& direction = c.discrete_state()[0];
+  double& direction = c.modes()[0];
   // Held only when known: from rest (v = 0) the direction is whatever v takes next.
   if (c.hold_mode() && direction != 0) return direction * v;
   if (c.major_step()) direction = v > 0 ? 1 : v < 0 ? -1 : 0;
@@ -81,12 +82,12 @@ void LuGreFriction::output(Context& c) const {
   const double z = c.continuous_state()[0];
   const double zdot = bristle_rate(v, z, speed(c, v));
   c.output_value(0) = p_.sigma0 * z + p_.sigma1 * zdot + p_.sigma2 * v;  // (2)
-  c.discrete_state()[1] = zdot;
+  c.scratch()[0] = zdot;
 }
 
 // derivatives() follows output() at the same time and state: dz/dt is already known.
 void LuGreFriction::derivatives(Context& c) const {
-  c.derivatives()[0] = c.discrete_state()[1];
+  c.derivatives()[0] = c.scratch()[0];
 }
 
 void LuGreFriction::zero_crossings(Context& c, std::span<double> g) const {

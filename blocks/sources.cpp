@@ -58,12 +58,12 @@ Step::Step(double time, Eigen::VectorXd before, Eigen::VectorXd after)
 }
 
 void Step::configure(Configuration& config) {
-  config.set_discrete_state_size(1);  // 0 before the step, 1 after, as a mode
+  config.set_mode_count(1);           // 0 before the step, 1 after
   config.set_zero_crossing_count(1);  // at t = time
 }
 
 void Step::output(Context& c) const {
-  double& stepped = c.discrete_state()[0];
+  double& stepped = c.modes()[0];
   // A solver's stage at the step time itself belongs to the step that ends there: it sees
   // the value before (a fixed-step method keeps its order when the time is a grid point).
   bool after = c.major_step() ? c.time() >= time_ : c.time() > time_;

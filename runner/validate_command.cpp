@@ -60,13 +60,12 @@ int run_validate(const ValidateOptions& options) {
   warn_unused_solver_options(options.diagram, model);
   std::size_t name_width = 5, type_width = 4;
   long signals = 0;  // output elements (the signal buffer also holds a copy of the state)
-  int discrete = 0, modes = 0;  // a continuous block's discrete state is its modes
   for (const CompiledBlock& b : model.blocks) {
     name_width = std::max(name_width, b.name.size());
     type_width = std::max(type_width, b.type.size());
     for (const SignalSlice& s : b.outputs) signals += s.width;
-    (b.sample_time.is_continuous() ? modes : discrete) += b.discrete_size;
   }
+  const int discrete = model.discrete_state_size, modes = model.mode_count;
   std::string counts = std::to_string(model.blocks.size()) + " " +
                        plural(static_cast<long>(model.blocks.size()), "block") + ", " +
                        std::to_string(signals) + " " + plural(signals, "signal") + ", " +

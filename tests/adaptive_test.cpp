@@ -47,7 +47,9 @@ TEST_CASE("one RBF learning step matches values computed by hand", "[blocks][rbf
   // Expected values from the equations (15)-(23) worked through independently.
   blocks::RBFIdentifier id(SampleTime::discrete(1e-3), two_neurons(0.25, 0.5));
   BlockHarness h(id, {2, 1});
-  REQUIRE(h.discrete_state.size() >= 2 * 2 * (2 + 2));  // the parameters come first
+  // The parameters at k-1 and k-2 are its state; what a step computes is scratch.
+  REQUIRE(h.discrete_state.size() == 2 * 2 * (2 + 2));
+  CHECK(h.scratch.size() == 2 * (2 + 2) + 2 * 2);
   h.initialize();
   auto state = [&](int first, int count) {
     return std::vector<double>(h.discrete_state.begin() + first,

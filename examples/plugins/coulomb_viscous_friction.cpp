@@ -7,8 +7,8 @@
 //
 // Without the stick band a velocity-only model chatters about v = 0 whenever |u| < Fs: the
 // sign flips at every step, and a solver that locates each flip stalls. The block keeps its
-// mode (stick, or the direction of slip) in its discrete state, holds it inside a step, and
-// declares where it changes (|v| = dv, |u| = Fs) as zero crossings.
+// mode (stick, or the direction of slip) as a mode (Context::modes), holds it inside a step,
+// and declares where it changes (|v| = dv, |u| = Fs) as zero crossings.
 #include <blockflow/plugin.h>
 
 #include <cmath>
@@ -51,14 +51,14 @@ class CoulombViscousFriction final : public blockflow::Block {
   }
 
   void configure(blockflow::Configuration& config) override {
-    config.set_discrete_state_size(1);  // the mode of the last major step
+    config.set_mode_count(1);           // the mode of the last major step
     config.set_zero_crossing_count(4);  // v = -dv, v = dv, u = -Fs, u = Fs
   }
 
   void output(Context& c) const override {
     const double v = c.input_value(0);
     const double u = c.input_value(1);
-    double& held = c.discrete_state()[0];
+    double& held = c.modes()[0];
     double mode = held;
     if (!c.hold_mode()) mode = curve_.mode(v, u);  // inside a step the mode is held
     if (c.major_step()) held = mode;
