@@ -41,7 +41,7 @@ void RBFIdentifier::configure(Configuration& config) {
   config.set_scratch_size(static_cast<int>(m * (2 + n_) + 2 * m));
 }
 
-void RBFIdentifier::initialize(Context& c) const {
+void RBFIdentifier::initialize(InitialContext& c) const {
   // w(-1) = w(-2) = w(0), likewise b and c: the momentum terms start at zero.
   const int m = p_.neurons, n = n_;
   double* s = c.discrete_state().data();
@@ -141,7 +141,7 @@ PIDTuner::PIDTuner(SampleTime sample_time, const PIDTunerParameters& p) : p_(p) 
   declare_sample_time(sample_time);
 }
 
-void PIDTuner::initialize(Context& c) const {
+void PIDTuner::initialize(InitialContext& c) const {
   auto s = c.discrete_state();
   s.setZero();  // e(-1) = e(-2) = 0, u(-1) = 0, x(-1) = 0
   s[6] = p_.kp0;

@@ -45,7 +45,7 @@ class RBFIdentifier final : public Block {
   //        width0="20" weight0="1" eta="0.25" alpha="0.5"/>
   RBFIdentifier(SampleTime sample_time, RBFParameters p);
   void configure(Configuration& config) override;
-  void initialize(Context& c) const override;
+  void initialize(InitialContext& c) const override;
   void output(Context& c) const override;
   void update(Context& c) const override;
 
@@ -77,7 +77,7 @@ class PIDTuner final : public Block {
   //        eta_p="3e4" eta_i="3" eta_d="1e3"/>
   PIDTuner(SampleTime sample_time, const PIDTunerParameters& p);
   void configure(Configuration& config) override { config.set_discrete_state_size(kStateSize); }
-  void initialize(Context& c) const override;
+  void initialize(InitialContext& c) const override;
   void output(Context& c) const override;
   void update(Context& c) const override;
 

@@ -19,7 +19,7 @@ void Integrator::configure(Configuration& config) {
   scalar_ = config.continuous_state_size() == 1 && config.input_width(0) == 1;
 }
 
-void Integrator::initialize(Context& c) const {
+void Integrator::initialize(InitialContext& c) const {
   initial_.fill(c.continuous_state());
 }
 

@@ -13,7 +13,7 @@ class Integrator final : public Block {
   explicit Integrator(Eigen::VectorXd initial);
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
-  void initialize(Context& c) const override;
+  void initialize(InitialContext& c) const override;
   // y is the state itself (a state output): the engine never calls this.
   void output(Context&) const override {}
   void derivatives(Context& c) const override {

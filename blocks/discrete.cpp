@@ -18,7 +18,7 @@ void UnitDelay::configure(Configuration& config) {
   config.set_discrete_state_size(initial_.check(config));
 }
 
-void UnitDelay::initialize(Context& c) const {
+void UnitDelay::initialize(InitialContext& c) const {
   initial_.fill(c.discrete_state());
 }
 

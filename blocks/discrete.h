@@ -14,7 +14,7 @@ class UnitDelay final : public Block {
   UnitDelay(SampleTime sample_time, Eigen::VectorXd initial);
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
-  void initialize(Context& c) const override;
+  void initialize(InitialContext& c) const override;
   // A scalar as a scalar: Eigen's copy of a run-time size costs some thirty instructions,
   // and a large model makes these calls at every hit.
   void output(Context& c) const override {

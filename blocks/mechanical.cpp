@@ -20,7 +20,7 @@ void Inertia::configure(Configuration& config) {
   config.set_continuous_state_size(2);
 }
 
-void Inertia::initialize(Context& c) const {
+void Inertia::initialize(InitialContext& c) const {
   auto x = c.continuous_state();
   x[0] = theta0_;
   x[1] = omega0_;

@@ -20,7 +20,7 @@ class Inertia final : public Block {
   // <block type="Inertia" name="load" J="0.01" theta0="0" omega0="0"/>
   Inertia(double J, double theta0, double omega0);
   void configure(Configuration& config) override;
-  void initialize(Context& c) const override;
+  void initialize(InitialContext& c) const override;
   // theta and omega are the state itself (state outputs): the engine never calls this.
   void output(Context&) const override {}
   void derivatives(Context& c) const override;
@@ -44,7 +44,7 @@ class LuGreFriction final : public Block {
   // <block type="LuGreFriction" name="friction" sigma0="260" Fc="0.28" Fs="0.34" vs="0.01"/>
   explicit LuGreFriction(const LuGreParameters& p);
   void configure(Configuration& config) override;
-  void initialize(Context& c) const override { c.continuous_state()[0] = p_.z0; }
+  void initialize(InitialContext& c) const override { c.continuous_state()[0] = p_.z0; }
   void output(Context& c) const override;
   void derivatives(Context& c) const override;
   void zero_crossings(Context& c, std::span<double> g) const override;

@@ -292,7 +292,7 @@ class Oscillator final : public Block {
     declare_sample_time(SampleTime::continuous());
   }
   void configure(Configuration& config) override { config.set_continuous_state_size(2); }
-  void initialize(Context& c) const override { c.continuous_state()[0] = 1; }
+  void initialize(InitialContext& c) const override { c.continuous_state()[0] = 1; }
   void output(Context& c) const override {
     if (kStateOutputs) throw std::logic_error("output() was called");
     c.output_value(0) = c.continuous_state()[0];

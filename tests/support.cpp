@@ -189,6 +189,13 @@ Context BlockHarness::context(std::vector<SignalSlice>& ports, detail::Evaluatio
   return detail::ContextAccess::context(ports.data(), placed, &evaluation);
 }
 
+void BlockHarness::initialize(double t) {
+  std::vector<SignalSlice> ports;
+  detail::Evaluation evaluation;
+  InitialContext initial = detail::ContextAccess::initial(context(ports, evaluation, t));
+  block_.initialize(initial);
+}
+
 void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
   std::vector<SignalSlice> ports;
   detail::Evaluation evaluation;

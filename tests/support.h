@@ -59,7 +59,7 @@ class BlockHarness {
   void set_input(int port, const std::vector<double>& values);
   double value(int output_port, int element = 0) const;  // an output's value
 
-  void initialize(double t = 0) { call(&Block::initialize, t); }
+  void initialize(double t = 0);
   void output(double t = 0) { call(&Block::output, t); }
   void update(double t = 0) { call(&Block::update, t); }
   void derivatives(double t = 0) { call(&Block::derivatives, t); }

@@ -174,8 +174,8 @@ class Simulation::Continuous final : public OdeSystem {
   // The signal buffer's copy of the state: a stage built there needs no copy.
   double* stage_state() override { return s_.signals_.data(); }
   void derivatives(double t, const double* x, double* dx, bool outputs_current) override {
-    // Blocks read the state through the same view they initialize it with; at a stage they
-    // only read it.
+    // Blocks read the state through the view initialize() writes through; at a stage they
+    // can only read it (Context::continuous_state is const).
     double* state = const_cast<double*>(x);
     // One evaluation for the stage's outputs and its derivatives (the solver's innermost
     // loop: a call less and five stores less per stage).
@@ -1187,7 +1187,16 @@ RunSummary Simulation::run_steps(LogSink* log, const Progress& progress) {
   const double stop = model_.stop_time;
   double* x = continuous_state_.data();
   begin_evaluation(start, x, nullptr, true);
-  call_each(calls_, &Block::initialize);
+  // The one call that writes the continuous state: through a Context that allows it.
+  for (BlockCall& c : calls_) {
+    InitialContext initial = detail::ContextAccess::initial(c.context);
+    try {
+      c.block->initialize(initial);
+    } catch (...) {
+      calling_block_ = c.block;  // as call() records it
+      throw;
+    }
+  }
   call_each(constant_calls_, &Block::output);
 
   const std::size_t rate_count = model_.rates.size();

@@ -16,7 +16,9 @@ class FirstOrderLag final : public blockflow::Block {
     declare_sample_time(blockflow::SampleTime::continuous());
   }
   void configure(blockflow::Configuration& config) override { config.set_continuous_state_size(1); }
-  void initialize(blockflow::Context& c) const override { c.continuous_state()[0] = initial_; }
+  void initialize(blockflow::InitialContext& c) const override {
+    c.continuous_state()[0] = initial_;
+  }
   void output(blockflow::Context& c) const override { c.output_value(0) = c.continuous_state()[0]; }
   void derivatives(blockflow::Context& c) const override {
     c.derivatives()[0] = (c.input_value(0) - c.continuous_state()[0]) / tau_;

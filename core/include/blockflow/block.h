@@ -65,8 +65,8 @@ struct SignalSlice {
 // A block's view of the run at one evaluation: time, inputs, outputs and its own states.
 //
 // What a block keeps from one call to the next lives in the run, in one of three kinds:
-//   continuous_state()  x, which the solver integrates from derivatives(): set by
-//                       initialize() only
+//   continuous_state()  x, which the solver integrates from derivatives(): read-only here;
+//                       initialize() sets it (InitialContext)
 //   discrete_state()    x(k) of a discrete block: set by initialize(), changed by update()
 //                       only, read by output()
 //   modes()             what output() chose at the last major step (a saturation's limit,
@@ -101,8 +101,8 @@ class Context {
   // that the solver integrates a smooth function and the engine finds the switch.
   bool hold_mode() const { return evaluation_->hold_mode; }
 
-  Vector continuous_state() const {
-    return Vector(evaluation_->state + continuous_offset_, ports_[states_].width);
+  ConstVector continuous_state() const {
+    return ConstVector(evaluation_->state + continuous_offset_, ports_[states_].width);
   }
   Vector derivatives() const {
     return Vector(evaluation_->derivatives + continuous_offset_, ports_[states_].width);
@@ -113,6 +113,7 @@ class Context {
 
  private:
   friend struct detail::ContextAccess;
+  friend class InitialContext;
   Context(const SignalSlice* ports, int states, const detail::Evaluation* evaluation)
       : ports_(ports),
         evaluation_(evaluation),
@@ -132,6 +133,20 @@ class Context {
   const detail::Evaluation* evaluation_;
   int states_;
   int continuous_offset_;
+};
+
+// What initialize() sees: a Context whose continuous state it sets. The only one: later
+// the state is the solver's, and a block that wrote it elsewhere would change what the
+// solver integrates behind its back.
+class InitialContext : public Context {
+ public:
+  Vector continuous_state() const {
+    return Vector(evaluation_->state + continuous_offset_, ports_[states_].width);
+  }
+
+ private:
+  friend struct detail::ContextAccess;
+  explicit InitialContext(const Context& context) : Context(context) {}
 };
 
 // What configure() sees and declares once every port width is known.
@@ -199,7 +214,7 @@ class Block : public detail::ArenaAllocated {
   // need, relying on that.
   //
   // Sets the initial states, at the start of each run (modes and scratch start at 0).
-  virtual void initialize(Context&) const {}
+  virtual void initialize(InitialContext&) const {}
   // Computes the outputs (at every major step for continuous blocks, at each hit for
   // discrete ones, once for constant ones). Never called for a block whose outputs are all
   // state outputs; state outputs are never written. It may be called again at the same

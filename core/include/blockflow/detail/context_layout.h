@@ -42,6 +42,8 @@ struct ContextAccess {
                          const Evaluation* evaluation) {
     return Context(ports + placed.outputs, placed.states, evaluation);
   }
+  // What initialize() gets: the same view, with the continuous state writable.
+  static InitialContext initial(const Context& context) { return InitialContext(context); }
 };
 
 }  // namespace blockflow::detail
