@@ -45,18 +45,18 @@ class RBFIdentifier final : public Block {
   //        width0="20" weight0="1" eta="0.25" alpha="0.5"/>
   RBFIdentifier(SampleTime sample_time, RBFParameters p);
   void configure(Configuration& config) override;
-  void initialize(Context& c) const override;
+  void initialize(InitialContext& c) const override;
   void output(Context& c) const override;
   void update(Context& c) const override;
 
   // Discrete state, in order: w(k-1), w(k-2), b(k-1), b(k-2) (m each), c(k-1), c(k-2)
-  // (m·n each, neuron-major); then the scratch of one step.
+  // (m·n each, neuron-major). Scratch: w, b, c at k, then h and |X - c|² (m each).
 
  private:
   struct State {
-    double *w1, *w2, *b1, *b2, *c1, *c2;  // at k-1 and k-2
-    double *w_next, *b_next, *c_next;     // at k, from output(), for update()
-    double *h, *distance2;                // the forward pass
+    double *w1, *w2, *b1, *b2, *c1, *c2;  // at k-1 and k-2: the discrete state
+    double *w_next, *b_next, *c_next;     // at k, from output(), for update(): scratch
+    double *h, *distance2;                // the forward pass: scratch
   };
   State state(const Context& c) const;
 
@@ -77,7 +77,7 @@ class PIDTuner final : public Block {
   //        eta_p="3e4" eta_i="3" eta_d="1e3"/>
   PIDTuner(SampleTime sample_time, const PIDTunerParameters& p);
   void configure(Configuration& config) override { config.set_discrete_state_size(kStateSize); }
-  void initialize(Context& c) const override;
+  void initialize(InitialContext& c) const override;
   void output(Context& c) const override;
   void update(Context& c) const override;
 

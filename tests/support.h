@@ -59,15 +59,17 @@ class BlockHarness {
   void set_input(int port, const std::vector<double>& values);
   double value(int output_port, int element = 0) const;  // an output's value
 
-  void initialize(double t = 0) { call(&Block::initialize, t); }
+  void initialize(double t = 0);
   void output(double t = 0) { call(&Block::output, t); }
   void update(double t = 0) { call(&Block::update, t); }
   void derivatives(double t = 0) { call(&Block::derivatives, t); }
 
-  std::vector<double> signals, continuous_state, derivative, discrete_state;
+  std::vector<double> signals, continuous_state, derivative, discrete_state, modes, scratch;
 
  private:
   void call(void (Block::*method)(Context&) const, double t);
+  // The block's Context at t, for `evaluation` and `ports` to outlive.
+  Context context(std::vector<SignalSlice>& ports, detail::Evaluation& evaluation, double t);
   Block& block_;
   std::vector<SignalSlice> inputs_, outputs_;
 };
