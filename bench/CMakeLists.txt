@@ -9,5 +9,7 @@ target_link_libraries(solvers_bench PRIVATE blockflow::core blockflow::blocks)
 target_compile_definitions(solvers_bench PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(engine_bench engine_bench.cpp)
-target_link_libraries(engine_bench PRIVATE blockflow::core blockflow::blocks blockflow_twins)
+# fmt: `engine_bench w4-format` times its shortest round trip against double_to_chars.
+find_package(fmt 9 REQUIRED)
+target_link_libraries(engine_bench PRIVATE blockflow::core blockflow::blocks blockflow_twins fmt::fmt)
 target_compile_definitions(engine_bench PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,24 +1,32 @@
 // The engine against hand-written C++ (issue: performance). One workload per process, so
 // that the peak RSS printed is the workload's own:
-//   engine_bench w1 | w1-floor | w2 | w4 | lags N | scale chain|fan N [whole] | subsystems N
+//   engine_bench w1 | w1-floor | w2 | w4 | w4-format | lags N | scale chain|fan N [whole] |
+//   subsystems N
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
 // Times are medians of 7 repetitions (3 for the scale runs), a ratio the median of
 // the ratios of runs made in turns; "check" is the agreement the run was checked to.
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include <fmt/compile.h>
+#include <fmt/format.h>
+
 #include "blockflow/compiler.h"
 #include "blockflow/csv_writer.h"
 #include "blockflow/diagram.h"
 #include "blockflow/simulator.h"
+#include "blockflow/text.h"
 #include "library.h"
 #include "paper_twins.h"
 
@@ -33,6 +41,18 @@ double seconds_of(const std::function<void()>& work) {
   const auto began = Clock::now();
   work();
   return std::chrono::duration<double>(Clock::now() - began).count();
+}
+
+// The calling thread's CPU time for `work`.
+double thread_cpu_seconds_of(const std::function<void()>& work) {
+  const auto now = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  const double began = now();
+  work();
+  return now() - began;
 }
 
 double median(std::vector<double> values) {
@@ -148,6 +168,14 @@ int paper(const std::string& workload, const std::string& diagram, Twin twin_of,
   return difference <= 1e-12 ? 0 : 1;
 }
 
+// W4's logs: theta, omega, u and e at every plant step.
+void log_w4_signals(DiagramDefinition& d) {
+  d.logs = {{"plant.theta", "theta", "", d.where},
+            {"plant.omega", "omega", "", d.where},
+            {"u", "u", "", d.where},
+            {"e", "e", "", d.where}};
+}
+
 // W4: W1 logging theta, omega, u and e at every plant step (1 000 000 rows) to a file,
 // against W1 without any log.
 int logging() {
@@ -158,10 +186,7 @@ int logging() {
   DiagramDefinition d = load_diagram_file(path);
   d.figures.clear();  // they draw the logs replaced below
   const CompiledModel quiet = compile(d, registry, options);
-  d.logs = {{"plant.theta", "theta", "", d.where},
-            {"plant.omega", "omega", "", d.where},
-            {"u", "u", "", d.where},
-            {"e", "e", "", d.where}};
+  log_w4_signals(d);
   const CompiledModel logged = compile(d, registry, options);
   RunSummary summary;
   // A new file each time: truncating the last one could wait for its write-back.
@@ -193,6 +218,74 @@ int logging() {
   report("W4 logging every plant step", timing.first, timing.second, timing.ratio,
          static_cast<double>(summary.major_steps), check);
   return rows == 1000001 ? 0 : 1;
+}
+
+// W4's formatting alone (issue #20 §6): the numbers W4 logs, formatted as the CSV writer
+// formats them (a column's value repeated from the row before is copied, not formatted),
+// by double_to_chars and by fmt's shortest round trip ("{}", Dragonbox), in 15 turns: the
+// ratio is fmt's time over double_to_chars', wall and CPU; steps_per_s is numbers per
+// second. And how many of fmt's texts differ from double_to_chars' (std::to_chars').
+int w4_format() {
+  CompileOptions options;
+  options.stop = "100";
+  const BlockRegistry registry = builtin_registry();
+  DiagramDefinition d =
+      load_diagram_file(std::string(BLOCKFLOW_SOURCE_DIR) + "/diagrams/pid_lugre.xml");
+  d.figures.clear();
+  log_w4_signals(d);
+  SignalTable table;
+  Simulation(compile(d, registry, options)).run(&table);
+  const std::size_t columns = table.names().size() + 1;
+  std::vector<double> numbers;  // those the writer formats
+  std::vector<std::uint64_t> last(columns, ~std::uint64_t{0});
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    for (std::size_t c = 0; c < columns; ++c) {
+      const double v = c == 0 ? table.times()[r] : table.at(r, static_cast<int>(c - 1));
+      const auto bits = std::bit_cast<std::uint64_t>(v);
+      if (std::isnan(v) || bits == last[c]) continue;
+      last[c] = bits;
+      numbers.push_back(v);
+    }
+  }
+  std::vector<char> text(numbers.size() * 48 + 48, 0);  // touched: no page faults timed
+  std::size_t ours_size = 0, fmt_size = 0;
+  const auto with_fmt = [&] {
+    char* end = text.data();
+    for (double v : numbers) end = fmt::format_to(end, FMT_COMPILE("{}"), v);
+    fmt_size = static_cast<std::size_t>(end - text.data());
+  };
+  const auto with_ours = [&] {
+    char* end = text.data();
+    for (double v : numbers) end = double_to_chars(end, v);
+    ours_size = static_cast<std::size_t>(end - text.data());
+  };
+  // The thread's CPU time as well as the wall time: on a shared, loaded machine the wall
+  // time counts the spells this thread waited for a core.
+  std::vector<double> cpu_fmt, cpu_ours, cpu_ratios;
+  const Comparison timing = compare(
+      2 * kRepetitions + 1, [&] { cpu_fmt.push_back(thread_cpu_seconds_of(with_fmt)); },
+      [&] {
+        cpu_ours.push_back(thread_cpu_seconds_of(with_ours));
+        cpu_ratios.push_back(cpu_fmt.back() / cpu_ours.back());
+      });
+  long differ = 0;
+  std::string example;
+  for (double v : numbers) {
+    char ours[48], theirs[48];
+    const std::string a(ours, double_to_chars(ours, v));
+    const std::string b(theirs, fmt::format_to(theirs, FMT_COMPILE("{}"), v));
+    if (a == b) continue;
+    if (differ++ == 0) example = "; e.g. " + a + " as " + b;
+  }
+  char check[256];
+  std::snprintf(check, sizeof check,
+                "CPU time %.4f / %.4f s: ratio %.3f; %zu numbers (%zu and %zu bytes); %ld texts "
+                "differ%s",
+                median(cpu_fmt), median(cpu_ours), median(cpu_ratios), numbers.size(), fmt_size,
+                ours_size, differ, example.c_str());
+  report("W4 formatting: fmt {} / double_to_chars", timing.first, timing.second, timing.ratio,
+         static_cast<double>(numbers.size()), check);
+  return 0;
 }
 
 // The chain of N lags 1/(0.01 s + 1) driven by sin(pi t), rk4 at 1 ms for 10 s, end to end
@@ -388,6 +481,7 @@ int main(int argc, char** argv) {
   }
   if (what == "w2") return paper("W2 RBF-PID 100 s", "/diagrams/rbf_pid_lugre.xml", twins::rbf_pid);
   if (what == "w4") return logging();
+  if (what == "w4-format") return w4_format();
   if (what == "lags" && argc > 2) return lags(std::atoi(argv[2]));
   if (what == "scale" && argc > 3) {
     return scale(argv[2], std::atoi(argv[3]), argc > 4 && std::string(argv[4]) == "whole");
@@ -397,7 +491,7 @@ int main(int argc, char** argv) {
     return scale_ratio(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
   }
   std::fprintf(stderr,
-               "usage: engine_bench w1|w1-floor|w2|w4|lags N|scale chain|fan N [whole]|"
+               "usage: engine_bench w1|w1-floor|w2|w4|w4-format|lags N|scale chain|fan N [whole]|"
                "scale-ratio chain|fan N1 N2|subsystems N\n");
   return 2;
 }
