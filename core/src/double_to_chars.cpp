@@ -3,6 +3,18 @@
 // of ten as it goes, and a log of four signals at every step spent three quarters of its
 // formatting there. This is Giulietti's Schubfach ("The Schubfach way to render doubles",
 // 2020) with the whole table of powers, built at compile time.
+//
+// Kept over fmt (issue #20 §6; `build/bin/engine_bench w4-format`, run by scripts/bench):
+// fmt 9.1's shortest round trip, fmt::format_to(out, FMT_COMPILE("{}"), v), took 1.06-1.14x
+// this one's CPU time on W4's 3.2 million numbers (medians of 15 turns, in each of 10 runs;
+// 1.02-1.11x with fmt header-only; W4 end to end over W1, the writer's thread hiding some
+// of it: 2.04 against 1.98). And its text is not to_chars': fixed notation for decimal
+// exponents -4 to 15 ("0.0001", "100000"), scientific past them (2^60 as
+// "1.152921504606847e+18"), where to_chars takes the shorter ("1e-04", "1e+05") and writes a
+// whole number exactly: W4's times 1e-04 to 9e-04 came out changed (the shipped diagrams'
+// CSVs happen to hold no such number). fmt's Dragonbox digits (fmt::detail) under the
+// layout below took 1.14x.
+
 #include <array>
 #include <charconv>
 #include <cstdint>
