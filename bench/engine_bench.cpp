@@ -1,7 +1,8 @@
 // The engine against hand-written C++ (issue: performance). One workload per process, so
 // that the peak RSS printed is the workload's own:
-//   engine_bench w1 | w1-floor | w2 | w4 | w4-format | lags N | scale chain|fan N [whole] |
-//   subsystems N
+//   engine_bench w1 | w1-floor | w2 | w4 | w4-format | lags N | scale chain|fan N [whole]
+//                | scale-ratio chain|fan N1 N2 | subsystems N
+//   engine_bench write-lags N FILE: writes the lag chain's diagram (no timing)
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
 // Times are medians of 7 repetitions (3 for the scale runs), a ratio the median of
 // the ratios of runs made in turns; "check" is the agreement the run was checked to.
@@ -323,6 +324,16 @@ int lags(int n) {
   return std::abs(y - expected) < 5e-7 ? 0 : 1;
 }
 
+// The same chain as a file, for `blockflow validate` timed as a whole process (issue 20
+// §5: 100 000 lags are 300 001 blocks in about 30 MB).
+int write_lags(int n, const char* path) {
+  std::FILE* out = std::fopen(path, "wb");
+  if (out == nullptr) return 1;
+  const std::string xml = lag_chain(n);
+  const bool written = std::fwrite(xml.data(), 1, xml.size(), out) == xml.size();
+  return std::fclose(out) == 0 && written ? 0 : 1;
+}
+
 // W3: N blocks as a chain of (Gain, Sum, UnitDelay, Integrator) units, or a fan-out of
 // about N gains summed back into one signal; 1000 rk4 steps of 1 ms.
 std::string scale_diagram(const std::string& shape, int n) {
@@ -483,6 +494,7 @@ int main(int argc, char** argv) {
   if (what == "w4") return logging();
   if (what == "w4-format") return w4_format();
   if (what == "lags" && argc > 2) return lags(std::atoi(argv[2]));
+  if (what == "write-lags" && argc > 3) return write_lags(std::atoi(argv[2]), argv[3]);
   if (what == "scale" && argc > 3) {
     return scale(argv[2], std::atoi(argv[3]), argc > 4 && std::string(argv[4]) == "whole");
   }
@@ -491,7 +503,7 @@ int main(int argc, char** argv) {
     return scale_ratio(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
   }
   std::fprintf(stderr,
-               "usage: engine_bench w1|w1-floor|w2|w4|w4-format|lags N|scale chain|fan N [whole]|"
-               "scale-ratio chain|fan N1 N2|subsystems N\n");
+               "usage: engine_bench w1|w1-floor|w2|w4|w4-format|lags N|write-lags N FILE|"
+               "scale chain|fan N [whole]|scale-ratio chain|fan N1 N2|subsystems N\n");
   return 2;
 }

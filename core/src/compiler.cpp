@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <deque>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <tuple>
 #include <unordered_map>
@@ -55,14 +56,16 @@ bool faster(const SampleTime& a, const SampleTime& b) {
 
 class Compiler {
  public:
+  // `consumed`: the diagram, when its blocks and connections may be taken.
   Compiler(const DiagramDefinition& diagram, const BlockRegistry& registry,
-           const CompileOptions& options)
-      : diagram_(diagram), registry_(registry), options_(options) {}
+           const CompileOptions& options, DiagramDefinition* consumed = nullptr)
+      : diagram_(diagram), registry_(registry), options_(options), consumed_(consumed) {}
 
   CompiledModel run() {
     model_.name = diagram_.name;
     model_.file = diagram_.where.file;
-    flat_ = detail::flatten(diagram_, options_.parameter_overrides);
+    flat_ = consumed_ ? detail::flatten(std::move(*consumed_), options_.parameter_overrides)
+                      : detail::flatten(diagram_, options_.parameter_overrides);
     scope_ = flat_.root_scope;
     check_requirements();
     build_blocks();
@@ -85,8 +88,10 @@ class Compiler {
   }
 
  private:
-  const BlockDefinition& definition(int block) const { return flat_.blocks[block].definition; }
-  std::string describe(int block) const { return detail::describe(definition(block)); }
+  // From the model: the flat blocks are freed once it is built.
+  std::string describe(int block) const {
+    return "block '" + model_.blocks[block].name + "' (" + model_.blocks[block].type + ")";
+  }
   std::string input_name(int block, int port) const {
     return "input '" + model_.blocks[block].block->inputs()[port].name + "' of " + describe(block);
   }
@@ -95,7 +100,7 @@ class Compiler {
            describe(block);
   }
   [[noreturn]] void fail_at_block(int block, const std::string& message) const {
-    throw DiagramError(definition(block).where, message);
+    throw DiagramError(model_.blocks[block].where, message);
   }
   // Runs one of a block's compile-time calls. A BlockError is the block's verdict and goes
   // on; anything else is a fault in the block's code, and the message names whose code.
@@ -130,9 +135,9 @@ class Compiler {
       BlockDefinition& def = flat.definition;
       auto [it, inserted] = index_.emplace(def.name, static_cast<int>(model_.blocks.size()));
       if (!inserted) {
-        throw DiagramError(def.where, "duplicate block name '" + def.name +
-                                          "' (first defined at line " +
-                                          std::to_string(definition(it->second).where.line) + ")");
+        throw DiagramError(def.where,
+                           "duplicate block name '" + def.name + "' (first defined at line " +
+                               std::to_string(model_.blocks[it->second].where.line) + ")");
       }
       const BlockType* type = registry_.find(def.type);
       if (type == nullptr) {
@@ -155,19 +160,19 @@ class Compiler {
         throw DiagramError(
             def.where, detail::describe(def) + ": the factory of " + b.origin + " made no block");
       }
-      b.name = def.name;
-      b.type = def.type;
-      b.parameters = std::move(def.parameters);  // the errors after this need only where and name
-      b.where = def.where;
+      b.name = std::move(def.name);
+      b.type = std::move(def.type);
+      b.parameters = std::move(def.parameters);
+      b.where = std::move(def.where);
       b.inputs.resize(b.block->inputs().size());
       b.outputs.resize(b.block->outputs().size());
+      b.drivers.resize(b.inputs.size());
       model_.blocks.push_back(std::move(b));
     }
-    drivers_.resize(model_.blocks.size());
+    flat_.blocks = std::vector<detail::FlatBlock>();  // freed: what follows reads the model
+    drivers_.reserve(model_.blocks.size());
+    for (const CompiledBlock& b : model_.blocks) drivers_.emplace_back(b.drivers);
     consumers_.resize(model_.blocks.size());
-    for (std::size_t i = 0; i < model_.blocks.size(); ++i) {
-      drivers_[i].assign(model_.blocks[i].inputs.size(), PortRef{});
-    }
   }
 
   // "block", "block.NAME" or "block.N" (1-based) -> a port of that block.
@@ -239,7 +244,7 @@ class Compiler {
     for (const detail::FlatConnection& c : flat_.connections) {
       const PortRef from = resolve_port(c.from, true, c.where);
       const PortRef to = resolve_port(c.to, false, c.where);
-      PortRef& driver = drivers_[to.block][to.port];
+      PortRef& driver = model_.blocks[to.block].drivers[to.port];
       if (driver.block >= 0) {
         // The first connection to it, found again: errors need not be fast.
         int line = 0;
@@ -264,7 +269,6 @@ class Compiler {
                         input_name(static_cast<int>(b), static_cast<int>(p)) + " is not connected");
         }
       }
-      model_.blocks[b].drivers = drivers_[b];
     }
   }
 
@@ -420,7 +424,7 @@ class Compiler {
     // Each loop from the block written first (its messages' place and the start of its
     // cycle), the loops in the order they were written.
     auto written_before = [&](int a, int b) {
-      const SourceLocation &wa = definition(a).where, &wb = definition(b).where;
+      const SourceLocation &wa = model_.blocks[a].where, &wb = model_.blocks[b].where;
       return std::tie(wa.file, wa.line, a) < std::tie(wb.file, wb.line, b);
     };
     loops_.clear();
@@ -444,7 +448,7 @@ class Compiler {
       for (const std::vector<int>& loop : loops_) {
         if (!text.empty()) {
           text += '\n';
-          text += definition(loop.front()).where.to_string();
+          text += model_.blocks[loop.front()].where.to_string();
           text += ": error: ";
         }
         text += "algebraic loop ";
@@ -454,7 +458,7 @@ class Compiler {
             "whose output depends on its state only (a delay, an integrator), or let it be "
             "solved (algebraic_loops=\"solve\")";
       }
-      throw DiagramError(definition(loops_.front().front()).where, text);
+      throw DiagramError(model_.blocks[loops_.front().front()].where, text);
     }
   }
 
@@ -1073,7 +1077,7 @@ class Compiler {
     for (const std::vector<int>& members : loops_) {
       const int index = static_cast<int>(model_.algebraic_loops.size());
       AlgebraicLoop loop;
-      loop.where = definition(members.front()).where;
+      loop.where = model_.blocks[members.front()].where;
       // Named in cycle order, then any blocks of the loop that cycle misses.
       std::vector<int> named;
       for (const detail::FeedthroughEdge& e : detail::cycle_of(members, edges_))
@@ -1135,9 +1139,11 @@ class Compiler {
   const ExpressionScope* scope_ = nullptr;  // the diagram's own parameters
   CompiledModel model_;
   std::unordered_map<std::string, int> index_;
-  std::vector<std::vector<PortRef>> drivers_;  // per block, per input
-  std::vector<std::vector<int>> consumers_;    // per block: blocks it drives (repeats allowed)
-  std::vector<std::vector<int>> widths_;       // per block, per output
+  DiagramDefinition* consumed_;
+  // Per block, per input: its CompiledBlock::drivers, which do not move.
+  std::vector<std::span<const PortRef>> drivers_;
+  std::vector<std::vector<int>> consumers_;  // per block: blocks it drives (repeats allowed)
+  std::vector<std::vector<int>> widths_;     // per block, per output
   std::vector<std::vector<std::vector<int>>> depends_;  // per block, per output: its inputs
   std::vector<std::vector<char>> reads_;        // per block, per input: read by its output call
   std::vector<detail::FeedthroughEdge> edges_;  // of the feedthrough graph
@@ -1149,6 +1155,11 @@ class Compiler {
 CompiledModel compile(const DiagramDefinition& diagram, const BlockRegistry& registry,
                       const CompileOptions& options) {
   return Compiler(diagram, registry, options).run();
+}
+
+CompiledModel compile(DiagramDefinition&& diagram, const BlockRegistry& registry,
+                      const CompileOptions& options) {
+  return Compiler(diagram, registry, options, &diagram).run();
 }
 
 }  // namespace blockflow

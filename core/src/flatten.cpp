@@ -116,7 +116,9 @@ class Flattener {
     }
   }
 
-  FlatDiagram run(const DiagramDefinition& diagram) {
+  // `consumed`: the diagram itself, whose blocks and connections may be taken.
+  FlatDiagram run(const DiagramDefinition& diagram, DiagramDefinition* consumed = nullptr) {
+    consumed_ = consumed;
     for (const PortDefinition& p : diagram.inports) {
       throw DiagramError(p.where, "diagram '" + diagram.name + "' has an inport ('" + p.name +
                                       "'): it is a subsystem; use it with <subsystem file=...>");
@@ -311,12 +313,19 @@ class Flattener {
     };
     for (const PortDefinition& p : d.inports) claim(p.name, p.where, "inport");
     for (const PortDefinition& p : d.outports) claim(p.name, p.where, "outport");
+    // The diagram's own blocks are moved when it is consumed: their names need no prefix.
+    DiagramDefinition* own = i == 0 ? consumed_ : nullptr;
     for (const BlockDefinition& b : d.blocks) {
       claim(b.name, b.where, "block", static_cast<int>(out_.blocks.size()));
+      if (own != nullptr) {
+        out_.blocks.push_back({std::move(const_cast<BlockDefinition&>(b)), instances_[i].scope});
+        continue;
+      }
       FlatBlock flat{b, instances_[i].scope};
       flat.definition.name = instances_[i].prefixed(b.name);
       out_.blocks.push_back(std::move(flat));
     }
+    if (own != nullptr) own->blocks = std::vector<BlockDefinition>();  // = {} keeps the memory
     for (const SubsystemDefinition& s : d.subsystems) {
       claim(s.name, s.where, "subsystem");
       std::shared_ptr<const DiagramDefinition> body = s.file.empty() ? s.body : read(s, files);
@@ -333,6 +342,7 @@ class Flattener {
       expand(c, child_files, depth + 1);
     }
     for (const ConnectionDefinition& c : d.connections) connect(i, c);
+    if (own != nullptr) own->connections = std::vector<ConnectionDefinition>();
     for (const LogDefinition& log : d.logs) {
       FlatLog flat{log, instances_[i].scope};
       flat.definition.signal = flat_signal(i, log.signal, log.where);
@@ -462,6 +472,7 @@ class Flattener {
   std::vector<Instance> instances_;
   std::vector<Pending> pending_;
   FlatDiagram out_;
+  DiagramDefinition* consumed_ = nullptr;
 };
 
 }  // namespace
@@ -469,6 +480,10 @@ class Flattener {
 FlatDiagram flatten(const DiagramDefinition& diagram,
                     const std::vector<ParameterOverride>& overrides) {
   return Flattener(overrides).run(diagram);
+}
+
+FlatDiagram flatten(DiagramDefinition&& diagram, const std::vector<ParameterOverride>& overrides) {
+  return Flattener(overrides).run(diagram, &diagram);
 }
 
 }  // namespace blockflow::detail

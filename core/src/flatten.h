@@ -54,5 +54,8 @@ struct FlatDiagram {
 // Throws DiagramError at the element at fault, in the file where it is.
 FlatDiagram flatten(const DiagramDefinition& diagram,
                     const std::vector<ParameterOverride>& overrides);
+// The same, moving the diagram's own blocks and connections out of it (its subsystems'
+// are copied): afterwards `diagram` has none.
+FlatDiagram flatten(DiagramDefinition&& diagram, const std::vector<ParameterOverride>& overrides);
 
 }  // namespace blockflow::detail

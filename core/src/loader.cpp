@@ -110,6 +110,15 @@ class Loader {
                                          "inport",   "outport",    "connect", "log"};
     if (is_diagram) elements.insert(elements.end(), {"simulation", "metric", "figure"});
     bool seen_simulation = false;
+    // Counted first: grown by doubling, the two largest arrays would be up to twice their size.
+    std::size_t blocks = 0, connections = 0;
+    for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string_view name = e->Name();
+      blocks += name == "block";
+      connections += name == "connect";
+    }
+    d.blocks.reserve(d.blocks.size() + blocks);
+    d.connections.reserve(d.connections.size() + connections);
     for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string_view name = e->Name();
       if (name == "requires") {

@@ -29,6 +29,10 @@ struct CompileOptions {
 // Throws DiagramError at the first fault, with the file and line of the element at fault.
 CompiledModel compile(const DiagramDefinition& diagram, const BlockRegistry& registry,
                       const CompileOptions& options = {});
+// The same, taking the diagram's blocks and connections instead of copying them: a large
+// diagram's definition is freed as the model is built (a 300 000-block one is 150 MiB).
+CompiledModel compile(DiagramDefinition&& diagram, const BlockRegistry& registry,
+                      const CompileOptions& options = {});
 
 // Vertices (a model's output calls) sorted so that every one comes after those whose
 // outputs it reads at the same instant; `edges` are (driver, reader) pairs. `loops` lists
