@@ -90,6 +90,16 @@ int run_validate(const ValidateOptions& options) {
   };
   std::printf("blocks:\n");
   for (const CompiledBlock& b : model.blocks) print_block(b);
+  if (!model.algebraic_loops.empty()) std::printf("algebraic loops (solved by Newton's method):\n");
+  for (const AlgebraicLoop& loop : model.algebraic_loops) {
+    std::vector<std::string> cuts;
+    for (const PortRef& cut : loop.cuts) {
+      const CompiledBlock& b = model.blocks[cut.block];
+      cuts.push_back(b.name + "." + b.block->outputs()[cut.port].name);
+    }
+    std::printf("  %s: %d unknown%s, at %s\n", loop.names.c_str(), loop.elements,
+                loop.elements == 1 ? "" : "s", join(cuts, ", ").c_str());
+  }
   if (options.verbose) {
     std::printf("execution order:\n");
     int step = 1;

@@ -128,5 +128,37 @@ for solver in dopri5 bs23 rk4; do
   check "$solver: every 0.0003: every time as the decimal it is" test "$(awk -F, 'NR > 1 && length($1) > 7' fine.csv | wc -l)" = 0
 done
 
+# An algebraic loop: solved, with a warning even under --quiet; refused on request; a loop
+# without a root fails the run (exit 1) and keeps the rows before it in the .partial.
+cat >loop.xml <<'XML'
+<diagram name="loop" format="1">
+  <simulation stop="1" step="0.01"/>
+  <block type="Sine" name="s"/>
+  <block type="Sum" name="e" signs="+-"/>
+  <block type="Product" name="square" ops="**"/>
+  <block type="Gain" name="half" gain="0.5"/>
+  <connect from="s" to="e.1"/>
+  <connect from="e" to="square.1"/>
+  <connect from="e" to="square.2"/>
+  <connect from="square" to="half"/>
+  <connect from="half" to="e.2"/>
+  <log signal="e"/>
+</diagram>
+XML
+loop_warning="loop.xml:4: warning: algebraic loop through 'e', 'square', 'half' (1 signal element) solved by Newton's method"
+check "a loop that is solved exits 0" test "$(status_of "$blockflow" run loop.xml --stop 0.5 -q -o loop.csv)" = 0
+check "warning once, even under --quiet" test "$(cat err.txt)" = "$loop_warning"
+check "e = sqrt(1 + 2 sin(2 pi t)) - 1" awk -F, 'NR > 1 { d = $2 - (sqrt(1 + 2 * sin(2 * 3.141592653589793 * $1)) - 1); if (d > 1e-12 || d < -1e-12) exit 1 }' loop.csv
+"$blockflow" run loop.xml --stop 0.5 -o loop.csv 2>err.txt >/dev/null
+check "the summary counts the solves and Newton iterations" grep -q "algebraic loops: 51 solves, [0-9]* Newton iterations" err.txt
+check "validate lists the loop and its cut" bash -c "'$blockflow' validate loop.xml 2>/dev/null | grep -qx \"  'e', 'square', 'half': 1 unknown, at e.y\""
+check "--algebraic-loops error exits 2" test "$(status_of "$blockflow" run loop.xml --algebraic-loops error -o refused.csv)" = 2
+check "naming the loop in cycle order, one line" test "$(cat err.txt)" = "loop.xml:4: error: algebraic loop e.y → square.1 → square.y → half.u → half.y → e.2: each output depends directly on the input before it; break it with a block whose output depends on its state only (a delay, an integrator), or let it be solved (algebraic_loops=\"solve\")"
+check "and no CSV" test ! -e refused.csv
+check "a loop without a root (s < -1/2 from t = 7/12) exits 1" test "$(status_of "$blockflow" run loop.xml -o rootless.csv)" = 1
+check "naming the loop, the time and the residual" grep -q "^loop.xml:4: error: algebraic loop through 'e', 'square', 'half' did not converge at t = 0.58999999999999997: residual .* after 50 Newton iterations" err.txt
+check "the 59 rows before it in the .partial, then why it is incomplete" test "$(grep -c "^0" rootless.csv.partial),$(grep -c "^# blockflow: incomplete: " rootless.csv.partial)" = "59,1"
+check "and no CSV" test ! -e rootless.csv
+
 echo "$failures failed"
 test "$failures" = 0

@@ -41,7 +41,7 @@ void AlgebraicLoopSolver::pass(const Eigen::VectorXd& z, Eigen::VectorXd& residu
   }
   e = 0;
   for (std::size_t m = 0; m < members_.size(); ++m) {
-    Member& member = const_cast<Member&>(members_[m]);
+    Member& member = members_[m];
     try {
       member.block->output(member.context);
     } catch (...) {
@@ -105,10 +105,12 @@ void AlgebraicLoopSolver::output(Context& context) const {
     trial_ = z_ + step_;
     pass(trial_, trial_residual_);
     ++iterations_;
+    // Newton's method with a Jacobian of this point doubles the digits at every step; with
+    // one of an earlier point (an earlier solve's) it converges linearly: slower than two
+    // digits per step, a new Jacobian here costs less than the steps it saves.
     const bool slow =
-        !(trial_residual_.lpNorm<Eigen::Infinity>() <= 0.5 * residual_.lpNorm<Eigen::Infinity>());
+        !(trial_residual_.lpNorm<Eigen::Infinity>() <= 0.01 * residual_.lpNorm<Eigen::Infinity>());
     if (slow && !fresh) {
-      // The Jacobian of an earlier point no longer serves: a new one, here.
       have_jacobian_ = false;
       pass(z_, residual_);  // the signals back at z_
       continue;

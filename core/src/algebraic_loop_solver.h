@@ -46,7 +46,7 @@ class AlgebraicLoopSolver final : public Block {
                          const Eigen::VectorXd& residual, int iterations) const;
 
   const AlgebraicLoop& loop_;
-  std::vector<Member> members_;
+  mutable std::vector<Member> members_;  // their Contexts, which output() takes non-const
   // Per member: the cut outputs it writes, as [first, end) in cuts_.
   std::vector<std::pair<int, int>> writes_;
   std::vector<SignalSlice> cuts_;  // in members' order

@@ -1104,6 +1104,15 @@ class Compiler {
         loop.cut_signals.push_back(model_.blocks[b].outputs[port]);
         loop.elements += widths_[b][port];
       }
+      // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.
+      constexpr int kMaxUnknowns = 1024;
+      if (loop.elements > kMaxUnknowns) {
+        throw DiagramError(loop.where, "algebraic loop " + cycle_text(members) + " has " +
+                                           std::to_string(loop.elements) + " unknowns (at most " +
+                                           std::to_string(kMaxUnknowns) +
+                                           "); break it with a block whose output depends on its "
+                                           "state only (a delay, an integrator)");
+      }
       // The loop's blocks, side by side in execution_order, in its own order.
       auto first =
           std::find(model_.execution_order.begin(), model_.execution_order.end(), members.front());

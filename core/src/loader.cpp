@@ -242,9 +242,9 @@ class Loader {
   }
 
   void simulation(const XMLElement* e, DiagramDefinition& d) {
-    check_attributes(e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step",
-                         "initial_step", "zero_crossings", "algebraic_loops",
-                         "algebraic_tolerance", "algebraic_iterations"});
+    check_attributes(
+        e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step", "initial_step",
+            "zero_crossings", "algebraic_loops", "algebraic_tolerance", "algebraic_iterations"});
     no_children(e);
     SimulationDefinition& s = d.simulation;
     s.start = optional(e, "start");
