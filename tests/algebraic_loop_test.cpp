@@ -333,3 +333,20 @@ TEST_CASE("two separate loops are both reported", "[loops]") {
         "before it; break it with a block whose output depends on its state only (a delay, an "
         "integrator), or let it be solved (algebraic_loops=\"solve\")");
 }
+
+TEST_CASE("a loop of 300 blocks is one call: solved once per evaluation", "[loops]") {
+  // y = 1 - y/2 through a chain of 300 unit gains and one half.
+  std::string body = R"(<block type="Constant" name="one" value="1"/>
+    <block type="Sum" name="y" signs="+-"/><block type="Gain" name="half" gain="0.5"/>
+    <connect from="one" to="y.1"/><connect from="y" to="g0"/>)";
+  for (int i = 0; i < 300; ++i) {
+    body += "<block type=\"Gain\" name=\"g" + std::to_string(i) + "\" gain=\"1\"/>";
+    if (i > 0) {
+      body += "<connect from=\"g" + std::to_string(i - 1) + "\" to=\"g" + std::to_string(i) + "\"/>";
+    }
+  }
+  body += R"(<connect from="g299" to="half"/><connect from="half" to="y.2"/><log signal="y"/>)";
+  const Table t = run(compile_xml(diagram(body)));
+  CHECK(t.summary.algebraic_solves == 1);  // a constant loop, at the start
+  for (double y : t.column("y")) REQUIRE(std::abs(y - 2.0 / 3) <= 1e-12);
+}

@@ -1059,7 +1059,8 @@ class Compiler {
         model_.has_continuous_part = true;
       }
       // The other calls once per block, where its last output call is.
-      if (seen[b]++) continue;
+      if (seen[b]) continue;
+      seen[b] = 1;
       if (cb.continuous_size > 0) model_.derivative_blocks.push_back(b);
       if (cb.rate >= 0 && cb.discrete_size > 0) model_.update_blocks.push_back(b);
       if (cb.rate == kContinuousRate && cb.zero_crossing_count > 0) {
@@ -1074,6 +1075,10 @@ class Compiler {
   // one pass evaluates them (in execution_order too), and a warning for each.
   void plan_algebraic_loops() {
     model_.loop_of_block.assign(model_.blocks.size(), -1);
+    std::vector<std::size_t> position(model_.blocks.size(), 0);  // in execution_order
+    for (std::size_t i = model_.execution_order.size(); i-- > 0;) {
+      position[static_cast<std::size_t>(model_.execution_order[i])] = i;
+    }
     for (const std::vector<int>& members : loops_) {
       const int index = static_cast<int>(model_.algebraic_loops.size());
       AlgebraicLoop loop;
@@ -1113,14 +1118,12 @@ class Compiler {
                                            "); break it with a block whose output depends on its "
                                            "state only (a delay, an integrator)");
       }
-      // The loop's blocks, side by side in execution_order, in its own order.
-      auto first =
-          std::find(model_.execution_order.begin(), model_.execution_order.end(), members.front());
-      for (int b : members) {
-        first = std::min(
-            first, std::find(model_.execution_order.begin(), model_.execution_order.end(), b));
-      }
-      std::copy(loop.blocks.begin(), loop.blocks.end(), first);
+      // The loop's blocks, side by side in execution_order (each once: a block in a loop is
+      // never called apart), in its own order.
+      std::size_t first = model_.execution_order.size();
+      for (int b : members) first = std::min(first, position[static_cast<std::size_t>(b)]);
+      std::copy(loop.blocks.begin(), loop.blocks.end(),
+                model_.execution_order.begin() + static_cast<std::ptrdiff_t>(first));
       model_.warnings.push_back({loop.where, "algebraic loop through " + loop.names + " (" +
                                                  std::to_string(loop.elements) + " signal element" +
                                                  (loop.elements == 1 ? "" : "s") +

@@ -319,7 +319,8 @@ Simulation::Schedule Simulation::schedule(const std::vector<int>& blocks, Calls 
     const int loop = model_.loop_of_block.empty() ? -1 : model_.loop_of_block[b];
     if (calls == Calls::kOutputs && loop >= 0) {
       // The loop's call, where its first block is: it computes all of them.
-      if (!loop_called[loop]++) {
+      if (!loop_called[loop]) {
+        loop_called[loop] = 1;
         schedule.push_back(loop_calls_[loop]);
         if (chosen != nullptr) chosen->push_back(b);
       }
