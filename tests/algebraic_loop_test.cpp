@@ -41,7 +41,7 @@ class TwoOutputs final : public Block {
   }
 };
 
-// y = u², for a nonlinear loop, without depending on the Product block's spec.
+// y = u, but it throws for u > 0.5: a block's fault inside a loop.
 class Throws final : public Block {
  public:
   Throws() {
@@ -342,11 +342,25 @@ TEST_CASE("a loop of 300 blocks is one call: solved once per evaluation", "[loop
   for (int i = 0; i < 300; ++i) {
     body += "<block type=\"Gain\" name=\"g" + std::to_string(i) + "\" gain=\"1\"/>";
     if (i > 0) {
-      body += "<connect from=\"g" + std::to_string(i - 1) + "\" to=\"g" + std::to_string(i) + "\"/>";
+      body +=
+          "<connect from=\"g" + std::to_string(i - 1) + "\" to=\"g" + std::to_string(i) + "\"/>";
     }
   }
   body += R"(<connect from="g299" to="half"/><connect from="half" to="y.2"/><log signal="y"/>)";
   const Table t = run(compile_xml(diagram(body)));
   CHECK(t.summary.algebraic_solves == 1);  // a constant loop, at the start
   for (double y : t.column("y")) REQUIRE(std::abs(y - 2.0 / 3) <= 1e-12);
+}
+
+TEST_CASE("a block that throws inside a loop is named, not the loop", "[loops]") {
+  // y = 2 - y: the root, y = 1, is beyond what the block takes.
+  const std::string error = run_failure(compile_xml(diagram(R"(
+    <block type="Constant" name="one" value="2"/>
+    <block type="Sum" name="y" signs="+-"/>
+    <block type="Throws" name="picky"/>
+    <connect from="one" to="y.1"/>
+    <connect from="y" to="picky"/>
+    <connect from="picky" to="y.2"/>)")))
+                                .what();
+  CHECK(error == "test.xml:6: error: block 'picky' (Throws, built-in) threw at t = 0: too large");
 }
