@@ -56,13 +56,9 @@ class Throws final : public Block {
 
 BlockRegistry with_test_blocks() {
   BlockRegistry registry = builtin_registry();
-  auto add = [&](const char* type, auto make) {
-    registry.add(
-        {type, "a test block", {}, {}, {}, [make](const ParameterValues&) { return make(); }});
-  };
-  add("TwoOutputs", [] { return std::make_unique<TwoOutputs<true>>(); });
-  add("TwoOutputsStateOutput", [] { return std::make_unique<TwoOutputs<false>>(); });
-  add("Throws", [] { return std::make_unique<Throws>(); });
+  add_test_block<TwoOutputs<true>>(registry, "TwoOutputs");
+  add_test_block<TwoOutputs<false>>(registry, "TwoOutputsStateOutput");
+  add_test_block<Throws>(registry, "Throws");
   return registry;
 }
 

@@ -334,15 +334,11 @@ class Diverging final : public Block {
 
 BlockRegistry with_state_blocks() {
   BlockRegistry registry = builtin_registry();
-  auto add = [&](const char* type, auto make) {
-    registry.add(
-        {type, "a test block", {}, {}, {}, [make](const ParameterValues&) { return make(); }});
-  };
-  add("Oscillator", [] { return std::make_unique<Oscillator<true>>(); });
-  add("CopyingOscillator", [] { return std::make_unique<Oscillator<false>>(); });
-  add("Overreaching", [] { return std::make_unique<Overreaching>(); });
-  add("Diverging", [] { return std::make_unique<Diverging>(); });
-  add("Unbounded", [] { return std::make_unique<Unbounded>(); });
+  add_test_block<Oscillator<true>>(registry, "Oscillator");
+  add_test_block<Oscillator<false>>(registry, "CopyingOscillator");
+  add_test_block<Overreaching>(registry, "Overreaching");
+  add_test_block<Diverging>(registry, "Diverging");
+  add_test_block<Unbounded>(registry, "Unbounded");
   return registry;
 }
 

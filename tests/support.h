@@ -2,10 +2,12 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "blockflow/compiler.h"
+#include "blockflow/registry.h"
 #include "blockflow/simulator.h"
 
 namespace blockflow::testing {
@@ -50,6 +52,14 @@ Table run_text(const std::string& xml, const CompileOptions& options = {});
 // `<diagram>` around `body`, with a simulation element.
 std::string diagram(const std::string& body,
                     const std::string& simulation = R"(<simulation stop="1" step="0.01"/>)");
+
+// Registers a test block type without parameters: BLOCK is default-constructed.
+template <typename BlockClass>
+void add_test_block(BlockRegistry& registry, const char* type) {
+  registry.add({type, "a test block", {}, {}, {}, [](const ParameterValues&) {
+                  return std::make_unique<BlockClass>();
+                }});
+}
 
 // One block outside any diagram, with inputs set by hand: for block-level tests.
 class BlockHarness {

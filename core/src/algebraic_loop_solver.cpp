@@ -9,19 +9,19 @@
 
 namespace blockflow::detail {
 
-AlgebraicLoopSolver::AlgebraicLoopSolver(const AlgebraicLoop& loop, std::vector<Member> members,
-                                         double* signals, double tolerance, int iterations,
+AlgebraicLoopSolver::AlgebraicLoopSolver(const CompiledModel& model, const AlgebraicLoop& loop,
+                                         std::vector<Member> members, double* signals,
                                          const Block** faulty)
     : loop_(loop),
       members_(std::move(members)),
       signals_(signals),
-      tolerance_(tolerance),
-      max_iterations_(iterations),
+      tolerance_(model.algebraic_tolerance),
+      max_iterations_(model.algebraic_iterations),
       faulty_(faulty) {
   for (int b : loop.blocks) {
     const int first = static_cast<int>(cuts_.size());
-    for (std::size_t c = 0; c < loop.cuts.size(); ++c) {
-      if (loop.cuts[c].block == b) cuts_.push_back(loop.cut_signals[c]);
+    for (const PortRef& cut : loop.cuts) {
+      if (cut.block == b) cuts_.push_back(model.blocks[b].outputs[cut.port]);
     }
     writes_.emplace_back(first, static_cast<int>(cuts_.size()));
   }

@@ -20,8 +20,8 @@ class AlgebraicLoopSolver final : public Block {
   };
   // `members`: the loop's blocks, in its order, as the run calls them; `faulty`: where the
   // block whose code throws is recorded (the Simulation's), if nothing is yet.
-  AlgebraicLoopSolver(const AlgebraicLoop& loop, std::vector<Member> members, double* signals,
-                      double tolerance, int iterations, const Block** faulty);
+  AlgebraicLoopSolver(const CompiledModel& model, const AlgebraicLoop& loop,
+                      std::vector<Member> members, double* signals, const Block** faulty);
 
   // Solves the loop at the evaluation `context` is part of, from the cut signals' values
   // of the previous evaluation: every block's outputs are then those of the solution.

@@ -1106,7 +1106,6 @@ class Compiler {
       loop.blocks = cut.order;
       for (const auto& [b, port] : cut.outputs) {
         loop.cuts.push_back({b, port});
-        loop.cut_signals.push_back(model_.blocks[b].outputs[port]);
         loop.elements += widths_[b][port];
       }
       // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.

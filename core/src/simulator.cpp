@@ -258,8 +258,7 @@ Simulation::Simulation(const CompiledModel& model, const SimulationOptions& opti
     std::vector<detail::AlgebraicLoopSolver::Member> members;
     for (int b : loop.blocks) members.push_back({calls_[b].block, calls_[b].context});
     loop_solvers_.push_back(std::make_unique<detail::AlgebraicLoopSolver>(
-        loop, std::move(members), signals_.data(), model.algebraic_tolerance,
-        model.algebraic_iterations, &calling_block_));
+        model, loop, std::move(members), signals_.data(), &calling_block_));
     loop_calls_.push_back({loop_solvers_.back().get(), calls_[loop.blocks.front()].context});
   }
   constant_calls_ = schedule(model.constant_blocks, Calls::kOutputs);

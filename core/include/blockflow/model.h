@@ -74,12 +74,11 @@ struct CompiledMetric {
 // method: the values of the cut outputs are the unknowns; one pass over the blocks, in
 // order, computes them again from a guess, and the solution is where they agree.
 struct AlgebraicLoop {
-  std::vector<int> blocks;               // in the order one pass evaluates them
-  std::vector<PortRef> cuts;             // the outputs whose values are guessed
-  std::vector<SignalSlice> cut_signals;  // theirs, in the signal buffer
-  int elements = 0;                      // signal elements guessed: the unknowns
-  std::string names;                     // "'sum', 'gain'", for messages
-  SourceLocation where;                  // its first block's
+  std::vector<int> blocks;    // in the order one pass evaluates them
+  std::vector<PortRef> cuts;  // the outputs whose values are guessed
+  int elements = 0;           // signal elements guessed: the unknowns
+  std::string names;          // "'sum', 'gain'", for messages
+  SourceLocation where;       // its first block's
 };
 
 // A warning of the compiler's, printed by the runner even under --quiet.
