@@ -18,7 +18,12 @@ add_library(blockflow_core SHARED
   src/plugin_loader.cpp
   src/registry.cpp
   src/sample_time.cpp
-  src/simulator.cpp
+  src/plan/run_plan.cpp
+  src/plan/stage_parts.cpp
+  src/run/executor.cpp
+  src/run/faults.cpp
+  src/run/inside_step.cpp
+  src/run/simulation.cpp
   src/rosenbrock.cpp
   src/runge_kutta.cpp
   src/solver.cpp
@@ -30,6 +35,8 @@ add_library(blockflow::core ALIAS blockflow_core)
 target_include_directories(blockflow_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The engine's own headers (plan/, run/) by their folder.
+target_include_directories(blockflow_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(blockflow_core
   PUBLIC Eigen3::Eigen
   PRIVATE Boost::graph tinyxml2::tinyxml2 muparser::muparser Threads::Threads ${CMAKE_DL_LIBS})

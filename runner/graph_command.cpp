@@ -3,6 +3,7 @@
 // The compiled diagram as Graphviz DOT, written by Boost.Graph's write_graphviz: a record
 // per block (type, name, parameters as written, sample time), filled by sample time; an
 // edge per connection, labelled with the ports; subsystems as clusters unless --flatten.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -156,7 +157,9 @@ std::string dot_of(const CompiledModel& model, bool flatten) {
         row(colour_of(static_cast<int>(r)), "every " + period_text(model.rates[r]) + " s");
       }
     }
-    if (!model.constant_blocks.empty()) row(kConstantColour, "constant");
+    if (std::any_of(model.blocks.begin(), model.blocks.end(),
+                    [](const CompiledBlock& b) { return b.rate == kConstantRate; }))
+      row(kConstantColour, "constant");
     out << "</table>>];\n";
     if (flatten) return;
     Cluster top;

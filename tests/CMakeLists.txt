@@ -17,11 +17,14 @@ add_executable(blockflow_tests
   metrics_test.cpp
   paper_test.cpp
   run_layout_test.cpp
+  run_plan_test.cpp
   solver_test.cpp
   support.cpp
 )
 target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks blockflow_twins
                       Catch2::Catch2)
+# The run plan is the engine's own (core/src/plan), tested without running a model.
+target_include_directories(blockflow_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 # BLOCKFLOW_BINARY: the runner, whose `blockflow blocks` pages tests/docs_test.cpp reads.
 target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    BLOCKFLOW_BINARY="$<TARGET_FILE:blockflow>")

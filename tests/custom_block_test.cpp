@@ -13,6 +13,7 @@
 #include "blockflow/diagram.h"
 #include "blockflow/plugin_loader.h"
 #include "library.h"
+#include "plan/run_plan.h"
 #include "support.h"
 
 void register_lag(blockflow::BlockRegistry& registry);  // examples/blocks/first_order_lag.cpp
@@ -345,7 +346,7 @@ TEST_CASE("update() sees only its own discrete state, and reads the scratch outp
   // The discrete Saturation keeps modes, not discrete state: it has no update() to make.
   CHECK(block_named(model, "limit").rate >= 0);
   CHECK(block_named(model, "limit").discrete_size == 0);
-  CHECK(model.update_blocks.size() == 2);
+  CHECK(detail::plan_run(model).updates.size() == 2);
   const Table t = run(model);
   REQUIRE(t.times().size() == 11);  // the hits only
   for (std::size_t k = 0; k < t.times().size(); ++k) {

@@ -20,6 +20,7 @@
 #include "blockflow/diagram.h"
 #include "blockflow/log_sink.h"
 #include "library.h"
+#include "plan/run_plan.h"
 #include "support.h"
 
 using namespace blockflow;
@@ -256,15 +257,17 @@ TEST_CASE("an output read only at hits is computed only at hits", "[layout][sche
     <log signal="plant" name="x"/>)";
   auto every_step = [](const CompiledModel& m) {
     std::vector<std::string> names;
-    for (int b : m.every_step_blocks) names.push_back(m.blocks[b].name);
+    for (const detail::PlannedCall& c : detail::plan_run(m).every_step)
+      names.push_back(m.blocks[c.block].name);
     return names;
   };
   const CompiledModel sampled = compile_text(diagram(body));
-  CHECK(every_step(sampled) == std::vector<std::string>{"plant"});
+  // (The plant's output is its state: never called for it.)
+  CHECK(every_step(sampled).empty());
   // Logged at every step, the reference must be computed at every step.
   const CompiledModel logged =
       compile_text(diagram(body + R"(<log signal="reference" name="r"/>)"));
-  CHECK(every_step(logged) == std::vector<std::string>{"reference", "plant"});  // in order
+  CHECK(every_step(logged) == std::vector<std::string>{"reference"});
   const Table t = run(logged);
   const std::vector<double> time = t.times(), r = t.column("r");
   for (std::size_t i = 0; i < time.size(); ++i) {

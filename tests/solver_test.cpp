@@ -5,6 +5,8 @@
 #include <cmath>
 #include <memory>
 
+#include "blockflow/diagram.h"
+#include "library.h"
 #include "support.h"
 
 using namespace blockflow;
@@ -71,24 +73,39 @@ std::string diagram_of(const LagChain& chain) {
 
 // x_i' = -(i + 1) x_i, in two parts of two states when `parts`, with a buffer for the
 // solver's stages.
-class Decays final : public OdeSystem {
+class Decays final : public OdeSystem, private OdeSystemParts {
  public:
   explicit Decays(bool parts) {
-    if (parts) set_part_count(2);
+    if (parts) set_parts(this);
   }
   int size() const override { return 4; }
   void derivatives(double, const double* x, double* dx, bool) override {
     for (int i = 0; i < 4; ++i) dx[i] = -(i + 1) * x[i];
   }
   double* stage_state() override { return stage.data(); }
-  std::span<const StateRange> part_states(int p) const override { return ranges[p]; }
-  void part_derivatives(int p, int, double, const double* x, double* dx, bool) override {
-    for (int i = ranges[p][0].begin; i < ranges[p][0].end; ++i) dx[i] = -(i + 1) * x[i];
-  }
   std::array<double, 4> stage{};
 
  private:
+  int count() const override { return 2; }
+  std::span<const StateRange> states(int p) const override { return ranges[p]; }
+  void derivatives(int p, int, double, const double* x, double* dx, bool) override {
+    for (int i = ranges[p][0].begin; i < ranges[p][0].end; ++i) dx[i] = -(i + 1) * x[i];
+  }
   std::array<std::array<StateRange, 1>, 2> ranges{{{{0, 2}}, {{2, 4}}}};
+};
+
+// y = u until t passes 0.15; then its output call throws at the next solver stage (not at
+// a major step): the run fails inside the step after a major step.
+class ThrowsInStep final : public Block {
+ public:
+  ThrowsInStep() {
+    declare_input("u", 1);
+    declare_output("y", 1);
+  }
+  void output(Context& context) const override {
+    if (context.time() > 0.15 && !context.major_step()) throw std::runtime_error("gave up");
+    context.output(0)[0] = context.input(0)[0];
+  }
 };
 
 }  // namespace
@@ -288,6 +305,23 @@ TEST_CASE(
       <connect from="dz" to="copy.1"/><connect from="zero" to="copy.2"/><connect from="copy" to="huge"/>
       <connect from="huge" to="tiny"/><log signal="z" name="z" every="0.01"/>)";
     CHECK(check_parts(compile_text(diagram(blocks), fixed), true) > 5);
+  }
+  SECTION("a block whose code throws in the step after a major step") {
+    // The row of that major step is written, as it is whole.
+    fixed.step = "0.001";
+    fixed.stop = "0.3";
+    BlockRegistry registry = builtin_registry();
+    add_test_block<ThrowsInStep>(registry, "ThrowsInStep");
+    std::string blocks = diagram_of({.lags = 200});
+    blocks += R"(<block type="ThrowsInStep" name="late"/><block type="Integrator" name="z"/>
+      <connect from="x100" to="late"/><connect from="late" to="z"/><log signal="z" name="z"/>)";
+    const CompiledModel model =
+        compile(load_diagram_text(diagram(blocks), "test.xml"), registry, fixed);
+    CHECK(check_parts(model, true) > 5);
+    const Outcome whole = run_outcome(model, SimulationOptions{0});
+    CHECK(whole.error.find("block 'late' (ThrowsInStep, built-in) threw at t = 0.15") !=
+          std::string::npos);
+    CHECK(whole.csv.find("\n0.15,") != std::string::npos);
   }
   SECTION("blocks whose outputs read their own states") {
     // A chain of LuGre friction models, each driven by the last one's force: a part must

@@ -80,9 +80,7 @@ class Compiler {
     resolve_metrics();
     check_figures();
     plan_algebraic_loops();
-    derive_schedules();
-    select_minor_blocks();
-    select_every_step_blocks();
+    number_rates();
     check_run_length();
     return std::move(model_);
   }
@@ -550,72 +548,6 @@ class Compiler {
     }
   }
 
-  // The continuous blocks among `roots` and, back through the inputs read at the same
-  // instant (direct feedthrough), whatever they read; in execution order. A block for which
-  // reads_all(b) holds reads all its inputs, with feedthrough or not.
-  template <typename ReadsAll>
-  std::vector<int> continuous_closure(const std::vector<int>& roots, ReadsAll reads_all) const {
-    std::vector<char> needed(model_.blocks.size(), 0);
-    std::vector<int> stack;
-    auto need = [&](int b) {
-      if (!needed[b] && model_.blocks[b].rate == kContinuousRate) {
-        needed[b] = 1;
-        stack.push_back(b);
-      }
-    };
-    for (int b : roots) need(b);
-    while (!stack.empty()) {
-      const int b = stack.back();
-      stack.pop_back();
-      const bool all = reads_all(b);
-      const auto& inputs = model_.blocks[b].block->inputs();
-      for (std::size_t p = 0; p < inputs.size(); ++p) {
-        if (all || reads_[b][p]) need(drivers_[b][p].block);
-      }
-    }
-    std::vector<int> closure;
-    for (int b : model_.continuous_blocks) {
-      if (needed[b]) closure.push_back(b);
-    }
-    return closure;
-  }
-
-  // The continuous blocks a solver stage must compute: those with state or zero crossings
-  // (which read all their inputs) and whatever they read. A continuous source that only a
-  // discrete block samples is left to the major steps.
-  void select_minor_blocks() {
-    auto has_dynamics = [&](int b) {
-      const CompiledBlock& cb = model_.blocks[b];
-      return cb.continuous_size > 0 || cb.zero_crossing_count > 0;
-    };
-    std::vector<int> roots;
-    for (int b : model_.continuous_blocks) {
-      if (has_dynamics(b)) roots.push_back(b);
-    }
-    model_.minor_blocks = continuous_closure(roots, has_dynamics);
-  }
-
-  // The continuous blocks a major step without any hit must compute: what the solver's
-  // stages need, what is logged or measured at every step, blocks with modes or without
-  // outputs (they run for their effect), and whatever those read. The rest (a reference
-  // signal that only a sample-and-hold reads) is read only at hits, so it is computed only
-  // then.
-  void select_every_step_blocks() {
-    std::vector<int> roots = model_.minor_blocks;
-    for (int b : model_.continuous_blocks) {
-      const CompiledBlock& cb = model_.blocks[b];
-      if (cb.mode_count > 0 || cb.discrete_size > 0 || cb.outputs.empty()) roots.push_back(b);
-    }
-    for (const LogColumn& column : model_.logs) {
-      if (column.rate == kContinuousRate) roots.push_back(column.block);
-    }
-    std::vector<int> measured;
-    for (const CompiledMetric& metric : model_.metrics) measured.push_back(metric.block);
-    roots.insert(roots.end(), measured.begin(), measured.end());
-    model_.every_step_blocks = continuous_closure(roots, [](int) { return false; });
-    model_.metric_blocks = continuous_closure(measured, [](int) { return false; });
-  }
-
   int first_unknown_output() const {
     for (int b : model_.execution_order) {
       for (int w : widths_[b]) {
@@ -1037,36 +969,19 @@ class Compiler {
     }
   }
 
-  void derive_schedules() {
-    // Rates were numbered as found; number them fastest first, and renumber the logs'.
+  // Rates were numbered as found; number them fastest first (the logs' too), and give each
+  // block and metric its rate.
+  void number_rates() {
     const std::vector<SampleTime> found = model_.rates;
     std::stable_sort(model_.rates.begin(), model_.rates.end(), faster);
     for (LogColumn& column : model_.logs) {
       if (column.rate >= 0) column.rate = add_rate(found[column.rate]);
     }
     model_.rate_runs_blocks.assign(model_.rates.size(), 0);
-    std::vector<char> seen(model_.blocks.size(), 0);
-    for (int b : model_.execution_order) {
-      CompiledBlock& cb = model_.blocks[b];
+    for (CompiledBlock& cb : model_.blocks) {
       cb.rate = rate_of(cb.sample_time);
-      if (cb.rate == kConstantRate) {
-        model_.constant_blocks.push_back(b);
-        continue;
-      }
-      model_.major_blocks.push_back(b);
-      if (cb.rate == kContinuousRate) {
-        model_.continuous_blocks.push_back(b);
-        model_.has_continuous_part = true;
-      }
-      // The other calls once per block, where its last output call is.
-      if (seen[b]) continue;
-      seen[b] = 1;
-      if (cb.continuous_size > 0) model_.derivative_blocks.push_back(b);
-      if (cb.rate >= 0 && cb.discrete_size > 0) model_.update_blocks.push_back(b);
-      if (cb.rate == kContinuousRate && cb.zero_crossing_count > 0) {
-        model_.crossing_blocks.push_back(b);
-      }
       if (cb.rate >= 0) model_.rate_runs_blocks[cb.rate] = 1;
+      model_.has_continuous_part |= cb.rate == kContinuousRate;
     }
     for (CompiledMetric& metric : model_.metrics) metric.rate = model_.blocks[metric.block].rate;
   }

@@ -18,7 +18,7 @@ using Map = Eigen::Map<Eigen::VectorXd>;
 #define BLOCKFLOW_NO_VECTORIZE [[gnu::optimize("no-tree-vectorize")]]
 #endif
 
-// Calls assign(i) for each state i of a part (see OdeSystem::part_count).
+// Calls assign(i) for each state i of a part (see OdeSystemParts).
 template <typename Assign>
 void for_each_state(std::span<const StateRange> ranges, Assign&& assign) {
   for (const StateRange& r : ranges) {
@@ -50,11 +50,10 @@ class Heun final : public Solver {
  public:
   explicit Heun(int n) : k1_(n), k2_(n), stage_(n) {}
   std::string_view name() const override { return "heun"; }
-  bool integrates_in_parts() const override { return true; }
   bool leaves_state_in_stage() const override { return true; }
   BLOCKFLOW_NO_VECTORIZE double step(OdeSystem& f, double t, double h,
                                      std::span<double> state) override {
-    if (f.part_count() > 1) return step_by_parts(f, t, h, state);
+    if (OdeSystemParts* parts = f.parts()) return step_by_parts(*parts, f, t, h, state);
     const std::size_t n = state.size();
     double* x = state.data();
     double* s = f.stage_state();
@@ -72,20 +71,21 @@ class Heun final : public Solver {
 
  private:
   // The same step, part after part, each state's arithmetic as above.
-  double step_by_parts(OdeSystem& f, double t, double h, std::span<double> state) {
+  double step_by_parts(OdeSystemParts& parts, OdeSystem& f, double t, double h,
+                       std::span<double> state) {
     double* x = state.data();
     double* s = f.stage_state();
     if (s == nullptr) s = stage_.data();
     double *k1 = k1_.data(), *k2 = k2_.data();
-    for (int p = 0, parts = f.part_count(); p < parts; ++p) {
-      const std::span<const StateRange> ranges = f.part_states(p);
-      f.part_derivatives(p, 0, t, x, k1, true);
+    for (int p = 0, count = parts.count(); p < count; ++p) {
+      const std::span<const StateRange> ranges = parts.states(p);
+      parts.derivatives(p, 0, t, x, k1, true);
       for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + h * k1[i]; });
-      f.part_derivatives(p, 1, t + h, s, k2, false);
+      parts.derivatives(p, 1, t + h, s, k2, false);
       for_each_state(ranges, [&](std::size_t i) { x[i] += (h / 2) * (k1[i] + k2[i]); });
     }
     // After every part: a later part's stages may have put back an earlier part's stage
-    // values (see OdeSystem::part_count).
+    // values (see OdeSystemParts).
     std::copy(state.begin(), state.end(), s);
     stats_.evaluations += 2;
     stats_.accepted += 1;
@@ -102,10 +102,9 @@ class Rk4 final : public Solver {
  public:
   explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), stage_(n) {}
   std::string_view name() const override { return "rk4"; }
-  bool integrates_in_parts() const override { return true; }
   bool leaves_state_in_stage() const override { return true; }
   double step(OdeSystem& f, double t, double h, std::span<double> x) override {
-    if (f.part_count() > 1) return advance_by_parts(f, t, h, x);
+    if (OdeSystemParts* parts = f.parts()) return advance_by_parts(*parts, f, t, h, x);
     switch (x.size()) {
       case 1:
         return advance<1>(f, t, h, x);
@@ -149,24 +148,24 @@ class Rk4 final : public Solver {
     return h;
   }
 
-  // The same step, part after part (see OdeSystem::part_count): each state's arithmetic is
+  // The same step, part after part (see OdeSystemParts): each state's arithmetic is
   // advance's, so the numbers are too.
-  BLOCKFLOW_NO_VECTORIZE double advance_by_parts(OdeSystem& f, double t, double h,
-                                                 std::span<double> state) {
+  BLOCKFLOW_NO_VECTORIZE double advance_by_parts(OdeSystemParts& parts, OdeSystem& f, double t,
+                                                 double h, std::span<double> state) {
     double* x = state.data();
     double* s = f.stage_state();
     if (s == nullptr) s = stage_.data();
     double *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
     const double half = h / 2, sixth = h / 6;
-    for (int p = 0, parts = f.part_count(); p < parts; ++p) {
-      const std::span<const StateRange> ranges = f.part_states(p);
-      f.part_derivatives(p, 0, t, x, k1, true);
+    for (int p = 0, count = parts.count(); p < count; ++p) {
+      const std::span<const StateRange> ranges = parts.states(p);
+      parts.derivatives(p, 0, t, x, k1, true);
       for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + half * k1[i]; });
-      f.part_derivatives(p, 1, t + half, s, k2, false);
+      parts.derivatives(p, 1, t + half, s, k2, false);
       for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + half * k2[i]; });
-      f.part_derivatives(p, 2, t + half, s, k3, false);
+      parts.derivatives(p, 2, t + half, s, k3, false);
       for_each_state(ranges, [&](std::size_t i) { s[i] = x[i] + h * k3[i]; });
-      f.part_derivatives(p, 3, t + h, s, k4, false);
+      parts.derivatives(p, 3, t + h, s, k4, false);
       for_each_state(
           ranges, [&](std::size_t i) { x[i] += sixth * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]); });
     }

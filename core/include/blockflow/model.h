@@ -90,9 +90,11 @@ struct CompileWarning {
 struct CompiledModel {
   std::string name;
   std::string file;
-  BlockArena::Handle arena;            // where the blocks live
-  std::vector<CompiledBlock> blocks;   // as declared
-  std::vector<int> execution_order;    // all blocks, sorted by direct feedthrough
+  BlockArena::Handle arena;           // where the blocks live
+  std::vector<CompiledBlock> blocks;  // as declared
+  // All blocks, sorted by direct feedthrough; a block whose outputs are called apart (see
+  // Block::output) once per call. What is called when is planned from it (core/src/plan).
+  std::vector<int> execution_order;
   std::vector<SampleTime> rates;       // the distinct discrete rates, fastest first
   std::vector<char> rate_runs_blocks;  // per rate: false for a rate that only logs use
   std::vector<LogColumn> logs;
@@ -111,24 +113,10 @@ struct CompiledModel {
   double stop_time = 10;
   double step = 1e-3;  // the solver's major step (fixed-step solvers)
   std::string solver = "rk4";
-  SolverSettings solver_settings;  // error-controlled solvers
-  bool zero_crossings = true;      // located by error-controlled solvers
+  SolverSettings solver_settings;    // error-controlled solvers
+  bool zero_crossings = true;        // located by error-controlled solvers
+  bool has_continuous_part = false;  // any continuous block: the solver's grid is used
 
-  // Derived schedules, in execution order.
-  std::vector<int> constant_blocks;    // computed once, at the start
-  std::vector<int> major_blocks;       // continuous and discrete: computed at major steps
-  std::vector<int> continuous_blocks;  // continuous: computed at major steps with a hit
-  std::vector<int> every_step_blocks;  // those of them needed at every major step
-  std::vector<int> minor_blocks;       // those of them the solver's stages need
-  // Those of them that continuous metrics read: evaluated inside a step to reduce it
-  // (MetricAccumulator::add_step).
-  std::vector<int> metric_blocks;
-  std::vector<int> derivative_blocks;  // with continuous state
-  std::vector<int> update_blocks;      // discrete, with discrete state
-  std::vector<int> crossing_blocks;    // continuous, with zero crossings
-  bool has_continuous_part = false;    // any continuous block: the solver grid is used
-  // Blocks whose outputs are called apart (see Block::output) appear in execution_order
-  // once per call; every other list holds a block once.
   std::vector<AlgebraicLoop> algebraic_loops;
   std::vector<int> loop_of_block;      // per block: its loop in algebraic_loops, or -1
   double algebraic_tolerance = 1e-12;  // on each unknown, relative to max(1, |value|)

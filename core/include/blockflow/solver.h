@@ -22,6 +22,8 @@ struct StateRange {
   int end;
 };
 
+class OdeSystemParts;
+
 // The continuous part of a model as the solver sees it: dx/dt = f(t, x).
 class OdeSystem {
  public:
@@ -38,28 +40,34 @@ class OdeSystem {
   // Solver::leaves_state_in_stage).
   virtual double* stage_state() { return nullptr; }
 
-  // A large system may come in parts, which a fixed-step explicit method integrates one
-  // after the other: every stage of the step over part 0, then over part 1, and so on, so
-  // that a part's blocks stay in the cache for the whole step, not for one stage. A system
-  // makes parts only where this gives the numbers of the whole, bit for bit: a part's
-  // stages read only its own states and what earlier parts computed at the same stage. A
-  // method whose stages need the whole state at once (an error estimate, a Jacobian) calls
-  // derivatives() and ignores parts.
-  int part_count() const { return part_count_; }  // not virtual: asked at every step
-  // Part p's states (the parts' ranges cover the state once). Only when part_count() > 1.
-  virtual std::span<const StateRange> part_states(int /*p*/) const { return {}; }
-  // As derivatives(), at stage `stage` (0, 1, ... in the order the method takes them) of
-  // a step, for part p's states only. Only when part_count() > 1.
-  virtual void part_derivatives(int /*p*/, int /*stage*/, double t, const double* x, double* dx,
-                                bool outputs_current) {
-    derivatives(t, x, dx, outputs_current);
-  }
+  // The system in parts (see OdeSystemParts), or nullptr: whole. Not virtual: a solver
+  // that can use parts asks at every step.
+  OdeSystemParts* parts() const { return parts_; }
 
  protected:
-  void set_part_count(int parts) { part_count_ = parts; }
+  void set_parts(OdeSystemParts* parts) { parts_ = parts; }
 
  private:
-  int part_count_ = 1;
+  OdeSystemParts* parts_ = nullptr;
+};
+
+// Optional, beside an OdeSystem: a large system may come in parts, which a fixed-step
+// explicit method integrates one after the other: every stage of the step over part 0,
+// then over part 1, and so on, so that a part's blocks stay in the cache for the whole step,
+// not for one stage. A system makes parts only where this gives the numbers of the whole,
+// bit for bit: a part's stages read only its own states and what earlier parts computed at
+// the same stage. A method whose stages need the whole state at once (an error estimate, a
+// Jacobian) calls OdeSystem::derivatives() and ignores parts; so may any method.
+class OdeSystemParts {
+ public:
+  virtual ~OdeSystemParts() = default;
+  virtual int count() const = 0;  // at least 2
+  // Part p's states (the parts' ranges cover the state once).
+  virtual std::span<const StateRange> states(int p) const = 0;
+  // As OdeSystem::derivatives(), at stage `stage` (0, 1, ... in the order the method takes
+  // them) of a step, for part p's states only.
+  virtual void derivatives(int p, int stage, double t, const double* x, double* dx,
+                           bool outputs_current) = 0;
 };
 
 struct SolverSettings {
@@ -97,8 +105,6 @@ class Solver {
   virtual ~Solver() = default;
   virtual std::string_view name() const = 0;
   virtual bool error_controlled() const { return false; }
-  // Whether step() takes a system of several parts part after part (OdeSystem::part_count).
-  virtual bool integrates_in_parts() const { return false; }
   // Whether step() leaves the state it returns in the system's stage_state() too (when the
   // system has one), as the fixed-step methods do: the system's next outputs then read it
   // there without a copy, which would load the state just stored, on the step's critical

@@ -1,0 +1,411 @@
+// The run: the blocks' Contexts laid out, the plan's call lists made calls, and the step
+// loop of blockflow/simulator.h.
+#include "run/executor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "algebraic_loop_solver.h"
+#include "blockflow/detail/context_layout.h"
+#include "blockflow/error.h"
+
+namespace blockflow::detail {
+namespace {
+
+// 0 when all n values are finite, else NaN: v - v is 0 for a finite v and NaN for an
+// infinite or NaN one, and a sum of them needs no branch per value. Four sums, so that a long
+// range does not wait on one chain of additions.
+double finite_sum(const double* v, std::size_t n) {
+  double sum[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    for (std::size_t j = 0; j < 4; ++j) sum[j] += v[i + j] - v[i + j];
+  }
+  for (; i < n; ++i) sum[0] += v[i] - v[i];
+  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
+}
+
+}  // namespace
+
+// The continuous part as the solver sees it: at each stage, the continuous blocks' outputs
+// and then the derivatives of the blocks with continuous state; in parts, if planned so.
+class Executor::Continuous final : public OdeSystem, private OdeSystemParts {
+ public:
+  explicit Continuous(Executor& executor) : e_(executor) {
+    if (!e_.plan_.parts.empty()) set_parts(this);
+  }
+  int size() const override { return e_.model_.continuous_state_size; }
+  // The signal buffer's copy of the state: a stage built there needs no copy.
+  double* stage_state() override { return e_.signals_.data(); }
+  void derivatives(double t, const double* x, double* dx, bool outputs_current) override {
+    // Blocks read the state through the view initialize() writes through; at a stage they
+    // can only read it (Context::continuous_state is const).
+    double* state = const_cast<double*>(x);
+    // One evaluation for the stage's outputs and its derivatives (the solver's innermost
+    // loop: a call less and five stores less per stage).
+    e_.begin_evaluation(t, state, dx, outputs_current);
+    if (outputs_current) {
+      e_.call_each(e_.derivative_calls_, &Block::derivatives);
+      return;
+    }
+    e_.place_state(x);
+    if (e_.hold_mode_) [[unlikely]] {
+      e_.call_each(e_.minor_calls_, &Block::output);
+      watch_stage();
+      e_.call_each(e_.derivative_calls_, &Block::derivatives);
+      return;
+    }
+    e_.call_stage();
+  }
+
+ private:
+  int count() const override { return static_cast<int>(e_.plan_.parts.size()); }
+  std::span<const StateRange> states(int p) const override {
+    return e_.plan_.parts[static_cast<std::size_t>(p)].states;
+  }
+  void derivatives(int p, int stage, double t, const double* x, double* dx,
+                   bool outputs_current) override {
+    e_.begin_evaluation(t, const_cast<double*>(x), dx, outputs_current);
+    e_.call_part(e_.plan_.parts[static_cast<std::size_t>(p)], stage, outputs_current);
+  }
+
+  // Out of the solver's innermost loop: a stage of an error-controlled solver that
+  // locates zero crossings also looks for a sign change.
+  [[gnu::noinline]] void watch_stage() {
+    const Evaluation stage = e_.evaluation_;
+    e_.watch_stage(stage.time, stage.state);
+    e_.evaluation_ = stage;
+  }
+
+  Executor& e_;
+};
+
+Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
+                   const std::atomic<bool>& stop_requested)
+    : model_(model),
+      plan_(plan_run(model, {options.calls_per_part})),
+      stop_requested_(stop_requested),
+      signals_(static_cast<std::size_t>(model.signal_size), 0.0),
+      continuous_state_(static_cast<std::size_t>(model.continuous_state_size), 0.0),
+      discrete_state_(static_cast<std::size_t>(model.discrete_state_size), 0.0),
+      modes_(static_cast<std::size_t>(model.mode_count), 0.0),
+      scratch_(static_cast<std::size_t>(model.scratch_size), 0.0),
+      hit_(model.rates.size(), 0),
+      continuous_(std::make_unique<Continuous>(*this)) {
+  // Every block's ports side by side, so that the Contexts can point into one array (laid
+  // out by place, after the empty slices of the blocks without states).
+  std::size_t ports = kSharedStateSlices;
+  for (const CompiledBlock& b : model.blocks) {
+    ports += b.inputs.size() + b.outputs.size() + kSharedStateSlices;
+  }
+  ports_.reserve(ports);
+  ports_.resize(kSharedStateSlices);
+  std::vector<Placement> placed;
+  placed.reserve(model.blocks.size());
+  for (const CompiledBlock& b : model.blocks) {
+    placed.push_back(place(ports_, b.inputs, b.outputs,
+                           {{b.continuous_offset, b.continuous_size},
+                            {b.discrete_offset, b.discrete_size},
+                            {b.mode_offset, b.mode_count},
+                            {b.scratch_offset, b.scratch_size}}));
+  }
+  evaluation_.signals = signals_.data();
+  evaluation_.discrete_state = discrete_state_.data();
+  evaluation_.modes = modes_.data();
+  evaluation_.scratch = scratch_.data();
+  calls_.reserve(model.blocks.size());
+  for (std::size_t i = 0; i < model.blocks.size(); ++i) {
+    calls_.push_back({model.blocks[i].block.get(),
+                      ContextAccess::context(ports_.data(), placed[i], &evaluation_)});
+  }
+  for (const AlgebraicLoop& loop : model.algebraic_loops) {
+    std::vector<AlgebraicLoopSolver::Member> members;
+    for (int b : loop.blocks) members.push_back({calls_[b].block, calls_[b].context});
+    loop_solvers_.push_back(std::make_unique<AlgebraicLoopSolver>(
+        model, loop, std::move(members), signals_.data(), &calling_block_));
+    loop_calls_.push_back({loop_solvers_.back().get(), calls_[loop.blocks.front()].context});
+  }
+  constant_calls_ = schedule(plan_.constant);
+  major_calls_ = schedule(plan_.major);
+  continuous_calls_ = schedule(plan_.continuous);
+  every_step_calls_ = schedule(plan_.every_step);
+  minor_calls_ = schedule(plan_.minor);
+  derivative_calls_ = schedule(plan_.derivatives);
+  update_calls_ = schedule(plan_.updates);
+  crossing_calls_ = schedule(plan_.crossings);
+  measured_calls_ = schedule(plan_.measured);
+  stage_calls_ = schedule(plan_.stage);
+  for (const LogColumn& column : model.logs) logs_every_step_ |= column.rate == kContinuousRate;
+  for (const CompiledMetric& m : model.metrics) metrics_every_step_ |= !m.spec.held;
+  const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
+  crossings_start_.resize(crossings);
+  crossings_end_.resize(crossings);
+  crossings_trial_.resize(crossings);
+  crossings_lo_.resize(crossings);
+  crossings_hi_.resize(crossings);
+  interpolated_.resize(continuous_state_.size());
+}
+
+Executor::~Executor() = default;
+
+OdeSystem& Executor::continuous_system() { return *continuous_; }
+
+Executor::Schedule Executor::schedule(const std::vector<PlannedCall>& planned) const {
+  Schedule schedule;
+  schedule.reserve(planned.size());
+  for (const PlannedCall& c : planned) {
+    schedule.push_back(c.loop >= 0 ? loop_calls_[static_cast<std::size_t>(c.loop)]
+                                   : calls_[static_cast<std::size_t>(c.block)]);
+  }
+  return schedule;
+}
+
+void Executor::call_part(const StagePart& part, int stage, bool outputs_current) {
+  const std::size_t shared = static_cast<std::size_t>(plan_.shared_signals);
+  const std::size_t values = static_cast<std::size_t>(stage + 1) * shared;
+  if (part_values_.size() < values) part_values_.resize(values);  // at the first step only
+  double* saved = part_values_.data() + static_cast<std::size_t>(stage) * shared;
+  double* signals = signals_.data();
+  for (const SharedSignal& s : part.restores) signals[s.offset] = saved[s.slot];
+  call_runs(part.first_call, part.first_run, part.end_run, !outputs_current);
+  for (const SharedSignal& s : part.saves) saved[s.slot] = signals[s.offset];
+}
+
+void Executor::compute_outputs(double t) {
+  begin_evaluation(t, continuous_state_.data(), nullptr, true);
+  place_state(continuous_state_.data());
+  // Through locals: the compiler cannot know that a block's call leaves these vectors be.
+  const int* rate = plan_.major_rates.data();
+  const char* hit = hit_.data();
+  for (BlockCall *c = major_calls_.data(), *end = c + major_calls_.size(); c != end; ++c, ++rate) {
+    if (*rate >= 0 && !hit[*rate]) continue;  // discrete and not hit: its output is held
+    call(*c, &Block::output);
+  }
+}
+
+void Executor::minor_outputs(double t, double* x) {
+  begin_evaluation(t, x, nullptr, false);
+  place_state(x);
+  call_each(minor_calls_, &Block::output);
+}
+
+void Executor::check_finite(double t, bool everything) const {
+  double zero = 0;
+  if (everything) {
+    zero = finite_sum(signals_.data(), signals_.size());
+  } else {
+    for (const SignalSlice& s : plan_.changing_between_hits) {
+      zero += finite_sum(signals_.data() + s.offset, static_cast<std::size_t>(s.width));
+    }
+  }
+  if (zero != 0) [[unlikely]]
+    report_non_finite(t);
+}
+
+void Executor::write_row(LogSink& log, double t) {
+  bool due = false;
+  for (std::size_t i = 0; i < model_.logs.size(); ++i) {
+    const LogColumn& column = model_.logs[i];
+    const bool now = column.rate == kContinuousRate || hit_[static_cast<std::size_t>(column.rate)];
+    row_[i] = now ? signals_[column.offset] : kNotDue;
+    due |= now;
+  }
+  if (!due) return;
+  log.row(t, row_);
+  ++rows_;
+}
+
+RunSummary Executor::run(LogSink* log, const Simulation::Progress& progress) {
+  calling_block_ = nullptr;
+  for (auto& loop : loop_solvers_) loop->restart();
+  try {
+    RunSummary summary = run_steps(log, progress);
+    for (const auto& loop : loop_solvers_) {
+      summary.algebraic_solves += loop->solves();
+      summary.newton_iterations += loop->iterations();
+    }
+    return summary;
+  } catch (const SimulationError&) {
+    throw;
+  } catch (...) {
+    block_threw();
+  }
+}
+
+void Executor::add_metrics(double t, bool all) {
+  // A held signal changes only at its hits: sampled there (and at the ends), its integrals
+  // are still exact.
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    const CompiledMetric& m = model_.metrics[i];
+    if (all || !m.spec.held || (m.rate >= 0 && hit_[static_cast<std::size_t>(m.rate)])) {
+      metrics_[i].add(t, signals_[m.offset]);
+    }
+  }
+}
+
+void Executor::major_step_at_hit(double t, LogSink* log, bool first) {
+  compute_outputs(t);
+  check_finite(t, true);
+  if (log != nullptr) write_row(*log, t);
+  add_metrics(t, first);
+}
+
+// Only the continuous blocks change between hits (most major steps of a plant that is
+// integrated finer than it is controlled), and only the logs and metrics of every step are
+// due; `first`: the run's first major step, where every metric starts.
+void Executor::major_step_between_hits(double t, LogSink* log, bool first) {
+  double* x = continuous_state_.data();
+  begin_evaluation(t, x, nullptr, true);
+  place_state(x);
+  call_each(every_step_calls_, &Block::output);
+  check_finite(t, false);
+  if (log != nullptr && logs_every_step_) write_row(*log, t);
+  if (metrics_every_step_ || first) add_metrics(t, first);
+}
+
+void Executor::initialize_blocks() {
+  // The one call that writes the continuous state: through a Context that allows it.
+  for (BlockCall& c : calls_) {
+    InitialContext initial = ContextAccess::initial(c.context);
+    try {
+      c.block->initialize(initial);
+    } catch (...) {
+      calling_block_ = c.block;  // as call() records it
+      throw;
+    }
+  }
+}
+
+RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progress) {
+  std::fill(signals_.begin(), signals_.end(), 0.0);
+  std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
+  std::fill(discrete_state_.begin(), discrete_state_.end(), 0.0);
+  std::fill(modes_.begin(), modes_.end(), 0.0);  // "no mode yet", as the blocks read it
+  std::fill(scratch_.begin(), scratch_.end(), 0.0);
+  solver_ = make_solver(model_.solver, model_.continuous_state_size, model_.solver_settings);
+  const bool adaptive = solver_->error_controlled() && model_.continuous_state_size > 0;
+  hold_mode_ = adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;
+  const bool leaves_state_in_stage = solver_->leaves_state_in_stage();
+  state_placed_ = false;
+
+  const double start = model_.start_time;
+  const double stop = model_.stop_time;
+  double* x = continuous_state_.data();
+  begin_evaluation(start, x, nullptr, true);
+  initialize_blocks();
+  call_each(constant_calls_, &Block::output);
+
+  const std::size_t rate_count = model_.rates.size();
+  next_k_.assign(rate_count, 0);
+  next_hit_.assign(rate_count, 0.0);
+  for (std::size_t r = 0; r < rate_count; ++r) {
+    next_k_[r] = model_.rates[r].first_hit_at_or_after(start);
+    next_hit_[r] = model_.rates[r].hit_time(next_k_[r]);
+  }
+  std::int64_t grid_k = static_cast<std::int64_t>(std::floor(start / model_.step));
+
+  rows_ = 0;
+  row_.assign(model_.logs.size(), kNotDue);
+  metrics_.clear();
+  steps_measured_.clear();
+  for (std::size_t i = 0; i < model_.metrics.size(); ++i) {
+    metrics_.emplace_back(model_.metrics[i].spec);
+    if (metrics_.back().uses_steps()) steps_measured_.push_back(static_cast<int>(i));
+  }
+  step_quarters_.resize(steps_measured_.size());
+  if (log != nullptr) {
+    std::vector<std::string> names;
+    for (const LogColumn& column : model_.logs) names.push_back(column.name);
+    log->columns(names);
+  }
+
+  const SampleTime grid = SampleTime::discrete(model_.step);
+  double grid_next = grid.hit_time(grid_k);
+  RunSummary summary;
+  double t = start;
+  // The earliest next hit of any rate: between hits, a step tests this one time, not each
+  // rate's (every next hit is at or after t, so a rate is hit at t only if this one is).
+  auto earliest_hit = [&] {
+    double earliest = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < rate_count; ++r) earliest = std::min(earliest, next_hit_[r]);
+    return earliest;
+  };
+  auto stop_if_requested = [&] {
+    if (stop_requested_.load(std::memory_order_relaxed)) {
+      throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
+    }
+  };
+  double next_event = earliest_hit();
+  // hit_ is set only while a step's hits are handled, and all 0 between them.
+  std::fill(hit_.begin(), hit_.end(), 0);
+  for (;;) {
+    const bool any_hit = same_time(next_event, t);
+    if (any_hit) {
+      for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
+      major_step_at_hit(t, log, summary.major_steps == 0);
+      begin_evaluation(t, x, nullptr, true);
+      const int* rate = plan_.update_rates.data();
+      for (BlockCall& c : update_calls_) {
+        if (hit_[*rate++]) call(c, &Block::update);
+      }
+      for (std::size_t r = 0; r < rate_count; ++r) {
+        if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
+      }
+      std::fill(hit_.begin(), hit_.end(), 0);
+      next_event = earliest_hit();
+    } else {
+      major_step_between_hits(t, log, summary.major_steps == 0);
+    }
+    ++summary.major_steps;
+    if (progress && summary.major_steps % 4096 == 0) progress(t);
+    if (t >= stop || same_time(t, stop)) break;
+    stop_if_requested();
+
+    if (adaptive) {
+      double t_next = stop;
+      for (std::size_t r = 0; r < rate_count; ++r) {
+        if (model_.rate_runs_blocks[r]) t_next = std::min(t_next, next_hit_[r]);
+      }
+      if (hold_mode_) evaluate_crossings(t, x, crossings_start_);
+      t = integrate_adaptive(t, t_next, log, summary);
+      next_event = earliest_hit();  // the rows logged inside the step moved their rates on
+      continue;
+    }
+    // Fixed step: grid step after grid step to the next hit or the stop time, which the
+    // loop above handles; the major steps on the way have no hit.
+    const double until = std::min(stop, next_event);
+    for (;;) {
+      double t_next = until;
+      if (model_.has_continuous_part) {
+        // The next grid point after t, kept from step to step (a hit time costs a division).
+        while (grid_next <= t + time_tolerance(t)) grid_next = grid.hit_time(++grid_k);
+        t_next = std::min(t_next, grid_next);
+      }
+      if (model_.continuous_state_size > 0) {
+        const double h = solver_->step(continuous_system(), t, t_next - t, continuous_state_);
+        state_placed_ = leaves_state_in_stage;
+        t = h < t_next - t ? t + h : t_next;
+      } else {
+        // Without states a continuous signal is known at any time: its metrics reduce the
+        // inside of the step too.
+        if (!steps_measured_.empty()) measure_inside_step(t, t_next - t, t_next);
+        t = t_next;
+      }
+      if (t >= until || same_time(until, t)) break;  // as the hit test above
+      major_step_between_hits(t, log, false);
+      ++summary.major_steps;
+      if (progress && summary.major_steps % 4096 == 0) progress(t);
+      stop_if_requested();
+    }
+  }
+  summary.end_time = t;
+  summary.rows = rows_;
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    metrics_[i].add(t, signals_[model_.metrics[i].offset]);  // a held signal's last stretch
+    summary.metrics.push_back({model_.metrics[i].name, metrics_[i].value()});
+  }
+  summary.solver = solver_->stats();
+  return summary;
+}
+
+}  // namespace blockflow::detail

@@ -1,0 +1,199 @@
+// The executor: walks a RunPlan over a compiled model (see blockflow/simulator.h for the
+// step loop). Behind Simulation; all run-time state lives here, the model and the plan are
+// only read. Its member functions are defined by job:
+//   executor.cpp     the run, the step loop, major steps, rows and metrics
+//   inside_step.cpp  inside an error-controlled step: zero crossings located, rows logged
+//                    and metrics measured from the dense output
+//   faults.cpp       run-time fault reports, naming the block
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "blockflow/detail/block_internals.h"
+#include "blockflow/simulator.h"
+#include "plan/run_plan.h"
+
+namespace blockflow::detail {
+
+class AlgebraicLoopSolver;
+
+// A time in a message: every digit, so the user can restart or plot exactly there.
+std::string time_text(double t);
+
+class Executor {
+ public:
+  Executor(const CompiledModel& model, const SimulationOptions& options,
+           const std::atomic<bool>& stop_requested);
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  RunSummary run(LogSink* log, const Simulation::Progress& progress);
+  int stage_parts() const { return std::max(1, static_cast<int>(plan_.parts.size())); }
+
+ private:
+  class Continuous;
+
+  // One block's call: its code and its view of the run, side by side in a schedule's
+  // array, so that a pass over a schedule reads memory in order and builds nothing.
+  // 32 bytes: a pass over 100 000 blocks streams its calls from memory.
+  struct BlockCall {
+    const Block* block;
+    Context context;
+  };
+  static_assert(sizeof(void*) != 8 || sizeof(BlockCall) == 32);
+  using Schedule = std::vector<BlockCall>;
+
+  // Sets what every Context of the next calls reads: the time and the states.
+  void begin_evaluation(double t, double* x, double* dx, bool major) {
+    evaluation_.time = t;
+    evaluation_.state = x;
+    evaluation_.derivatives = dx;
+    evaluation_.major_step = major;
+    evaluation_.hold_mode = !major && hold_mode_;
+  }
+  // Before outputs are computed at the continuous state x: its copy at the start of the
+  // signal buffer, which state outputs are read from (a solver's stage built there is
+  // already in place, and so is the state a fixed-step solver's step left there).
+  void place_state(const double* x) {
+    const bool placed = x == signals_.data() || (state_placed_ && x == continuous_state_.data());
+    state_placed_ = false;
+    if (!placed) std::copy_n(x, continuous_state_.size(), signals_.data());
+  }
+  // Every call of a block's code goes through one of these, so that a fault can name the
+  // block: an exception leaving the block's code records it on its way out (no cost on
+  // the way in).
+  template <typename Method, typename... Extra>
+  void call(BlockCall& call, Method method, Extra&&... extra) {
+    try {
+      (call.block->*method)(call.context, std::forward<Extra>(extra)...);
+    } catch (...) {
+      if (calling_block_ == nullptr) calling_block_ = call.block;  // else a loop's block
+      throw;
+    }
+  }
+  template <typename Method>
+  void call_each(Schedule& schedule, Method method) {
+    for (BlockCall& c : schedule) call(c, method);
+  }
+  // A planned call list as calls (a loop's call: its solver's).
+  Schedule schedule(const std::vector<PlannedCall>& planned) const;
+  // The stage's runs [first_run, end_run), the first from stage call `first_call`: their
+  // outputs (unless `outputs` is false: at a step's first stage they are current), and
+  // their derivatives.
+  // Inlined: the stage's pass is the solver's innermost loop, the flag a constant there.
+  [[gnu::always_inline]] void call_runs(std::size_t first_call, std::size_t first_run,
+                                        std::size_t end_run, bool outputs) {
+    BlockCall* c = stage_calls_.data() + first_call;
+    const StageRun* end_runs = plan_.stage_runs.data() + end_run;
+    for (const StageRun* run = plan_.stage_runs.data() + first_run; run != end_runs; ++run) {
+      if (outputs) {
+        for (BlockCall* end = c + run->outputs; c != end; ++c) call(*c, &Block::output);
+      } else {
+        c += run->outputs;
+      }
+      for (BlockCall* end = c + run->derivatives; c != end; ++c) call(*c, &Block::derivatives);
+    }
+  }
+  // A solver stage's outputs and derivatives, in one pass.
+  void call_stage() { call_runs(0, 0, plan_.stage_runs.size(), true); }
+  // A stage of a part (see OdeSystemParts): at stage 0 of a step (outputs current) its
+  // derivatives only.
+  void call_part(const StagePart& part, int stage, bool outputs_current);
+  RunSummary run_steps(LogSink* log, const Simulation::Progress& progress);
+  OdeSystem& continuous_system();  // what the solver integrates
+  void initialize_blocks();
+  // A major step's outputs, check, row and metrics (the updates are the caller's).
+  void major_step_at_hit(double t, LogSink* log, bool first);
+  void major_step_between_hits(double t, LogSink* log, bool first);
+  // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
+  // `all`, every one (at the ends of the run).
+  void add_metrics(double t, bool all);
+  // The outputs of the major calls due at t (a discrete block not hit holds its own).
+  void compute_outputs(double t);
+  // Every signal, or (between hits) the outputs computed at every step only.
+  void check_finite(double t, bool everything) const;
+  // The row of the columns due at t (those of the rates set in hit_), if any is.
+  void write_row(LogSink& log, double t);
+  // Continuous blocks' outputs at a stage (t, x), holding their modes.
+  void minor_outputs(double t, double* x);
+
+  // inside_step.cpp
+  void evaluate_crossings(double t, double* x, std::vector<double>& g);
+  // Error-controlled integration from t to at most t_limit; returns the time reached.
+  double integrate_adaptive(double t, double t_limit, LogSink* log, RunSummary& summary);
+  // The fraction of the step (t, h) just past the earliest crossing in (0, hi]; the
+  // crossing functions at hi are in crossings_end_.
+  double locate_crossing(double t, double h, double hi);
+  void watch_stage(double t, double* x);
+  static bool sign_changed(double a, double b);
+  void log_inside_step(double t0, double h, double t1, LogSink& log);
+  // The metrics that reduce the inside of a step (MetricAccumulator::add_step), over the
+  // step (t0, t1] just taken, of size h before a crossing ended it at t1: the signals they
+  // read at its quarters, and wherever else they ask.
+  void measure_inside_step(double t0, double h, double t1);
+  // The measured signals at `time` in the step, from its dense output.
+  void evaluate_measured(double time, double t0, double h, double t1);
+
+  // faults.cpp
+  // Throws SimulationError naming the first block, in execution order, whose output is
+  // not finite (kept out of check_finite, which runs at every major step).
+  [[noreturn, gnu::cold]] void report_non_finite(double t) const;
+  // Throws SimulationError if an output of block b is not finite.
+  void check_outputs_finite(int b, double t) const;
+  [[noreturn]] void solver_failed(const SolverFailure& failure, double t) const;
+  // Inside a catch handler for an exception from a block's code: throws a SimulationError
+  // naming the block whose code threw (rethrows the exception if none did).
+  [[noreturn]] void block_threw() const;
+
+  const CompiledModel& model_;
+  const RunPlan plan_;
+  const std::atomic<bool>& stop_requested_;
+  std::vector<double> signals_;
+  std::vector<double> continuous_state_;
+  std::vector<double> discrete_state_;
+  std::vector<double> modes_, scratch_;  // per run, as the states (see Context)
+  std::vector<char> hit_;                // per rate: hit at the current major step
+  // Every block's inputs and outputs, side by side, and the states of those that have them
+  // (see Context).
+  std::vector<SignalSlice> ports_;
+  Evaluation evaluation_;
+  std::vector<BlockCall> calls_;  // per block, in model order
+  // One per algebraic loop: in the schedules, its call stands for the loop's blocks.
+  std::vector<std::unique_ptr<AlgebraicLoopSolver>> loop_solvers_;
+  std::vector<BlockCall> loop_calls_;
+  // The plan's call lists, as calls.
+  Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
+      derivative_calls_, update_calls_, crossing_calls_, measured_calls_, stage_calls_;
+  std::vector<double> part_values_;  // per stage, per shared signal (see SharedSignal)
+  std::unique_ptr<Solver> solver_;
+  std::unique_ptr<Continuous> continuous_;
+  bool hold_mode_ = false;  // at stages: locating zero crossings
+  // The signal buffer's copy of the state is continuous_state_, left there by the step just
+  // taken (Solver::leaves_state_in_stage), until the next place_state.
+  bool state_placed_ = false;
+  std::vector<double> crossings_start_, crossings_end_, crossings_trial_;
+  std::vector<double> crossings_lo_, crossings_hi_;  // the bracket while locating
+  std::vector<double> interpolated_;
+  static constexpr double kNotDue = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> row_;  // the row being logged
+  std::vector<MetricAccumulator> metrics_;
+  std::vector<int> steps_measured_;                   // the metrics that reduce the inside of steps
+  std::vector<std::array<double, 4>> step_quarters_;  // theirs, at a step's quarters
+  bool logs_every_step_ = false;                      // a log without `every`
+  bool metrics_every_step_ = false;                   // a metric of a continuous signal
+  long rows_ = 0;
+  double stage_crossing_ = 0;             // the earliest stage time at which a crossing showed
+  const Block* calling_block_ = nullptr;  // the block whose code threw (at evaluation_.time)
+  std::vector<std::int64_t> next_k_;
+  std::vector<double> next_hit_;
+};
+
+}  // namespace blockflow::detail
