@@ -213,7 +213,7 @@ TEST_CASE(
   SECTION("chains of lags") {
     fixed.step = "0.001";
     fixed.stop = "0.3";
-    // In order, a part may end after each batch of derivative calls (see schedule_stage).
+    // In order, a part may end after each batch of derivative calls (core/src/plan).
     CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 200})), fixed)) > 5);
     CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 200, .states_interleaved = true})),
                                    fixed)) > 5);
@@ -224,8 +224,8 @@ TEST_CASE(
     CHECK(check_parts(compile_text(diagram(diagram_of({.lags = 60, .closed = true})), fixed)) == 1);
   }
   SECTION("discrete blocks among the parts") {
-    // W3's chain of (Gain, Sum, UnitDelay, Integrator) units: each part computes the
-    // outputs of its delays at a hit, and makes their updates, at the step after the hit.
+    // W3's chain of (Gain, Sum, UnitDelay, Integrator) units: the delays' outputs and
+    // updates at the hits between parted steps.
     fixed.step = "0.001";
     fixed.stop = "0.3";
     std::string blocks = R"(<block type="Sine" name="u" frequency="2"/>)";
@@ -265,8 +265,7 @@ TEST_CASE(
     };
     CHECK(metrics(1) == metrics(0));
     CHECK(metrics(8) == metrics(0));
-    // A stop requested while a major step waits for the parts: the same rows, the same
-    // message.
+    // A stop requested between parted steps: the same rows, the same message.
     CompileOptions longer = fixed;
     longer.stop = "5";
     const CompiledModel stopped = compile_text(diagram(blocks), longer);
@@ -294,7 +293,7 @@ TEST_CASE(
       <connect from="dz" to="kd"/><log signal="z" name="z" every="0.01"/>)";
     CHECK(check_parts(compile_text(diagram(blocks), fixed), true) > 5);
     // The same chain into a gain of 1e308 on a (continuous) copy of a delay of a ramp: it
-    // overflows at a hit, in the part that computes it, while every state is still finite.
+    // overflows at a hit while every state is still finite.
     blocks = diagram_of({.lags = 200});
     blocks += R"(<block type="Gain" name="ten" gain="10"/><block type="Sum" name="ramp" signs="++"/>
       <block type="Integrator" name="z"/><block type="UnitDelay" name="dz" sample_time="0.002"/>
