@@ -18,12 +18,29 @@ struct BlockLists {
   std::vector<int> minor, every_step, measured;
 };
 
+// Per block, per input: read by its output call (inputs_read_by_outputs), side by side.
+struct InputsRead {
+  explicit InputsRead(const CompiledModel& model) {
+    first.reserve(model.blocks.size() + 1);
+    for (const CompiledBlock& cb : model.blocks) {
+      first.push_back(read.size());
+      const std::vector<char> of_block = inputs_read_by_outputs(*cb.block);
+      read.insert(read.end(), of_block.begin(), of_block.end());
+    }
+    first.push_back(read.size());
+  }
+  bool operator()(int block, std::size_t input) const {
+    return read[first[static_cast<std::size_t>(block)] + input] != 0;
+  }
+  std::vector<std::size_t> first;
+  std::vector<char> read;
+};
+
 // The continuous blocks among `roots` and, back through the inputs read at the same instant
 // (direct feedthrough), whatever they read; in execution order. A block for which
 // reads_all(b) holds reads all its inputs, with feedthrough or not.
 template <typename ReadsAll>
-std::vector<int> continuous_closure(const CompiledModel& model,
-                                    const std::vector<std::vector<char>>& reads,
+std::vector<int> continuous_closure(const CompiledModel& model, const InputsRead& reads,
                                     const std::vector<int>& continuous,
                                     const std::vector<int>& roots, ReadsAll reads_all) {
   std::vector<char> needed(model.blocks.size(), 0);
@@ -41,7 +58,7 @@ std::vector<int> continuous_closure(const CompiledModel& model,
     const bool all = reads_all(b);
     const CompiledBlock& cb = model.blocks[b];
     for (std::size_t p = 0; p < cb.drivers.size(); ++p) {
-      if (all || reads[b][p]) need(cb.drivers[p].block);
+      if (all || reads(b, p)) need(cb.drivers[p].block);
     }
   }
   std::vector<int> closure;
@@ -69,9 +86,7 @@ BlockLists block_lists(const CompiledModel& model) {
     if (is_continuous(cb) && cb.zero_crossing_count > 0) lists.crossings.push_back(b);
   }
 
-  std::vector<std::vector<char>> reads;
-  reads.reserve(model.blocks.size());
-  for (const CompiledBlock& cb : model.blocks) reads.push_back(inputs_read_by_outputs(*cb.block));
+  const InputsRead reads(model);
   // A solver stage computes the blocks with state or zero crossings (which read all their
   // inputs) and whatever they read. A continuous source that only a discrete block samples
   // is left to the major steps.
