@@ -54,7 +54,7 @@ void Demux::configure(Configuration& config) {
     throw BlockError("input 'u' has width " + std::to_string(config.input_width(0)) +
                      (widths_.empty() ? ", which does not split into " +
                                             std::to_string(config.output_count()) + " equal parts"
-                                      : ", the widths add up to " + std::to_string(total)));
+                                      : ", but the widths add up to " + std::to_string(total)));
   }
 }
 

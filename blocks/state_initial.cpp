@@ -14,11 +14,11 @@ int InitialState::check(const Configuration& config) const {
   const int w = config.output_width(0);
   if (config.input_width(0) != w) {
     throw BlockError("input 'u' has width " + std::to_string(config.input_width(0)) +
-                     ", output 'y' " + std::to_string(w));
+                     ", but output 'y' has width " + std::to_string(w));
   }
   if (initial_.size() != 1 && initial_.size() != w) {
-    throw BlockError("initial has " + std::to_string(initial_.size()) + " elements, the signal " +
-                     std::to_string(w));
+    throw BlockError("initial has " + std::to_string(initial_.size()) +
+                     " elements, but the signal has width " + std::to_string(w));
   }
   return w;
 }

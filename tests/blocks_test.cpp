@@ -119,12 +119,10 @@ TEST_CASE("Mux, Demux and Selector route vector elements", "[blocks][routing]") 
   CHECK(t.rows.at(0) == std::vector<double>{0, 1, 2, 3, 2, 3, 3, 3, 1});
   CHECK(compile_error(diagram(R"(<block type="Constant" name="a" value="1, 2"/>
 <block type="Demux" name="d" widths="2, 1"/><connect from="a" to="d"/>)")) ==
-        "test.xml:4: error: width mismatch in block 'd' (Demux): input 'u' has width 2, the widths "
-        "add up to 3");
+        "test.xml:4: error: block 'd' (Demux): input 'u' has width 2, but the widths add up to 3");
   CHECK(compile_error(diagram(R"(<block type="Constant" name="a" value="1, 2"/>
 <block type="Selector" name="s" indices="3"/><connect from="a" to="s"/>)")) ==
-        "test.xml:4: error: width mismatch in block 's' (Selector): index 3 is past the end of "
-        "input 'u' (width 2)");
+        "test.xml:4: error: block 's' (Selector): index 3 is past the end of input 'u' (width 2)");
 }
 
 TEST_CASE("Saturation limits element-wise", "[blocks]") {

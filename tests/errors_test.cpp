@@ -119,21 +119,35 @@ TEST_CASE("an input driven twice, and an undriven input", "[errors]") {
         "test.xml:4: error: input 'u' of block 'g' (Gain) is not connected");
 }
 
-TEST_CASE("width mismatch", "[errors]") {
+TEST_CASE("a block's refusal is its own, only the engine's width check is a width mismatch",
+          "[errors]") {
+  // configure() refuses for reasons of its own, widths among them: said by the block.
   CHECK(compile_error(diagram(R"(
 <block type="Constant" name="two" value="1, 2"/>
 <block type="Constant" name="three" value="1, 2, 3"/>
 <block type="Sum" name="add" signs="++"/>
 <connect from="two" to="add.1"/>
 <connect from="three" to="add.2"/>)")) ==
-        "test.xml:6: error: width mismatch in block 'add' (Sum): input '1' has width 2, "
-        "expected 3 or 1");
+        "test.xml:6: error: block 'add' (Sum): input '1' has width 2, expected 3 or 1");
   CHECK(compile_error(diagram(R"(
 <block type="Constant" name="two" value="1, 2"/>
 <block type="Gain" name="m" gain="1, 2, 3; 4, 5, 6"/>
 <connect from="two" to="m"/>)")) ==
-        "test.xml:5: error: width mismatch in block 'm' (Gain): input 'u' has width 2, but the "
-        "gain matrix has 3 columns");
+        "test.xml:5: error: block 'm' (Gain): input 'u' has width 2, but the gain matrix has 3 "
+        "columns");
+  CHECK(compile_error(diagram(R"(
+<block type="Constant" name="two" value="1, 2"/>
+<block type="Integrator" name="x" initial="0, 0, 0"/>
+<connect from="two" to="x"/>)")) ==
+        "test.xml:5: error: block 'x' (Integrator): input 'u' has width 2, but output 'y' has "
+        "width 3");
+  // An input declared scalar, driven by a vector: the engine's own check.
+  CHECK(compile_error(diagram(R"(
+<block type="Constant" name="two" value="1, 2"/>
+<block type="Inertia" name="j" J="1"/>
+<connect from="two" to="j"/>)")) ==
+        "test.xml:5: error: width mismatch: input 'torque' of block 'j' (Inertia) takes width 1, "
+        "but output 'y' of block 'two' (Constant) has width 2");
 }
 
 TEST_CASE("an algebraic loop is refused on request, in cycle order", "[errors]") {

@@ -658,8 +658,8 @@ class Compiler {
       try {
         guarded(static_cast<int>(b), "configure()", [&] { cb.block->configure(config); });
       } catch (const BlockError& e) {
-        fail_at_block(static_cast<int>(b),
-                      "width mismatch in " + describe(static_cast<int>(b)) + ": " + e.what());
+        // The block's own verdict, on a width or anything else it checks only now.
+        fail_at_block(static_cast<int>(b), describe(static_cast<int>(b)) + ": " + e.what());
       }
       // Each kind of state and the zero crossings side by side, block after block.
       auto append = [&](int& total, int size, const char* what) {
