@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "blockflow/diagram.h"
 #include "blockflow/text.h"
 #include "library.h"
 #include "support.h"
@@ -18,6 +19,16 @@ namespace {
 
 // Body lines start at line 3 of the file diagram() makes.
 const std::string kSource = R"(<block type="Sine" name="s"/>)";
+
+// An output as wide as any may be: two are too wide for a Mux.
+class Widest final : public Block {
+ public:
+  Widest() {
+    declare_output("y", kMaxWidth);
+    declare_sample_time(SampleTime::constant());
+  }
+  void output(Context&) const override {}
+};
 
 }  // namespace
 
@@ -148,6 +159,18 @@ TEST_CASE("a block's refusal is its own, only the engine's width check is a widt
 <connect from="two" to="j"/>)")) ==
         "test.xml:5: error: width mismatch: input 'torque' of block 'j' (Inertia) takes width 1, "
         "but output 'y' of block 'two' (Constant) has width 2");
+}
+
+TEST_CASE("a block's refusal while widths are inferred is a compile error", "[errors]") {
+  BlockRegistry registry = builtin_registry();
+  add_test_block<Widest>(registry, "Widest");
+  const std::string xml = diagram(R"(<block type="Widest" name="a"/>
+<block type="Widest" name="b"/>
+<block type="Mux" name="m" inputs="2"/>
+<connect from="a" to="m.1"/>
+<connect from="b" to="m.2"/>)");
+  CHECK(diagram_error([&] { compile(load_diagram_text(xml, "test.xml"), registry); }) ==
+        "test.xml:5: error: block 'm' (Mux): the inputs together are wider than 67108864");
 }
 
 TEST_CASE("an algebraic loop is refused on request, in cycle order", "[errors]") {

@@ -517,8 +517,12 @@ class Compiler {
         if (--budget < 0) fail_at_block(b, "port widths do not settle around " + describe(b));
         input_widths(b, in);
         out = widths_[b];
-        guarded(b, "infer_output_widths()",
-                [&] { model_.blocks[b].block->infer_output_widths(in, out); });
+        try {
+          guarded(b, "infer_output_widths()",
+                  [&] { model_.blocks[b].block->infer_output_widths(in, out); });
+        } catch (const BlockError& e) {
+          fail_at_block(b, describe(b) + ": " + e.what());
+        }
         for (std::size_t p = 0; p < out.size(); ++p) {
           if (out[p] == kInheritedWidth) out[p] = widths_[b][p];  // known widths stay known
           if (out[p] < kInheritedWidth || out[p] > kMaxWidth) {
