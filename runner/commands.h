@@ -43,7 +43,7 @@ CompileOptions compile_options_of(const DiagramOptions& options);
 void print_warnings(const CompiledModel& model);
 // Loads and compiles; throws DiagramError.
 CompiledModel load_and_compile(const DiagramOptions& options);
-// The same, printing a DiagramError as its one line; false then.
+// The same, printing a DiagramError (a line per fault); false then.
 bool load_and_compile(const DiagramOptions& options, CompiledModel& model);
 // A warning for each solver option given that the model's solver does not use (--step
 // under an error-controlled solver, --rtol, --atol, --max-step under a fixed-step one).

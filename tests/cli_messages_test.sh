@@ -43,6 +43,31 @@ XML
 check "an unknown parameter exits 2" test "$(status_of "$blockflow" run freq.xml)" = 2
 check "with a did-you-mean and the list" test "$(cat err.txt)" = "freq.xml:2: error: block 'y' (Sine) has no parameter 'freq'; did you mean 'frequency'? (parameters: amplitude, frequency, phase, bias)"
 
+# Every independent fault of a diagram, each on its own line in file order; exit 2, no CSV.
+cat >faults.xml <<'XML'
+<diagram name="faults" format="1">
+  <simulation stop="1" step="0.01"/>
+  <block type="Sine" name="s"/>
+  <block type="Gain" name="g"/>
+  <block type="Gian" name="typo"/>
+  <block type="Gain" name="h"/>
+  <connect from="s" to="g"/>
+  <block type="Sine" name="w" frequenzy="2"/>
+  <connect from="g" to="h"/>
+  <block type="Integrator" name="x"/>
+  <connect from="h" to="x"/>
+  <connect from="s" to="x.v"/>
+  <log signal="x"/>
+</diagram>
+XML
+check "three faults exit 2" test "$(status_of "$blockflow" run faults.xml -o faults.csv)" = 2
+check "each on its own line, in file order" test "$(cut -d' ' -f1-2 err.txt | tr '\n' ' ')" = "faults.xml:5: error: faults.xml:8: error: faults.xml:12: error: "
+check "the unknown type" grep -qx "faults.xml:5: error: unknown block type 'Gian' for block 'typo'; did you mean 'Gain'?" err.txt
+check "the bad parameter" grep -qx "faults.xml:8: error: block 'w' (Sine) has no parameter 'frequenzy'; did you mean 'frequency'? (parameters: amplitude, frequency, phase, bias)" err.txt
+check "the port that is not there" grep -qx "faults.xml:12: error: block 'x' (Integrator) has no input 'v'; its inputs: u" err.txt
+check "and no CSV" test ! -e faults.csv
+check "validate lists them as well" bash -c "'$blockflow' validate faults.xml 2>&1 >/dev/null | diff - err.txt"
+
 # --vary's faults name --vary, not --set; --set's name --set.
 check "--vary cc exits 2" test "$(status_of "$blockflow" sweep "$first" --vary cc=1,2 -o s.csv)" = 2
 check "naming --vary" test "$(cat err.txt)" = "blockflow: error: --vary cc: diagram 'first_order' has no parameter 'cc' (parameters: tau, Ts)"

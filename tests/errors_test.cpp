@@ -1,4 +1,4 @@
-// Every bad input gets one `FILE:LINE: error: ...` line; the messages are pinned here.
+// Every fault gets one `FILE:LINE: error: ...` line; the messages are pinned here.
 #include <catch2/catch.hpp>
 
 #include <bit>
@@ -171,6 +171,98 @@ TEST_CASE("a block's refusal while widths are inferred is a compile error", "[er
 <connect from="b" to="m.2"/>)");
   CHECK(diagram_error([&] { compile(load_diagram_text(xml, "test.xml"), registry); }) ==
         "test.xml:5: error: block 'm' (Mux): the inputs together are wider than 67108864");
+}
+
+TEST_CASE("every independent fault is listed, in file order, one line each", "[errors]") {
+  // An unknown type on line 5, a bad parameter on line 8, a port that is not there on 12;
+  // the blocks between are sound.
+  CHECK(compile_error(diagram(R"(<block type="Sine" name="s"/>
+<block type="Gain" name="g"/>
+<block type="Gian" name="typo"/>
+<block type="Gain" name="h"/>
+<connect from="s" to="g"/>
+<block type="Sine" name="w" frequenzy="2"/>
+<connect from="g" to="h"/>
+<block type="Integrator" name="x"/>
+<connect from="h" to="x"/>
+<connect from="s" to="x.v"/>)")) ==
+        "test.xml:5: error: unknown block type 'Gian' for block 'typo'; did you mean 'Gain'?\n"
+        "test.xml:8: error: block 'w' (Sine) has no parameter 'frequenzy'; did you mean "
+        "'frequency'? (parameters: amplitude, frequency, phase, bias)\n"
+        "test.xml:12: error: block 'x' (Integrator) has no input 'v'; its inputs: u");
+  // In file order, not in the order found: the connections are resolved after the blocks
+  // are built, the settings are read before either.
+  CHECK(compile_error(diagram(R"(<block type="Sine" name="s"/>
+<connect from="s" to="s"/>
+<block type="Gian" name="typo"/>)",
+                              R"(<simulation stop="1" step="0"/>)")) ==
+        "test.xml:2: error: the solver step must be positive\n"
+        "test.xml:4: error: block 's' (Sine) has no inputs\n"
+        "test.xml:5: error: unknown block type 'Gian' for block 'typo'; did you mean 'Gain'?");
+  // Every bad setting, the command line's first.
+  CompileOptions dopri;
+  dopri.solver = "dopri";
+  CHECK(compile_error(diagram(kSource, R"(<simulation stop="-1" rtol="2" zero_crossings="no"/>)"),
+                      dopri) ==
+        "blockflow: error: unknown solver 'dopri'; did you mean 'dopri5'? (known: euler, heun, "
+        "rk4, bs23, dopri5, rosenbrock23)\n"
+        "test.xml:2: error: negative stop time -1\n"
+        "test.xml:2: error: rtol must be in (0, 1)\n"
+        "test.xml:2: error: zero_crossings is 'on' or 'off', not 'no'");
+}
+
+TEST_CASE("a fault is not reported again through what it leaves undone", "[errors]") {
+  // Blocks that cannot be built: the connections naming them say nothing more, and the
+  // input one of them would have driven is not reported undriven.
+  CHECK(compile_error(diagram(R"(<block type="Sine" name="s" frequenzy="2"/>
+<block type="Gian" name="g"/>
+<block type="Integrator" name="x"/>
+<connect from="s" to="g"/>
+<connect from="g" to="x"/>)")) ==
+        "test.xml:3: error: block 's' (Sine) has no parameter 'frequenzy'; did you mean "
+        "'frequency'? (parameters: amplitude, frequency, phase, bias)\n"
+        "test.xml:4: error: unknown block type 'Gian' for block 'g'; did you mean 'Gain'?");
+  // A source that is not there still drives its input; a connection to an input that is
+  // not there was meant for one of its blocks' inputs, whether written forwards or back.
+  CHECK(compile_error(diagram(R"(<block type="Sine" name="s"/>
+<block type="Gain" name="g"/>
+<block type="Gain" name="h"/>
+<block type="Gain" name="k"/>
+<connect from="ss" to="g"/>
+<connect from="s.2" to="h"/>
+<connect from="k" to="s"/>)")) ==
+        "test.xml:7: error: unknown block or subsystem 'ss'; did you mean 's'?\n"
+        "test.xml:8: error: block 's' (Sine) has no output 2; its outputs are 1..1 (y)\n"
+        "test.xml:9: error: block 's' (Sine) has no inputs");
+  // A plot of a log at fault says nothing more.
+  CHECK(compile_error(diagram(R"(<block type="Sine" name="s"/>
+<log signal="s" every="-1"/>
+<figure name="f" file="f.png"><plot signals="s"/></figure>)")) ==
+        "test.xml:4: error: log 's': every must be positive (got -1)");
+}
+
+TEST_CASE("the faults listed are capped at 20, the rest counted", "[errors]") {
+  std::string blocks;
+  for (int i = 0; i < 30; ++i) {
+    blocks += "<block type=\"Nope\" name=\"b" + std::to_string(i) + "\"/>\n";
+  }
+  const std::string text = compile_error(diagram(blocks));
+  std::vector<std::string> lines = split_trimmed(text, '\n');
+  REQUIRE(lines.size() == 21);
+  for (int i = 0; i < 20; ++i) {
+    CHECK(lines[i] == "test.xml:" + std::to_string(i + 3) +
+                          ": error: unknown block type 'Nope' "
+                          "for block 'b" +
+                          std::to_string(i) + "'");
+  }
+  CHECK(lines[20] == "test.xml: error: … and 10 more errors");
+  // Those listed are the first in the file, whatever order they are found in.
+  CHECK_THAT(compile_error(diagram(blocks + R"(<connect from="b0" to="b1"/>)",
+                                   R"(<simulation stop="1" step="0"/>)")),
+             Catch::StartsWith("test.xml:2: error: the solver step must be positive\n"
+                               "test.xml:3: error: unknown block type 'Nope' for block 'b0'\n") &&
+                 Catch::EndsWith("test.xml:21: error: unknown block type 'Nope' for block "
+                                 "'b18'\ntest.xml: error: … and 11 more errors"));
 }
 
 TEST_CASE("an algebraic loop is refused on request, in cycle order", "[errors]") {

@@ -1,11 +1,14 @@
 // compile(): the checklist, in order.
+//   0. read the simulation settings (they need only the diagram's parameters)
 //   1. evaluate the diagram's parameters and build every block from its attributes
 //   2. resolve every connection; every input driven exactly once
 //   3. sort by direct feedthrough (Boost.Graph); reject algebraic loops, naming the blocks
 //   4. propagate widths; lay out the signal buffer; let each block check its widths and
 //      size its states
 //   5. propagate sample times (inherited: the fastest driver) and collect the rates
-//   6. resolve the logs and the simulation settings; derive the schedules
+//   6. resolve the logs, metrics and figures; derive the schedules
+// Each step reports every fault it finds (Diagnostics) and goes on; the compile fails,
+// listing them all, before a step that would need what a faulty one did not build.
 #include "blockflow/compiler.h"
 
 #include <algorithm>
@@ -23,6 +26,7 @@
 #include "algebraic_loops.h"
 #include "blockflow/expression.h"
 #include "blockflow/solver.h"
+#include "diagnostics.h"
 #include "flatten.h"
 #include "parameter_evaluation.h"
 
@@ -62,24 +66,12 @@ class Compiler {
       : diagram_(diagram), registry_(registry), options_(options), consumed_(consumed) {}
 
   CompiledModel run() {
-    model_.name = diagram_.name;
-    model_.file = diagram_.where.file;
-    flat_ = consumed_ ? detail::flatten(std::move(*consumed_), options_.parameter_overrides)
-                      : detail::flatten(diagram_, options_.parameter_overrides);
-    scope_ = flat_.root_scope;
-    check_requirements();
-    build_blocks();
-    resolve_connections();
-    sort_blocks();
-    propagate_widths();
-    configure_blocks();
-    propagate_sample_times();
-    lay_out_signals();
-    resolve_logs();
-    resolve_settings();
-    resolve_metrics();
-    check_figures();
-    plan_algebraic_loops();
+    try {
+      check();
+    } catch (const DiagramError& e) {
+      diagnostics_.add(e);  // a fault after which nothing can be checked
+    }
+    diagnostics_.throw_if_any();
     derive_schedules();
     select_minor_blocks();
     select_every_step_blocks();
@@ -88,6 +80,42 @@ class Compiler {
   }
 
  private:
+  // Steps 0 to 6 but the schedules. Every fault but those of the settings stops it at the
+  // next sound() (the settings are read by no step).
+  void check() {
+    model_.name = diagram_.name;
+    model_.file = diagram_.where.file;
+    flat_ = consumed_
+                ? detail::flatten(std::move(*consumed_), options_.parameter_overrides, diagnostics_)
+                : detail::flatten(diagram_, options_.parameter_overrides, diagnostics_);
+    scope_ = flat_.root_scope;
+    std::size_t found = diagnostics_.size();
+    resolve_settings();
+    settings_faults_ = diagnostics_.size() - found;
+    found = diagnostics_.size();
+    check_requirements();
+    if (diagnostics_.size() > found) return;  // a missing plugin explains unknown block types
+    build_blocks();
+    resolve_connections();
+    if (!sound()) return;
+    sort_blocks();
+    if (!sound()) return;
+    propagate_widths();
+    if (!sound()) return;
+    configure_blocks();
+    if (!sound()) return;
+    propagate_sample_times();
+    lay_out_signals();
+    if (!sound()) return;
+    resolve_logs();
+    resolve_model_settings();
+    resolve_metrics();
+    check_figures();
+    plan_algebraic_loops();
+  }
+  // No fault so far but in the settings.
+  bool sound() const { return diagnostics_.size() == settings_faults_; }
+
   // From the model: the flat blocks are freed once it is built.
   std::string describe(int block) const {
     return "block '" + model_.blocks[block].name + "' (" + model_.blocks[block].type + ")";
@@ -99,33 +127,42 @@ class Compiler {
     return "output '" + model_.blocks[block].block->outputs()[port].name + "' of " +
            describe(block);
   }
+  // A fault after which nothing can be checked.
   [[noreturn]] void fail_at_block(int block, const std::string& message) const {
     throw DiagramError(model_.blocks[block].where, message);
   }
-  // Runs one of a block's compile-time calls. A BlockError is the block's verdict and goes
-  // on; anything else is a fault in the block's code, and the message names whose code.
+  void report_at_block(int block, std::string message) {
+    diagnostics_.add(model_.blocks[block].where, std::move(message));
+  }
+  // Runs one of a block's compile-time calls: whether it returned. A BlockError is the
+  // block's verdict and goes on; anything else is a fault in the block's code, reported
+  // naming whose code.
   template <typename Call>
-  void guarded(int block, const char* what, Call&& call) const {
+  bool guarded(int block, const char* what, Call&& call) {
     try {
       call();
+      return true;
     } catch (const BlockError&) {
       throw;
     } catch (...) {
-      fail_at_block(block, describe(block) + ": " + what + " of " + model_.blocks[block].origin +
-                               " failed: " + describe_exception());
+      report_at_block(block, describe(block) + ": " + what + " of " + model_.blocks[block].origin +
+                                 " failed: " + describe_exception());
+      return false;
     }
   }
 
   // Before the blocks: a missing plugin explains the unknown block types that follow from it.
-  void check_requirements() const {
+  void check_requirements() {
     for (const PluginRequirement& r : flat_.requirements) {
       if (registry_.find_origin(r.plugin) == nullptr) {
-        throw DiagramError(r.where, "diagram needs plugin " + r.plugin +
-                                        "; load it with --plugin or BLOCKFLOW_PLUGIN_PATH");
+        diagnostics_.add(r.where, "diagram needs plugin " + r.plugin +
+                                      "; load it with --plugin or BLOCKFLOW_PLUGIN_PATH");
       }
     }
   }
 
+  // A block that cannot be built is kept without its Block (`block` null), so that the
+  // connections naming it find it and are left out.
   void build_blocks() {
     std::vector<std::string> type_names;
     for (const BlockType* t : registry_.types()) type_names.push_back(t->name);
@@ -135,38 +172,21 @@ class Compiler {
       BlockDefinition& def = flat.definition;
       auto [it, inserted] = index_.emplace(def.name, static_cast<int>(model_.blocks.size()));
       if (!inserted) {
-        throw DiagramError(def.where,
-                           "duplicate block name '" + def.name + "' (first defined at line " +
-                               std::to_string(model_.blocks[it->second].where.line) + ")");
+        diagnostics_.add(def.where, "duplicate block name '" + def.name +
+                                        "' (first defined at line " +
+                                        std::to_string(model_.blocks[it->second].where.line) + ")");
       }
-      const BlockType* type = registry_.find(def.type);
-      if (type == nullptr) {
-        throw DiagramError(def.where, "unknown block type '" + def.type + "' for block '" +
-                                          def.name + "'" + did_you_mean(def.type, type_names));
-      }
-      ParameterValues values = detail::evaluate_block_parameters(def, *type, *flat.scope);
       CompiledBlock b;
-      b.origin = type->origin.to_string();
-      try {
-        const BlockArena::Scope in_arena(model_.arena.get());
-        b.block = type->factory(values);
-      } catch (const BlockError& e) {
-        throw DiagramError(def.where, detail::describe(def) + ": " + e.what());
-      } catch (...) {
-        throw DiagramError(def.where, detail::describe(def) + ": the factory of " + b.origin +
-                                          " failed: " + describe_exception());
-      }
-      if (b.block == nullptr) {
-        throw DiagramError(
-            def.where, detail::describe(def) + ": the factory of " + b.origin + " made no block");
-      }
+      b.block = make_block(flat, type_names, b.origin);
       b.name = std::move(def.name);
       b.type = std::move(def.type);
       b.parameters = std::move(def.parameters);
       b.where = std::move(def.where);
-      b.inputs.resize(b.block->inputs().size());
-      b.outputs.resize(b.block->outputs().size());
-      b.drivers.resize(b.inputs.size());
+      if (b.block != nullptr) {
+        b.inputs.resize(b.block->inputs().size());
+        b.outputs.resize(b.block->outputs().size());
+        b.drivers.resize(b.inputs.size());
+      }
       model_.blocks.push_back(std::move(b));
     }
     flat_.blocks = std::vector<detail::FlatBlock>();  // freed: what follows reads the model
@@ -175,8 +195,46 @@ class Compiler {
     consumers_.resize(model_.blocks.size());
   }
 
-  // "block", "block.NAME" or "block.N" (1-based) -> a port of that block.
-  PortRef resolve_port(const std::string& text, bool output, const SourceLocation& where) const {
+  // A flat block's Block, or null and its fault reported. `origin`: its type's.
+  std::unique_ptr<Block> make_block(const detail::FlatBlock& flat,
+                                    const std::vector<std::string>& type_names,
+                                    std::string& origin) {
+    const BlockDefinition& def = flat.definition;
+    const BlockType* type = registry_.find(def.type);
+    if (type == nullptr) {
+      diagnostics_.add(def.where, "unknown block type '" + def.type + "' for block '" + def.name +
+                                      "'" + did_you_mean(def.type, type_names));
+      return nullptr;
+    }
+    ParameterValues values;
+    if (!diagnostics_.collect(
+            [&] { values = detail::evaluate_block_parameters(def, *type, *flat.scope); })) {
+      return nullptr;
+    }
+    origin = type->origin.to_string();
+    std::unique_ptr<Block> block;
+    try {
+      const BlockArena::Scope in_arena(model_.arena.get());
+      block = type->factory(values);
+    } catch (const BlockError& e) {
+      diagnostics_.add(def.where, detail::describe(def) + ": " + e.what());
+      return nullptr;
+    } catch (...) {
+      diagnostics_.add(def.where, detail::describe(def) + ": the factory of " + origin +
+                                      " failed: " + describe_exception());
+      return nullptr;
+    }
+    if (block == nullptr) {
+      diagnostics_.add(def.where,
+                       detail::describe(def) + ": the factory of " + origin + " made no block");
+    }
+    return block;
+  }
+
+  // "block", "block.NAME" or "block.N" (1-based) -> a port of that block; none if there is
+  // no such port (reported).
+  std::optional<PortRef> resolve_port(const std::string& text, bool output,
+                                      const SourceLocation& where) {
     auto it = index_.find(text);
     std::string block_name = text;
     std::string port_name;
@@ -189,84 +247,108 @@ class Compiler {
       }
     }
     if (it == index_.end()) {
-      std::vector<std::string> names;
-      for (const CompiledBlock& b : model_.blocks) names.push_back(b.name);
-      throw DiagramError(where, "unknown block '" + block_name + "' in '" + text + "'" +
-                                    did_you_mean(block_name, names));
+      diagnostics_.add(where, [&] {
+        std::vector<std::string> names;
+        for (const CompiledBlock& b : model_.blocks) names.push_back(b.name);
+        return "unknown block '" + block_name + "' in '" + text + "'" +
+               did_you_mean(block_name, names);
+      });
+      return std::nullopt;
     }
     return resolve_port({it->second, port_name}, output, where);
   }
 
-  // A port of a block, by its name or number ("" when the block has one).
-  PortRef resolve_port(const detail::FlatPort& named, bool output,
-                       const SourceLocation& where) const {
-    const char* kind = output ? "output" : "input";
+  // A port of a block, by its name or number ("" when the block has one); none if there is
+  // no such port (reported).
+  std::optional<PortRef> resolve_port(const detail::FlatPort& named, bool output,
+                                      const SourceLocation& where) {
     const int block = named.block;
     const std::string& port_name = named.port;
-    const std::string& block_name = model_.blocks[block].name;
     const Block& b = *model_.blocks[block].block;
     const std::vector<PortDeclaration>& ports = output ? b.outputs() : b.inputs();
     // Found without building any list: a Sum may have thousands of inputs.
-    if (ports.size() == 1 && port_name.empty()) return {block, 0};
+    if (ports.size() == 1 && port_name.empty()) return PortRef{block, 0};
     int number = 0;
     auto [end, ec] = std::from_chars(port_name.data(), port_name.data() + port_name.size(), number);
     const bool numeric =
         !port_name.empty() && ec == std::errc() && end == port_name.data() + port_name.size();
     if (numeric && number >= 1 && number <= static_cast<int>(ports.size()) &&
         ports[number - 1].name == port_name) {
-      return {block, number - 1};  // ports named by their numbers (Sum, Mux)
+      return PortRef{block, number - 1};  // ports named by their numbers (Sum, Mux)
     }
     for (std::size_t i = 0; i < ports.size(); ++i) {
-      if (!port_name.empty() && ports[i].name == port_name) return {block, static_cast<int>(i)};
+      if (!port_name.empty() && ports[i].name == port_name) {
+        return PortRef{block, static_cast<int>(i)};
+      }
     }
     if (numeric && number >= 1 && number <= static_cast<int>(ports.size())) {
-      return {block, number - 1};
+      return PortRef{block, number - 1};
     }
-    std::vector<std::string> names;
-    for (const PortDeclaration& p : ports) names.push_back(p.name);
-    auto list = [&names] { return join(names, ", "); };
-    if (ports.empty()) throw DiagramError(where, describe(block) + " has no " + kind + "s");
-    if (port_name.empty()) {
-      throw DiagramError(where, describe(block) + " has " + std::to_string(ports.size()) + " " +
-                                    kind + "s (" + list() + "); name one, e.g. '" + block_name +
-                                    "." + names[0] + "'");
-    }
-    if (numeric) {
-      throw DiagramError(where, describe(block) + " has no " + kind + " " + port_name + "; its " +
-                                    kind + "s are 1.." + std::to_string(ports.size()) + " (" +
-                                    list() + ")");
-    }
-    throw DiagramError(where, describe(block) + " has no " + kind + " '" + port_name + "'; its " +
-                                  kind + "s: " + list());
+    diagnostics_.add(where, [&] { return no_such_port(block, port_name, numeric, output); });
+    return std::nullopt;
   }
 
-  void resolve_connections() {
-    for (const detail::FlatConnection& c : flat_.connections) {
-      const PortRef from = resolve_port(c.from, true, c.where);
-      const PortRef to = resolve_port(c.to, false, c.where);
-      PortRef& driver = model_.blocks[to.block].drivers[to.port];
-      if (driver.block >= 0) {
-        // The first connection to it, found again: errors need not be fast.
-        int line = 0;
-        for (const detail::FlatConnection& first : flat_.connections) {
-          if (first.to.block == to.block &&
-              resolve_port(first.to, false, first.where).port == to.port) {
-            line = first.where.line;
-            break;
-          }
-        }
-        throw DiagramError(c.where, input_name(to.block, to.port) +
-                                        " is driven twice (already connected at line " +
-                                        std::to_string(line) + ")");
-      }
-      driver = from;
-      consumers_[from.block].push_back(to.block);
+  std::string no_such_port(int block, const std::string& port_name, bool numeric,
+                           bool output) const {
+    const char* kind = output ? "output" : "input";
+    const Block& b = *model_.blocks[block].block;
+    const std::vector<PortDeclaration>& ports = output ? b.outputs() : b.inputs();
+    std::vector<std::string> names;
+    for (const PortDeclaration& p : ports) names.push_back(p.name);
+    const std::string list = join(names, ", ");
+    if (ports.empty()) return describe(block) + " has no " + kind + "s";
+    if (port_name.empty()) {
+      return describe(block) + " has " + std::to_string(ports.size()) + " " + kind + "s (" + list +
+             "); name one, e.g. '" + model_.blocks[block].name + "." + names[0] + "'";
     }
-    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+    if (numeric) {
+      return describe(block) + " has no " + kind + " " + port_name + "; its " + kind + "s are 1.." +
+             std::to_string(ports.size()) + " (" + list + ")";
+    }
+    return describe(block) + " has no " + kind + " '" + port_name + "'; its " + kind + "s: " + list;
+  }
+
+  // A connection to a block that could not be built is left out: that block's fault is
+  // reported already. One whose source is at fault (or could not be built) still drives its
+  // input. One naming an input that is not there leaves both its blocks' inputs unreported
+  // if undriven: it was probably meant for one of them (or written backwards).
+  void resolve_connections() {
+    const std::size_t n = model_.blocks.size();
+    // Per input, block after block: the line of the connection that drives it, or -1.
+    std::vector<std::size_t> first_input(n + 1, 0);
+    for (std::size_t b = 0; b < n; ++b) first_input[b + 1] = first_input[b] + drivers_[b].size();
+    std::vector<int> driven_at(first_input[n], -1);
+    std::vector<char> misnamed(n, 0);  // named by a connection to a missing input
+    auto built = [&](int block) { return block >= 0 && model_.blocks[block].block != nullptr; };
+    for (const detail::FlatConnection& c : flat_.connections) {
+      if (!built(c.to.block)) continue;
+      const std::optional<PortRef> to = resolve_port(c.to, false, c.where);
+      const std::optional<PortRef> from =
+          built(c.from.block) ? resolve_port(c.from, true, c.where) : std::nullopt;
+      if (!to) {
+        misnamed[c.to.block] = 1;
+        if (c.from.block >= 0) misnamed[c.from.block] = 1;  // if it was written backwards
+        continue;
+      }
+      int& line = driven_at[first_input[to->block] + to->port];
+      if (line >= 0) {
+        diagnostics_.add(c.where, input_name(to->block, to->port) +
+                                      " is driven twice (already connected at line " +
+                                      std::to_string(line) + ")");
+        continue;
+      }
+      line = c.where.line;
+      if (!from) continue;
+      model_.blocks[to->block].drivers[to->port] = *from;
+      consumers_[from->block].push_back(to->block);
+    }
+    for (std::size_t b = 0; b < n; ++b) {
+      if (misnamed[b]) continue;
       for (std::size_t p = 0; p < drivers_[b].size(); ++p) {
-        if (drivers_[b][p].block < 0) {
-          fail_at_block(static_cast<int>(b),
-                        input_name(static_cast<int>(b), static_cast<int>(p)) + " is not connected");
+        if (driven_at[first_input[b] + p] < 0) {
+          report_at_block(
+              static_cast<int>(b),
+              input_name(static_cast<int>(b), static_cast<int>(p)) + " is not connected");
         }
       }
     }
@@ -294,10 +376,12 @@ class Compiler {
           }
           for (int p : out.depends_on.indices()) {
             if (p >= static_cast<int>(inputs.size())) {
-              fail_at_block(static_cast<int>(b),
-                            output_name(static_cast<int>(b), static_cast<int>(o)) +
-                                " depends on input " + std::to_string(p) + ", but the block has " +
-                                std::to_string(inputs.size()) + " inputs");
+              report_at_block(static_cast<int>(b),
+                              output_name(static_cast<int>(b), static_cast<int>(o)) +
+                                  " depends on input " + std::to_string(p) +
+                                  ", but the block has " + std::to_string(inputs.size()) +
+                                  " inputs");
+              continue;
             }
             on.push_back(p);
           }
@@ -388,7 +472,6 @@ class Compiler {
   // in cycles are split, and split back (whole, inside the loop) if a cycle remains through
   // them. What cycles remain are algebraic loops: refused, or solved (plan_algebraic_loops).
   void sort_blocks() {
-    const bool refuse_loops = algebraic_loops_refused();
     resolve_dependences();
     const std::size_t n = model_.blocks.size();
     std::vector<char> split(n, 0);
@@ -442,36 +525,14 @@ class Compiler {
                 return written_before(a.front(), b.front());
               });
     edges_ = std::move(graph.labels);
-    if (!loops_.empty() && refuse_loops) {
-      // Every loop, each on its own line.
-      std::string text;
-      for (const std::vector<int>& loop : loops_) {
-        if (!text.empty()) {
-          text += '\n';
-          text += model_.blocks[loop.front()].where.to_string();
-          text += ": error: ";
-        }
-        text += "algebraic loop ";
-        text += cycle_text(loop);
-        text +=
-            ": each output depends directly on the input before it; break it with a block "
-            "whose output depends on its state only (a delay, an integrator), or let it be "
-            "solved (algebraic_loops=\"solve\")";
-      }
-      throw DiagramError(model_.blocks[loops_.front().front()].where, text);
+    if (!refuse_loops_) return;
+    for (const std::vector<int>& loop : loops_) {
+      report_at_block(loop.front(),
+                      "algebraic loop " + cycle_text(loop) +
+                          ": each output depends directly on the input before it; break it with "
+                          "a block whose output depends on its state only (a delay, an "
+                          "integrator), or let it be solved (algebraic_loops=\"solve\")");
     }
-  }
-
-  bool algebraic_loops_refused() const {
-    const std::optional<std::string>& mode =
-        options_.algebraic_loops ? options_.algebraic_loops : diagram_.simulation.algebraic_loops;
-    if (mode && *mode != "solve" && *mode != "error") {
-      throw DiagramError(
-          options_.algebraic_loops ? SourceLocation::command_line() : diagram_.simulation.where,
-          std::string(options_.algebraic_loops ? "--algebraic-loops" : "algebraic_loops") +
-              " is 'solve' or 'error', not '" + *mode + "'");
-    }
-    return mode.value_or("solve") == "error";
   }
 
   // "a.y → b.u → b.y → a.u": a cycle of the loop, from its first block.
@@ -517,9 +578,12 @@ class Compiler {
         if (--budget < 0) fail_at_block(b, "port widths do not settle around " + describe(b));
         input_widths(b, in);
         out = widths_[b];
+        // A fault here leaves the widths after it unknown: the first ends the propagation.
         try {
-          guarded(b, "infer_output_widths()",
-                  [&] { model_.blocks[b].block->infer_output_widths(in, out); });
+          if (!guarded(b, "infer_output_widths()",
+                       [&] { model_.blocks[b].block->infer_output_widths(in, out); })) {
+            return;
+          }
         } catch (const BlockError& e) {
           fail_at_block(b, describe(b) + ": " + e.what());
         }
@@ -546,7 +610,7 @@ class Compiler {
     for (std::size_t b = 0; b < n; ++b) {
       for (std::size_t p = 0; p < widths_[b].size(); ++p) {
         if (widths_[b][p] < 1) {
-          fail_at_block(
+          report_at_block(
               static_cast<int>(b),
               "cannot infer the width of " + output_name(static_cast<int>(b), static_cast<int>(p)));
         }
@@ -641,37 +705,46 @@ class Compiler {
   }
 
   // With every width known: each input's declared width checked against its driver's, and
-  // each block configured (its state sizes).
+  // each block configured (its state sizes). A block refused here is not configured: its
+  // sizes stay 0, and the next block's are checked as if it had none.
   void configure_blocks() {
     std::vector<int> in;
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
       CompiledBlock& cb = model_.blocks[b];
       const auto& declared = cb.block->inputs();
+      bool widths_agree = true;
       for (std::size_t p = 0; p < declared.size(); ++p) {
         const PortRef d = drivers_[b][p];
         const int width = widths_[d.block][d.port];
         if (declared[p].width != kInheritedWidth && declared[p].width != width) {
-          fail_at_block(static_cast<int>(b),
-                        "width mismatch: " + input_name(static_cast<int>(b), static_cast<int>(p)) +
-                            " takes width " + std::to_string(declared[p].width) + ", but " +
-                            output_name(d.block, d.port) + " has width " + std::to_string(width));
+          report_at_block(
+              static_cast<int>(b),
+              "width mismatch: " + input_name(static_cast<int>(b), static_cast<int>(p)) +
+                  " takes width " + std::to_string(declared[p].width) + ", but " +
+                  output_name(d.block, d.port) + " has width " + std::to_string(width));
+          widths_agree = false;
         }
       }
+      if (!widths_agree) continue;  // its configure() would only say so again
       input_widths(static_cast<int>(b), in);
       Configuration config(in, widths_[b]);
       try {
-        guarded(static_cast<int>(b), "configure()", [&] { cb.block->configure(config); });
+        if (!guarded(static_cast<int>(b), "configure()", [&] { cb.block->configure(config); })) {
+          continue;
+        }
       } catch (const BlockError& e) {
         // The block's own verdict, on a width or anything else it checks only now.
-        fail_at_block(static_cast<int>(b), describe(static_cast<int>(b)) + ": " + e.what());
+        report_at_block(static_cast<int>(b), describe(static_cast<int>(b)) + ": " + e.what());
+        continue;
       }
       // Each kind of state and the zero crossings side by side, block after block.
-      auto append = [&](int& total, int size, const char* what) {
+      auto append = [&](int& total, int& size, const char* what) {
         if (size < 0 || total + std::int64_t{size} > kMaxSignalElements) {
-          fail_at_block(static_cast<int>(b), describe(static_cast<int>(b)) + " declares " +
-                                                 std::to_string(size) + " " + what + " (0 to " +
-                                                 std::to_string(kMaxSignalElements - total) +
-                                                 " left in this model)");
+          report_at_block(static_cast<int>(b), describe(static_cast<int>(b)) + " declares " +
+                                                   std::to_string(size) + " " + what + " (0 to " +
+                                                   std::to_string(kMaxSignalElements - total) +
+                                                   " left in this model)");
+          size = 0;
         }
         const int offset = total;
         total += size;
@@ -706,12 +779,13 @@ class Compiler {
         const int width = widths_[b][p];
         if (declared[p].state != kNotState) {
           if (declared[p].state + std::int64_t{width} > cb.continuous_size) {
-            fail_at_block(b, output_name(b, static_cast<int>(p)) +
-                                 " is the block's continuous state [" +
-                                 std::to_string(declared[p].state) + ", " +
-                                 std::to_string(declared[p].state + std::int64_t{width}) +
-                                 "), but the block has " + std::to_string(cb.continuous_size) +
-                                 " continuous states");
+            report_at_block(b, output_name(b, static_cast<int>(p)) +
+                                   " is the block's continuous state [" +
+                                   std::to_string(declared[p].state) + ", " +
+                                   std::to_string(declared[p].state + std::int64_t{width}) +
+                                   "), but the block has " + std::to_string(cb.continuous_size) +
+                                   " continuous states");
+            continue;
           }
           cb.outputs[p] = {cb.continuous_offset + declared[p].state, width};
           continue;
@@ -780,9 +854,9 @@ class Compiler {
         cb.sample_time = SampleTime::continuous();
       }
       if (cb.continuous_size > 0 && !cb.sample_time.is_continuous()) {
-        throw DiagramError(cb.where, "block '" + cb.name + "' (" + cb.type +
-                                         ") has continuous state but runs at a " +
-                                         cb.sample_time.to_string() + " rate");
+        diagnostics_.add(cb.where, "block '" + cb.name + "' (" + cb.type +
+                                       ") has continuous state but runs at a " +
+                                       cb.sample_time.to_string() + " rate");
       }
       if (cb.sample_time.is_discrete()) add_rate(cb.sample_time);
     }
@@ -805,120 +879,144 @@ class Compiler {
     return add_rate(s);
   }
 
+  // Each log's first fault is reported and the log left out; the names of its columns are
+  // kept (unlogged_), so that a plot of one is not reported as well.
   void resolve_logs() {
     std::unordered_set<std::string> columns{"time"};
     for (const detail::FlatLog& flat : flat_.logs) {
-      const LogDefinition& log = flat.definition;
-      const PortRef source = resolve_port(log.signal, true, log.where);
-      const SignalSlice slice = model_.blocks[source.block].outputs[source.port];
-      int rate = kContinuousRate;
-      if (!log.every.empty()) {
-        double every = 0;
-        try {
-          every = flat.scope->scalar(log.every);
-        } catch (const std::invalid_argument& e) {
-          throw DiagramError(log.where, "log '" + log.signal + "', every: " + e.what());
-        }
-        if (!(every > 0)) {
-          throw DiagramError(log.where, "log '" + log.signal + "': every must be positive (got " +
-                                            log.every + ")");
-        }
-        rate = add_rate(SampleTime::discrete(every));
-      }
-      const std::string name = log.name.empty() ? log.signal : log.name;
-      for (int i = 0; i < slice.width; ++i) {
-        const std::string column = slice.width == 1 ? name : name + "[" + std::to_string(i) + "]";
-        if (!columns.insert(column).second) {
-          throw DiagramError(log.where, "log column '" + column + "' is used twice");
-        }
-        model_.logs.push_back({column, slice.offset + i, rate, source.block});
-      }
+      bool logged = !flat.source_at_fault;
+      if (logged) logged = diagnostics_.collect([&] { logged = resolve_log(flat, columns); });
+      if (!logged) unlogged_.insert(flat.definition.name);
     }
   }
 
+  // Whether the log's source is found; its other faults throw.
+  bool resolve_log(const detail::FlatLog& flat, std::unordered_set<std::string>& columns) {
+    const LogDefinition& log = flat.definition;
+    const std::optional<PortRef> source = resolve_port(log.signal, true, log.where);
+    if (!source) return false;
+    const SignalSlice slice = model_.blocks[source->block].outputs[source->port];
+    int rate = kContinuousRate;
+    if (!log.every.empty()) {
+      double every = 0;
+      try {
+        every = flat.scope->scalar(log.every);
+      } catch (const std::invalid_argument& e) {
+        throw DiagramError(log.where, "log '" + log.signal + "', every: " + e.what());
+      }
+      if (!(every > 0)) {
+        throw DiagramError(
+            log.where, "log '" + log.signal + "': every must be positive (got " + log.every + ")");
+      }
+      rate = add_rate(SampleTime::discrete(every));
+    }
+    const std::string name = log.name.empty() ? log.signal : log.name;
+    for (int i = 0; i < slice.width; ++i) {
+      const std::string column = slice.width == 1 ? name : name + "[" + std::to_string(i) + "]";
+      if (!columns.insert(column).second) {
+        throw DiagramError(log.where, "log column '" + column + "' is used twice");
+      }
+      model_.logs.push_back({column, slice.offset + i, rate, source->block});
+    }
+    return true;
+  }
+
+  // Each metric's first fault is reported.
   void resolve_metrics() {
     std::unordered_set<std::string> names;
     for (std::size_t i = 0; i < diagram_.metrics.size(); ++i) {
-      const MetricDefinition& m = diagram_.metrics[i];
-      const std::string what = "metric '" + m.name + "'";
-      if (!names.insert(m.name).second) throw DiagramError(m.where, what + " is defined twice");
-      const std::optional<Reduction> reduction = parse_reduction(m.reduce);
-      if (!reduction) {
-        throw DiagramError(m.where, what + ": unknown reduce '" + m.reduce + "'" +
-                                        did_you_mean(m.reduce, all_reduction_names()) +
-                                        " (reductions: " + reduction_names() + ")");
-      }
-      const PortRef source = resolve_port(flat_.metric_signals[i], true, m.where);
-      const SignalSlice slice = model_.blocks[source.block].outputs[source.port];
-      if (slice.width != 1) {
-        throw DiagramError(m.where, what + ": signal '" + m.signal + "' is " +
-                                        std::to_string(slice.width) +
-                                        " wide; a metric reads a scalar signal");
-      }
-      auto bound = [&](const std::string& text, const char* name, double fallback) {
-        if (text.empty()) return fallback;
-        try {
-          return scope_->scalar(text);
-        } catch (const std::invalid_argument& e) {
-          throw DiagramError(m.where, what + ", " + name + ": " + e.what());
-        }
-      };
-      if (!m.target.empty() && !takes_target(*reduction)) {
-        throw DiagramError(m.where, what + ": target applies to the step-response reductions (" +
-                                        target_reduction_names() + "), not to " + m.reduce);
-      }
-      if (m.target.empty() && needs_target(*reduction)) {
-        throw DiagramError(m.where, what + ": " + m.reduce +
-                                        " needs target=, the value the signal should settle at");
-      }
-      if (!m.band.empty() && !takes_band(*reduction)) {
-        throw DiagramError(m.where,
-                           what + ": band applies to settling_time only, not to " + m.reduce);
-      }
-      CompiledMetric c;
-      c.name = m.name;
-      c.spec.reduction = *reduction;
-      c.offset = slice.offset;
-      c.block = source.block;
-      c.spec.held = !model_.blocks[source.block].sample_time.is_continuous();
-      // Unbounded by default: the window is the whole run, however long.
-      c.spec.from = bound(m.from, "from", -std::numeric_limits<double>::infinity());
-      c.spec.to = bound(m.to, "to", std::numeric_limits<double>::infinity());
-      c.spec.band = bound(m.band, "band", c.spec.band);
-      if (!m.target.empty()) c.spec.target = bound(m.target, "target", 0);
-      c.where = m.where;
-      // A window outside the run (say after --stop 2) leaves the metric without value; an
-      // empty one is a mistake in the diagram.
-      if (!(c.spec.from <= c.spec.to)) {
-        throw DiagramError(m.where, what + ": the window [" + number_text(c.spec.from) + ", " +
-                                        number_text(c.spec.to) + "] is empty (from > to)");
-      }
-      if (!(c.spec.band > 0 && c.spec.band < 1)) {
-        throw DiagramError(m.where, what +
-                                        ": band must be between 0 and 1 (a fraction of the "
-                                        "step; got " +
-                                        number_text(c.spec.band) + ")");
-      }
-      if (c.spec.target && !std::isfinite(*c.spec.target)) {
-        throw DiagramError(m.where, what + ": target must be finite");
-      }
-      model_.metrics.push_back(std::move(c));
+      diagnostics_.collect([&] { resolve_metric(diagram_.metrics[i], i, names); });
     }
+  }
+
+  void resolve_metric(const MetricDefinition& m, std::size_t i,
+                      std::unordered_set<std::string>& names) {
+    const std::string what = "metric '" + m.name + "'";
+    if (!names.insert(m.name).second) throw DiagramError(m.where, what + " is defined twice");
+    const std::optional<Reduction> reduction = parse_reduction(m.reduce);
+    if (!reduction) {
+      throw DiagramError(m.where, what + ": unknown reduce '" + m.reduce + "'" +
+                                      did_you_mean(m.reduce, all_reduction_names()) +
+                                      " (reductions: " + reduction_names() + ")");
+    }
+    const std::optional<std::string>& signal = flat_.metric_signals[i];
+    if (!signal) return;
+    const std::optional<PortRef> source = resolve_port(*signal, true, m.where);
+    if (!source) return;
+    const SignalSlice slice = model_.blocks[source->block].outputs[source->port];
+    if (slice.width != 1) {
+      throw DiagramError(m.where, what + ": signal '" + m.signal + "' is " +
+                                      std::to_string(slice.width) +
+                                      " wide; a metric reads a scalar signal");
+    }
+    auto bound = [&](const std::string& text, const char* name, double fallback) {
+      if (text.empty()) return fallback;
+      try {
+        return scope_->scalar(text);
+      } catch (const std::invalid_argument& e) {
+        throw DiagramError(m.where, what + ", " + name + ": " + e.what());
+      }
+    };
+    if (!m.target.empty() && !takes_target(*reduction)) {
+      throw DiagramError(m.where, what + ": target applies to the step-response reductions (" +
+                                      target_reduction_names() + "), not to " + m.reduce);
+    }
+    if (m.target.empty() && needs_target(*reduction)) {
+      throw DiagramError(m.where, what + ": " + m.reduce +
+                                      " needs target=, the value the signal should settle at");
+    }
+    if (!m.band.empty() && !takes_band(*reduction)) {
+      throw DiagramError(m.where,
+                         what + ": band applies to settling_time only, not to " + m.reduce);
+    }
+    CompiledMetric c;
+    c.name = m.name;
+    c.spec.reduction = *reduction;
+    c.offset = slice.offset;
+    c.block = source->block;
+    c.spec.held = !model_.blocks[source->block].sample_time.is_continuous();
+    // Unbounded by default: the window is the whole run, however long.
+    c.spec.from = bound(m.from, "from", -std::numeric_limits<double>::infinity());
+    c.spec.to = bound(m.to, "to", std::numeric_limits<double>::infinity());
+    c.spec.band = bound(m.band, "band", c.spec.band);
+    if (!m.target.empty()) c.spec.target = bound(m.target, "target", 0);
+    c.where = m.where;
+    // A window outside the run (say after --stop 2) leaves the metric without value; an
+    // empty one is a mistake in the diagram.
+    if (!(c.spec.from <= c.spec.to)) {
+      throw DiagramError(m.where, what + ": the window [" + number_text(c.spec.from) + ", " +
+                                      number_text(c.spec.to) + "] is empty (from > to)");
+    }
+    if (!(c.spec.band > 0 && c.spec.band < 1)) {
+      throw DiagramError(m.where, what +
+                                      ": band must be between 0 and 1 (a fraction of the "
+                                      "step; got " +
+                                      number_text(c.spec.band) + ")");
+    }
+    if (c.spec.target && !std::isfinite(*c.spec.target)) {
+      throw DiagramError(m.where, what + ": target must be finite");
+    }
+    model_.metrics.push_back(std::move(c));
   }
 
   void check_figures() {
     std::unordered_set<std::string> columns;
     for (const LogColumn& column : model_.logs) columns.insert(column.name);
+    // A column of a log at fault: "x", or "x[2]" of a wide one.
+    auto unlogged = [&](const std::string& signal) {
+      return unlogged_.count(signal) > 0 ||
+             (signal.ends_with(']') && unlogged_.count(signal.substr(0, signal.rfind('['))) > 0);
+    };
     for (const FigureDefinition& f : diagram_.figures) {
       for (const PlotDefinition& plot : f.plots) {
         for (const std::string& signal : plot.signals) {
-          if (columns.count(signal) == 0) {
+          if (columns.count(signal) == 0 && !unlogged(signal)) {
             std::vector<std::string> names;
             for (const LogColumn& column : model_.logs) names.push_back(column.name);
-            throw DiagramError(plot.where, "figure '" + f.name + "': '" + signal +
-                                               "' is not a logged column" +
-                                               did_you_mean(signal, names) +
-                                               "; plots draw the diagram's <log> columns");
+            diagnostics_.add(plot.where, "figure '" + f.name + "': '" + signal +
+                                             "' is not a logged column" +
+                                             did_you_mean(signal, names) +
+                                             "; plots draw the diagram's <log> columns");
           }
         }
       }
@@ -926,8 +1024,10 @@ class Compiler {
     }
   }
 
-  double setting(const std::optional<std::string>& option, const std::optional<std::string>& file,
-                 const char* name, double fallback) const {
+  // A setting's value, `fallback` if it is not given, or none if it is at fault (reported).
+  std::optional<double> setting(const std::optional<std::string>& option,
+                                const std::optional<std::string>& file, const char* name,
+                                double fallback) {
     const SourceLocation where =
         option ? SourceLocation::command_line() : diagram_.simulation.where;
     const std::optional<std::string>& text = option ? option : file;
@@ -938,88 +1038,142 @@ class Compiler {
       // Named as the user wrote it: --max-step on the command line, max_step in the file.
       std::string option_name = std::string("--") + name;
       std::replace(option_name.begin(), option_name.end(), '_', '-');
-      throw DiagramError(
+      diagnostics_.add(
           where, (option ? option_name : std::string("simulation ") + name) + ": " + e.what());
+      return std::nullopt;
     }
   }
 
+  // Where a setting's faults are reported: the option's, else the <simulation> element.
+  SourceLocation setting_place(const std::optional<std::string>& option) const {
+    if (option) return SourceLocation::command_line();
+    const SimulationDefinition& sim = diagram_.simulation;
+    return sim.where.file.empty() ? diagram_.where : sim.where;
+  }
+
+  // Every setting, each fault reported; a setting at fault keeps its default, and checks
+  // of other settings against it are skipped. The step's default and atol's length depend
+  // on the model: resolve_model_settings.
   void resolve_settings() {
     const SimulationDefinition& sim = diagram_.simulation;
-    const SourceLocation file_place = sim.where.file.empty() ? diagram_.where : sim.where;
-    auto place = [&](const std::optional<std::string>& option) {
-      return option ? SourceLocation::command_line() : file_place;
-    };
-    model_.start_time = setting(std::nullopt, sim.start, "start", 0.0);
-    model_.stop_time = setting(options_.stop, sim.stop, "stop", 10.0);
-    if (model_.stop_time < 0) {
-      throw DiagramError(place(options_.stop),
-                         "negative stop time " + *(options_.stop ? options_.stop : sim.stop));
+    const std::optional<double> start = setting(std::nullopt, sim.start, "start", 0.0);
+    const std::optional<double> stop = setting(options_.stop, sim.stop, "stop", 10.0);
+    if (start) model_.start_time = *start;
+    if (stop) model_.stop_time = *stop;
+    if (stop && *stop < 0) {
+      diagnostics_.add(setting_place(options_.stop),
+                       "negative stop time " + *(options_.stop ? options_.stop : sim.stop));
+    } else if (start && stop && *stop < *start) {
+      diagnostics_.add(setting_place(options_.stop), "stop time is before the start time");
     }
-    if (model_.stop_time < model_.start_time) {
-      throw DiagramError(place(options_.stop), "stop time is before the start time");
-    }
-    // Default step: a thousandth of the run, but no longer than the fastest rate.
-    double fallback = (model_.stop_time - model_.start_time) / 1000;
-    for (const SampleTime& r : model_.rates) fallback = std::min(fallback, r.period());
-    if (!(fallback > 0)) fallback = 1e-3;
-    model_.step = setting(options_.step, sim.step, "step", fallback);
-    if (!(model_.step > 0)) {
-      throw DiagramError(place(options_.step), "the solver step must be positive");
+    if (options_.step || sim.step) {
+      const std::optional<double> step = setting(options_.step, sim.step, "step", 0);
+      if (step && !(*step > 0)) {
+        diagnostics_.add(setting_place(options_.step), "the solver step must be positive");
+      }
+      if (step) model_.step = *step;
     }
     model_.solver = options_.solver.value_or(sim.solver.value_or("rk4"));
-    resolve_error_control(place);
+    resolve_error_control();
     if (!make_solver(model_.solver, 0)) {
       const std::string known = join(solver_names(), ", ");
-      throw DiagramError(place(options_.solver), "unknown solver '" + model_.solver + "'" +
-                                                     did_you_mean(model_.solver, solver_names()) +
-                                                     " (known: " + known + ")");
+      diagnostics_.add(setting_place(options_.solver),
+                       "unknown solver '" + model_.solver + "'" +
+                           did_you_mean(model_.solver, solver_names()) + " (known: " + known + ")");
     }
+    resolve_algebraic_loop_settings();
   }
 
-  template <typename Place>
-  void resolve_error_control(Place place) {
+  void resolve_error_control() {
     const SimulationDefinition& sim = diagram_.simulation;
     SolverSettings& s = model_.solver_settings;
-    s.rtol = setting(options_.rtol, sim.rtol, "rtol", s.rtol);
-    if (!(s.rtol > 0) || s.rtol >= 1) {
-      throw DiagramError(place(options_.rtol), "rtol must be in (0, 1)");
+    const std::optional<double> rtol = setting(options_.rtol, sim.rtol, "rtol", s.rtol);
+    if (rtol && (!(*rtol > 0) || *rtol >= 1)) {
+      diagnostics_.add(setting_place(options_.rtol), "rtol must be in (0, 1)");
     }
+    if (rtol) s.rtol = *rtol;
     const std::optional<std::string>& atol = options_.atol ? options_.atol : sim.atol;
     if (atol) {
       try {
         const Eigen::VectorXd v = scope_->vector(*atol);
         s.atol.assign(v.data(), v.data() + v.size());
+        atol_given_ = true;
       } catch (const std::invalid_argument& e) {
-        throw DiagramError(
-            place(options_.atol),
-            std::string(options_.atol ? "--atol: " : "simulation atol: ") + e.what());
-      }
-      const int n = model_.continuous_state_size;
-      if (s.atol.empty() || (s.atol.size() != 1 && static_cast<int>(s.atol.size()) != n)) {
-        throw DiagramError(place(options_.atol),
-                           "atol needs one value, or one per continuous "
-                           "state (" +
-                               std::to_string(n) + ")");
+        diagnostics_.add(setting_place(options_.atol),
+                         std::string(options_.atol ? "--atol: " : "simulation atol: ") + e.what());
       }
       for (double a : s.atol) {
-        if (!(a >= 0)) throw DiagramError(place(options_.atol), "atol must not be negative");
+        if (!(a >= 0)) {
+          diagnostics_.add(setting_place(options_.atol), "atol must not be negative");
+          break;
+        }
       }
     }
-    s.max_step = setting(options_.max_step, sim.max_step, "max_step", s.max_step);
-    if (!(s.max_step > 0)) {
-      throw DiagramError(
-          place(options_.max_step),
+    const std::optional<double> max_step =
+        setting(options_.max_step, sim.max_step, "max_step", s.max_step);
+    if (max_step && !(*max_step > 0)) {
+      diagnostics_.add(
+          setting_place(options_.max_step),
           std::string(options_.max_step ? "--max-step" : "max_step") + " must be positive");
     }
-    s.initial_step = setting(std::nullopt, sim.initial_step, "initial_step", 0.0);
-    if (s.initial_step < 0) {
-      throw DiagramError(place(std::nullopt), "initial_step must not be negative");
+    if (max_step) s.max_step = *max_step;
+    const std::optional<double> initial_step =
+        setting(std::nullopt, sim.initial_step, "initial_step", 0.0);
+    if (initial_step && *initial_step < 0) {
+      diagnostics_.add(setting_place(std::nullopt), "initial_step must not be negative");
     }
+    if (initial_step) s.initial_step = *initial_step;
     if (sim.zero_crossings && *sim.zero_crossings != "on" && *sim.zero_crossings != "off") {
-      throw DiagramError(place(std::nullopt),
-                         "zero_crossings is 'on' or 'off', not '" + *sim.zero_crossings + "'");
+      diagnostics_.add(setting_place(std::nullopt),
+                       "zero_crossings is 'on' or 'off', not '" + *sim.zero_crossings + "'");
     }
     model_.zero_crossings = sim.zero_crossings.value_or("on") == "on";
+  }
+
+  void resolve_algebraic_loop_settings() {
+    const SimulationDefinition& sim = diagram_.simulation;
+    const std::optional<std::string>& mode =
+        options_.algebraic_loops ? options_.algebraic_loops : sim.algebraic_loops;
+    if (mode && *mode != "solve" && *mode != "error") {
+      diagnostics_.add(
+          options_.algebraic_loops ? SourceLocation::command_line() : sim.where,
+          std::string(options_.algebraic_loops ? "--algebraic-loops" : "algebraic_loops") +
+              " is 'solve' or 'error', not '" + *mode + "'");
+    }
+    refuse_loops_ = mode.value_or("solve") == "error";
+    const std::optional<double> tolerance =
+        setting(std::nullopt, sim.algebraic_tolerance, "algebraic_tolerance", 1e-12);
+    if (tolerance && (!(*tolerance > 0) || *tolerance >= 1)) {
+      diagnostics_.add(sim.where, "algebraic_tolerance must be in (0, 1)");
+    }
+    if (tolerance) model_.algebraic_tolerance = *tolerance;
+    const std::optional<double> iterations =
+        setting(std::nullopt, sim.algebraic_iterations, "algebraic_iterations", 50);
+    if (iterations &&
+        (!(*iterations >= 1 && *iterations <= 1e6) || *iterations != std::floor(*iterations))) {
+      diagnostics_.add(sim.where, "algebraic_iterations must be a whole number from 1 to 1e6");
+    } else if (iterations) {
+      model_.algebraic_iterations = static_cast<int>(*iterations);
+    }
+  }
+
+  // The settings that depend on the model: the default step (a thousandth of the run, but
+  // no longer than the fastest rate) and atol's length (one, or one per continuous state).
+  void resolve_model_settings() {
+    if (!options_.step && !diagram_.simulation.step) {
+      double fallback = (model_.stop_time - model_.start_time) / 1000;
+      for (const SampleTime& r : model_.rates) fallback = std::min(fallback, r.period());
+      if (!(fallback > 0)) fallback = 1e-3;
+      model_.step = fallback;
+    }
+    const std::vector<double>& atol = model_.solver_settings.atol;
+    const int n = model_.continuous_state_size;
+    if (atol_given_ && (atol.empty() || (atol.size() != 1 && static_cast<int>(atol.size()) != n))) {
+      diagnostics_.add(setting_place(options_.atol),
+                       "atol needs one value, or one per continuous "
+                       "state (" +
+                           std::to_string(n) + ")");
+    }
   }
 
   // A fixed-step run, or a fast rate, can ask for more steps than anyone means to wait for
@@ -1096,14 +1250,17 @@ class Compiler {
       }
       std::vector<std::string> quoted;
       for (int b : named) quoted.push_back("'" + model_.blocks[b].name + "'");
-      for (int b : members) {
-        if (model_.blocks[b].sample_time != model_.blocks[members.front()].sample_time) {
-          fail_at_block(b, "algebraic loop " + cycle_text(members) + " runs at two rates (" +
-                               describe(members.front()) + " and " + describe(b) +
-                               "); a loop is solved at one rate");
-        }
-        model_.loop_of_block[b] = index;
+      const auto other_rate = std::find_if(members.begin(), members.end(), [&](int b) {
+        return model_.blocks[b].sample_time != model_.blocks[members.front()].sample_time;
+      });
+      if (other_rate != members.end()) {
+        report_at_block(*other_rate, "algebraic loop " + cycle_text(members) +
+                                         " runs at two rates (" + describe(members.front()) +
+                                         " and " + describe(*other_rate) +
+                                         "); a loop is solved at one rate");
+        continue;
       }
+      for (int b : members) model_.loop_of_block[b] = index;
       loop.names = join(quoted, ", ");
       const detail::LoopCut cut =
           detail::cut_loop(members, edges_, [&](int b, int port) { return widths_[b][port]; });
@@ -1115,11 +1272,12 @@ class Compiler {
       // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.
       constexpr int kMaxUnknowns = 1024;
       if (loop.elements > kMaxUnknowns) {
-        throw DiagramError(loop.where, "algebraic loop " + cycle_text(members) + " has " +
-                                           std::to_string(loop.elements) + " unknowns (at most " +
-                                           std::to_string(kMaxUnknowns) +
-                                           "); break it with a block whose output depends on its "
-                                           "state only (a delay, an integrator)");
+        diagnostics_.add(loop.where, "algebraic loop " + cycle_text(members) + " has " +
+                                         std::to_string(loop.elements) + " unknowns (at most " +
+                                         std::to_string(kMaxUnknowns) +
+                                         "); break it with a block whose output depends on its "
+                                         "state only (a delay, an integrator)");
+        continue;
       }
       // The loop's blocks, side by side in execution_order (each once: a block in a loop is
       // never called apart), in its own order.
@@ -1133,23 +1291,16 @@ class Compiler {
                                                  ") solved by Newton's method"});
       model_.algebraic_loops.push_back(std::move(loop));
     }
-    const SimulationDefinition& sim = diagram_.simulation;
-    model_.algebraic_tolerance =
-        setting(std::nullopt, sim.algebraic_tolerance, "algebraic_tolerance", 1e-12);
-    if (!(model_.algebraic_tolerance > 0) || model_.algebraic_tolerance >= 1) {
-      throw DiagramError(sim.where, "algebraic_tolerance must be in (0, 1)");
-    }
-    const double iterations =
-        setting(std::nullopt, sim.algebraic_iterations, "algebraic_iterations", 50);
-    if (!(iterations >= 1 && iterations <= 1e6) || iterations != std::floor(iterations)) {
-      throw DiagramError(sim.where, "algebraic_iterations must be a whole number from 1 to 1e6");
-    }
-    model_.algebraic_iterations = static_cast<int>(iterations);
   }
 
   const DiagramDefinition& diagram_;
   const BlockRegistry& registry_;
   const CompileOptions& options_;
+  detail::Diagnostics diagnostics_;
+  std::size_t settings_faults_ = 0;           // of diagnostics_: the settings' (they stop nothing)
+  bool refuse_loops_ = false;                 // algebraic_loops="error"
+  bool atol_given_ = false;                   // and read: its length is checked against the model
+  std::unordered_set<std::string> unlogged_;  // logs at fault: their column names
   detail::FlatDiagram flat_;
   const ExpressionScope* scope_ = nullptr;  // the diagram's own parameters
   CompiledModel model_;

@@ -16,8 +16,9 @@ namespace {
 constexpr int kMaxDepth = 32;
 
 // Where a signal comes from, before the subsystem ports in between are looked through.
+// kFault: a source at fault, already reported.
 struct Endpoint {
-  enum class Kind { kBlock, kInport, kOutport };
+  enum class Kind { kBlock, kInport, kOutport, kFault };
   Kind kind = Kind::kBlock;
   int instance = 0;  // kInport, kOutport: whose port
   std::string name;  // kInport, kOutport: the port's name
@@ -37,6 +38,9 @@ struct Instance {
   std::map<std::string, Endpoint> inport_drivers;   // set by the parent's connections
   std::map<std::string, Endpoint> outport_drivers;  // set by its own connections
   std::map<std::string, SourceLocation> driven_at;  // "in:NAME" / "out:NAME" -> connect line
+  // A connection names an inport it lacks: its inports, if undriven, are not reported (the
+  // connection was probably meant for one of them).
+  bool misnamed = false;
 
   std::string prefixed(const std::string& name) const {
     return path.empty() ? name : path + "." + name;
@@ -107,7 +111,8 @@ std::string parameter_list(const std::vector<std::string>& names) {
 
 class Flattener {
  public:
-  explicit Flattener(const std::vector<ParameterOverride>& overrides) {
+  Flattener(const std::vector<ParameterOverride>& overrides, Diagnostics& diagnostics)
+      : diagnostics_(diagnostics) {
     for (const ParameterOverride& o : overrides) {
       const std::size_t dot = o.name.rfind('.');
       const std::string path = dot == std::string::npos ? "" : o.name.substr(0, dot);
@@ -345,7 +350,9 @@ class Flattener {
     if (own != nullptr) own->connections = std::vector<ConnectionDefinition>();
     for (const LogDefinition& log : d.logs) {
       FlatLog flat{log, instances_[i].scope};
-      flat.definition.signal = flat_signal(i, log.signal, log.where);
+      const std::optional<std::string> signal = flat_signal(i, log.signal, log.where);
+      flat.definition.signal = signal.value_or("");
+      flat.source_at_fault = !signal;
       flat.definition.name = instances_[i].prefixed(log.name.empty() ? log.signal : log.name);
       out_.logs.push_back(std::move(flat));
     }
@@ -356,9 +363,13 @@ class Flattener {
     }
   }
 
-  // A signal named inside instance i, as the flat block's output it is ("plant.load.x").
-  std::string flat_signal(int i, const std::string& text, const SourceLocation& where) {
-    const FlatPort source = resolve(signal(i, text, where), where);
+  // A signal named inside instance i, as the flat block's output it is ("plant.load.x");
+  // none if it is at fault (reported).
+  std::optional<std::string> flat_signal(int i, const std::string& text,
+                                         const SourceLocation& where) {
+    FlatPort source;
+    diagnostics_.collect([&] { source = resolve(signal(i, text, where), where); });
+    if (source.block < 0) return std::nullopt;
     std::string flat = out_.blocks[source.block].definition.name;
     if (!source.port.empty()) flat += "." + source.port;
     return flat;
@@ -366,6 +377,11 @@ class Flattener {
 
   [[noreturn]] void unknown(int i, const std::string& head, const std::string& text,
                             const SourceLocation& where) const {
+    // The close match is looked for among every name of the instance: not for a fault that
+    // is only counted, as one of thousands would take minutes.
+    if (!diagnostics_.would_list(where)) {
+      throw DiagramError(where, "unknown block or subsystem '" + head + "'");
+    }
     const Instance& in = instances_[i];
     std::vector<std::string> known;
     for (const auto& [name, block] : in.blocks) known.push_back(name);
@@ -403,8 +419,16 @@ class Flattener {
                                   "'; its outports: " + port_list(sub.definition->outports));
   }
 
+  // A fault in a connection is reported and the connection left out; one whose source is at
+  // fault still drives what it names, which is then not reported undriven as well.
   void connect(int i, const ConnectionDefinition& c) {
-    const Endpoint from = signal(i, c.from, c.where, false);
+    Endpoint from;
+    from.kind = Endpoint::Kind::kFault;
+    diagnostics_.collect([&] { from = signal(i, c.from, c.where, false); });
+    diagnostics_.collect([&] { connect_to(i, c, from); });
+  }
+
+  void connect_to(int i, const ConnectionDefinition& c, const Endpoint& from) {
     Instance& in = instances_[i];
     auto drive = [&](std::map<std::string, Endpoint>& drivers, const std::string& key,
                      const std::string& port, const std::string& what) {
@@ -430,6 +454,7 @@ class Flattener {
     Instance& sub = instances_[child->second];
     const std::string port = dot == std::string::npos ? "" : c.to.substr(dot + 1);
     if (!sub.inport(port)) {
+      sub.misnamed = true;
       throw DiagramError(c.where, "subsystem '" + sub.path + "' has no inport '" + port +
                                       "'; its inports: " + port_list(sub.definition->inports));
     }
@@ -441,10 +466,12 @@ class Flattener {
   FlatPort resolve(Endpoint e, const SourceLocation& where) const {
     for (std::size_t hops = 0; hops <= instances_.size() * 4 + 4; ++hops) {
       if (e.kind == Endpoint::Kind::kBlock) return e.block;
+      if (e.kind == Endpoint::Kind::kFault) return {};
       const Instance& in = instances_[e.instance];
       if (e.kind == Endpoint::Kind::kInport) {
         auto d = in.inport_drivers.find(e.name);
         if (d == in.inport_drivers.end()) {
+          if (in.misnamed) return {};
           throw DiagramError(in.where,
                              "inport '" + e.name + "' of " + in.title() + " is not connected");
         }
@@ -464,7 +491,9 @@ class Flattener {
   void resolve_pending() {
     out_.connections.reserve(pending_.size());
     for (Pending& p : pending_) {
-      out_.connections.push_back({resolve(p.from, p.where), std::move(p.to), p.where});
+      FlatPort from;
+      diagnostics_.collect([&] { from = resolve(p.from, p.where); });
+      out_.connections.push_back({std::move(from), std::move(p.to), p.where});
     }
   }
 
@@ -473,17 +502,19 @@ class Flattener {
   std::vector<Pending> pending_;
   FlatDiagram out_;
   DiagramDefinition* consumed_ = nullptr;
+  Diagnostics& diagnostics_;
 };
 
 }  // namespace
 
 FlatDiagram flatten(const DiagramDefinition& diagram,
-                    const std::vector<ParameterOverride>& overrides) {
-  return Flattener(overrides).run(diagram);
+                    const std::vector<ParameterOverride>& overrides, Diagnostics& diagnostics) {
+  return Flattener(overrides, diagnostics).run(diagram);
 }
 
-FlatDiagram flatten(DiagramDefinition&& diagram, const std::vector<ParameterOverride>& overrides) {
-  return Flattener(overrides).run(diagram, &diagram);
+FlatDiagram flatten(DiagramDefinition&& diagram, const std::vector<ParameterOverride>& overrides,
+                    Diagnostics& diagnostics) {
+  return Flattener(overrides, diagnostics).run(diagram, &diagram);
 }
 
 }  // namespace blockflow::detail

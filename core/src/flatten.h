@@ -5,12 +5,14 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "blockflow/diagram.h"
 #include "blockflow/expression.h"
+#include "diagnostics.h"
 
 namespace blockflow::detail {
 
@@ -27,7 +29,7 @@ struct FlatPort {
 };
 
 struct FlatConnection {
-  FlatPort from;  // an output
+  FlatPort from;  // an output; block -1 if the source is at fault (reported)
   FlatPort to;    // an input
   SourceLocation where;
 };
@@ -35,6 +37,7 @@ struct FlatConnection {
 struct FlatLog {
   LogDefinition definition;  // signal: a block's output by path; name: the CSV column
   const ExpressionScope* scope;
+  bool source_at_fault = false;  // its signal names nothing (reported)
 };
 
 struct FlatDiagram {
@@ -42,8 +45,9 @@ struct FlatDiagram {
   std::vector<FlatConnection> connections;  // between blocks
   std::vector<FlatLog> logs;
   // Per metric of the top-level diagram: its signal as a block's output by path, found
-  // as a log's is (a subsystem's outport, or a block inside one).
-  std::vector<std::string> metric_signals;
+  // as a log's is (a subsystem's outport, or a block inside one); none if it is at fault
+  // (reported).
+  std::vector<std::optional<std::string>> metric_signals;
   std::vector<PluginRequirement> requirements;  // of every file and inline subsystem
   const ExpressionScope* root_scope = nullptr;
   std::vector<std::unique_ptr<ExpressionScope>> scopes;                   // one per instance
@@ -51,11 +55,15 @@ struct FlatDiagram {
 };
 
 // `overrides`: NAME=EXPR for the diagram's parameters, PATH.NAME=EXPR for a subsystem's.
-// Throws DiagramError at the element at fault, in the file where it is.
+// A fault in a connection, or in the signal a log or metric names, is added to
+// `diagnostics` (the connection left out, or kept without its source: see FlatConnection,
+// FlatLog, metric_signals); any other throws DiagramError at the element at fault, in the
+// file where it is.
 FlatDiagram flatten(const DiagramDefinition& diagram,
-                    const std::vector<ParameterOverride>& overrides);
+                    const std::vector<ParameterOverride>& overrides, Diagnostics& diagnostics);
 // The same, moving the diagram's own blocks and connections out of it (its subsystems'
 // are copied): afterwards `diagram` has none.
-FlatDiagram flatten(DiagramDefinition&& diagram, const std::vector<ParameterOverride>& overrides);
+FlatDiagram flatten(DiagramDefinition&& diagram, const std::vector<ParameterOverride>& overrides,
+                    Diagnostics& diagnostics);
 
 }  // namespace blockflow::detail

@@ -18,6 +18,8 @@ struct SourceLocation {
 };
 
 // A fault in a diagram or its options, found before the simulation starts (exit status 2).
+// compile() throws one for every fault it found: what() is then a `FILE:LINE: error: ...`
+// line per fault, in file order; where() is the first's, message() the text after it.
 class DiagramError : public std::runtime_error {
  public:
   DiagramError(SourceLocation where, const std::string& message)
