@@ -80,8 +80,8 @@ class Compiler {
   }
 
  private:
-  // Steps 0 to 6 but the schedules. Every fault but those of the settings stops it at the
-  // next sound() (the settings are read by no step).
+  // Steps 0 to 6 but the schedules. A fault stops it at the next sound(), unless it is a
+  // setting's: a setting at fault keeps its default, which no later step is misled by.
   void check() {
     model_.name = diagram_.name;
     model_.file = diagram_.where.file;
