@@ -54,11 +54,24 @@ class Throws final : public Block {
   }
 };
 
+// Declares that its output depends on input `Index`, which it does not have.
+template <int Index>
+class DependsOnMissing final : public Block {
+ public:
+  DependsOnMissing() {
+    declare_input("u", 1);
+    declare_output("y", 1, DependsOn::inputs({Index}));
+  }
+  void output(Context& context) const override { context.output(0)[0] = context.input(0)[0]; }
+};
+
 BlockRegistry with_test_blocks() {
   BlockRegistry registry = builtin_registry();
   add_test_block<TwoOutputs<true>>(registry, "TwoOutputs");
   add_test_block<TwoOutputs<false>>(registry, "TwoOutputsStateOutput");
   add_test_block<Throws>(registry, "Throws");
+  add_test_block<DependsOnMissing<1>>(registry, "PastTheInputs");
+  add_test_block<DependsOnMissing<-1>>(registry, "BeforeTheInputs");
   return registry;
 }
 
@@ -359,4 +372,20 @@ TEST_CASE("a block that throws inside a loop is named, not the loop", "[loops]")
     <connect from="picky" to="y.2"/>)")))
                                 .what();
   CHECK(error == "test.xml:6: error: block 'picky' (Throws, built-in) threw at t = 0: too large");
+}
+
+TEST_CASE("an output that depends on an input the block lacks is refused, at the block",
+          "[loops][errors]") {
+  const auto error = [](const std::string& type) {
+    return error_of(diagram(R"(
+    <block type="Constant" name="one" value="1"/>
+    <block type=")" + type + R"(" name="odd"/>
+    <connect from="one" to="odd"/>)"));
+  };
+  CHECK(error("PastTheInputs") ==
+        "test.xml:5: error: output 'y' of block 'odd' (PastTheInputs) "
+        "depends on input 1, but the block has 1 inputs");
+  CHECK(error("BeforeTheInputs") ==
+        "test.xml:5: error: block 'odd' (BeforeTheInputs): output "
+        "'y' depends on input -1, which cannot exist");
 }

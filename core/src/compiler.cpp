@@ -373,7 +373,7 @@ class Compiler {
             }
           }
           for (int p : out.depends_on.indices()) {
-            if (p >= static_cast<int>(inputs.size())) {
+            if (p < 0 || p >= static_cast<int>(inputs.size())) {
               report_at_block(static_cast<int>(b),
                               output_name(static_cast<int>(b), static_cast<int>(o)) +
                                   " depends on input " + std::to_string(p) +
