@@ -12,7 +12,7 @@ bool is_continuous(const CompiledBlock& b) {
 }
 
 // The model's blocks by role, in execution order (a block called once per output appears in
-// the output lists once per call; in the others once, where its last output call is).
+// the output lists once per call; in the others once, where its first output call is).
 struct BlockLists {
   std::vector<int> constant, major, continuous, derivatives, updates, crossings;
   std::vector<int> minor, every_step, measured;

@@ -7,6 +7,7 @@
 //   faults.cpp       run-time fault reports, naming the block
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
