@@ -9,6 +9,7 @@ add_library(blockflow_core SHARED
   src/metrics.cpp
   src/algebraic_loop_solver.cpp
   src/algebraic_loops.cpp
+  src/dependence.cpp
   src/execution_order.cpp
   src/expression.cpp
   src/flatten.cpp

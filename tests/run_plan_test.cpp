@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "dependence.h"
 #include "plan/run_plan.h"
 #include "support.h"
 

@@ -26,6 +26,7 @@
 #include "algebraic_loops.h"
 #include "blockflow/expression.h"
 #include "blockflow/solver.h"
+#include "dependence.h"
 #include "diagnostics.h"
 #include "flatten.h"
 #include "parameter_evaluation.h"
@@ -361,39 +362,18 @@ class Compiler {
     reads_.resize(n);
     for (std::size_t b = 0; b < n; ++b) {
       const Block& block = *model_.blocks[b].block;
-      const auto& inputs = block.inputs();
-      reads_[b].assign(inputs.size(), 0);
       for (std::size_t o = 0; o < block.outputs().size(); ++o) {
-        const PortDeclaration& out = block.outputs()[o];
-        std::vector<int> on;
-        if (out.state == kNotState) {
-          if (out.depends_on.on_direct_inputs()) {
-            for (std::size_t p = 0; p < inputs.size(); ++p) {
-              if (inputs[p].feedthrough == Feedthrough::kDirect) on.push_back(static_cast<int>(p));
-            }
+        for (int p : block.outputs()[o].depends_on.indices()) {
+          if (p >= static_cast<int>(block.inputs().size())) {  // a negative one: at declaration
+            report_at_block(static_cast<int>(b),
+                            output_name(static_cast<int>(b), static_cast<int>(o)) +
+                                " depends on input " + std::to_string(p) + ", but the block has " +
+                                std::to_string(block.inputs().size()) + " inputs");
           }
-          for (int p : out.depends_on.indices()) {
-            if (p < 0 || p >= static_cast<int>(inputs.size())) {
-              report_at_block(static_cast<int>(b),
-                              output_name(static_cast<int>(b), static_cast<int>(o)) +
-                                  " depends on input " + std::to_string(p) +
-                                  ", but the block has " + std::to_string(inputs.size()) +
-                                  " inputs");
-              continue;
-            }
-            on.push_back(p);
-          }
-          std::sort(on.begin(), on.end());
-          on.erase(std::unique(on.begin(), on.end()), on.end());
         }
-        for (int p : on) reads_[b][static_cast<std::size_t>(p)] = 1;
-        depends_[b].push_back(std::move(on));
+        depends_[b].push_back(detail::inputs_of_output(block, o));
       }
-      if (block.outputs().empty()) {
-        for (std::size_t p = 0; p < inputs.size(); ++p) {
-          reads_[b][p] = inputs[p].feedthrough == Feedthrough::kDirect;
-        }
-      }
+      reads_[b] = detail::inputs_read_by_outputs(block);
     }
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "dependence.h"
 #include "plan/stage_parts.h"
 
 namespace blockflow::detail {
@@ -223,26 +224,6 @@ std::vector<SignalSlice> changing_between_hits(const CompiledModel& model,
 }
 
 }  // namespace
-
-std::vector<char> inputs_read_by_outputs(const Block& block) {
-  const auto& inputs = block.inputs();
-  std::vector<char> reads(inputs.size(), 0);
-  for (const PortDeclaration& out : block.outputs()) {
-    if (out.state != kNotState) continue;
-    if (out.depends_on.on_direct_inputs()) {
-      for (std::size_t p = 0; p < inputs.size(); ++p) {
-        if (inputs[p].feedthrough == Feedthrough::kDirect) reads[p] = 1;
-      }
-    }
-    for (int p : out.depends_on.indices()) reads[static_cast<std::size_t>(p)] = 1;
-  }
-  if (block.outputs().empty()) {
-    for (std::size_t p = 0; p < inputs.size(); ++p) {
-      reads[p] = inputs[p].feedthrough == Feedthrough::kDirect;
-    }
-  }
-  return reads;
-}
 
 RunPlan plan_run(const CompiledModel& model, const PlanOptions& options) {
   const BlockLists lists = block_lists(model);

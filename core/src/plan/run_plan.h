@@ -80,8 +80,4 @@ struct PlanOptions {
 
 RunPlan plan_run(const CompiledModel& model, const PlanOptions& options = {});
 
-// The inputs of block b that its output call reads at the same instant (direct
-// feedthrough), per input; a block without outputs reads its direct inputs.
-std::vector<char> inputs_read_by_outputs(const Block& block);
-
 }  // namespace blockflow::detail
