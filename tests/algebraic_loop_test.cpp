@@ -374,6 +374,21 @@ TEST_CASE("a block that throws inside a loop is named, not the loop", "[loops]")
   CHECK(error == "test.xml:6: error: block 'picky' (Throws, built-in) threw at t = 0: too large");
 }
 
+TEST_CASE("a loop of constants that fails at the start leaves a CSV with its header", "[loops]") {
+  // Solved once, before the first row: the header is written before it.
+  const Outcome outcome = run_outcome(compile_xml(diagram(R"(
+    <block type="Constant" name="one" value="2"/>
+    <block type="Sum" name="y" signs="+-"/>
+    <block type="Throws" name="picky"/>
+    <connect from="one" to="y.1"/>
+    <connect from="y" to="picky"/>
+    <connect from="picky" to="y.2"/>
+    <log signal="y" name="y"/>)")),
+                                      {});
+  CHECK(outcome.error.find("threw at t = 0") != std::string::npos);
+  CHECK(outcome.csv == "time,y\n");
+}
+
 TEST_CASE("an output that depends on an input the block lacks is refused, at the block",
           "[loops][errors]") {
   const auto error = [](const std::string& type) {

@@ -148,7 +148,9 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
 
 Executor::~Executor() = default;
 
-OdeSystem& Executor::continuous_system() { return *continuous_; }
+OdeSystem& Executor::continuous_system() {
+  return *continuous_;
+}
 
 Executor::Schedule Executor::schedule(const std::vector<PlannedCall>& planned) const {
   Schedule schedule;
@@ -290,6 +292,12 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
 
   const double start = model_.start_time;
   const double stop = model_.stop_time;
+  // The header first: a fault in a block's first calls leaves a CSV with its header.
+  if (log != nullptr) {
+    std::vector<std::string> names;
+    for (const LogColumn& column : model_.logs) names.push_back(column.name);
+    log->columns(names);
+  }
   double* x = continuous_state_.data();
   begin_evaluation(start, x, nullptr, true);
   initialize_blocks();
@@ -313,11 +321,6 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     if (metrics_.back().uses_steps()) steps_measured_.push_back(static_cast<int>(i));
   }
   step_quarters_.resize(steps_measured_.size());
-  if (log != nullptr) {
-    std::vector<std::string> names;
-    for (const LogColumn& column : model_.logs) names.push_back(column.name);
-    log->columns(names);
-  }
 
   const SampleTime grid = SampleTime::discrete(model_.step);
   double grid_next = grid.hit_time(grid_k);
