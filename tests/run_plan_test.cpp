@@ -66,7 +66,9 @@ TEST_CASE("the plan's call lists: each evaluation calls what it needs, in execut
   CHECK(names(model, plan.constant) == Names{"ref"});
   // The integrator's output is its state: it is never called for outputs.
   CHECK(names(model, plan.major) == Names{"err", "k", "held", "probe", "sampled"});
-  CHECK(plan.major_rates.size() == plan.major.size());
+  // Discrete calls only at their rate's hits; the delay and the hold share the one rate.
+  CHECK(plan.major_rates ==
+        std::vector<int>{kContinuousRate, kContinuousRate, 0, kContinuousRate, 0});
   CHECK(names(model, plan.derivatives) == Names{"x"});
   CHECK(names(model, plan.updates) == Names{"held"});
   CHECK(plan.update_rates == std::vector<int>{0});
@@ -82,9 +84,19 @@ TEST_CASE("the plan's call lists: each evaluation calls what it needs, in execut
   CHECK(plan.parts.empty());
   CHECK(plan.crossings.empty());
   CHECK(plan.measured.empty());
-  // Between hits the state's copy and the outputs of err and k change, nothing else.
-  REQUIRE_FALSE(plan.changing_between_hits.empty());
-  CHECK(plan.changing_between_hits.front().offset == 0);
+  // Between hits the state's copy and the outputs of err and k change: all checked there.
+  const auto checked = [&](int element) {
+    for (const SignalSlice& s : plan.changing_between_hits) {
+      if (element >= s.offset && element < s.offset + s.width) return true;
+    }
+    return false;
+  };
+  CHECK(checked(0));
+  for (const char* name : {"err", "k"}) {
+    for (const CompiledBlock& b : model.blocks) {
+      if (b.name == name) CHECK(checked(b.outputs[0].offset));
+    }
+  }
 }
 
 TEST_CASE("the plan: an algebraic loop is one call, where its first block is due", "[plan]") {
