@@ -19,6 +19,7 @@ add_library(blockflow_core SHARED
   src/plugin_loader.cpp
   src/registry.cpp
   src/sample_time.cpp
+  src/simulation_settings.cpp
   src/plan/run_plan.cpp
   src/plan/stage_parts.cpp
   src/run/executor.cpp

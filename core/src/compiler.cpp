@@ -1,12 +1,15 @@
 // compile(): the checklist, in order.
-//   0. read the simulation settings (they need only the diagram's parameters)
+//   0. read the simulation settings (they need only the diagram's parameters;
+//      simulation_settings.cpp)
 //   1. evaluate the diagram's parameters and build every block from its attributes
 //   2. resolve every connection; every input driven exactly once
-//   3. sort by direct feedthrough (Boost.Graph); reject algebraic loops, naming the blocks
+//   3. sort the output calls by direct feedthrough (Boost.Graph); find the algebraic loops
+//      (refused on request, naming every loop in cycle order)
 //   4. propagate widths; lay out the signal buffer; let each block check its widths and
 //      size its states
 //   5. propagate sample times (inherited: the fastest driver) and collect the rates
-//   6. resolve the logs, metrics and figures; derive the schedules
+//   6. resolve the logs, metrics and figures; cut each algebraic loop; number the rates
+// What is called when is planned from the model afterwards (core/src/plan).
 // Each step reports every fault it finds (Diagnostics) and goes on; the compile fails,
 // listing them all, before a step that would need what a faulty one did not build.
 #include "blockflow/compiler.h"
@@ -30,11 +33,10 @@
 #include "diagnostics.h"
 #include "flatten.h"
 #include "parameter_evaluation.h"
+#include "simulation_settings.h"
 
 namespace blockflow {
 namespace {
-
-constexpr double kMaxMajorSteps = 1e9;
 
 // A's rate is faster than B's: continuous > discrete (shorter period first) > constant.
 bool faster(const SampleTime& a, const SampleTime& b) {
@@ -74,7 +76,7 @@ class Compiler {
     }
     diagnostics_.throw_if_any();
     number_rates();
-    check_run_length();
+    settings_.check_run_length(model_);
     return std::move(model_);
   }
 
@@ -89,7 +91,7 @@ class Compiler {
                 : detail::flatten(diagram_, options_.parameter_overrides, diagnostics_);
     scope_ = flat_.root_scope;
     std::size_t found = diagnostics_.size();
-    resolve_settings();
+    settings_.read(*scope_, model_);
     settings_faults_ = diagnostics_.size() - found;
     found = diagnostics_.size();
     check_requirements();
@@ -107,7 +109,7 @@ class Compiler {
     lay_out_signals();
     if (!sound()) return;
     resolve_logs();
-    resolve_model_settings();
+    settings_.read_model_dependent(model_);
     resolve_metrics();
     check_figures();
     plan_algebraic_loops();
@@ -503,7 +505,7 @@ class Compiler {
                 return written_before(a.front(), b.front());
               });
     edges_ = std::move(graph.labels);
-    if (!refuse_loops_) return;
+    if (!settings_.refuse_loops()) return;
     for (const std::vector<int>& loop : loops_) {
       report_at_block(loop.front(),
                       "algebraic loop " + cycle_text(loop) +
@@ -936,177 +938,6 @@ class Compiler {
     }
   }
 
-  // A setting's value, `fallback` if it is not given, or none if it is at fault (reported).
-  std::optional<double> setting(const std::optional<std::string>& option,
-                                const std::optional<std::string>& file, const char* name,
-                                double fallback) {
-    const SourceLocation where =
-        option ? SourceLocation::command_line() : diagram_.simulation.where;
-    const std::optional<std::string>& text = option ? option : file;
-    if (!text) return fallback;
-    try {
-      return scope_->scalar(*text);
-    } catch (const std::invalid_argument& e) {
-      // Named as the user wrote it: --max-step on the command line, max_step in the file.
-      std::string option_name = std::string("--") + name;
-      std::replace(option_name.begin(), option_name.end(), '_', '-');
-      diagnostics_.add(
-          where, (option ? option_name : std::string("simulation ") + name) + ": " + e.what());
-      return std::nullopt;
-    }
-  }
-
-  // Where a setting's faults are reported: the option's, else the <simulation> element.
-  SourceLocation setting_place(const std::optional<std::string>& option) const {
-    if (option) return SourceLocation::command_line();
-    const SimulationDefinition& sim = diagram_.simulation;
-    return sim.where.file.empty() ? diagram_.where : sim.where;
-  }
-
-  // Every setting, each fault reported; a setting at fault keeps its default, and checks
-  // of other settings against it are skipped. The step's default and atol's length depend
-  // on the model: resolve_model_settings.
-  void resolve_settings() {
-    const SimulationDefinition& sim = diagram_.simulation;
-    const std::optional<double> start = setting(std::nullopt, sim.start, "start", 0.0);
-    const std::optional<double> stop = setting(options_.stop, sim.stop, "stop", 10.0);
-    if (start) model_.start_time = *start;
-    if (stop) model_.stop_time = *stop;
-    if (stop && *stop < 0) {
-      diagnostics_.add(setting_place(options_.stop),
-                       "negative stop time " + *(options_.stop ? options_.stop : sim.stop));
-    } else if (start && stop && *stop < *start) {
-      diagnostics_.add(setting_place(options_.stop), "stop time is before the start time");
-    }
-    if (options_.step || sim.step) {
-      const std::optional<double> step = setting(options_.step, sim.step, "step", 0);
-      if (step && !(*step > 0)) {
-        diagnostics_.add(setting_place(options_.step), "the solver step must be positive");
-      }
-      if (step) model_.step = *step;
-    }
-    model_.solver = options_.solver.value_or(sim.solver.value_or("rk4"));
-    resolve_error_control();
-    if (!make_solver(model_.solver, 0)) {
-      const std::string known = join(solver_names(), ", ");
-      diagnostics_.add(setting_place(options_.solver),
-                       "unknown solver '" + model_.solver + "'" +
-                           did_you_mean(model_.solver, solver_names()) + " (known: " + known + ")");
-    }
-    resolve_algebraic_loop_settings();
-  }
-
-  void resolve_error_control() {
-    const SimulationDefinition& sim = diagram_.simulation;
-    SolverSettings& s = model_.solver_settings;
-    const std::optional<double> rtol = setting(options_.rtol, sim.rtol, "rtol", s.rtol);
-    if (rtol && (!(*rtol > 0) || *rtol >= 1)) {
-      diagnostics_.add(setting_place(options_.rtol), "rtol must be in (0, 1)");
-    }
-    if (rtol) s.rtol = *rtol;
-    const std::optional<std::string>& atol = options_.atol ? options_.atol : sim.atol;
-    if (atol) {
-      try {
-        const Eigen::VectorXd v = scope_->vector(*atol);
-        s.atol.assign(v.data(), v.data() + v.size());
-        atol_given_ = true;
-      } catch (const std::invalid_argument& e) {
-        diagnostics_.add(setting_place(options_.atol),
-                         std::string(options_.atol ? "--atol: " : "simulation atol: ") + e.what());
-      }
-      for (double a : s.atol) {
-        if (!(a >= 0)) {
-          diagnostics_.add(setting_place(options_.atol), "atol must not be negative");
-          break;
-        }
-      }
-    }
-    const std::optional<double> max_step =
-        setting(options_.max_step, sim.max_step, "max_step", s.max_step);
-    if (max_step && !(*max_step > 0)) {
-      diagnostics_.add(
-          setting_place(options_.max_step),
-          std::string(options_.max_step ? "--max-step" : "max_step") + " must be positive");
-    }
-    if (max_step) s.max_step = *max_step;
-    const std::optional<double> initial_step =
-        setting(std::nullopt, sim.initial_step, "initial_step", 0.0);
-    if (initial_step && *initial_step < 0) {
-      diagnostics_.add(setting_place(std::nullopt), "initial_step must not be negative");
-    }
-    if (initial_step) s.initial_step = *initial_step;
-    if (sim.zero_crossings && *sim.zero_crossings != "on" && *sim.zero_crossings != "off") {
-      diagnostics_.add(setting_place(std::nullopt),
-                       "zero_crossings is 'on' or 'off', not '" + *sim.zero_crossings + "'");
-    }
-    model_.zero_crossings = sim.zero_crossings.value_or("on") == "on";
-  }
-
-  void resolve_algebraic_loop_settings() {
-    const SimulationDefinition& sim = diagram_.simulation;
-    const std::optional<std::string>& mode =
-        options_.algebraic_loops ? options_.algebraic_loops : sim.algebraic_loops;
-    if (mode && *mode != "solve" && *mode != "error") {
-      diagnostics_.add(
-          options_.algebraic_loops ? SourceLocation::command_line() : sim.where,
-          std::string(options_.algebraic_loops ? "--algebraic-loops" : "algebraic_loops") +
-              " is 'solve' or 'error', not '" + *mode + "'");
-    }
-    refuse_loops_ = mode.value_or("solve") == "error";
-    const std::optional<double> tolerance =
-        setting(std::nullopt, sim.algebraic_tolerance, "algebraic_tolerance", 1e-12);
-    if (tolerance && (!(*tolerance > 0) || *tolerance >= 1)) {
-      diagnostics_.add(sim.where, "algebraic_tolerance must be in (0, 1)");
-    }
-    if (tolerance) model_.algebraic_tolerance = *tolerance;
-    const std::optional<double> iterations =
-        setting(std::nullopt, sim.algebraic_iterations, "algebraic_iterations", 50);
-    if (iterations &&
-        (!(*iterations >= 1 && *iterations <= 1e6) || *iterations != std::floor(*iterations))) {
-      diagnostics_.add(sim.where, "algebraic_iterations must be a whole number from 1 to 1e6");
-    } else if (iterations) {
-      model_.algebraic_iterations = static_cast<int>(*iterations);
-    }
-  }
-
-  // The settings that depend on the model: the default step (a thousandth of the run, but
-  // no longer than the fastest rate) and atol's length (one, or one per continuous state).
-  void resolve_model_settings() {
-    if (!options_.step && !diagram_.simulation.step) {
-      double fallback = (model_.stop_time - model_.start_time) / 1000;
-      for (const SampleTime& r : model_.rates) fallback = std::min(fallback, r.period());
-      if (!(fallback > 0)) fallback = 1e-3;
-      model_.step = fallback;
-    }
-    const std::vector<double>& atol = model_.solver_settings.atol;
-    const int n = model_.continuous_state_size;
-    if (atol_given_ && (atol.empty() || (atol.size() != 1 && static_cast<int>(atol.size()) != n))) {
-      diagnostics_.add(setting_place(options_.atol),
-                       "atol needs one value, or one per continuous "
-                       "state (" +
-                           std::to_string(n) + ")");
-    }
-  }
-
-  // A fixed-step run, or a fast rate, can ask for more steps than anyone means to wait for
-  // (stop="1e12"): refused unless forced. Error-controlled steps cannot be counted ahead.
-  void check_run_length() const {
-    const double span = model_.stop_time - model_.start_time;
-    double steps = 0;
-    if (model_.has_continuous_part && !is_error_controlled(model_.solver)) {
-      steps += span / model_.step;
-    }
-    for (const SampleTime& r : model_.rates) steps += span / r.period();
-    if (steps > kMaxMajorSteps && !options_.force) {
-      char count[32];
-      std::snprintf(count, sizeof count, "%.3g", steps);
-      throw DiagramError(
-          diagram_.simulation.where.file.empty() ? diagram_.where : diagram_.simulation.where,
-          std::string("the run would take about ") + count +
-              " major steps (more than 1e9); shorten it, or pass --force");
-    }
-  }
-
   // Rates were numbered as found; number them fastest first (the logs' too), and give each
   // block and metric its rate.
   void number_rates() {
@@ -1192,9 +1023,8 @@ class Compiler {
   const BlockRegistry& registry_;
   const CompileOptions& options_;
   detail::Diagnostics diagnostics_;
+  detail::SimulationSettings settings_{diagram_, options_, diagnostics_};
   std::size_t settings_faults_ = 0;           // of diagnostics_: the settings' (they stop nothing)
-  bool refuse_loops_ = false;                 // algebraic_loops="error"
-  bool atol_given_ = false;                   // and read: its length is checked against the model
   std::unordered_set<std::string> unlogged_;  // logs at fault: their column names
   detail::FlatDiagram flat_;
   const ExpressionScope* scope_ = nullptr;  // the diagram's own parameters

@@ -26,7 +26,8 @@ struct CompileOptions {
   bool force = false;  // run even when the run would take more than 1e9 major steps
 };
 
-// Throws DiagramError at the first fault, with the file and line of the element at fault.
+// Throws DiagramError listing the faults found, each with the file and line of the element
+// at fault (in file order, at most 20; see docs/diagram-format.md).
 CompiledModel compile(const DiagramDefinition& diagram, const BlockRegistry& registry,
                       const CompileOptions& options = {});
 // The same, taking the diagram's blocks and connections instead of copying them: a large
