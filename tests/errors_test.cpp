@@ -256,7 +256,15 @@ TEST_CASE("the faults listed are capped at 20, the rest counted", "[errors]") {
                           std::to_string(i) + "'");
   }
   CHECK(lines[20] == "test.xml: error: … and 10 more errors");
-  // Those listed are the first in the file, whatever order they are found in.
+  // Those listed are the first in the file, whatever order they are found in: a setting's
+  // fault is found first, and is listed or dropped by its line.
+  const std::string settings_last = "<diagram name=\"test\" format=\"1\">\n" + blocks +
+                                    "<simulation stop=\"1\" step=\"0\"/>\n</diagram>\n";
+  lines = split_trimmed(compile_error(settings_last), '\n');
+  REQUIRE(lines.size() == 21);
+  CHECK(lines[0] == "test.xml:2: error: unknown block type 'Nope' for block 'b0'");
+  CHECK(lines[19] == "test.xml:21: error: unknown block type 'Nope' for block 'b19'");
+  CHECK(lines[20] == "test.xml: error: … and 11 more errors");
   CHECK_THAT(compile_error(diagram(blocks + R"(<connect from="b0" to="b1"/>)",
                                    R"(<simulation stop="1" step="0"/>)")),
              Catch::StartsWith("test.xml:2: error: the solver step must be positive\n"

@@ -318,8 +318,11 @@ TEST_CASE(
         compile(load_diagram_text(diagram(blocks), "test.xml"), registry, fixed);
     CHECK(check_parts(model, true) > 5);
     const Outcome whole = run_outcome(model, SimulationOptions{0});
-    CHECK(whole.error.find("block 'late' (ThrowsInStep, built-in) threw at t = 0.15") !=
-          std::string::npos);
+    // At the step's first stage past 0.15: rk4's midpoint, heun's end.
+    const std::string at = *fixed.solver == "rk4" ? "0.15049999999999999" : "0.151";
+    CHECK_THAT(
+        whole.error,
+        Catch::EndsWith("block 'late' (ThrowsInStep, built-in) threw at t = " + at + ": gave up"));
     CHECK(whole.csv.find("\n0.15,") != std::string::npos);
   }
   SECTION("blocks whose outputs read their own states") {
