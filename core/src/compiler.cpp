@@ -82,7 +82,7 @@ class Compiler {
 
  private:
   // Steps 0 to 6 but the rates' numbering. A fault stops it at the next sound(), unless it is a
-  // setting's: a setting at fault keeps its default, which no later step is misled by.
+  // setting's: no check of the model reads the settings (see SimulationSettings::read).
   void check() {
     model_.name = diagram_.name;
     model_.file = diagram_.where.file;

@@ -41,9 +41,10 @@ SourceLocation SimulationSettings::place(const std::optional<std::string>& optio
   return sim.where.file.empty() ? diagram_.where : sim.where;
 }
 
-// Every setting, each fault reported; a setting at fault keeps its default, and checks
-// of other settings against it are skipped. The step's default and atol's length depend
-// on the model: read_model_dependent.
+// Every setting, each fault reported. One that does not read keeps its default, and checks
+// of other settings against it are skipped; one out of range is kept as written. Either
+// way the compile fails at its end; before it, only the default step is derived from
+// them. The step's default and atol's length depend on the model: read_model_dependent.
 void SimulationSettings::read(const ExpressionScope& scope, CompiledModel& model) {
   scope_ = &scope;
   const SimulationDefinition& sim = diagram_.simulation;

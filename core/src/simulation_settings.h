@@ -1,5 +1,5 @@
 // The run's settings: <simulation>'s attributes and the command line's options, read into
-// the compiled model, each fault reported (a setting at fault keeps its default).
+// the compiled model, each fault reported (the compile then fails at its end).
 #pragma once
 
 #include <optional>

@@ -64,7 +64,7 @@ class Simulation {
  public:
   explicit Simulation(const CompiledModel& model, const SimulationOptions& options = {});
   ~Simulation();
-  // The blocks' Contexts point into this object.
+  // The blocks' Contexts point into its run-time state, which is not copied.
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "blockflow/error.h"
 #include "run/executor.h"
 
 namespace blockflow::detail {
