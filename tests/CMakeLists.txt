@@ -14,6 +14,7 @@ add_executable(blockflow_tests
   hierarchy_test.cpp
   main.cpp
   mechanical_test.cpp
+  matrix_parameters_test.cpp
   metrics_test.cpp
   paper_test.cpp
   run_layout_test.cpp

@@ -23,7 +23,9 @@ ExpressionScope::ExpressionScope() : parser_(std::make_unique<Parser>()) {
 
 ExpressionScope::~ExpressionScope() = default;
 
-void ExpressionScope::define(const std::string& name, double value) {
+namespace {
+
+void check_name(const std::string& name) {
   const bool identifier =
       !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
       std::all_of(name.begin(), name.end(),
@@ -33,6 +35,20 @@ void ExpressionScope::define(const std::string& name, double value) {
                                 "' is not a name: letters, digits and '_', not starting with a "
                                 "digit");
   }
+}
+
+// "a 2x2 matrix", "a vector of 3": for messages.
+std::string shape_of(const ExpressionScope::Value& v) {
+  if (!v.has_rows) return "a vector of " + std::to_string(v.numbers.rows());
+  return "a " + std::to_string(v.numbers.rows()) + "x" + std::to_string(v.numbers.cols()) +
+         " matrix";
+}
+
+}  // namespace
+
+void ExpressionScope::define(const std::string& name, double value) {
+  check_name(name);
+  arrays_.erase(name);  // a subsystem's number may hide an outer matrix of the same name
   auto [it, inserted] = values_.insert_or_assign(name, value);
   if (!inserted) return;
   try {
@@ -44,17 +60,27 @@ void ExpressionScope::define(const std::string& name, double value) {
   }
 }
 
+void ExpressionScope::define(const std::string& name, const Value& value) {
+  if (value.numbers.size() == 1 && !value.has_rows) return define(name, value.numbers(0, 0));
+  check_name(name);
+  if (values_.erase(name) > 0) parser_->parser.RemoveVar(name);
+  arrays_.insert_or_assign(name, value);
+}
+
 void ExpressionScope::define_all(const ExpressionScope& other) {
   for (const auto& [name, value] : other.values_) define(name, value);
+  for (const auto& [name, value] : other.arrays_) define(name, value);
 }
 
 bool ExpressionScope::defines(std::string_view name) const {
-  return values_.find(name) != values_.end();
+  return values_.find(name) != values_.end() || arrays_.find(name) != arrays_.end();
 }
 
 std::vector<std::string> ExpressionScope::names() const {
   std::vector<std::string> out;
   for (const auto& [name, value] : values_) out.push_back(name);
+  for (const auto& [name, value] : arrays_) out.push_back(name);
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -105,34 +131,179 @@ std::vector<std::string> split_top_level(std::string_view text, char separator) 
   return parts;
 }
 
+namespace {
+
+bool is_space(char c) {
+  return std::isspace(static_cast<unsigned char>(c)) != 0;
+}
+
+// The rows of a bracket literal's inside: split at ';' and at line ends (as MATLAB does),
+// outside parentheses; blank rows dropped. `has_rows`: a ';' was written, or rows were.
+std::vector<std::string_view> literal_rows(std::string_view inside, bool& has_rows) {
+  std::vector<std::string_view> rows;
+  int depth = 0;
+  std::size_t begin = 0;
+  has_rows = false;
+  for (std::size_t i = 0; i <= inside.size(); ++i) {
+    const char c = i == inside.size() ? ';' : inside[i];
+    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+    if (depth != 0 || (c != ';' && c != '\n')) continue;
+    if (c == ';' && i < inside.size()) has_rows = true;
+    const std::string_view row = trim(inside.substr(begin, i - begin));
+    if (!row.empty()) rows.push_back(row);
+    begin = i + 1;
+  }
+  if (rows.size() > 1) has_rows = true;
+  return rows;
+}
+
+// The elements of one row, separated by commas or, as in MATLAB, by spaces between two
+// operands: "1 -2" is two elements and "1 - 2" one; "a*2 b" two.
+std::vector<std::string> literal_elements(std::string_view row) {
+  std::vector<std::string> elements(1);
+  int depth = 0;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    const char c = row[i];
+    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+    if (depth == 0 && c == ',') {
+      elements.emplace_back();
+      continue;
+    }
+    if (depth != 0 || !is_space(c)) {
+      elements.back() += c;
+      continue;
+    }
+    std::size_t next = i;
+    while (next < row.size() && is_space(row[next])) ++next;
+    i = next - 1;
+    const std::string& element = elements.back();
+    if (element.empty() || next == row.size() || row[next] == ',') continue;
+    const char before = element.back(), after = row[next];
+    const bool unary =
+        (after == '+' || after == '-') && next + 1 < row.size() && !is_space(row[next + 1]);
+    const bool operand_ends = std::string_view("+-*/^(<>=&|!").find(before) == std::string::npos;
+    const bool operand_starts =
+        unary || std::string_view("+-*/^)<>=&|?:").find(after) == std::string::npos;
+    if (operand_ends && operand_starts) {
+      elements.emplace_back();
+    } else {
+      elements.back() += ' ';
+    }
+  }
+  return elements;
+}
+
+}  // namespace
+
+std::optional<ExpressionScope::Value> ExpressionScope::array(std::string_view expression) const {
+  const std::string_view text = trim(expression);
+  if (text.empty() || text.front() != '[') {
+    auto named = arrays_.find(text);
+    if (named == arrays_.end()) return std::nullopt;
+    return named->second;
+  }
+  const std::string written(text);
+  if (text.back() != ']') {
+    throw std::invalid_argument(
+        "a vector or matrix in brackets stands alone, without "
+        "arithmetic: '" +
+        written + "'");
+  }
+  const std::string_view inside = text.substr(1, text.size() - 2);
+  if (inside.find_first_of("[]") != std::string_view::npos) {
+    throw std::invalid_argument("brackets inside brackets in '" + written +
+                                "'; write one matrix: [1 2; 3 4]");
+  }
+  Value value;
+  const std::vector<std::string_view> rows = literal_rows(inside, value.has_rows);
+  std::vector<std::vector<double>> numbers;
+  for (const std::string_view row : rows) {
+    numbers.emplace_back();
+    for (const std::string& element : literal_elements(row)) {
+      if (trim(element).empty())
+        throw std::invalid_argument("an empty element in '" + written + "'");
+      numbers.back().push_back(scalar(element));
+    }
+    if (numbers.back().size() != numbers.front().size()) {
+      throw std::invalid_argument("matrix rows have different lengths in '" + written + "'");
+    }
+  }
+  const Eigen::Index cols = rows.empty() ? 0 : static_cast<Eigen::Index>(numbers[0].size());
+  if (!value.has_rows) {
+    value.numbers =
+        Eigen::Map<const Eigen::VectorXd>(rows.empty() ? nullptr : numbers[0].data(), cols);
+    return value;
+  }
+  value.numbers.resize(static_cast<Eigen::Index>(rows.size()), cols);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      value.numbers(static_cast<Eigen::Index>(r), c) = numbers[r][static_cast<std::size_t>(c)];
+    }
+  }
+  return value;
+}
+
+ExpressionScope::Value ExpressionScope::value(const std::string& expression) const {
+  if (std::optional<Value> written = array(expression)) return *written;
+  const bool list =
+      split_top_level(expression, ',').size() > 1 || split_top_level(expression, ';').size() > 1;
+  if (!list) return {Eigen::MatrixXd::Constant(1, 1, scalar(expression)), false};
+  Value v;
+  v.numbers = matrix(expression, &v.has_rows);
+  return v;
+}
+
 double ExpressionScope::scalar(const std::string& expression) const {
   const std::string_view text = trim(expression);
   if (text.empty()) throw std::invalid_argument("empty expression");
   double value = 0;
-  if (!parse_number(text, value)) {
-    if (split_top_level(text, ',').size() > 1) {
-      throw std::invalid_argument("expected one value, got a list: '" + expression + "'");
-    }
-    try {
-      parser_->parser.SetExpr(std::string(text));
-      value = parser_->parser.Eval();
-    } catch (const mu::Parser::exception_type& e) {
-      if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN) {
-        throw std::invalid_argument("unknown parameter '" + e.GetToken() + "' in '" +
-                                    std::string(text) + "'" + did_you_mean(e.GetToken(), names()));
-      }
-      throw std::invalid_argument("cannot evaluate '" + std::string(text) + "': " + e.GetMsg());
-    }
-  }
+  if (!parse_number(text, value)) value = evaluate(text);
   if (!std::isfinite(value)) {
     throw std::invalid_argument("'" + std::string(text) + "' is not a finite number");
   }
   return value;
 }
 
+double ExpressionScope::evaluate(std::string_view text) const {
+  if (const std::optional<Value> written = array(text)) {
+    if (written->numbers.size() != 1) {
+      throw std::invalid_argument("expected one value, got " + shape_of(*written) + ": '" +
+                                  std::string(text) + "'");
+    }
+    return written->numbers(0, 0);  // "[2]"
+  }
+  if (split_top_level(text, ',').size() > 1) {
+    throw std::invalid_argument("expected one value, got a list: '" + std::string(text) + "'");
+  }
+  try {
+    parser_->parser.SetExpr(std::string(text));
+    return parser_->parser.Eval();
+  } catch (const mu::Parser::exception_type& e) {
+    if (e.GetCode() != mu::ecUNASSIGNABLE_TOKEN) {
+      throw std::invalid_argument("cannot evaluate '" + std::string(text) + "': " + e.GetMsg());
+    }
+    if (auto named = arrays_.find(e.GetToken()); named != arrays_.end()) {
+      throw std::invalid_argument("'" + e.GetToken() + "' is " + shape_of(named->second) +
+                                  ": arithmetic is for numbers only, and '" + std::string(text) +
+                                  "' uses it in some; an attribute that takes a vector or " +
+                                  "matrix may name it alone");
+    }
+    throw std::invalid_argument("unknown parameter '" + e.GetToken() + "' in '" +
+                                std::string(text) + "'" + did_you_mean(e.GetToken(), names()));
+  }
+}
+
 Eigen::VectorXd ExpressionScope::vector(const std::string& expression) const {
   if (trim(expression).empty()) return Eigen::VectorXd(0);  // "no value", e.g. no limit
   if (const auto value = plain_number(expression)) return Eigen::VectorXd::Constant(1, *value);
+  if (const std::optional<Value> written = array(expression)) {
+    const Eigen::MatrixXd& m = written->numbers;
+    if (m.rows() > 1 && m.cols() > 1) {
+      throw std::invalid_argument("expected a vector, got " + shape_of(*written) + ": '" +
+                                  std::string(trim(expression)) + "'");
+    }
+    return m.reshaped();  // a row or a column alike
+  }
   const std::vector<std::string> parts = split_top_level(expression, ',');
   Eigen::VectorXd v(static_cast<Eigen::Index>(parts.size()));
   for (std::size_t i = 0; i < parts.size(); ++i) v[static_cast<Eigen::Index>(i)] = scalar(parts[i]);
@@ -143,6 +314,10 @@ Eigen::MatrixXd ExpressionScope::matrix(const std::string& expression, bool* has
   if (const auto value = plain_number(expression)) {
     if (has_rows) *has_rows = false;
     return Eigen::MatrixXd::Constant(1, 1, *value);
+  }
+  if (std::optional<Value> written = array(expression)) {
+    if (has_rows) *has_rows = written->has_rows;
+    return std::move(written->numbers);
   }
   std::vector<std::string> rows = split_top_level(expression, ';');
   const bool written_with_rows = rows.size() > 1;

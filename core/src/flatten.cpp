@@ -179,7 +179,7 @@ class Flattener {
           Override& o = overridden->second[p.name];
           o.used = true;
           try {
-            scope->define(p.name, (parent ? *parent : *scope).scalar(o.expression));
+            scope->define(p.name, (parent ? *parent : *scope).value(o.expression));
           } catch (const std::invalid_argument& e) {
             throw DiagramError(SourceLocation::command_line(),
                                o.option + " " + instance.prefixed(p.name) + ": " + e.what());
@@ -192,7 +192,7 @@ class Flattener {
         }
         if (set != nullptr) {
           try {
-            scope->define(p.name, parent->scalar(set->expression));
+            scope->define(p.name, parent->value(set->expression));
           } catch (const std::invalid_argument& e) {
             throw DiagramError(set->where, "<set> of parameter '" + p.name + "': " + e.what());
           }
@@ -202,7 +202,7 @@ class Flattener {
           throw DiagramError(
               p.where, "parameter '" + p.name + "' depends on itself ('" + p.expression + "')");
         }
-        scope->define(p.name, scope->scalar(p.expression));
+        scope->define(p.name, scope->value(p.expression));
       } catch (const std::invalid_argument& e) {
         throw DiagramError(p.where, "parameter '" + p.name + "': " + e.what());
       }
