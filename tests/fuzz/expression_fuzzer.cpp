@@ -1,5 +1,5 @@
 // libFuzzer target: arbitrary bytes as a parameter expression, evaluated as a scalar, a
-// vector and a matrix in a scope with a few names. Only std::invalid_argument (the
+// vector, a matrix and a parameter's value in a scope with a few names, one a matrix. Only std::invalid_argument (the
 // evaluator's verdict on a bad expression) is expected.
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     s->define("J", 0.01);
     s->define("Ts", 1e-3);
     s->define("kp", 2);
+    s->define("A", s->value("[0 1; -4 -0.4]"));
     return s;
   }();
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -27,6 +28,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     scope->matrix(text);
+  } catch (const std::invalid_argument&) {
+  }
+  try {
+    scope->value(text);
   } catch (const std::invalid_argument&) {
   }
   return 0;
