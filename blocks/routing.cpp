@@ -89,6 +89,16 @@ void Selector::output(Context& c) const {
     y[static_cast<Eigen::Index>(i)] = u[indices_[i]];
 }
 
+Terminator::Terminator() {
+  declare_input("u", kInheritedWidth, Feedthrough::kNone);
+  declare_sample_time(SampleTime::inherited());
+}
+
+Ground::Ground(int width) {
+  declare_output("y", width);
+  declare_sample_time(SampleTime::constant());
+}
+
 namespace {
 
 // Whole numbers >= 1 from a vector parameter, or BlockError.
@@ -140,6 +150,20 @@ void register_routing_blocks(BlockRegistry& registry) {
                   std::vector<int> indices = counts(p.vector("indices"), "indices");
                   for (int& i : indices) --i;
                   return std::make_unique<Selector>(indices);
+                }});
+  registry.add({"Terminator",
+                "ends a signal that nothing else reads (an output may also stay unconnected)",
+                {},
+                {{"u", "any width"}},
+                {},
+                [](const ParameterValues&) { return std::make_unique<Terminator>(); }});
+  registry.add({"Ground",
+                "a zero signal, for an input that must be driven",
+                {{"width", ParameterKind::kScalar, "1", "its width, >= 1"}},
+                {},
+                {{"y", "zeros"}},
+                [](const ParameterValues& p) {
+                  return std::make_unique<Ground>(counts(p.vector("width"), "width")[0]);
                 }});
 }
 

@@ -2,6 +2,8 @@
 //   Mux       y = [u1; u2; ...]: concatenates its inputs (inputs = N)
 //   Demux     splits u into consecutive pieces: outputs = N equal ones, or widths = "2, 1"
 //   Selector  y = u[indices], 1-based: indices = "3, 1"
+//   Terminator  ends a signal: one input of any width, nothing computed
+//   Ground      y = 0 (width = width): drives an input that has nothing to say
 #pragma once
 
 #include "blockflow/registry.h"
@@ -38,6 +40,21 @@ class Selector final : public Block {
 
  private:
   std::vector<int> indices_;
+};
+
+class Terminator final : public Block {
+ public:
+  // <block type="Terminator" name="unused"/>
+  Terminator();
+  void configure(Configuration&) override {}  // any width
+  void output(Context&) const override {}
+};
+
+class Ground final : public Block {
+ public:
+  // <block type="Ground" name="zero" width="3"/>
+  explicit Ground(int width);
+  void output(Context& c) const override { c.output(0).setZero(); }
 };
 
 void register_routing_blocks(BlockRegistry& registry);

@@ -125,6 +125,38 @@ TEST_CASE("Mux, Demux and Selector route vector elements", "[blocks][routing]") 
         "test.xml:4: error: block 's' (Selector): index 3 is past the end of input 'u' (width 2)");
 }
 
+TEST_CASE("Ground drives an input with zeros; Terminator ends a signal", "[blocks][routing]") {
+  const BlockRegistry registry = builtin_registry();
+  const CompiledModel model = compile_text(diagram(R"(
+    <block type="Ground" name="zero" width="2"/>
+    <block type="Constant" name="c" value="1.5, -2"/>
+    <block type="Sum" name="s" signs="++"/>
+    <block type="Sine" name="w"/>
+    <block type="Terminator" name="end"/>
+    <connect from="zero" to="s.1"/><connect from="c" to="s.2"/><connect from="s" to="end"/>
+    <log signal="zero" name="g"/><log signal="s" name="s"/>)",
+                                                   R"(<simulation stop="0.5" step="0.25"/>)"));
+  const CompiledBlock& ground = model.blocks[0];
+  REQUIRE(ground.name == "zero");
+  CHECK(ground.outputs.at(0).width == 2);
+  CHECK(ground.block->inputs().empty());
+  CHECK(ground.sample_time.kind() == SampleTime::Kind::kConstant);
+  const CompiledBlock& end = model.blocks[4];
+  REQUIRE(end.name == "end");
+  CHECK(end.block->outputs().empty());
+  CHECK(end.block->inputs().at(0).feedthrough == Feedthrough::kNone);
+  CHECK(end.inputs.at(0).width == 2);  // any width
+  const Table t = run(model);
+  CHECK(t.header == std::vector<std::string>{"time", "g[0]", "g[1]", "s[0]", "s[1]"});
+  for (const std::vector<double>& row : t.rows) {
+    CHECK(std::vector<double>(row.begin() + 1, row.end()) == std::vector<double>{0, 0, 1.5, -2});
+  }
+  CHECK(compile_error(diagram(R"(<block type="Ground" name="g" width="0"/>)")) ==
+        "test.xml:3: error: block 'g' (Ground): width must be whole numbers >= 1");
+  CHECK(compile_error(diagram(R"(<block type="Terminator" name="t"/>)")) ==
+        "test.xml:3: error: input 'u' of block 't' (Terminator) is not connected");
+}
+
 TEST_CASE("Saturation limits element-wise", "[blocks]") {
   CHECK(last_row(R"(<block type="Constant" name="u" value="-5, 0.5, 5"/>
     <block type="Saturation" name="s" lower="-1" upper="1, 1, 2"/>
