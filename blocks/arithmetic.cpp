@@ -298,19 +298,22 @@ void register_arithmetic_blocks(BlockRegistry& registry) {
        {{"y", "the limited input"}},
        [](const ParameterValues& p) {
          return std::make_unique<Saturation>(p.vector("lower"), p.vector("upper"));
-       }});
+       },
+       "u - lower and u - upper, per element"});
   registry.add({"Abs",
                 "the absolute value |u|, element-wise",
                 {},
                 {{"u", "any width"}},
                 {{"y", "|u|"}},
-                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(false); }});
+                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(false); },
+                "u, per element (the kink at 0)"});
   registry.add({"Sign",
                 "the sign of u, element-wise: -1, 0 (at u = 0) or 1",
                 {},
                 {{"u", "any width"}},
                 {{"y", "sign(u)"}},
-                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(true); }});
+                [](const ParameterValues&) { return std::make_unique<AbsOrSign>(true); },
+                "u, per element (the jumps at 0)"});
 }
 
 }  // namespace blockflow::blocks

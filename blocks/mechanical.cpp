@@ -135,7 +135,8 @@ void register_mechanical_blocks(BlockRegistry& registry) {
                   lugre.vs = p.scalar("vs");
                   lugre.z0 = p.scalar("z0");
                   return std::make_unique<LuGreFriction>(lugre);
-                }});
+                },
+                "v (the kink of |v| in the bristle dynamics)"});
 }
 
 }  // namespace blockflow::blocks

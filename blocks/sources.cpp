@@ -124,7 +124,8 @@ void register_source_blocks(BlockRegistry& registry) {
                 [](const ParameterValues& p) {
                   return std::make_unique<Step>(p.scalar("time"), p.vector("before"),
                                                 p.vector("after"));
-                }});
+                },
+                "t - time"});
   registry.add({"Sine",
                 "amplitude*sin(2*pi*frequency*t + phase) + bias",
                 {{"amplitude", K::kVector, "1", "amplitude"},

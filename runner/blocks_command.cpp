@@ -1,5 +1,7 @@
 // blockflow blocks [TYPE]: the block types, from their own declarations.
+#include <cctype>
 #include <cstdio>
+#include <string>
 
 #include "commands.h"
 
@@ -26,6 +28,7 @@ void print_type(const BlockType& t) {
   if (t.inputs.empty()) std::printf("    (none)\n");
   for (const PortDoc& p : t.inputs) std::printf("    %-12s %s\n", p.name.c_str(), p.doc.c_str());
   std::printf("  outputs:\n");
+  if (t.outputs.empty()) std::printf("    (none)\n");
   for (const PortDoc& p : t.outputs) std::printf("    %-12s %s\n", p.name.c_str(), p.doc.c_str());
   std::printf("  parameters:\n");
   if (t.parameters.empty()) std::printf("    (none)\n");
@@ -34,6 +37,58 @@ void print_type(const BlockType& t) {
     std::printf("    %-12s %-7s %-12s %s\n", p.name.c_str(), kind_name(p.kind), value.c_str(),
                 p.doc.c_str());
   }
+  if (!t.zero_crossings.empty()) std::printf("  zero crossings: %s\n", t.zero_crossings.c_str());
+}
+
+// Markdown table cells: a '|' of the text (as in "|u|") would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out.empty() ? "—" : out;
+}
+
+// The reference page (docs/blocks.md is this for the built-in library): an index, then a
+// section per type with its ports, parameters and zero crossings.
+void print_markdown(const BlockRegistry& registry) {
+  std::printf("# Block reference\n\n");
+  std::printf(
+      "Every block type, from its own declarations: `blockflow blocks --markdown` writes this\n"
+      "page (with `--plugin FILE.so`, a plugin's types too), and a test checks that it is\n"
+      "current. `blockflow blocks TYPE` shows one type. Vector and matrix parameters are\n"
+      "written as in `docs/diagram-format.md` (Expressions).\n\n");
+  std::printf("| block | what it does | library |\n|---|---|---|\n");
+  for (const BlockType* t : registry.types()) {
+    std::string anchor;
+    for (char c : t->name) anchor += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    std::printf("| [`%s`](#%s) | %s | %s |\n", t->name.c_str(), anchor.c_str(),
+                cell(t->summary).c_str(), cell(t->origin.to_string()).c_str());
+  }
+  for (const BlockType* t : registry.types()) {
+    std::printf("\n## %s\n\n%s\n\n", t->name.c_str(), t->summary.c_str());
+    std::printf("| port | | |\n|---|---|---|\n");
+    for (const PortDoc& p : t->inputs) {
+      std::printf("| input | `%s` | %s |\n", p.name.c_str(), cell(p.doc).c_str());
+    }
+    for (const PortDoc& p : t->outputs) {
+      std::printf("| output | `%s` | %s |\n", p.name.c_str(), cell(p.doc).c_str());
+    }
+    if (t->inputs.empty() && t->outputs.empty()) std::printf("| (none) | | |\n");
+    if (!t->parameters.empty()) {
+      std::printf("\n| parameter | kind | default | meaning |\n|---|---|---|---|\n");
+      for (const ParameterSpec& p : t->parameters) {
+        const std::string value = !p.default_value           ? std::string("required")
+                                  : p.default_value->empty() ? std::string("(empty)")
+                                                             : "`" + *p.default_value + "`";
+        std::printf("| `%s` | %s | %s | %s |\n", p.name.c_str(), kind_name(p.kind),
+                    cell(value).c_str(), cell(p.doc).c_str());
+      }
+    }
+    std::printf("\nZero crossings: %s.\n",
+                t->zero_crossings.empty() ? "none" : t->zero_crossings.c_str());
+  }
 }
 
 }  // namespace
@@ -41,6 +96,8 @@ void print_type(const BlockType& t) {
 void setup_blocks(CLI::App& app, BlocksOptions& options) {
   CLI::App* command = app.add_subcommand("blocks", "list the block types, or describe one");
   command->add_option("type", options.type, "a block type");
+  command->add_flag("--markdown", options.markdown,
+                    "every type's reference as Markdown (docs/blocks.md is the built-in one)");
   add_plugin_option(*command, options.plugins);
 }
 
@@ -51,6 +108,10 @@ int run_blocks(const BlocksOptions& options) {
   } catch (const DiagramError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kBadInput;
+  }
+  if (options.markdown) {
+    print_markdown(registry);
+    return kSuccess;
   }
   if (options.type.empty()) {
     // By library, so that a plugin's types are seen as its.

@@ -105,7 +105,8 @@ void setup_sweep(CLI::App& app, SweepOptions& options);
 int run_sweep(const SweepOptions& options);
 
 struct BlocksOptions {
-  std::string type;  // empty: list them all
+  std::string type;       // empty: list them all
+  bool markdown = false;  // every type's reference, as docs/blocks.md shows
   std::vector<std::string> plugins;
 };
 void setup_blocks(CLI::App& app, BlocksOptions& options);

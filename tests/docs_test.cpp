@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "blockflow/expression.h"
@@ -168,17 +169,26 @@ TEST_CASE("every block the docs name in a list is registered, and each list is w
   blocks::register_routing_blocks(routing);
   CHECK(names_in("docs/diagram-format.md", "Routing blocks: ", "\n\n") == registered(routing));
 
-  // The lists of blocks that locate zero crossings: exactly those declaring crossings.
+  // A type's spec sheet says where it switches exactly when its blocks declare crossings.
   const Names crossing = with_zero_crossings(registry);
   CHECK(crossing.count("Abs") == 1);
-  CHECK(names_in("docs/diagram-format.md", "zero-crossing function changes", ")") == crossing);
-  CHECK(names_in("docs/solvers.md", "declare crossing functions:", ". While") == crossing);
-  // A block author's examples of blocks with a switch: some of them, each real.
-  const Names examples = names_in("docs/writing-blocks.md", "A block with a switch (", ")");
-  CHECK(!examples.empty());
-  for (const std::string& name : examples) {
-    INFO(name);
-    CHECK(crossing.count(name) == 1);
+  for (const BlockType* type : registry.types()) {
+    INFO(type->name);
+    CHECK(crossing.count(type->name) == (type->zero_crossings.empty() ? 0u : 1u));
+  }
+  // The docs' examples of blocks with a switch: some of them, each real (docs/blocks.md has
+  // them all).
+  for (const auto& [file, begin, end] :
+       {std::tuple{"docs/diagram-format.md", "zero-crossing function changes", ")"},
+        {"docs/solvers.md", "functions, for example", ". While"},
+        {"docs/writing-blocks.md", "A block with a switch (", ")"}}) {
+    const Names examples = names_in(file, begin, end);
+    INFO(file);
+    CHECK(examples.size() >= 3);
+    for (const std::string& name : examples) {
+      INFO(name);
+      CHECK(crossing.count(name) == 1);
+    }
   }
 
   // The diagrams written out in the README and the format's reference use registered types
@@ -211,6 +221,9 @@ TEST_CASE("every registered type has a `blockflow blocks` page with its blocks' 
     CHECK(page_ports(page, "inputs:") == as_listed(block->inputs()));
     CHECK(page_ports(page, "outputs:") == as_listed(block->outputs()));
   }
+  // docs/blocks.md is the reference `blockflow blocks --markdown` writes today.
+  INFO("docs/blocks.md is stale: build/bin/blockflow blocks --markdown > docs/blocks.md");
+  CHECK(read_source("docs/blocks.md") == output_of(blockflow + " blocks --markdown"));
   // A port count that follows a parameter is numbered at any count.
   const BlockType* sum = registry.find("Sum");
   REQUIRE(sum != nullptr);

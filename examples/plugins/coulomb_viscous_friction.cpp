@@ -93,7 +93,8 @@ void register_friction_blocks(blockflow::BlockRegistry& registry) {
                   return std::make_unique<CoulombViscousFriction>(
                       FrictionCurve{p.scalar("Fc"), p.scalar("Fs"), p.scalar("vs"),
                                     p.scalar("sigma2"), p.scalar("dv")});
-                }});
+                },
+                "v + dv, v - dv (the stick band's edges), u + Fs, u - Fs (breakaway)"});
 }
 
 }  // namespace

@@ -39,6 +39,9 @@ struct BlockType {
   std::vector<PortDoc> inputs;  // the spec sheet shown by `blockflow blocks`
   std::vector<PortDoc> outputs;
   Factory factory;  // throws BlockError on bad parameter values
+  // Where its output or slope switches: the functions whose sign changes the engine
+  // locates in time ("u - lower, u - upper"); empty when it declares none.
+  std::string zero_crossings = {};
   // Set by register_blocks() (plugin_loader.h), not by the block's author.
   BlockOrigin origin{"built-in", ""};
 };
