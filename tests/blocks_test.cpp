@@ -125,7 +125,7 @@ TEST_CASE("Mux, Demux and Selector route vector elements", "[blocks][routing]") 
         "test.xml:4: error: block 's' (Selector): index 3 is past the end of input 'u' (width 2)");
 }
 
-TEST_CASE("Ground drives an input with zeros; Terminator ends a signal", "[blocks][routing]") {
+TEST_CASE("Ground drives an input with zeros, and Terminator ends a signal", "[blocks][routing]") {
   const BlockRegistry registry = builtin_registry();
   const CompiledModel model = compile_text(diagram(R"(
     <block type="Ground" name="zero" width="2"/>
