@@ -5,6 +5,7 @@ add_library(blockflow_blocks
   continuous.cpp
   discrete.cpp
   library.cpp
+  linear.cpp
   mechanical.cpp
   routing.cpp
   sources.cpp

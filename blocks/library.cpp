@@ -5,6 +5,7 @@
 #include "blockflow/plugin_loader.h"
 #include "continuous.h"
 #include "discrete.h"
+#include "linear.h"
 #include "mechanical.h"
 #include "routing.h"
 #include "sources.h"
@@ -16,6 +17,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_arithmetic_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
+  blocks::register_linear_blocks(registry);
   blocks::register_routing_blocks(registry);
   blocks::register_mechanical_blocks(registry);
   blocks::register_adaptive_blocks(registry);
