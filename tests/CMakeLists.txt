@@ -12,6 +12,7 @@ add_executable(blockflow_tests
   errors_test.cpp
   hostile_input_test.cpp
   hierarchy_test.cpp
+  linear_blocks_test.cpp
   main.cpp
   mechanical_test.cpp
   metrics_test.cpp
