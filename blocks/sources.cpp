@@ -5,9 +5,9 @@
 #include <numbers>
 
 #include "blockflow/error.h"
+#include "blockflow/text.h"
 
 namespace blockflow::blocks {
-namespace {
 
 // Expands scalars against the longest vector; other lengths must agree. `names`, one per
 // value: an empty one is named before any length is compared.
@@ -35,6 +35,8 @@ int common_length(std::initializer_list<const Eigen::VectorXd*> values,
   }
   return n;
 }
+
+namespace {
 
 double at(const Eigen::VectorXd& v, int i) {
   return v.size() == 1 ? v[0] : v[i];
@@ -105,6 +107,69 @@ Clock::Clock() {
   declare_sample_time(SampleTime::continuous());
 }
 
+Ramp::Ramp(Eigen::VectorXd slope, Eigen::VectorXd start, Eigen::VectorXd initial)
+    : slope_(std::move(slope)), start_(std::move(start)), initial_(std::move(initial)) {
+  declare_output("y", common_length({&slope_, &start_, &initial_}, {"slope", "start", "initial"}));
+  declare_sample_time(SampleTime::continuous());
+}
+
+void Ramp::configure(Configuration& config) {
+  // Per element, as Step's: mode 0 before its start, 1 after; a crossing at t = start, so
+  // that an error-controlled solver integrates each side's polynomial and ends a step on
+  // the kink instead of stepping across it.
+  config.set_mode_count(config.output_width(0));
+  config.set_zero_crossing_count(config.output_width(0));
+}
+
+void Ramp::output(Context& c) const {
+  const double t = c.time();
+  auto modes = c.modes();
+  auto y = c.output(0);
+  for (int i = 0; i < y.size(); ++i) {
+    const double start = at(start_, i);
+    // The value is continuous at the start, so a stage there may see either side; as
+    // Step's, it belongs to the step ending there.
+    bool after = c.major_step() ? t >= start : t > start;
+    if (c.hold_mode()) {
+      after = modes[i] != 0;
+    } else if (c.major_step()) {
+      modes[i] = after ? 1 : 0;
+    }
+    y[i] = at(initial_, i) + (after ? at(slope_, i) * (t - start) : 0.0);
+  }
+}
+
+void Ramp::zero_crossings(Context& c, std::span<double> g) const {
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = c.time() - at(start_, static_cast<int>(i));
+}
+
+Chirp::Chirp(Eigen::VectorXd amplitude, Eigen::VectorXd f0, Eigen::VectorXd f1,
+             Eigen::VectorXd duration)
+    : amplitude_(std::move(amplitude)), f0_(std::move(f0)) {
+  const int n =
+      common_length({&amplitude_, &f0_, &f1, &duration}, {"amplitude", "f0", "f1", "duration"});
+  for (double d : duration) {
+    if (!(d > 0) || !std::isfinite(d)) {
+      throw BlockError("duration must be positive and finite, not " + number_text(d));
+    }
+  }
+  rate_.resize(n);
+  for (int i = 0; i < n; ++i) rate_[i] = (at(f1, i) - at(f0_, i)) / (2 * at(duration, i));
+  declare_output("y", n);
+  declare_sample_time(SampleTime::continuous());
+}
+
+void Chirp::output(Context& c) const {
+  const double t = c.time();
+  auto y = c.output(0);
+  for (int i = 0; i < y.size(); ++i) {
+    // The phase in cycles, reduced to [0, 1) before the sine: exact (fmod is), so that
+    // sin's argument stays small however long the sweep runs.
+    const double cycles = std::fmod((at(f0_, i) + rate_[i] * t) * t, 1.0);
+    y[i] = at(amplitude_, i) * std::sin(2 * std::numbers::pi * cycles);
+  }
+}
+
 void register_source_blocks(BlockRegistry& registry) {
   using K = ParameterKind;
   registry.add(
@@ -140,6 +205,32 @@ void register_source_blocks(BlockRegistry& registry) {
   registry.add(
       {"Clock", "the simulation time", {}, {}, {{"t", "time [s]"}}, [](const ParameterValues&) {
          return std::make_unique<Clock>();
+       }});
+  registry.add({"Ramp",
+                "initial, then from 'start' on initial + slope*(t - start) (as Simulink's Ramp)",
+                {{"slope", K::kVector, "1", "rate of change from the start on [1/s]"},
+                 {"start", K::kVector, "0", "start time [s]"},
+                 {"initial", K::kVector, "0", "output before the start"}},
+                {},
+                {{"y", "the ramp"}},
+                [](const ParameterValues& p) {
+                  return std::make_unique<Ramp>(p.vector("slope"), p.vector("start"),
+                                                p.vector("initial"));
+                }});
+  registry.add(
+      {"Chirp",
+       "amplitude*sin(2*pi*(f0*t + (f1 - f0)/(2*duration)*t^2)): a linear sweep from f0 at "
+       "t = 0 to f1 at t = duration, sweeping on at the same rate after it (as Simulink's "
+       "Chirp Signal, with an amplitude)",
+       {{"amplitude", K::kVector, "1", "amplitude"},
+        {"f0", K::kVector, "0.1", "frequency at t = 0 [Hz]"},
+        {"f1", K::kVector, "1", "frequency at t = duration [Hz]"},
+        {"duration", K::kVector, "100", "time the sweep takes from f0 to f1 [s]; positive"}},
+       {},
+       {{"y", "the sweep"}},
+       [](const ParameterValues& p) {
+         return std::make_unique<Chirp>(p.vector("amplitude"), p.vector("f0"), p.vector("f1"),
+                                        p.vector("duration"));
        }});
 }
 

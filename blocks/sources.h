@@ -5,8 +5,16 @@
 //             and sees before)
 //   Sine      y = amplitude*sin(2*pi*frequency*t + phase) + bias   (frequency in Hz)
 //   Clock     y = t
+//   Ramp      y = initial for t < start, initial + slope*(t - start) from start on (a zero
+//             crossing at t = start, where the slope changes, as Step's)
+//   Chirp     y = amplitude*sin(2*pi*(f0*t + (f1 - f0)/(2*duration)*t^2)): the frequency
+//             sweeps linearly from f0 at t = 0 to f1 at t = duration, and on at that rate
 // Vector parameters give vector outputs; scalars expand against vectors.
+// The periodic generators (PulseGenerator, SignalGenerator, RepeatingSequence) are in
+// waveforms.h.
 #pragma once
+
+#include <initializer_list>
 
 #include "blockflow/registry.h"
 
@@ -52,6 +60,35 @@ class Clock final : public Block {
   Clock();
   void output(Context& c) const override { c.output_value(0) = c.time(); }
 };
+
+class Ramp final : public Block {
+ public:
+  // <block type="Ramp" name="r" slope="2" start="0.5" initial="1"/>
+  Ramp(Eigen::VectorXd slope, Eigen::VectorXd start, Eigen::VectorXd initial);
+  void configure(Configuration& config) override;
+  void output(Context& c) const override;
+  void zero_crossings(Context& c, std::span<double> g) const override;
+
+ private:
+  Eigen::VectorXd slope_, start_, initial_;
+};
+
+class Chirp final : public Block {
+ public:
+  // <block type="Chirp" name="sweep" amplitude="1" f0="0.1" f1="10" duration="20"/>
+  Chirp(Eigen::VectorXd amplitude, Eigen::VectorXd f0, Eigen::VectorXd f1,
+        Eigen::VectorXd duration);
+  void output(Context& c) const override;
+
+ private:
+  Eigen::VectorXd amplitude_, f0_, rate_;  // rate_: (f1 - f0)/(2*duration)
+};
+
+// The output width of a source whose parameters expand scalars against the longest
+// vector; other lengths must agree. `names`, one per value: an empty one is named before
+// any length is compared. Shared with waveforms.cpp.
+int common_length(std::initializer_list<const Eigen::VectorXd*> values,
+                  std::initializer_list<const char*> names);
 
 void register_source_blocks(BlockRegistry& registry);
 
