@@ -9,6 +9,7 @@ add_library(blockflow_blocks
   routing.cpp
   sources.cpp
   state_initial.cpp
+  waveforms.cpp
 )
 add_library(blockflow::blocks ALIAS blockflow_blocks)
 target_include_directories(blockflow_blocks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,11 +8,13 @@
 #include "mechanical.h"
 #include "routing.h"
 #include "sources.h"
+#include "waveforms.h"
 
 namespace blockflow {
 
 void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_source_blocks(registry);
+  blocks::register_waveform_blocks(registry);
   blocks::register_arithmetic_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
