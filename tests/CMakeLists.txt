@@ -19,6 +19,7 @@ add_executable(blockflow_tests
   run_layout_test.cpp
   run_plan_test.cpp
   solver_test.cpp
+  source_blocks_test.cpp
   support.cpp
 )
 target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks blockflow_twins
