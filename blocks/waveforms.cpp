@@ -290,7 +290,8 @@ void register_waveform_blocks(BlockRegistry& registry) {
                 "sine: A*sin(2*pi*f*t); square: A*sign(sin(2*pi*f*t)), A at its edges; sawtooth: "
                 "2*A*(f*t - floor(f*t + 1/2)), 0 at t = 0 rising to A, -A at its edges; triangle: "
                 "0 at t = 0 rising to A at t = 1/(4f), then to -A at 3/(4f) (as Simulink's Signal "
-                "Generator, frequency in Hz; triangle is ours, random is not offered)",
+                "Generator, frequency in Hz; triangle is ours, random is not offered); jumps and "
+                "corners located exactly",
                 {{"waveform", K::kText, "sine", "sine, square, sawtooth or triangle"},
                  {"amplitude", K::kVector, "1", "amplitude A"},
                  {"frequency", K::kVector, "1", "frequency f [Hz]; positive but for the sine"}},
