@@ -3,6 +3,7 @@ add_library(blockflow_blocks
   adaptive.cpp
   arithmetic.cpp
   continuous.cpp
+  discontinuities.cpp
   discrete.cpp
   library.cpp
   mechanical.cpp

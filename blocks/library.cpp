@@ -4,6 +4,7 @@
 #include "arithmetic.h"
 #include "blockflow/plugin_loader.h"
 #include "continuous.h"
+#include "discontinuities.h"
 #include "discrete.h"
 #include "mechanical.h"
 #include "routing.h"
@@ -14,6 +15,7 @@ namespace blockflow {
 void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_source_blocks(registry);
   blocks::register_arithmetic_blocks(registry);
+  blocks::register_discontinuity_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
   blocks::register_routing_blocks(registry);
