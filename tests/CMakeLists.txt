@@ -6,6 +6,7 @@ add_executable(blockflow_tests
   algebraic_loop_test.cpp
   blocks_test.cpp
   custom_block_test.cpp
+  discontinuities_test.cpp
   docs_test.cpp
   engine_test.cpp
   error_control_test.cpp
