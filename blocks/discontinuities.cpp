@@ -211,7 +211,7 @@ BlockType Relay::type() {
            {"off_value", K::kVector, "0", "output when off"},
            {"initial", K::kText, "off",
             "on or off (or 1 or 0): the state while u starts between the thresholds "
-            "(Simulink's starts off)"}},
+            "(Simulink's Relay has no such parameter)"}},
           {{"u", "any width"}},
           {{"y", "on_value or off_value, per element"}},
           [](const ParameterValues& p) {
