@@ -5,6 +5,8 @@ add_library(blockflow_blocks
   continuous.cpp
   discrete.cpp
   library.cpp
+  logic.cpp
+  lookup.cpp
   mechanical.cpp
   routing.cpp
   sources.cpp

@@ -5,6 +5,8 @@
 #include "blockflow/plugin_loader.h"
 #include "continuous.h"
 #include "discrete.h"
+#include "logic.h"
+#include "lookup.h"
 #include "mechanical.h"
 #include "routing.h"
 #include "sources.h"
@@ -19,6 +21,8 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_routing_blocks(registry);
   blocks::register_mechanical_blocks(registry);
   blocks::register_adaptive_blocks(registry);
+  blocks::register_logic_blocks(registry);
+  blocks::register_lookup_blocks(registry);
 }
 
 BlockRegistry builtin_registry() {
