@@ -382,7 +382,7 @@ void register_logic_blocks(BlockRegistry& registry) {
       {"Switch",
        "passes u1 where the criterion on u2 holds, else u3",
        {{"criterion", K::kText, "u2>=threshold",
-         "u2>=threshold, u2>threshold or u2~=0 (spaces and case free; in XML write > as is)"},
+         "when u1 passes: u2>=threshold, u2>threshold or u2~=0 (spaces, case free)"},
         {"threshold", K::kScalar, "0", "what u2 is compared with (unused by u2~=0)"}},
        {{"u1", "passed where the criterion holds; any width"},
         {"u2", "the control: scalar, or u1's width (element-wise); zero crossing at threshold"},

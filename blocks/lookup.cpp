@@ -261,7 +261,7 @@ void register_lookup_blocks(BlockRegistry& registry) {
   registry.add(
       {"Lookup1D",
        "a 1-D lookup table, element-wise: y = table(u) over breakpoints",
-       {{"breakpoints", K::kVector, "0, 1", "at least 2 inputs, strictly increasing"},
+       {{"breakpoints", K::kVector, "0, 1", "at least 2 values, strictly increasing"},
         {"table", K::kVector, "0, 1", "one output per breakpoint"},
         {"interpolation", K::kText, "linear", interpolation_doc},
         {"extrapolation", K::kText, "clip", extrapolation_doc}},
