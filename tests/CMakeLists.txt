@@ -11,6 +11,8 @@ add_executable(blockflow_tests
   error_control_test.cpp
   errors_test.cpp
   hostile_input_test.cpp
+  logic_blocks_test.cpp
+  lookup_blocks_test.cpp
   hierarchy_test.cpp
   main.cpp
   mechanical_test.cpp
