@@ -7,6 +7,8 @@ add_library(blockflow_blocks
   discrete.cpp
   library.cpp
   linear.cpp
+  logic.cpp
+  lookup.cpp
   mechanical.cpp
   routing.cpp
   sources.cpp

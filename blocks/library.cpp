@@ -7,6 +7,8 @@
 #include "discontinuities.h"
 #include "discrete.h"
 #include "linear.h"
+#include "logic.h"
+#include "lookup.h"
 #include "mechanical.h"
 #include "routing.h"
 #include "sources.h"
@@ -25,6 +27,8 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_routing_blocks(registry);
   blocks::register_mechanical_blocks(registry);
   blocks::register_adaptive_blocks(registry);
+  blocks::register_logic_blocks(registry);
+  blocks::register_lookup_blocks(registry);
 }
 
 BlockRegistry builtin_registry() {
