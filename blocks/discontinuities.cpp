@@ -125,7 +125,8 @@ BlockType DeadZone::type() {
           {{"y", "0 in [lower, upper], u - upper above, u - lower below"}},
           [](const ParameterValues& p) {
             return std::make_unique<DeadZone>(p.vector("lower"), p.vector("upper"));
-          }};
+          },
+          "u - lower and u - upper, per element"};
 }
 
 // --- Relay -------------------------------------------------------------------------------
@@ -218,7 +219,9 @@ BlockType Relay::type() {
             return std::make_unique<Relay>(p.vector("on_threshold"), p.vector("off_threshold"),
                                            p.vector("on_value"), p.vector("off_value"),
                                            p.text("initial"));
-          }};
+          },
+          "u minus the threshold that would switch it (on_threshold while off, off_threshold while "
+          "on)"};
 }
 
 // --- Quantizer ---------------------------------------------------------------------------
@@ -270,7 +273,8 @@ BlockType Quantizer::type() {
       {{"interval", K::kScalar, "0.5", "quantization interval (positive)"}},
       {{"u", "any width"}},
       {{"y", "interval * round(u / interval), halves rounded away from zero"}},
-      [](const ParameterValues& p) { return std::make_unique<Quantizer>(p.scalar("interval")); }};
+      [](const ParameterValues& p) { return std::make_unique<Quantizer>(p.scalar("interval")); },
+      "u minus the half-steps either side of the level it holds, per element"};
 }
 
 // --- CoulombViscousFriction --------------------------------------------------------------
@@ -338,7 +342,8 @@ BlockType CoulombViscousFriction::type() {
           [](const ParameterValues& p) {
             return std::make_unique<CoulombViscousFriction>(p.vector("coulomb"),
                                                             p.vector("viscous"));
-          }};
+          },
+          "u, per element (the jump at 0)"};
 }
 
 // --- MinMax ------------------------------------------------------------------------------
@@ -452,7 +457,8 @@ BlockType MinMax::type() {
           {{"y", "the min or max; with one input, a scalar"}},
           [](const ParameterValues& p) {
             return std::make_unique<MinMax>(p.text("function"), p.scalar("inputs"));
-          }};
+          },
+          "each other candidate minus the one selected"};
 }
 
 void register_discontinuity_blocks(BlockRegistry& registry) {

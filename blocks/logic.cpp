@@ -345,7 +345,8 @@ void register_logic_blocks(BlockRegistry& registry) {
                 [](const ParameterValues& p) {
                   return std::make_unique<RelationalOperator>(
                       parse_relation(p.text("operator"), "operator"), std::nullopt);
-                }});
+                },
+                "u1 - u2, per element (where the comparison flips)"});
   registry.add({"CompareToConstant",
                 "compares its input with a constant: 1 where u OP constant holds, else 0",
                 {{"operator", K::kText, "<=", relations},
@@ -355,7 +356,8 @@ void register_logic_blocks(BlockRegistry& registry) {
                 [](const ParameterValues& p) {
                   return std::make_unique<RelationalOperator>(
                       parse_relation(p.text("operator"), "operator"), p.vector("constant"));
-                }});
+                },
+                "u - constant, per element"});
   registry.add(
       {"LogicalOperator",
        "AND, OR, NOT, XOR, NAND or NOR of its inputs (nonzero is true): 1 or 0",
@@ -398,7 +400,8 @@ void register_logic_blocks(BlockRegistry& registry) {
          }
          return std::make_unique<Switch>(static_cast<SwitchCriterion>(it - kNames.begin()),
                                          p.scalar("threshold"));
-       }});
+       },
+       "u2 - threshold (u2 for u2~=0), per element of u2"});
   registry.add(
       {"MultiportSwitch",
        "passes the data input that input 1 selects, counting from 1",
@@ -410,7 +413,8 @@ void register_logic_blocks(BlockRegistry& registry) {
        {{"y", "the selected data input"}},
        [](const ParameterValues& p) {
          return std::make_unique<MultiportSwitch>(whole_count(p.scalar("inputs"), "inputs", 1));
-       }});
+       },
+       "the selector minus each whole number 1 ... inputs + 1"});
 }
 
 }  // namespace blockflow::blocks

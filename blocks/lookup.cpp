@@ -67,8 +67,8 @@ Extrapolation parse_extrapolation(const std::string& text, Interpolation interpo
 // --- LookupAxis -------------------------------------------------------------------------
 
 LookupAxis::LookupAxis(Eigen::VectorXd breakpoints, const char* parameter,
-                       Interpolation interpolation)
-    : breakpoints_(std::move(breakpoints)) {
+                       Interpolation interpolation, Extrapolation extrapolation)
+    : breakpoints_(std::move(breakpoints)), clip_(extrapolation == Extrapolation::kClip) {
   const std::string name = parameter;
   if (breakpoints_.size() < 2) {
     throw BlockError(name + " needs at least 2 values (got " + std::to_string(breakpoints_.size()) +
@@ -89,28 +89,33 @@ LookupAxis::LookupAxis(Eigen::VectorXd breakpoints, const char* parameter,
     }
   } else if (interpolation == Interpolation::kFlat) {
     for (int i = 1; i < n; ++i) jumps_.push_back(breakpoints_[i]);
+  } else {
+    // Linear: kinks, which an error-controlled solver would step over and smear.
+    for (int i = clip_ ? 0 : 1; i < (clip_ ? n : n - 1); ++i) jumps_.push_back(breakpoints_[i]);
   }
 }
 
-int LookupAxis::segment(double u, bool clip, double* fraction) const {
-  const int n = size();
-  const double* b = breakpoints_.data();
-  if (clip) u = std::clamp(u, b[0], b[n - 1]);
-  // The last breakpoint at or below u, kept to a segment: [0, n - 2].
-  const int i = std::clamp(static_cast<int>(std::upper_bound(b, b + n, u) - b) - 1, 0, n - 2);
-  *fraction = (u - b[i]) / (b[i + 1] - b[i]);
-  return i;
+int LookupAxis::piece(double u) const {
+  return static_cast<int>(std::upper_bound(jumps_.begin(), jumps_.end(), u) - jumps_.begin());
 }
 
-int LookupAxis::entry(double u) const {
-  return static_cast<int>(std::upper_bound(jumps_.begin(), jumps_.end(), u) - jumps_.begin());
+int LookupAxis::segment(int k, double u, double* fraction) const {
+  const int n = size();
+  const double* b = breakpoints_.data();
+  if (clip_ && (k == 0 || k == n)) {  // held at an end
+    *fraction = k == 0 ? 0 : 1;
+    return k == 0 ? 0 : n - 2;
+  }
+  const int s = clip_ ? k - 1 : k;
+  *fraction = (u - b[s]) / (b[s + 1] - b[s]);
+  return s;
 }
 
 // --- Lookup1D ---------------------------------------------------------------------------
 
 Lookup1D::Lookup1D(Eigen::VectorXd breakpoints, Eigen::VectorXd table, Interpolation interpolation,
                    Extrapolation extrapolation)
-    : axis_(std::move(breakpoints), "breakpoints", interpolation),
+    : axis_(std::move(breakpoints), "breakpoints", interpolation, extrapolation),
       table_(std::move(table)),
       interpolation_(interpolation),
       extrapolation_(extrapolation) {
@@ -126,24 +131,14 @@ Lookup1D::Lookup1D(Eigen::VectorXd breakpoints, Eigen::VectorXd table, Interpola
 }
 
 void Lookup1D::configure(Configuration& config) {
-  if (interpolation_ == Interpolation::kLinear) return;
   const int u = config.input_width(0);
-  config.set_mode_count(u);  // the entry chosen, per element
+  config.set_mode_count(u);  // the piece chosen, per element
   config.set_zero_crossing_count(u * static_cast<int>(axis_.jumps().size()));
 }
 
 void Lookup1D::output(Context& c) const {
   const auto u = c.input(0);
   auto y = c.output(0);
-  if (interpolation_ == Interpolation::kLinear) {
-    const bool clip = extrapolation_ == Extrapolation::kClip;
-    for (int i = 0; i < y.size(); ++i) {
-      double f = 0;
-      const int s = axis_.segment(u[i], clip, &f);
-      y[i] = std::lerp(table_[s], table_[s + 1], f);
-    }
-    return;
-  }
   auto mode = c.modes();
   for (int i = 0; i < y.size(); ++i) {
     if (std::isnan(u[i])) {
@@ -151,13 +146,19 @@ void Lookup1D::output(Context& c) const {
       continue;
     }
     int k = 0;
-    if (c.hold_mode()) {  // the entry of the last major step, until the crossing is found
+    if (c.hold_mode()) {  // the piece of the last major step, until the crossing is found
       k = static_cast<int>(mode[i]);
     } else {
-      k = axis_.entry(u[i]);
+      k = axis_.piece(u[i]);
       if (c.major_step()) mode[i] = k;
     }
-    y[i] = table_[k];
+    if (interpolation_ != Interpolation::kLinear) {
+      y[i] = table_[k];
+      continue;
+    }
+    double f = 0;
+    const int s = axis_.segment(k, u[i], &f);
+    y[i] = std::lerp(table_[s], table_[s + 1], f);
   }
 }
 
@@ -175,8 +176,8 @@ void Lookup1D::zero_crossings(Context& c, std::span<double> g) const {
 Lookup2D::Lookup2D(Eigen::VectorXd row_breakpoints, Eigen::VectorXd column_breakpoints,
                    Eigen::MatrixXd table, bool table_has_rows, Interpolation interpolation,
                    Extrapolation extrapolation)
-    : rows_(std::move(row_breakpoints), "row_breakpoints", interpolation),
-      columns_(std::move(column_breakpoints), "column_breakpoints", interpolation),
+    : rows_(std::move(row_breakpoints), "row_breakpoints", interpolation, extrapolation),
+      columns_(std::move(column_breakpoints), "column_breakpoints", interpolation, extrapolation),
       table_(std::move(table)),
       interpolation_(interpolation),
       extrapolation_(extrapolation) {
@@ -197,7 +198,6 @@ Lookup2D::Lookup2D(Eigen::VectorXd row_breakpoints, Eigen::VectorXd column_break
 
 void Lookup2D::configure(Configuration& config) {
   Block::configure(config);  // u1 and u2 as wide as y, or scalar
-  if (interpolation_ == Interpolation::kLinear) return;
   const int y = config.output_width(0);
   config.set_mode_count(2 * y);  // the row and column chosen, per element
   config.set_zero_crossing_count(y *
@@ -207,17 +207,6 @@ void Lookup2D::configure(Configuration& config) {
 void Lookup2D::output(Context& c) const {
   const auto u1 = c.input(0), u2 = c.input(1);
   auto y = c.output(0);
-  if (interpolation_ == Interpolation::kLinear) {
-    const bool clip = extrapolation_ == Extrapolation::kClip;
-    for (int i = 0; i < y.size(); ++i) {
-      double fr = 0, fc = 0;
-      const int r = rows_.segment(at(u1, i), clip, &fr);
-      const int k = columns_.segment(at(u2, i), clip, &fc);
-      y[i] = std::lerp(std::lerp(table_(r, k), table_(r, k + 1), fc),
-                       std::lerp(table_(r + 1, k), table_(r + 1, k + 1), fc), fr);
-    }
-    return;
-  }
   auto mode = c.modes();
   for (int i = 0; i < y.size(); ++i) {
     const double a = at(u1, i), b = at(u2, i);
@@ -226,18 +215,25 @@ void Lookup2D::output(Context& c) const {
       continue;
     }
     int r = 0, k = 0;
-    if (c.hold_mode()) {  // the entry of the last major step, until the crossing is found
+    if (c.hold_mode()) {  // the pieces of the last major step, until the crossing is found
       r = static_cast<int>(mode[2 * i]);
       k = static_cast<int>(mode[2 * i + 1]);
     } else {
-      r = rows_.entry(a);
-      k = columns_.entry(b);
+      r = rows_.piece(a);
+      k = columns_.piece(b);
       if (c.major_step()) {
         mode[2 * i] = r;
         mode[2 * i + 1] = k;
       }
     }
-    y[i] = table_(r, k);
+    if (interpolation_ != Interpolation::kLinear) {
+      y[i] = table_(r, k);
+      continue;
+    }
+    double fr = 0, fc = 0;
+    const int sr = rows_.segment(r, a, &fr), sc = columns_.segment(k, b, &fc);
+    y[i] = std::lerp(std::lerp(table_(sr, sc), table_(sr, sc + 1), fc),
+                     std::lerp(table_(sr + 1, sc), table_(sr + 1, sc + 1), fc), fr);
   }
 }
 
@@ -272,7 +268,9 @@ void register_lookup_blocks(BlockRegistry& registry) {
          return std::make_unique<Lookup1D>(
              p.vector("breakpoints"), p.vector("table"), interpolation,
              parse_extrapolation(p.text("extrapolation"), interpolation));
-       }});
+       },
+       "u minus each breakpoint where the piece of the table changes: the kinks (linear), the "
+       "midpoints (nearest), the breakpoints after the first (flat)"});
   registry.add(
       {"Lookup2D",
        "a 2-D lookup table, bilinear: y = table(u1, u2), u1 along rows, u2 along columns",
@@ -292,7 +290,8 @@ void register_lookup_blocks(BlockRegistry& registry) {
              p.vector("row_breakpoints"), p.vector("column_breakpoints"), p.matrix("table"),
              p.has_rows("table"), interpolation,
              parse_extrapolation(p.text("extrapolation"), interpolation));
-       }});
+       },
+       "u1 and u2 minus their axes' breakpoints where the piece changes, as Lookup1D's"});
 }
 
 }  // namespace blockflow::blocks

@@ -2,12 +2,13 @@
 //   Lookup1D  y = table(u) over breakpoints, element-wise over a vector u
 //   Lookup2D  y = table(u1, u2): u1 along the rows (row_breakpoints), u2 along the columns
 //             (column_breakpoints); bilinear; element-wise, a scalar input expanding
-// interpolation: linear (continuous: no zero crossings), nearest (the nearest breakpoint's
-// value, the higher one at a tie) or flat (the value at the breakpoint at or below u).
-// extrapolation: clip (the end values) or linear (the end segments extended; linear
-// interpolation only). Nearest and flat jump: zero crossings at the midpoints between
-// breakpoints (nearest) or at the breakpoints after the first (flat), the table entry chosen
-// held in modes() while hold_mode() is true.
+// interpolation: linear, nearest (the nearest breakpoint's value, the higher one at a tie)
+// or flat (the value at the breakpoint at or below u). extrapolation: clip (the end values)
+// or linear (the end segments extended; linear interpolation only). Where the piece of the
+// table that applies changes there is a zero crossing, the piece held in modes() while
+// hold_mode() is true: linear has kinks at the breakpoints (the ends too when clipping),
+// nearest jumps at the midpoints between breakpoints, flat at the breakpoints after the
+// first.
 #pragma once
 
 #include <vector>
@@ -19,23 +20,27 @@ namespace blockflow::blocks {
 enum class Interpolation { kLinear, kNearest, kFlat };
 enum class Extrapolation { kClip, kLinear };
 
-// One axis of a table: its breakpoints (strictly increasing, at least 2) and, for nearest
-// and flat, the inputs at which the chosen entry changes.
+// One axis of a table: its breakpoints (strictly increasing, at least 2) and the inputs at
+// which the piece of the table that applies changes: for nearest and flat the entry, for
+// linear the segment (a kink: each breakpoint, the ends too when clipping).
 class LookupAxis {
  public:
   // Throws BlockError naming `parameter` when the breakpoints are not strictly increasing.
-  LookupAxis(Eigen::VectorXd breakpoints, const char* parameter, Interpolation interpolation);
+  LookupAxis(Eigen::VectorXd breakpoints, const char* parameter, Interpolation interpolation,
+             Extrapolation extrapolation);
   int size() const { return static_cast<int>(breakpoints_.size()); }
-  // The segment [i, i + 1] for linear interpolation, and the fraction along it (outside
-  // [0, 1] when extrapolating linearly; clipped when `clip`).
-  int segment(double u, bool clip, double* fraction) const;
-  // The entry nearest/flat picks: the number of jump points at or below u.
-  int entry(double u) const;
+  // The piece that applies at u: the number of jump points at or below it. A block holds
+  // it through a step (a mode) and the engine locates where it changes.
+  int piece(double u) const;
+  // Linear interpolation on piece k, at u: the segment [s, s + 1] and the fraction along it
+  // (outside [0, 1] when u has left the piece, inside a step; 0 or 1 on a clipped end).
+  int segment(int k, double u, double* fraction) const;
   const std::vector<double>& jumps() const { return jumps_; }
 
  private:
   Eigen::VectorXd breakpoints_;
-  std::vector<double> jumps_;  // empty for linear
+  std::vector<double> jumps_;
+  bool clip_;
 };
 
 class Lookup1D final : public Block {

@@ -217,7 +217,8 @@ void register_source_blocks(BlockRegistry& registry) {
                 [](const ParameterValues& p) {
                   return std::make_unique<Ramp>(p.vector("slope"), p.vector("start"),
                                                 p.vector("initial"));
-                }});
+                },
+                "t - start, per element"});
   registry.add(
       {"Chirp",
        "amplitude*sin(2*pi*(f0*t + (f1 - f0)/(2*duration)*t^2)): a linear sweep from f0 at "

@@ -285,7 +285,8 @@ void register_waveform_blocks(BlockRegistry& registry) {
                 [](const ParameterValues& p) {
                   return std::make_unique<PulseGenerator>(p.vector("amplitude"), p.vector("period"),
                                                           p.vector("duty"), p.vector("delay"));
-                }});
+                },
+                "t minus the next edge, per element"});
   registry.add({"SignalGenerator",
                 "sine: A*sin(2*pi*f*t); square: A*sign(sin(2*pi*f*t)), A at its edges; sawtooth: "
                 "2*A*(f*t - floor(f*t + 1/2)), 0 at t = 0 rising to A, -A at its edges; triangle: "
@@ -300,7 +301,9 @@ void register_waveform_blocks(BlockRegistry& registry) {
                 [](const ParameterValues& p) {
                   return std::make_unique<SignalGenerator>(
                       p.text("waveform"), p.vector("amplitude"), p.vector("frequency"));
-                }});
+                },
+                "with a square, sawtooth or triangle waveform: t minus the next jump or corner, "
+                "per element"});
   registry.add({"RepeatingSequence",
                 "the piecewise-linear curve through (times, values), repeated with period "
                 "the last time (as Simulink's Repeating Sequence); each breakpoint, and a jump "
@@ -311,7 +314,8 @@ void register_waveform_blocks(BlockRegistry& registry) {
                 {{"y", "the sequence"}},
                 [](const ParameterValues& p) {
                   return std::make_unique<RepeatingSequence>(p.vector("times"), p.vector("values"));
-                }});
+                },
+                "t minus the next breakpoint (the repeat included)"});
 }
 
 }  // namespace blockflow::blocks

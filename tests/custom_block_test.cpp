@@ -82,7 +82,7 @@ TEST_CASE("a library's registration is all or nothing, and names its origin", "[
 
 TEST_CASE("<requires plugin> is checked, in subsystems too, before the block types", "[plugins]") {
   CHECK(compile_error(diagram(R"(<requires plugin="friction_models"/>
-    <block type="CoulombViscousFriction" name="f"/>)")) ==
+    <block type="StribeckFriction" name="f"/>)")) ==
         "test.xml:3: error: diagram needs plugin friction_models; load it with --plugin or "
         "BLOCKFLOW_PLUGIN_PATH");
   CHECK(compile_error(diagram(R"(<subsystem name="s"><requires plugin="p"/></subsystem>)")) ==

@@ -174,7 +174,11 @@ TEST_CASE("every block the docs name in a list is registered, and each list is w
   CHECK(crossing.count("Abs") == 1);
   for (const BlockType* type : registry.types()) {
     INFO(type->name);
-    CHECK(crossing.count(type->name) == (type->zero_crossings.empty() ? 0u : 1u));
+    if (crossing.count(type->name) == 1) {
+      CHECK(!type->zero_crossings.empty());
+    } else {  // none with its defaults: none at all, or only with some ("with a square ...")
+      CHECK((type->zero_crossings.empty() || type->zero_crossings.rfind("with ", 0) == 0));
+    }
   }
   // The docs' examples of blocks with a switch: some of them, each real (docs/blocks.md has
   // them all).

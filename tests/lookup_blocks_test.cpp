@@ -147,8 +147,8 @@ TEST_CASE("Lookup1D: ports, widths, feedthrough, crossings per interpolation", "
   CHECK(block->outputs()[0].depends_on.on_direct_inputs());
   const Counts linear = declared(*block, {5});
   CHECK(linear.width == 5);
-  CHECK(linear.modes == 0);  // continuous: nothing to locate
-  CHECK(linear.crossings == 0);
+  CHECK(linear.modes == 5);  // the segment held through a step, per element
+  CHECK(linear.crossings == 5 * 2);  // a kink at each clipped end of the default table
   for (const char* interpolation : {"nearest", "flat"}) {
     INFO(interpolation);
     const auto jumping = make("Lookup1D", {{"breakpoints", kBreakpointsText},
@@ -253,12 +253,11 @@ TEST_CASE("Lookup1D: parameter errors", "[blocks][lookup]") {
 TEST_CASE("Lookup1D: a Clock through each interpolation, integrated across the jumps",
           "[blocks][lookup][zc]") {
   // Over [0, 3.5] the Clock passes the jump points of nearest (0.25, 1.25, 2.5) and of flat
-  // (0.5, 2, 3) once each; linear has kinks at the breakpoints but no jump, and declares no
-  // crossing there (a continuous table, as Simulink's): dopri5 steps over the kinks, which
-  // costs it some 5e-8 here at rtol 1e-10.
+  // (0.5, 2, 3) once each; linear has kinks at the breakpoints (0.5, 2, 3 after the start),
+  // located as crossings too: stepped over, they cost dopri5 some 5e-8 here at rtol 1e-10.
   const std::map<std::string, std::pair<Points, int>> cases = {{"nearest", {{0.25, 1.25, 2.5}, 3}},
                                                                {"flat", {{0.5, 2, 3}, 3}},
-                                                               {"linear", {kBreakpoints, 0}}};
+                                                               {"linear", {kBreakpoints, 3}}};
   for (const auto& [interpolation, expected] : cases) {
     INFO(interpolation);
     const std::string body = std::string(R"(<block type="Clock" name="t"/>
@@ -278,7 +277,7 @@ TEST_CASE("Lookup1D: a Clock through each interpolation, integrated across the j
       worst = std::max(worst, std::abs(area[i] - piecewise_integral(f, expected.first, time[i])));
     }
     WARN("Lookup1D " << interpolation << " on a Clock: max |area - exact| = " << worst);
-    CHECK(worst < (interpolation == "linear" ? 1e-7 : 1e-12));
+    CHECK(worst < 1e-12);
   }
 }
 
@@ -302,7 +301,8 @@ TEST_CASE("Lookup2D: ports, widths, feedthrough, crossings per interpolation", "
   CHECK(block->outputs()[0].depends_on.on_direct_inputs());
   const Counts linear = declared(*block, {3, 1});
   CHECK(linear.width == 3);
-  CHECK(linear.crossings == 0);
+  CHECK(linear.modes == 3 * 2);
+  CHECK(linear.crossings == 3 * (2 + 2));  // each axis's clipped ends, per element
   const auto flat = make("Lookup2D", {{"row_breakpoints", kRowsText},
                                       {"column_breakpoints", kColsText},
                                       {"table", kTable2Text},

@@ -13,6 +13,6 @@ find_package(blockflow 0.1 REQUIRED)
 
 # MODULE: a library to dlopen(), not to link against. No "lib" prefix: the file is named
 # after the plugin.
-add_library(friction_models MODULE coulomb_viscous_friction.cpp)
+add_library(friction_models MODULE stribeck_friction.cpp)
 set_target_properties(friction_models PROPERTIES PREFIX "")
 target_link_libraries(friction_models PRIVATE blockflow::core)

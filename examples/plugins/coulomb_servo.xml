@@ -20,7 +20,7 @@
 
   <block type="Sine" name="torque" amplitude="amplitude" frequency="f" bias="bias"/>
 
-  <block type="CoulombViscousFriction" name="coulomb" Fc="Fc" Fs="Fs" vs="vs" sigma2="sigma2"/>
+  <block type="StribeckFriction" name="coulomb" Fc="Fc" Fs="Fs" vs="vs" sigma2="sigma2"/>
   <block type="Sum" name="coulomb_net" signs="+-"/>
   <block type="Inertia" name="coulomb_load" J="J" omega0="omega0"/>
   <connect from="torque" to="coulomb_net.1"/>

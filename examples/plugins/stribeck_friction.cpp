@@ -33,11 +33,11 @@ struct FrictionCurve {
   }
 };
 
-class CoulombViscousFriction final : public blockflow::Block {
+class StribeckFriction final : public blockflow::Block {
  public:
-  // <block type="CoulombViscousFriction" name="f" Fc="0.28" Fs="0.34" vs="0.01"
+  // <block type="StribeckFriction" name="f" Fc="0.28" Fs="0.34" vs="0.01"
   //        sigma2="0.02" dv="1e-4"/>
-  explicit CoulombViscousFriction(FrictionCurve curve) : curve_(curve) {
+  explicit StribeckFriction(FrictionCurve curve) : curve_(curve) {
     if (!(curve.Fc >= 0) || !(curve.Fs >= curve.Fc)) {
       throw blockflow::BlockError("needs 0 <= Fc <= Fs");
     }
@@ -80,7 +80,7 @@ class CoulombViscousFriction final : public blockflow::Block {
 
 void register_friction_blocks(blockflow::BlockRegistry& registry) {
   using K = blockflow::ParameterKind;
-  registry.add({"CoulombViscousFriction",
+  registry.add({"StribeckFriction",
                 "static friction: (Fc + (Fs-Fc)·exp(-(v/vs)²))·sgn(v) + σ2·v, sticking at rest",
                 {{"Fc", K::kScalar, "0.28", "Coulomb friction [N·m]"},
                  {"Fs", K::kScalar, "0.34", "static (breakaway) friction [N·m]"},
@@ -90,7 +90,7 @@ void register_friction_blocks(blockflow::BlockRegistry& registry) {
                 {{"velocity", "v [rad/s]"}, {"applied", "the other torques on the body [N·m]"}},
                 {{"F", "friction torque [N·m]"}},
                 [](const blockflow::ParameterValues& p) {
-                  return std::make_unique<CoulombViscousFriction>(
+                  return std::make_unique<StribeckFriction>(
                       FrictionCurve{p.scalar("Fc"), p.scalar("Fs"), p.scalar("vs"),
                                     p.scalar("sigma2"), p.scalar("dv")});
                 },
