@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "blockflow/error.h"
+#include "blockflow/expression.h"
 
 namespace blockflow::blocks {
 namespace {
@@ -36,15 +38,16 @@ Eigen::MatrixXd written_matrix(const ParameterValues& p, const char* name) {
 // --- The model every block but the FIR runs --------------------------------------------
 
 void LinearModel::output(const double* x, const double* u, double* y) const {
+  // Without feedthrough u is not read: it may not be this instant's (nor finite).
   if (companion) {
-    double v = d * u[0];
+    double v = d != 0 ? d * u[0] : 0.0;
     for (Eigen::Index i = 0; i < c.size(); ++i) v += c[i] * x[i];
     y[0] = v;
     return;
   }
   std::fill(y, y + outputs(), 0.0);
   multiply_add(C, x, y);
-  multiply_add(D, u, y);
+  if (direct) multiply_add(D, u, y);
 }
 
 void LinearModel::advance(const double* x, const double* u, double* next) const {
@@ -105,6 +108,7 @@ LinearModel transfer_function_model(Eigen::VectorXd numerator, const Eigen::Vect
   m.C = m.c.transpose();
   m.D = Eigen::MatrixXd::Constant(1, 1, m.d);
   m.initial = Eigen::VectorXd::Zero(n);
+  m.direct = m.feedthrough();
   return m;
 }
 
@@ -142,6 +146,7 @@ LinearModel state_space_model(Eigen::MatrixXd A, Eigen::MatrixXd B, Eigen::Matri
   m.B = std::move(B);
   m.C = std::move(C);
   m.D = std::move(D);
+  m.direct = m.feedthrough();
   return m;
 }
 
@@ -205,17 +210,35 @@ void multiply(std::vector<double>& p, double q1, double q2, bool quadratic) {
 
 }  // namespace
 
-Eigen::VectorXd polynomial_from_roots(const std::string& roots, const std::string& parameter) {
+Eigen::VectorXd polynomial_from_roots(const std::string& written, const std::string& parameter,
+                                      const ExpressionScope* scope) {
+  // MATLAB's brackets may be kept: "[-1+2i -1-2i]", "[]"; a column's ';' separates too.
+  std::string roots = written;
+  const std::size_t first = roots.find_first_not_of(" \t\r\n");
+  const std::size_t last = roots.find_last_not_of(" \t\r\n");
+  if (first != std::string::npos && roots[first] == '[' && roots[last] == ']') {
+    roots = roots.substr(first + 1, last - first - 1);
+  }
   std::vector<Root> read;
   std::string token;
   for (std::size_t i = 0; i <= roots.size(); ++i) {
     const char ch = i < roots.size() ? roots[i] : ' ';
-    if (ch != ',' && !std::isspace(static_cast<unsigned char>(ch))) {
+    if (ch != ',' && ch != ';' && !std::isspace(static_cast<unsigned char>(ch))) {
       token += ch;
       continue;
     }
     if (token.empty()) continue;
-    const std::optional<Root> r = read_root(token);
+    std::optional<Root> r = read_root(token);
+    // A real root written with parameters starts with a name: "-wn", "-a/2".
+    const std::size_t name = token.find_first_not_of("+-");
+    if (!r && scope != nullptr && name < token.size() &&
+        (std::isalpha(static_cast<unsigned char>(token[name])) || token[name] == '(')) {
+      try {
+        r = Root{scope->scalar(token), 0, token};
+      } catch (const std::invalid_argument& e) {
+        throw BlockError(parameter + ": " + e.what());
+      }
+    }
     if (!r) {
       throw BlockError(parameter + ": cannot read '" + token +
                        "' as a real number, a+bi or bi (write a+bi without spaces)");
@@ -288,7 +311,9 @@ BlockType transfer_function_type() {
 
 BlockType zero_pole_gain_type() {
   using K = ParameterKind;
-  const char* roots = "real numbers, or a+bi and a-bi in pairs (j for i), commas between";
+  const char* roots =
+      "real numbers or parameters (\"-wn\"), or a+bi and a-bi in pairs (j for i), written "
+      "without spaces, commas or spaces between; MATLAB's brackets too: [-1+2i -1-2i]";
   return {"ZeroPoleGain",
           "y = k (s - z1)...(s - zm) / ((s - p1)...(s - pn)) u, as a TransferFunction",
           {{"zeros", K::kText, "", std::string("the zeros: ") + roots + "; empty: none"},
@@ -297,8 +322,10 @@ BlockType zero_pole_gain_type() {
           {{"u", "scalar (direct feedthrough only when there are as many zeros as poles)"}},
           {{"y", "scalar"}},
           [](const ParameterValues& p) {
-            const Eigen::VectorXd zeros = polynomial_from_roots(p.text("zeros"), "zeros"),
-                                  poles = polynomial_from_roots(p.text("poles"), "poles");
+            ExpressionScope scope;
+            for (const auto& [name, value] : p.numbers_in_scope()) scope.define(name, value);
+            const Eigen::VectorXd zeros = polynomial_from_roots(p.text("zeros"), "zeros", &scope),
+                                  poles = polynomial_from_roots(p.text("poles"), "poles", &scope);
             if (zeros.size() > poles.size()) {
               throw BlockError(std::to_string(zeros.size() - 1) + " zeros but " +
                                std::to_string(poles.size() - 1) +
@@ -386,7 +413,7 @@ void DiscreteFIR::output(Context& c) const {
   double* y = c.output(0).data();
   const int w = c.input_width(0);
   for (int e = 0; e < w; ++e) {
-    double v = b_[0] * u[e];
+    double v = b_[0] != 0 ? b_[0] * u[e] : 0.0;  // b0 = 0: no feedthrough, u not read
     for (Eigen::Index i = 1; i < b_.size(); ++i) v += b_[i] * past[(i - 1) * w + e];
     y[e] = v;
   }

@@ -14,6 +14,10 @@
 
 #include "blockflow/registry.h"
 
+namespace blockflow {
+class ExpressionScope;
+}
+
 namespace blockflow::blocks {
 
 // A state-space model and its initial state: n states, m inputs, p outputs.
@@ -25,6 +29,7 @@ struct LinearModel {
   bool companion = false;
   Eigen::VectorXd a, c;  // the monic denominator's a1..an; C's row
   double d = 0;
+  bool direct = false;  // feedthrough(), kept: output() reads u only then
 
   int states() const { return static_cast<int>(A.rows()); }
   int inputs() const { return static_cast<int>(B.cols()); }
@@ -51,7 +56,9 @@ LinearModel state_space_model(Eigen::MatrixXd A, Eigen::MatrixXd B, Eigen::Matri
 // The coefficients, in descending powers, of (x - r1)(x - r2)... over the roots written in
 // `roots` ("-1, -2+3i, -2-3i": real numbers, a+bi, bi; j for i; commas or spaces between).
 // Complex roots must come in conjugate pairs: BlockError naming `parameter` otherwise.
-Eigen::VectorXd polynomial_from_roots(const std::string& roots, const std::string& parameter);
+// `scope`: where a real root written with parameters ("-wn") is evaluated; none: numbers only.
+Eigen::VectorXd polynomial_from_roots(const std::string& roots, const std::string& parameter,
+                                      const ExpressionScope* scope = nullptr);
 
 // TransferFunction, ZeroPoleGain, StateSpace: x' = Ax + Bu, y = Cx + Du.
 class LinearSystem final : public Block {

@@ -122,10 +122,11 @@ void RelationalOperator::infer_output_widths(std::span<const int> in, std::span<
 void RelationalOperator::configure(Configuration& config) {
   const int y = config.output_width(0);
   if (constant_) {
-    if (config.input_width(0) != 1 && config.input_width(0) != y) {
+    const int n = static_cast<int>(constant_->size());
+    if ((config.input_width(0) != 1 && config.input_width(0) != y) || (n != 1 && n != y)) {
       throw BlockError("input 'u' has width " + width_text(config.input_width(0)) +
-                       ", but the constant has " + width_text(static_cast<int>(constant_->size())) +
-                       " elements");
+                       ", but the constant has " + width_text(n) +
+                       " elements (one of them may be a scalar, or both as wide)");
     }
   } else {
     Block::configure(config);  // each input as wide as y, or scalar
@@ -312,14 +313,17 @@ void MultiportSwitch::output(Context& c) const {
     k = static_cast<int>(chosen);
   } else {
     const double s = c.input_value(0);
-    // Simulink's rule: a selector that is not a whole number is truncated toward zero.
-    if (!(s >= 1 && s < inputs_ + 1)) {
+    // Simulink's rule: a selector that is not a whole number is truncated toward zero. Out
+    // of range is the user's fault at a major step; a solver's stage may overshoot it, and
+    // takes the nearest data input.
+    const bool in_range = s >= 1 && s < inputs_ + 1;
+    if (!in_range && c.major_step()) {
       throw BlockError("input 1 (the selector) is " + number_text(s) + ", which truncates to " +
                        (std::isfinite(s) ? number_text(std::trunc(s)) : number_text(s)) +
                        "; the data inputs are numbered 1 to " + std::to_string(inputs_) +
                        " (ports 2 to " + std::to_string(inputs_ + 1) + ")");
     }
-    k = static_cast<int>(s);
+    k = in_range ? static_cast<int>(s) : s >= inputs_ + 1 ? inputs_ : 1;
     if (c.major_step()) chosen = k;
   }
   const auto u = c.input(k);

@@ -163,7 +163,8 @@ void register_routing_blocks(BlockRegistry& registry) {
                 {},
                 {{"y", "zeros"}},
                 [](const ParameterValues& p) {
-                  return std::make_unique<Ground>(counts(p.vector("width"), "width")[0]);
+                  return std::make_unique<Ground>(
+                      counts(Eigen::VectorXd::Constant(1, p.scalar("width")), "width")[0]);
                 }});
 }
 

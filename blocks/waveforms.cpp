@@ -95,6 +95,9 @@ double PulseGenerator::edge(int i, double n) const {
 }
 
 double PulseGenerator::next_edge(int i, double t, bool major) const {
+  if (width_[i] == period_[i]) {  // one edge, at the delay: 0 before it, 1 (high) after
+    return (major ? delay_[i] <= t : delay_[i] < t) ? 1 : 0;
+  }
   const double guess = 2 * std::floor((t - delay_[i]) / period_[i]);
   return next_edge_of([&](double n) { return edge(i, n); }, t, major, guess, 0);
 }

@@ -40,14 +40,35 @@ void print_type(const BlockType& t) {
   if (!t.zero_crossings.empty()) std::printf("  zero crossings: %s\n", t.zero_crossings.c_str());
 }
 
-// Markdown table cells: a '|' of the text (as in "|u|") would end the cell.
-std::string cell(const std::string& text) {
+// Text as Markdown shows it literally: formulas ("2*pi*f*t", "u_1") must not turn into
+// emphasis, "&lt;" into "<", nor a '|' (as in "|u|") end a table's cell.
+std::string markdown(const std::string& text) {
   std::string out;
+  for (char c : text) {
+    if (c == '&') {
+      out += "&amp;";
+    } else if (c == '<') {
+      out += "&lt;";
+    } else {
+      if (c == '|' || c == '*' || c == '_' || c == '\\' || c == '`') out += '\\';
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string cell(const std::string& text) {
+  return text.empty() ? "—" : markdown(text);
+}
+
+// A default value, as code; a '|' in it would still end the cell.
+std::string code(const std::string& text) {
+  std::string out = "`";
   for (char c : text) {
     if (c == '|') out += '\\';
     out += c;
   }
-  return out.empty() ? "—" : out;
+  return out + "`";
 }
 
 // The reference page (docs/blocks.md is this for the built-in library): an index, then a
@@ -67,7 +88,7 @@ void print_markdown(const BlockRegistry& registry) {
                 cell(t->summary).c_str(), cell(t->origin.to_string()).c_str());
   }
   for (const BlockType* t : registry.types()) {
-    std::printf("\n## %s\n\n%s\n\n", t->name.c_str(), t->summary.c_str());
+    std::printf("\n## %s\n\n%s\n\n", t->name.c_str(), markdown(t->summary).c_str());
     std::printf("| port | | |\n|---|---|---|\n");
     for (const PortDoc& p : t->inputs) {
       std::printf("| input | `%s` | %s |\n", p.name.c_str(), cell(p.doc).c_str());
@@ -81,13 +102,13 @@ void print_markdown(const BlockRegistry& registry) {
       for (const ParameterSpec& p : t->parameters) {
         const std::string value = !p.default_value           ? std::string("required")
                                   : p.default_value->empty() ? std::string("(empty)")
-                                                             : "`" + *p.default_value + "`";
-        std::printf("| `%s` | %s | %s | %s |\n", p.name.c_str(), kind_name(p.kind),
-                    cell(value).c_str(), cell(p.doc).c_str());
+                                                             : code(*p.default_value);
+        std::printf("| `%s` | %s | %s | %s |\n", p.name.c_str(), kind_name(p.kind), value.c_str(),
+                    cell(p.doc).c_str());
       }
     }
     std::printf("\nZero crossings: %s.\n",
-                t->zero_crossings.empty() ? "none" : t->zero_crossings.c_str());
+                t->zero_crossings.empty() ? "none" : markdown(t->zero_crossings).c_str());
   }
 }
 

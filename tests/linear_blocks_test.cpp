@@ -460,3 +460,22 @@ TEST_CASE("ZeroPoleGain: the TransferFunction of its expanded polynomials", "[bl
   // Measured: 1.8e-12 (rtol 1e-10).
   CHECK(max_difference(t.column("biproper"), exact) < 1e-11);
 }
+
+TEST_CASE("ZeroPoleGain takes MATLAB's brackets and real roots written with parameters",
+          "[blocks][linear]") {
+  // 5 (s + 1) / (s^2 + 4 s + 13), written three ways: the same polynomials.
+  const Eigen::VectorXd plain = blocks::polynomial_from_roots("-2+3i, -2-3i", "poles");
+  CHECK(blocks::polynomial_from_roots("[-2+3i -2-3i]", "poles") == plain);
+  CHECK(blocks::polynomial_from_roots(" [-2+3i; -2-3i] ", "poles") == plain);
+  CHECK(blocks::polynomial_from_roots("[]", "zeros") == Eigen::VectorXd::Constant(1, 1));
+  const Table t = run_text(diagram(R"(
+    <parameters><parameter name="a" value="2"/></parameters>
+    <block type="Step" name="u" time="0"/>
+    <block type="ZeroPoleGain" name="z" zeros="[-a/2]" poles="[-2+3i -2-3i]" gain="5"/>
+    <block type="ZeroPoleGain" name="w" zeros="-1" poles="-2+3i, -2-3i" gain="5"/>
+    <connect from="u" to="z"/><connect from="u" to="w"/>
+    <log signal="z" name="z"/><log signal="w" name="w"/>)"));
+  CHECK(t.column("z") == t.column("w"));
+  CHECK(compile_error(diagram(R"(<block type="ZeroPoleGain" name="z" poles="[-wn]"/>)")) ==
+        "test.xml:3: error: block 'z' (ZeroPoleGain): poles: unknown parameter 'wn' in '-wn'");
+}

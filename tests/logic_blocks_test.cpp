@@ -221,7 +221,12 @@ TEST_CASE("CompareToConstant: ports, widths, truth table, errors", "[blocks][log
   CHECK(compile_error(diagram(R"(<block type="Constant" name="a" value="1, 2"/>
     <block type="CompareToConstant" name="c" constant="1, 2, 3"/><connect from="a" to="c"/>)")) ==
         "test.xml:4: error: block 'c' (CompareToConstant): input 'u' has width 2, but the "
-        "constant has 3 elements");
+        "constant has 3 elements (one of them may be a scalar, or both as wide)");
+  // A constant shorter than the input: refused, not read past its end.
+  CHECK(compile_error(diagram(R"(<block type="Constant" name="a" value="1, 2, 3"/>
+    <block type="CompareToConstant" name="c" constant="1, 2"/><connect from="a" to="c"/>)")) ==
+        "test.xml:4: error: block 'c' (CompareToConstant): input 'u' has width 3, but the "
+        "constant has 2 elements (one of them may be a scalar, or both as wide)");
 }
 
 TEST_CASE("CompareToConstant: a sine above 1/2, integrated across its switches",

@@ -147,7 +147,7 @@ TEST_CASE("Lookup1D: ports, widths, feedthrough, crossings per interpolation", "
   CHECK(block->outputs()[0].depends_on.on_direct_inputs());
   const Counts linear = declared(*block, {5});
   CHECK(linear.width == 5);
-  CHECK(linear.modes == 5);  // the segment held through a step, per element
+  CHECK(linear.modes == 5);          // the segment held through a step, per element
   CHECK(linear.crossings == 5 * 2);  // a kink at each clipped end of the default table
   for (const char* interpolation : {"nearest", "flat"}) {
     INFO(interpolation);

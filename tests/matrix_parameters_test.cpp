@@ -2,9 +2,16 @@
 // or matrix is written (issue 21): `<parameter name="A" value="[0 1; -4 -0.4]"/>`, `A="A"`.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "blockflow/diagram.h"
 
 #include "blockflow/expression.h"
+#include "library.h"
+#include "routing.h"
 #include "support.h"
 
 using namespace blockflow;
@@ -55,6 +62,9 @@ TEST_CASE("bracket literals spell the shapes lists and rows do", "[expression][m
   CHECK(scope.vector("[]").size() == 0);
   CHECK(scope.scalar("[2.5]") == 2.5);
   CHECK(scope.scalar("[k]") == 2);
+  // An operator with spaces on both sides joins its operands, whichever it is.
+  CHECK(scope.vector("[k > 1 ? 3 : 4  k != 2]") == Eigen::Vector2d(3, 0));
+  CHECK(scope.vector("[\t1\t-2\r\n]") == Eigen::Vector2d(1, -2));
 }
 
 TEST_CASE("a bad bracket literal is one error saying what is wrong", "[expression][matrix]") {
@@ -63,13 +73,24 @@ TEST_CASE("a bad bracket literal is one error saying what is wrong", "[expressio
   CHECK_THROWS_WITH(scope.vector("[1 2] * 2"),
                     "a vector or matrix in brackets stands alone, without arithmetic: '[1 2] * 2'");
   CHECK_THROWS_WITH(scope.matrix("[[1 2]; [3 4]]"),
-                    "brackets inside brackets in '[[1 2]; [3 4]]'; write one matrix: [1 2; 3 4]");
+                    "one vector or matrix in one pair of brackets, without arithmetic, brackets "
+                    "inside or joining: write '[1 2; 3 4]', not '[[1 2]; [3 4]]'");
+  CHECK_THROWS_WITH(scope.vector("[1 2] + [3 4]"),
+                    "one vector or matrix in one pair of brackets, without arithmetic, brackets "
+                    "inside or joining: write '[1 2; 3 4]', not '[1 2] + [3 4]'");
+  CHECK_THROWS_WITH(scope.vector("[1 2 3]'"),
+                    "transposing (') is not supported: write a column with ';', as [1; 2; 3], not "
+                    "'[1 2 3]''");
+  CHECK_THROWS_WITH(scope.vector("[(1 2]"), "unbalanced parentheses in '[(1 2]'");
+  CHECK_THROWS_WITH(scope.vector("[1) (2]"), "unbalanced parentheses in '[1) (2]'");
+  CHECK_THROWS_WITH(scope.vector("[0:0.1:1]"),
+                    "ranges (a:step:b) are not supported: write the elements, not '[0:0.1:1]'");
   CHECK_THROWS_WITH(scope.vector("[1,,2]"), "an empty element in '[1,,2]'");
   CHECK_THROWS_WITH(scope.vector("[1 2; 3 4]"),
                     "expected a vector, got a 2x2 matrix: '[1 2; 3 4]'");
   CHECK_THROWS_WITH(scope.scalar("[1 2]"), "expected one value, got a vector of 2: '[1 2]'");
-  CHECK_THROWS_WITH(scope.vector("[1 x]"), "unknown parameter 'x' in 'x'");
-  CHECK_THROWS_WITH(scope.vector("[1 1/0]"), "'1/0' is not a finite number");
+  CHECK_THROWS_WITH(scope.vector("[1 x]"), "unknown parameter 'x' in 'x' (in '[1 x]')");
+  CHECK_THROWS_WITH(scope.vector("[1 1/0]"), "'1/0' is not a finite number (in '[1 1/0]')");
 }
 
 TEST_CASE("a scope holds vectors and matrices by name, for naming whole only",
@@ -78,8 +99,10 @@ TEST_CASE("a scope holds vectors and matrices by name, for naming whole only",
   outer.define("A", outer.value("[0 1; -4 -0.4]"));
   outer.define("v", outer.value("1, 2, 3"));
   outer.define("one", outer.value("[7]"));  // a 1x1 value is a number
+  outer.define("seven", outer.value("[7;]"));
+  CHECK(outer.scalar("seven + one") == 14);
   CHECK(outer.defines("A"));
-  CHECK(outer.names() == std::vector<std::string>{"A", "one", "pi", "v"});
+  CHECK(outer.names() == std::vector<std::string>{"A", "one", "pi", "seven", "v"});
   bool rows = false;
   CHECK(outer.matrix("A", &rows) == rows_of({{0, 1}, {-4, -0.4}}));
   CHECK(rows);
@@ -91,6 +114,8 @@ TEST_CASE("a scope holds vectors and matrices by name, for naming whole only",
                     "some; an attribute that takes a vector or matrix may name it alone");
   CHECK_THROWS_WITH(outer.vector("A"), "expected a vector, got a 2x2 matrix: 'A'");
   CHECK_THROWS_WITH(outer.vector("v, 1"), "expected one value, got a vector of 3: 'v'");
+  CHECK_THROWS_WITH(outer.vector("[v 1]"),
+                    "brackets do not join vectors or matrices: 'v' in '[v 1]' is a vector of 3");
 
   // A nested scope starts with its parent's values, and may hide one with another kind.
   ExpressionScope inner;
@@ -167,4 +192,35 @@ TEST_CASE("arithmetic on a matrix parameter is an error at the attribute's line"
         "test.xml:4: error: parameter 'k': 'K' is a vector of 2: arithmetic is for numbers only, "
         "and 'K + 1' uses it in some; an attribute that takes a vector or matrix may name it "
         "alone");
+}
+
+TEST_CASE("a block's factory sees the numbers of its scope, a subsystem's inside one",
+          "[expression][registry]") {
+  using Numbers = std::vector<std::pair<std::string, double>>;
+  std::vector<Numbers> seen;
+  BlockRegistry registry = builtin_registry();
+  registry.add({"Probe",
+                "records the numbers in its scope",
+                {},
+                {},
+                {{"y", "zero"}},
+                [&seen](const ParameterValues& p) {
+                  seen.push_back(p.numbers_in_scope());
+                  return std::make_unique<blocks::Ground>(1);
+                }});
+  compile(load_diagram_text(diagram(R"(
+    <parameters><parameter name="k" value="2"/><parameter name="A" value="[1 2; 3 4]"/>
+    </parameters>
+    <block type="Probe" name="top"/>
+    <subsystem name="s">
+      <parameters><parameter name="k" value="5"/><parameter name="tau" value="k/10"/></parameters>
+      <block type="Probe" name="inner"/>
+    </subsystem>)"),
+                            "test.xml"),
+          registry);
+  REQUIRE(seen.size() == 2);
+  CHECK(seen[0] == Numbers{{"k", 2}, {"pi", M_PI}});  // the matrix A is not a number
+  CHECK(seen[1] == Numbers{{"k", 5}, {"pi", M_PI}, {"tau", 0.5}});
+  // Built outside a diagram, a block's parameters have no scope.
+  CHECK(ParameterValues().numbers_in_scope().empty());
 }

@@ -183,8 +183,8 @@ TEST_CASE("PulseGenerator: ports, and its value at and between the edges", "[blo
     <block type="PulseGenerator" name="p" amplitude="2, -1" period="1" duty="25, 100"
            delay="0.5"/>
     <log signal="p" name="p"/>)",
-                                   R"(<simulation stop="3" step="0.125"/>)"));
-  REQUIRE(t.times().size() == 25);
+                                   R"(<simulation stop="12" step="0.125"/>)"));
+  REQUIRE(t.times().size() == 97);  // many periods: duty 100 stays high (it fell at 3.5)
   for (std::size_t i = 0; i < t.times().size(); ++i) {
     const double time = t.times()[i];
     INFO("t = " << time);

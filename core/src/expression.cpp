@@ -61,7 +61,7 @@ void ExpressionScope::define(const std::string& name, double value) {
 }
 
 void ExpressionScope::define(const std::string& name, const Value& value) {
-  if (value.numbers.size() == 1 && !value.has_rows) return define(name, value.numbers(0, 0));
+  if (value.numbers.size() == 1) return define(name, value.numbers(0, 0));  // "[5;]" too
   check_name(name);
   if (values_.erase(name) > 0) parser_->parser.RemoveVar(name);
   arrays_.insert_or_assign(name, value);
@@ -74,6 +74,10 @@ void ExpressionScope::define_all(const ExpressionScope& other) {
 
 bool ExpressionScope::defines(std::string_view name) const {
   return values_.find(name) != values_.end() || arrays_.find(name) != arrays_.end();
+}
+
+std::vector<std::pair<std::string, double>> ExpressionScope::numbers() const {
+  return {values_.begin(), values_.end()};
 }
 
 std::vector<std::string> ExpressionScope::names() const {
@@ -157,6 +161,9 @@ std::vector<std::string_view> literal_rows(std::string_view inside, bool& has_ro
   return rows;
 }
 
+// The characters of muParser's binary operators (and its a ? b : c).
+constexpr std::string_view kOperators = "+-*/^<>=&|!?:";
+
 // The elements of one row, separated by commas or, as in MATLAB, by spaces between two
 // operands: "1 -2" is two elements and "1 - 2" one; "a*2 b" two.
 std::vector<std::string> literal_elements(std::string_view row) {
@@ -181,9 +188,9 @@ std::vector<std::string> literal_elements(std::string_view row) {
     const char before = element.back(), after = row[next];
     const bool unary =
         (after == '+' || after == '-') && next + 1 < row.size() && !is_space(row[next + 1]);
-    const bool operand_ends = std::string_view("+-*/^(<>=&|!").find(before) == std::string::npos;
+    const bool operand_ends = before != '(' && kOperators.find(before) == std::string::npos;
     const bool operand_starts =
-        unary || std::string_view("+-*/^)<>=&|?:").find(after) == std::string::npos;
+        unary || (after != ')' && kOperators.find(after) == std::string::npos);
     if (operand_ends && operand_starts) {
       elements.emplace_back();
     } else {
@@ -195,6 +202,25 @@ std::vector<std::string> literal_elements(std::string_view row) {
 
 }  // namespace
 
+double ExpressionScope::element_value(const std::string& element,
+                                      const std::string& literal) const {
+  const std::string_view text = trim(element);
+  if (text.empty()) throw std::invalid_argument("an empty element in '" + literal + "'");
+  if (const auto named = arrays_.find(text); named != arrays_.end()) {
+    throw std::invalid_argument("brackets do not join vectors or matrices: '" + std::string(text) +
+                                "' in '" + literal + "' is " + shape_of(named->second));
+  }
+  if (text.find(':') != std::string_view::npos && text.find('?') == std::string_view::npos) {
+    throw std::invalid_argument("ranges (a:step:b) are not supported: write the elements, not '" +
+                                literal + "'");
+  }
+  try {
+    return scalar(element);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (in '" + literal + "')");
+  }
+}
+
 std::optional<ExpressionScope::Value> ExpressionScope::array(std::string_view expression) const {
   const std::string_view text = trim(expression);
   if (text.empty() || text.front() != '[') {
@@ -204,6 +230,12 @@ std::optional<ExpressionScope::Value> ExpressionScope::array(std::string_view ex
   }
   const std::string written(text);
   if (text.back() != ']') {
+    if (text.back() == '\'') {
+      throw std::invalid_argument(
+          "transposing (') is not supported: write a column with ';', "
+          "as [1; 2; 3], not '" +
+          written + "'");
+    }
     throw std::invalid_argument(
         "a vector or matrix in brackets stands alone, without "
         "arithmetic: '" +
@@ -211,18 +243,25 @@ std::optional<ExpressionScope::Value> ExpressionScope::array(std::string_view ex
   }
   const std::string_view inside = text.substr(1, text.size() - 2);
   if (inside.find_first_of("[]") != std::string_view::npos) {
-    throw std::invalid_argument("brackets inside brackets in '" + written +
-                                "'; write one matrix: [1 2; 3 4]");
+    throw std::invalid_argument(
+        "one vector or matrix in one pair of brackets, without "
+        "arithmetic, brackets inside or joining: write '[1 2; 3 4]', "
+        "not '" +
+        written + "'");
   }
+  int depth = 0;
+  for (const char c : inside) {
+    depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+    if (depth < 0) break;
+  }
+  if (depth != 0) throw std::invalid_argument("unbalanced parentheses in '" + written + "'");
   Value value;
   const std::vector<std::string_view> rows = literal_rows(inside, value.has_rows);
   std::vector<std::vector<double>> numbers;
   for (const std::string_view row : rows) {
     numbers.emplace_back();
     for (const std::string& element : literal_elements(row)) {
-      if (trim(element).empty())
-        throw std::invalid_argument("an empty element in '" + written + "'");
-      numbers.back().push_back(scalar(element));
+      numbers.back().push_back(element_value(element, written));
     }
     if (numbers.back().size() != numbers.front().size()) {
       throw std::invalid_argument("matrix rows have different lengths in '" + written + "'");

@@ -28,6 +28,7 @@ ParameterValues evaluate_block_parameters(const BlockDefinition& block, const Bl
 
   ParameterValues values;
   values.reserve(type.parameters.size());
+  values.set_scope(&scope);
   for (const ParameterSpec& spec : type.parameters) {
     const std::string* written = nullptr;
     for (const auto& [name, expression] : block.parameters) {

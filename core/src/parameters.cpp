@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "blockflow/expression.h"
+
 namespace blockflow {
 
 void ParameterValues::set(const std::string& name, Value value) {
@@ -51,6 +53,11 @@ bool ParameterValues::has_rows(std::string_view name) const {
 
 const std::string& ParameterValues::text(std::string_view name) const {
   return find(name).text;
+}
+
+std::vector<std::pair<std::string, double>> ParameterValues::numbers_in_scope() const {
+  if (scope_ == nullptr) return {};
+  return scope_->numbers();
 }
 
 }  // namespace blockflow

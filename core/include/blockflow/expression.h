@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,6 +40,8 @@ class ExpressionScope {
   void define_all(const ExpressionScope& other);
   bool defines(std::string_view name) const;
   std::vector<std::string> names() const;
+  // The names that hold numbers, with their values (pi included), by name.
+  std::vector<std::pair<std::string, double>> numbers() const;
 
   double scalar(const std::string& expression) const;
   // "a, b, c": a column vector; "" an empty one.
@@ -53,6 +56,8 @@ class ExpressionScope {
   struct Parser;
   // The vector or matrix `expression` writes or names, if it does.
   std::optional<Value> array(std::string_view expression) const;
+  // One element of the bracket literal `literal`, with the literal in its errors.
+  double element_value(const std::string& element, const std::string& literal) const;
   // scalar() of a text that is not a plain number.
   double evaluate(std::string_view text) const;
   std::map<std::string, double, std::less<>> values_;

@@ -11,6 +11,8 @@
 
 namespace blockflow {
 
+class ExpressionScope;
+
 enum class ParameterKind {
   kScalar,  // one expression: gain="1/tau"
   kVector,  // comma-separated expressions: initial="0, 0, 1"
@@ -47,11 +49,19 @@ class ParameterValues {
   // The text of a kText parameter, or the expression of any other.
   const std::string& text(std::string_view name) const;
 
+  // The numbers the diagram's parameters hold where the block stands (its subsystem's
+  // scope), by name: for a block that compiles expressions of its own from a kText
+  // parameter (Fcn, ODE). Only during the factory's call; empty when built outside a
+  // diagram.
+  std::vector<std::pair<std::string, double>> numbers_in_scope() const;
+  void set_scope(const ExpressionScope* scope) { scope_ = scope; }
+
  private:
   const Value& find(std::string_view name) const;
   // A block has a handful of parameters: a vector searched in order costs one allocation,
   // where a map costs one per parameter (a generated diagram builds 10^5 of these).
   std::vector<std::pair<std::string, Value>> values_;
+  const ExpressionScope* scope_ = nullptr;
 };
 
 }  // namespace blockflow
