@@ -10,6 +10,7 @@ add_library(blockflow_blocks
   logic.cpp
   lookup.cpp
   mechanical.cpp
+  noise.cpp
   routing.cpp
   sources.cpp
   state_initial.cpp
@@ -19,3 +20,8 @@ add_library(blockflow::blocks ALIAS blockflow_blocks)
 target_include_directories(blockflow_blocks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(blockflow_blocks PUBLIC blockflow::core)
 set_target_properties(blockflow_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The random sources promise the same numbers on every platform: each operation of theirs one
+# IEEE-754 rounding, never fused into an FMA (GCC contracts by default where FMA exists).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(noise.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+endif()

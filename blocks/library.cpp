@@ -10,6 +10,7 @@
 #include "logic.h"
 #include "lookup.h"
 #include "mechanical.h"
+#include "noise.h"
 #include "routing.h"
 #include "sources.h"
 #include "waveforms.h"
@@ -19,6 +20,7 @@ namespace blockflow {
 void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_source_blocks(registry);
   blocks::register_waveform_blocks(registry);
+  blocks::register_noise_blocks(registry);
   blocks::register_arithmetic_blocks(registry);
   blocks::register_discontinuity_blocks(registry);
   blocks::register_discrete_blocks(registry);
