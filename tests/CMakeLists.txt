@@ -18,6 +18,7 @@ add_executable(blockflow_tests
   linear_blocks_test.cpp
   main.cpp
   mechanical_test.cpp
+  noise_blocks_test.cpp
   matrix_parameters_test.cpp
   metrics_test.cpp
   paper_test.cpp
