@@ -162,6 +162,31 @@ ln hm.json hm_old.json
 check "--metrics-json replaces the file whole (an old hard link keeps the old JSON)" bash -c \
   "'$blockflow' run '$src/diagrams/pid_lugre.xml' --stop 0.5 -q --no-figures -o hm.csv --metrics-json hm.json && grep -q max_abs_e hm.json && ! grep -q max_abs_e hm_old.json"
 
+# Random sources: a sweep over seeds gives the same CSV on 1 and on 2 threads, and each
+# seed's row is that of a single run with it (the numbers depend on the seed only).
+cat >noisy.xml <<'XML'
+<?xml version="1.0"?>
+<diagram name="noisy" format="1">
+  <parameters><parameter name="s" value="0"/></parameters>
+  <simulation stop="1" solver="rk4" step="1e-3"/>
+  <block type="BandLimitedWhiteNoise" name="w" power="1e-3" sample_time="1e-3" seed="s"/>
+  <block type="RandomNumber" name="n" variance="0.01" seed="s" sample_time="1e-2"/>
+  <block type="Integrator" name="x"/>
+  <block type="Sum" name="y" signs="++"/>
+  <connect from="w" to="x"/><connect from="x" to="y.1"/><connect from="n" to="y.2"/>
+  <log signal="y" name="y"/>
+  <metric name="y_end" signal="y" reduce="final"/>
+  <metric name="y_rms" signal="y" reduce="rms"/>
+</diagram>
+XML
+noise_sweep=("$blockflow" sweep noisy.xml --vary s=0:1:5 -q)
+check "a noise sweep on 1 thread" test "$(status_of "${noise_sweep[@]}" --jobs 1 -o noise1.csv)" = 0
+check "the noise sweep on 2 threads" test "$(status_of "${noise_sweep[@]}" --jobs 2 -o noise2.csv)" = 0
+check "...gives the identical CSV" cmp -s noise1.csv noise2.csv
+check "...whose seeds give different numbers" test "$(cut -d, -f3 noise1.csv | sort -u | wc -l)" = 7
+"$blockflow" run noisy.xml --set s=3 -q --no-figures -o noisy3.csv --metrics-json noisy3.json
+check "...and seed 3's row is the single run's" grep -q "\"y_end\": $(sed -n 5p noise1.csv | cut -d, -f3)," noisy3.json
+
 # validate and blocks.
 check "validate exits 0" test "$(status_of "$blockflow" validate --verbose "$first")" = 0
 check "validate shows sample times" grep -q "sampled .*discrete 0.01" out.txt
