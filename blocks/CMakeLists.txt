@@ -10,6 +10,7 @@ add_library(blockflow_blocks
   logic.cpp
   lookup.cpp
   mechanical.cpp
+  pid.cpp
   routing.cpp
   sources.cpp
   state_initial.cpp

@@ -1,5 +1,8 @@
 #include "discrete.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "blockflow/error.h"
 
 namespace blockflow::blocks {
@@ -28,12 +31,227 @@ ZeroOrderHold::ZeroOrderHold(SampleTime sample_time) {
   declare_sample_time(sample_time);
 }
 
+IntegrationMethod integration_method(const std::string& text, const std::string& parameter) {
+  if (text == "forward") return IntegrationMethod::kForward;
+  if (text == "backward") return IntegrationMethod::kBackward;
+  if (text == "trapezoidal") return IntegrationMethod::kTrapezoidal;
+  throw BlockError(parameter + " must be \"forward\", \"backward\" or \"trapezoidal\", not \"" +
+                   text + "\"");
+}
+
+double current_share(IntegrationMethod method) {
+  switch (method) {
+    case IntegrationMethod::kForward:
+      return 0;
+    case IntegrationMethod::kBackward:
+      return 1;
+    case IntegrationMethod::kTrapezoidal:
+      return 0.5;
+  }
+  return 0;
+}
+
+// --- Limits ------------------------------------------------------------------------------
+
+Limits::Limits(Eigen::VectorXd lower, Eigen::VectorXd upper)
+    : lower_(std::move(lower)), upper_(std::move(upper)) {
+  if (lower_.size() > 1 && upper_.size() > 1 && lower_.size() != upper_.size()) {
+    throw BlockError("lower and upper have different lengths (" + std::to_string(lower_.size()) +
+                     " and " + std::to_string(upper_.size()) + "); use one length, or scalars");
+  }
+  const Eigen::Index n = std::max<Eigen::Index>({lower_.size(), upper_.size(), 1});
+  for (int i = 0; i < n; ++i) {
+    if (lower(i) > upper(i)) throw BlockError("lower is above upper");
+  }
+}
+
+void Limits::check(int width, const std::string& signal) const {
+  for (const Eigen::VectorXd* limit : {&lower_, &upper_}) {
+    if (limit->size() > 1 && limit->size() != width) {
+      throw BlockError(signal + " has width " + std::to_string(width) + ", but the limits have " +
+                       std::to_string(limit->size()) + " elements");
+    }
+  }
+}
+
+// --- DiscreteIntegrator ------------------------------------------------------------------
+
+DiscreteIntegrator::DiscreteIntegrator(SampleTime sample_time, double gain,
+                                       IntegrationMethod method, Eigen::VectorXd initial,
+                                       Limits limits)
+    : kt_(gain * sample_time.period()),
+      share_(current_share(method)),
+      initial_(std::move(initial)),
+      limits_(std::move(limits)) {
+  // Forward Euler's y(k) = x(k) reads no input: it may close a loop alone.
+  declare_input("u", kInheritedWidth, share_ == 0 ? Feedthrough::kNone : Feedthrough::kDirect);
+  declare_output("y");
+  declare_sample_time(sample_time);
+}
+
+void DiscreteIntegrator::infer_output_widths(std::span<const int> in, std::span<int> out) const {
+  out[0] = initial_.width_or(in[0]);
+}
+
+void DiscreteIntegrator::configure(Configuration& config) {
+  config.set_discrete_state_size(initial_.check(config));
+  limits_.check(config.input_width(0), "input 'u'");
+}
+
+void DiscreteIntegrator::initialize(InitialContext& c) const {
+  initial_.fill(c.discrete_state());
+}
+
+void DiscreteIntegrator::output(Context& c) const {
+  const auto x = c.discrete_state();
+  auto y = c.output(0);
+  if (share_ == 0) {  // u is not read: it is not computed yet
+    for (int i = 0; i < y.size(); ++i) y[i] = limits_.clamp(x[i], i);
+    return;
+  }
+  const auto u = c.input(0);
+  for (int i = 0; i < y.size(); ++i) y[i] = limits_.clamp(x[i] + share_ * kt_ * u[i], i);
+}
+
+void DiscreteIntegrator::update(Context& c) const {
+  const auto u = c.input(0);
+  auto x = c.discrete_state();
+  for (int i = 0; i < x.size(); ++i) {
+    // Forward and backward: x(k+1) = x(k) + K T u(k); trapezoidal: y(k) + K T/2 u(k),
+    // y(k) limited first. The state is limited as well.
+    const double y = limits_.clamp(x[i] + share_ * kt_ * u[i], i);
+    x[i] = limits_.clamp(y + (1 - share_) * kt_ * u[i], i);
+  }
+}
+
+// --- DiscreteDerivative ------------------------------------------------------------------
+
+DiscreteDerivative::DiscreteDerivative(SampleTime sample_time, double gain, Eigen::VectorXd initial)
+    : k_over_t_(gain / sample_time.period()), initial_(std::move(initial)) {
+  declare_input("u");
+  declare_output("y");
+  declare_sample_time(sample_time);
+}
+
+void DiscreteDerivative::infer_output_widths(std::span<const int> in, std::span<int> out) const {
+  out[0] = initial_.width_or(in[0]);
+}
+
+void DiscreteDerivative::configure(Configuration& config) {
+  config.set_discrete_state_size(initial_.check(config));  // u(k-1)
+}
+
+void DiscreteDerivative::initialize(InitialContext& c) const {
+  initial_.fill(c.discrete_state());
+}
+
+// --- Memory ------------------------------------------------------------------------------
+//
+// Discrete state: u(k-1) per element, then the number of updates so far. Modes: the number
+// of major steps output() has seen, and the time of the last. At a discrete rate each hit's
+// output() is followed by an update(); at a continuous one no update() ever comes, and the
+// second major step finds one missing: an error, where a Memory updated nowhere would
+// silently hold its initial value for the whole run.
+
+Memory::Memory(Eigen::VectorXd initial) : initial_(std::move(initial)) {
+  declare_input("u", kInheritedWidth, Feedthrough::kNone);
+  declare_output("y");
+  declare_sample_time(SampleTime::inherited());
+}
+
+void Memory::infer_output_widths(std::span<const int> in, std::span<int> out) const {
+  out[0] = initial_.width_or(in[0]);
+}
+
+void Memory::configure(Configuration& config) {
+  config.set_discrete_state_size(initial_.check(config) + 1);
+  config.set_mode_count(2);
+}
+
+void Memory::initialize(InitialContext& c) const {
+  auto x = c.discrete_state();
+  initial_.fill(Context::Vector(x.data(), x.size() - 1));
+  x[x.size() - 1] = 0;
+}
+
+void Memory::output(Context& c) const {
+  const auto x = c.discrete_state();
+  const Eigen::Index n = x.size() - 1;
+  if (c.major_step()) {
+    auto seen = c.modes();
+    if (seen[0] == 0 || c.time() != seen[1]) {
+      if (seen[0] > 0 && x[n] < seen[0]) {
+        throw BlockError(
+            "Memory runs only at a discrete rate: its input here is continuous, and the engine "
+            "updates a block's state at discrete hits only; use a UnitDelay with a "
+            "sample_time, or drive the Memory from a discrete block");
+      }
+      seen[0] += 1;
+      seen[1] = c.time();
+    }
+  }
+  c.output(0) = x.head(n);
+}
+
+void Memory::update(Context& c) const {
+  auto x = c.discrete_state();
+  const Eigen::Index n = x.size() - 1;
+  x.head(n) = c.input(0);
+  x[n] += 1;
+}
+
+// --- TappedDelay -------------------------------------------------------------------------
+
+TappedDelay::TappedDelay(SampleTime sample_time, int delays, Eigen::VectorXd initial)
+    : delays_(delays), initial_(std::move(initial)) {
+  if (initial_.size() != 1 && initial_.size() != delays_) {
+    throw BlockError("initial has " + std::to_string(initial_.size()) +
+                     " elements; give one value, or one per delay (" + std::to_string(delays_) +
+                     ", oldest first)");
+  }
+  declare_input("u", 1, Feedthrough::kNone);
+  declare_output("y", delays_);
+  declare_sample_time(sample_time);
+}
+
+void TappedDelay::configure(Configuration& config) {
+  config.set_discrete_state_size(delays_);  // u(k-n), ..., u(k-1): the output itself
+}
+
+void TappedDelay::initialize(InitialContext& c) const {
+  if (initial_.size() == 1) {
+    c.discrete_state().setConstant(initial_[0]);
+  } else {
+    c.discrete_state() = initial_;
+  }
+}
+
+void TappedDelay::update(Context& c) const {
+  auto x = c.discrete_state();
+  std::copy(x.data() + 1, x.data() + delays_, x.data());
+  x[delays_ - 1] = c.input_value(0);
+}
+
+namespace {
+
+const ParameterSpec kSampleTime{"sample_time", ParameterKind::kVector, std::nullopt,
+                                "period [s], or PERIOD, OFFSET"};
+
+// A whole number of delays, at least 1.
+int delay_count(double n) {
+  if (!(n >= 1 && n <= 1e6 && n == std::floor(n))) {
+    throw BlockError("delays must be a whole number from 1 to 1e6");
+  }
+  return static_cast<int>(n);
+}
+
+}  // namespace
+
 void register_discrete_blocks(BlockRegistry& registry) {
   using K = ParameterKind;
   registry.add({"UnitDelay",
                 "delays its input by one sample: y(k) = u(k-1)",
-                {{"sample_time", K::kVector, std::nullopt, "period [s], or PERIOD, OFFSET"},
-                 {"initial", K::kVector, "0", "y(0)"}},
+                {kSampleTime, {"initial", K::kVector, "0", "y(0)"}},
                 {{"u", "any width (no direct feedthrough)"}},
                 {{"y", "the input one sample ago"}},
                 [](const ParameterValues& p) {
@@ -42,12 +260,68 @@ void register_discrete_blocks(BlockRegistry& registry) {
                 }});
   registry.add({"ZeroOrderHold",
                 "samples its input at each hit and holds it",
-                {{"sample_time", K::kVector, std::nullopt, "period [s], or PERIOD, OFFSET"}},
+                {kSampleTime},
                 {{"u", "any width"}},
                 {{"y", "the held sample"}},
                 [](const ParameterValues& p) {
                   return std::make_unique<ZeroOrderHold>(
                       SampleTime::periodic(p.vector("sample_time")));
+                }});
+  registry.add(
+      {"DiscreteIntegrator",
+       "discrete-time integrator K T/(z-1), K T z/(z-1) or K T/2 (z+1)/(z-1), optionally "
+       "limited (Simulink's Discrete-Time Integrator, initial condition on the state)",
+       {{"gain", K::kScalar, "1", "K"},
+        {"method", K::kText, "forward",
+         "forward: y(k) = x(k), x(k+1) = x(k) + K T u(k); backward: y(k) = x(k) + K T u(k), "
+         "x(k+1) = y(k); trapezoidal: y(k) = x(k) + K T/2 u(k), x(k+1) = y(k) + K T/2 u(k)"},
+        {"initial", K::kVector, "0", "the state x(0), one value or one per element"},
+        {"lower", K::kVector, "", "lower limit of y and of the state x (empty: none)"},
+        {"upper", K::kVector, "", "upper limit of y and of the state x (empty: none)"},
+        kSampleTime},
+       {{"u", "any width (direct feedthrough unless method is forward)"}},
+       {{"y", "the integral, element-wise"}},
+       [](const ParameterValues& p) {
+         return std::make_unique<DiscreteIntegrator>(
+             SampleTime::periodic(p.vector("sample_time")), p.scalar("gain"),
+             integration_method(p.text("method"), "method"), p.vector("initial"),
+             Limits(p.vector("lower"), p.vector("upper")));
+       }});
+  registry.add({"DiscreteDerivative",
+                "discrete derivative y(k) = K (u(k) - u(k-1))/T (Simulink's Discrete "
+                "Derivative, its initial condition given for u(-1), not K u/T)",
+                {{"gain", K::kScalar, "1", "K"},
+                 {"initial", K::kVector, "0", "u(-1), one value or one per element"},
+                 kSampleTime},
+                {{"u", "any width"}},
+                {{"y", "the difference quotient, element-wise"}},
+                [](const ParameterValues& p) {
+                  return std::make_unique<DiscreteDerivative>(
+                      SampleTime::periodic(p.vector("sample_time")), p.scalar("gain"),
+                      p.vector("initial"));
+                }});
+  registry.add(
+      {"Memory",
+       "the input at the previous hit of the discrete rate it inherits from its input "
+       "(Simulink's Memory, but an error where the input is continuous)",
+       {{"initial", K::kVector, "0", "y at the first hit"}},
+       {{"u", "any width, from a discrete block (no direct feedthrough)"}},
+       {{"y", "u one hit ago"}},
+       [](const ParameterValues& p) { return std::make_unique<Memory>(p.vector("initial")); }});
+  registry.add({"TappedDelay",
+                "the last n samples of a scalar as a vector, oldest first: "
+                "[u(k-n), ..., u(k-1)] (Simulink's Tapped Delay, its default order)",
+                {{"delays", K::kScalar, "4", "n, the output's width"},
+                 {"initial", K::kVector, "0",
+                  "the samples before the first, one value or n, "
+                  "oldest first"},
+                 kSampleTime},
+                {{"u", "scalar (no direct feedthrough)"}},
+                {{"y", "width n: u(k-n) first, u(k-1) last"}},
+                [](const ParameterValues& p) {
+                  return std::make_unique<TappedDelay>(
+                      SampleTime::periodic(p.vector("sample_time")),
+                      delay_count(p.scalar("delays")), p.vector("initial"));
                 }});
 }
 

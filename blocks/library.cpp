@@ -10,6 +10,7 @@
 #include "logic.h"
 #include "lookup.h"
 #include "mechanical.h"
+#include "pid.h"
 #include "routing.h"
 #include "sources.h"
 #include "waveforms.h"
@@ -23,6 +24,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_discontinuity_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
+  blocks::register_pid_blocks(registry);
   blocks::register_linear_blocks(registry);
   blocks::register_routing_blocks(registry);
   blocks::register_mechanical_blocks(registry);

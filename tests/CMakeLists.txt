@@ -6,6 +6,7 @@ add_executable(blockflow_tests
   algebraic_loop_test.cpp
   blocks_test.cpp
   custom_block_test.cpp
+  discrete_blocks_test.cpp
   discontinuities_test.cpp
   docs_test.cpp
   engine_test.cpp
@@ -21,6 +22,7 @@ add_executable(blockflow_tests
   matrix_parameters_test.cpp
   metrics_test.cpp
   paper_test.cpp
+  pid_test.cpp
   run_layout_test.cpp
   run_plan_test.cpp
   solver_test.cpp
