@@ -61,7 +61,7 @@ Limits::Limits(Eigen::VectorXd lower, Eigen::VectorXd upper)
   }
   const Eigen::Index n = std::max<Eigen::Index>({lower_.size(), upper_.size(), 1});
   for (int i = 0; i < n; ++i) {
-    if (lower(i) > upper(i)) throw BlockError("lower is above upper");
+    if (this->lower(i) > this->upper(i)) throw BlockError("lower is above upper");
   }
 }
 

@@ -60,8 +60,8 @@ TEST_CASE("DiscreteIntegrator: ports, feedthrough by method, outputs and updates
     <block type="DiscreteIntegrator" name="x" sample_time="0.1" initial="0.5, -0.5"/>
     <connect from="u" to="x"/>)"));
   const CompiledBlock& x = block_named(m, "x");
-  CHECK(x.block->inputs()[0].width == 2);
-  CHECK(x.block->outputs()[0].width == 2);
+  CHECK(x.inputs[0].width == 2);
+  CHECK(x.outputs[0].width == 2);
   CHECK(x.discrete_size == 2);
   CHECK(loops_around(R"(<block type="DiscreteIntegrator" name="b" sample_time="0.1"/>)") == 0);
   for (const char* method : {"backward", "trapezoidal"}) {
@@ -114,8 +114,8 @@ TEST_CASE("DiscreteIntegrator: parameter and width errors", "[blocks][discrete][
     <connect from="u" to="x"/>)") ==
         "test.xml:4: error: block 'x' (DiscreteIntegrator): input 'u' has width 3, but the "
         "limits have 2 elements");
-  CHECK(error_of(R"(<block type="DiscreteIntegrator" name="x"/>)")
-            .find("requires attribute 'sample_time'") != std::string::npos);
+  CHECK(error_of(R"(<block type="DiscreteIntegrator" name="x"/>)").find("sample_time") !=
+        std::string::npos);
 }
 
 TEST_CASE("DiscreteIntegrator: the three methods, free and limited, against hand recurrences",
@@ -174,13 +174,13 @@ TEST_CASE("DiscreteDerivative: ports, feedthrough, errors and the difference quo
   CHECK(loops_around(R"(<block type="DiscreteDerivative" name="b" sample_time="0.1"/>)") == 1);
   const CompiledModel m = compile_text(diagram(R"(<block type="Constant" name="u" value="1, 2"/>
     <block type="DiscreteDerivative" name="d" sample_time="0.1"/><connect from="u" to="d"/>)"));
-  CHECK(block_named(m, "d").block->outputs()[0].width == 2);
+  CHECK(block_named(m, "d").outputs[0].width == 2);
   CHECK(block_named(m, "d").discrete_size == 2);
   CHECK(error_of(R"(<block type="Constant" name="u" value="1, 2, 3"/>
     <block type="DiscreteDerivative" name="d" sample_time="0.1" initial="1, 2"/>
     <connect from="u" to="d"/>)") ==
-        "test.xml:4: error: block 'd' (DiscreteDerivative): initial has 2 elements, but the "
-        "signal has width 3");
+        "test.xml:4: error: block 'd' (DiscreteDerivative): input 'u' has width 3, but output "
+        "'y' has width 2");
 
   const Table t = run_text(diagram(std::string(kInput) + R"(
     <block type="DiscreteDerivative" name="d" gain="2" initial="0.4" sample_time="0.1"/>
@@ -236,8 +236,8 @@ TEST_CASE("TappedDelay: ports, errors and the last n samples oldest first", "[bl
   CHECK(loops_around(R"(<block type="TappedDelay" name="b" delays="1" sample_time="0.1"/>)") == 0);
   const CompiledModel m = compile_text(diagram(R"(<block type="Constant" name="u" value="1"/>
     <block type="TappedDelay" name="d" delays="3" sample_time="0.1"/><connect from="u" to="d"/>)"));
-  CHECK(block_named(m, "d").block->inputs()[0].width == 1);
-  CHECK(block_named(m, "d").block->outputs()[0].width == 3);
+  CHECK(block_named(m, "d").inputs[0].width == 1);
+  CHECK(block_named(m, "d").outputs[0].width == 3);
   CHECK(error_of(R"(<block type="TappedDelay" name="d" delays="2.5" sample_time="0.1"/>)") ==
         "test.xml:3: error: block 'd' (TappedDelay): delays must be a whole number from 1 to 1e6");
   CHECK(

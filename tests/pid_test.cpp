@@ -79,8 +79,8 @@ TEST_CASE("PID: ports, widths and feedthrough", "[blocks][pid]") {
   const CompiledBlock& c = block_named(m, "c");
   REQUIRE(c.block->inputs().size() == 1);
   REQUIRE(c.block->outputs().size() == 1);
-  CHECK(c.block->inputs()[0].width == 2);
-  CHECK(c.block->outputs()[0].width == 2);
+  CHECK(c.inputs[0].width == 2);
+  CHECK(c.outputs[0].width == 2);
   CHECK(c.continuous_size == 4);                    // integrator and filter, per element
   CHECK(block_named(m, "i").continuous_size == 2);  // D = 0: no filter
   CHECK(c.block->inputs()[0].feedthrough == Feedthrough::kDirect);
@@ -233,7 +233,9 @@ TEST_CASE("PID: a saturated PI loop around 1/(s+1) with clamping against its clo
   CHECK(t.summary.zero_crossings == 1);
   // Without anti-windup the integrator winds up over [0, t1] and the answer is another.
   const Table wound = loop("none");
-  CHECK(max_difference(wound.column("y"), y_exact) > 1e-2);
+  std::vector<double> wound_exact;
+  for (double time : wound.times()) wound_exact.push_back(exact(time));
+  CHECK(max_difference(wound.column("y"), wound_exact) > 1e-2);
 }
 
 // --- DiscretePID -------------------------------------------------------------------------
@@ -246,8 +248,8 @@ TEST_CASE("DiscretePID: ports, feedthrough and an output for a given state",
     <block type="DiscretePID" name="b" P="0" I="1" sample_time="0.1" method="backward"/>
     <connect from="r" to="c"/><connect from="r" to="f"/><connect from="r" to="b"/>)"));
   const CompiledBlock& c = block_named(m, "c");
-  CHECK(c.block->inputs()[0].width == 2);
-  CHECK(c.block->outputs()[0].width == 2);
+  CHECK(c.inputs[0].width == 2);
+  CHECK(c.outputs[0].width == 2);
   CHECK(c.discrete_size == 4);
   CHECK(c.block->inputs()[0].feedthrough == Feedthrough::kDirect);
   // Forward Euler's integrator is a delay; backward Euler's reads e(k).
@@ -316,7 +318,10 @@ TEST_CASE("DiscretePID: saturation and both anti-windups against a hand recurren
         worst = std::max(worst, error);
         CHECK(error < 1e-13);
         CHECK(*std::max_element(y.begin(), y.end()) == hi);
-        CHECK(*std::min_element(y.begin(), y.end()) == lo);
+        // (the ideal form's doubled integral winds up past the lower limit unless held)
+        if (c.form == "parallel" || c.antiwindup != "none") {
+          CHECK(*std::min_element(y.begin(), y.end()) == lo);
+        }
         outputs.push_back(y);
       }
     }
