@@ -11,6 +11,7 @@ add_library(blockflow_blocks
   lookup.cpp
   mechanical.cpp
   noise.cpp
+  pid.cpp
   routing.cpp
   sources.cpp
   state_initial.cpp

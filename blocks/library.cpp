@@ -11,6 +11,7 @@
 #include "lookup.h"
 #include "mechanical.h"
 #include "noise.h"
+#include "pid.h"
 #include "routing.h"
 #include "sources.h"
 #include "waveforms.h"
@@ -25,6 +26,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_discontinuity_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
+  blocks::register_pid_blocks(registry);
   blocks::register_linear_blocks(registry);
   blocks::register_routing_blocks(registry);
   blocks::register_mechanical_blocks(registry);
