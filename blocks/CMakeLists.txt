@@ -5,6 +5,7 @@ add_library(blockflow_blocks
   continuous.cpp
   discontinuities.cpp
   discrete.cpp
+  elementwise.cpp
   library.cpp
   linear.cpp
   logic.cpp

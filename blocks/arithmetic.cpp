@@ -2,15 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include "elementwise.h"
 
 #include "blockflow/error.h"
 
 namespace blockflow::blocks {
 namespace {
-
-double at(const Eigen::Map<const Eigen::VectorXd>& u, int i) {
-  return u.size() == 1 ? u[0] : u[i];
-}
 
 std::string width_text(int w) {
   return std::to_string(w);

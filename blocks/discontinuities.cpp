@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <vector>
+#include "elementwise.h"
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
@@ -10,47 +11,8 @@
 namespace blockflow::blocks {
 namespace {
 
-double at(const Eigen::VectorXd& v, int i) {
-  return v.size() == 1 ? v[0] : v[i];
-}
-double at(const Eigen::Map<const Eigen::VectorXd>& u, int i) {
-  return u.size() == 1 ? u[0] : u[i];
-}
-
 double sign_of(double u) {
   return u > 0 ? 1 : u < 0 ? -1 : 0;
-}
-
-// Each parameter one value or n, with n their longest; an empty one is named first.
-// `names` and `values` side by side. Returns n.
-int common_length(std::initializer_list<const Eigen::VectorXd*> values,
-                  std::initializer_list<const char*> names) {
-  const char* const* name = names.begin();
-  for (const Eigen::VectorXd* v : values) {
-    if (v->size() == 0) {
-      throw BlockError(std::string(*name) + " is empty; give one value, or one per element");
-    }
-    ++name;
-  }
-  int n = 1;
-  const char* longest = *names.begin();
-  name = names.begin();
-  for (const Eigen::VectorXd* v : values) {
-    if (v->size() > n) {
-      n = static_cast<int>(v->size());
-      longest = *name;
-    }
-    ++name;
-  }
-  name = names.begin();
-  for (const Eigen::VectorXd* v : values) {
-    if (v->size() != 1 && v->size() != n) {
-      throw BlockError(std::string(*name) + " has " + std::to_string(v->size()) + " elements and " +
-                       longest + " " + std::to_string(n) + "; use one length, or scalars");
-    }
-    ++name;
-  }
-  return n;
 }
 
 // The parameters of a block whose output is as wide as its input u: each 1 or u wide.

@@ -3,20 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include "elementwise.h"
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
 
 namespace blockflow::blocks {
 namespace {
-
-double at(const Eigen::Map<const Eigen::VectorXd>& u, int i) {
-  return u.size() == 1 ? u[0] : u[i];
-}
-
-double at(const Eigen::VectorXd& v, int i) {
-  return v.size() == 1 ? v[0] : v[i];
-}
 
 std::string trimmed(const std::string& text) {
   const std::size_t first = text.find_first_not_of(" \t\n");

@@ -5,16 +5,13 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include "elementwise.h"
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
 
 namespace blockflow::blocks {
 namespace {
-
-double at(const Eigen::Map<const Eigen::VectorXd>& u, int i) {
-  return u.size() == 1 ? u[0] : u[i];
-}
 
 void check_finite(const Eigen::MatrixXd& values, const std::string& parameter) {
   for (Eigen::Index i = 0; i < values.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include "elementwise.h"
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
@@ -143,10 +144,6 @@ double cos_2pi(double u) {
 }  // namespace noise
 
 namespace {
-
-double at(const Eigen::VectorXd& v, int i) {
-  return v.size() == 1 ? v[0] : v[i];
-}
 
 void check_finite(const Eigen::VectorXd& v, const char* name) {
   for (double x : v) {

@@ -3,46 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include "elementwise.h"
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
 
 namespace blockflow::blocks {
 
-// Expands scalars against the longest vector; other lengths must agree. `names`, one per
-// value: an empty one is named before any length is compared.
-int common_length(std::initializer_list<const Eigen::VectorXd*> values,
-                  std::initializer_list<const char*> names) {
-  const char* const* name = names.begin();
-  for (const Eigen::VectorXd* v : values) {
-    if (v->size() == 0) {
-      throw BlockError(std::string(*name) + " is empty; give one value, or one per element");
-    }
-    ++name;
-  }
-  int n = 1;
-  for (const Eigen::VectorXd* v : values) n = std::max(n, static_cast<int>(v->size()));
-  for (const Eigen::VectorXd* v : values) {
-    if (v->size() != 1 && v->size() != n) {
-      std::string all;  // "amplitude, frequency, phase and bias"
-      for (const char* const* each = names.begin(); each != names.end(); ++each) {
-        if (each != names.begin()) all += each + 1 == names.end() ? " and " : ", ";
-        all += *each;
-      }
-      throw BlockError(all + ": parameters have lengths " + std::to_string(v->size()) + " and " +
-                       std::to_string(n) + "; use one length, or scalars");
-    }
-  }
-  return n;
-}
-
-namespace {
-
-double at(const Eigen::VectorXd& v, int i) {
-  return v.size() == 1 ? v[0] : v[i];
-}
-
-}  // namespace
+namespace {}  // namespace
 
 Constant::Constant(Eigen::VectorXd value) : value_(std::move(value)) {
   declare_output("y", common_length({&value_}, {"value"}));

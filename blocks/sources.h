@@ -84,12 +84,6 @@ class Chirp final : public Block {
   Eigen::VectorXd amplitude_, f0_, rate_;  // rate_: (f1 - f0)/(2*duration)
 };
 
-// The output width of a source whose parameters expand scalars against the longest
-// vector; other lengths must agree. `names`, one per value: an empty one is named before
-// any length is compared. Shared with waveforms.cpp.
-int common_length(std::initializer_list<const Eigen::VectorXd*> values,
-                  std::initializer_list<const char*> names);
-
 void register_source_blocks(BlockRegistry& registry);
 
 }  // namespace blockflow::blocks

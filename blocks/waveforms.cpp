@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include "elementwise.h"
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
@@ -13,14 +14,6 @@ namespace blockflow::blocks {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-double at(const Eigen::VectorXd& v, int i) {
-  return v.size() == 1 ? v[0] : v[i];
-}
-
-Eigen::VectorXd expanded(const Eigen::VectorXd& v, int n) {
-  return v.size() == 1 ? Eigen::VectorXd::Constant(n, v[0]) : v;
-}
 
 // The index of the next edge of a train whose edge(n) increases with n, searched from
 // `guess` (within an edge or two of it): at a major step the first edge after t (an edge at

@@ -240,13 +240,6 @@ CompiledModel compile_with_keeping_blocks(const std::string& xml) {
   return compile(load_diagram_text(xml, "test.xml"), with_keeping_blocks());
 }
 
-const CompiledBlock& block_named(const CompiledModel& model, const std::string& name) {
-  for (const CompiledBlock& b : model.blocks) {
-    if (b.name == name) return b;
-  }
-  throw std::logic_error("no block " + name);
-}
-
 }  // namespace
 
 TEST_CASE("only initialize() may write the continuous state, a Context all the rest",

@@ -20,26 +20,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A block of `type` from the built-in registry, its parameters written as in a diagram
-// (the rest at their defaults).
-std::unique_ptr<Block> make(const std::string& type,
-                            const std::map<std::string, std::string>& written = {}) {
-  static const BlockRegistry registry = builtin_registry();
-  const BlockType* t = registry.find(type);
-  REQUIRE(t != nullptr);
-  ExpressionScope scope;
-  ParameterValues values;
-  for (const ParameterSpec& p : t->parameters) {
-    ParameterValues::Value v;
-    v.kind = p.kind;
-    v.text = written.count(p.name) ? written.at(p.name) : p.default_value.value();
-    if (p.kind == ParameterKind::kVector) v.numbers = scope.vector(v.text);
-    if (p.kind == ParameterKind::kScalar) v.numbers.setConstant(1, 1, scope.scalar(v.text));
-    values.set(p.name, v);
-  }
-  return t->factory(values);
-}
-
 // The block's outputs, one major step after another, for each input in turn (its modes kept
 // from one to the next, as the engine keeps them).
 std::vector<std::vector<double>> outputs_for(Block& block, const std::vector<int>& widths,
@@ -103,14 +83,14 @@ void check_feedthrough(const Block& b) {
 // --- DeadZone ----------------------------------------------------------------------------
 
 TEST_CASE("DeadZone: ports, feedthrough, outputs element-wise", "[blocks][discontinuities]") {
-  const auto dz = make("DeadZone", {{"lower", "-0.5"}, {"upper", "1"}});
+  const auto dz = make_builtin_block("DeadZone", {{"lower", "-0.5"}, {"upper", "1"}});
   check_feedthrough(*dz);
   CHECK(dz->inputs()[0].name == "u");
   CHECK(dz->outputs()[0].name == "y");
   CHECK(outputs_for(*dz, {6}, {{-2, -0.5, 0, 0.7, 1, 3}}) ==
         std::vector<std::vector<double>>{{-1.5, 0, 0, 0, 0, 2}});
   // Limits per element.
-  const auto per = make("DeadZone", {{"lower", "-1, 0"}, {"upper", "1, 0"}});
+  const auto per = make_builtin_block("DeadZone", {{"lower", "-1, 0"}, {"upper", "1, 0"}});
   CHECK(outputs_for(*per, {2}, {{2, -3}}) == std::vector<std::vector<double>>{{1, -3}});
   CHECK(header_of(R"(<block type="Constant" name="u" value="1, 2, 3"/>
     <block type="DeadZone" name="d"/><connect from="u" to="d"/><log signal="d" name="y"/>)") ==
@@ -126,8 +106,8 @@ TEST_CASE("DeadZone: parameter errors", "[blocks][discontinuities][errors]") {
         "test.xml:3: error: block 'd' (DeadZone): lower is empty; give one value, or one per "
         "element");
   CHECK(error_of(R"(<block type="DeadZone" name="d" lower="-1, -2" upper="1, 2, 3"/>)") ==
-        "test.xml:3: error: block 'd' (DeadZone): lower has 2 elements and upper 3; use one "
-        "length, or scalars");
+        "test.xml:3: error: block 'd' (DeadZone): lower and upper: parameters have lengths 2 "
+        "and 3; use one length, or scalars");
   CHECK(error_of(R"(<block type="Constant" name="u" value="1, 2, 3"/>
 <block type="DeadZone" name="d" lower="-1, -2"/><connect from="u" to="d"/>)") ==
         "test.xml:4: error: block 'd' (DeadZone): input 'u' has width 3, but lower has 2 "
@@ -157,7 +137,7 @@ TEST_CASE("DeadZone: a sine through it, integrated, against the closed form",
 // --- Relay -------------------------------------------------------------------------------
 
 TEST_CASE("Relay: ports, feedthrough, hysteresis from step to step", "[blocks][discontinuities]") {
-  const auto relay = make(
+  const auto relay = make_builtin_block(
       "Relay",
       {{"on_threshold", "1"}, {"off_threshold", "-1"}, {"on_value", "5"}, {"off_value", "-5"}});
   check_feedthrough(*relay);
@@ -166,19 +146,20 @@ TEST_CASE("Relay: ports, feedthrough, hysteresis from step to step", "[blocks][d
         std::vector<std::vector<double>>{{-5}, {-5}, {5}, {5}, {5}, {-5}, {-5}, {-5}, {5}});
   // initial="on" (or 1): on inside the band until the input falls to off_threshold.
   for (const char* on : {"on", "1"}) {
-    const auto r = make("Relay", {{"on_threshold", "1"}, {"off_threshold", "-1"}, {"initial", on}});
+    const auto r = make_builtin_block(
+        "Relay", {{"on_threshold", "1"}, {"off_threshold", "-1"}, {"initial", on}});
     CHECK(outputs_for(*r, {1}, {{0}, {-1}, {0}}) ==
           std::vector<std::vector<double>>{{1}, {0}, {0}});
   }
-  const auto r0 = make("Relay", {{"on_threshold", "1"}, {"initial", "0"}});
+  const auto r0 = make_builtin_block("Relay", {{"on_threshold", "1"}, {"initial", "0"}});
   CHECK(outputs_for(*r0, {1}, {{0.5}}) == std::vector<std::vector<double>>{{0}});
   // Equal thresholds: a switch at that value, on there.
-  const auto edge = make("Relay");
+  const auto edge = make_builtin_block("Relay");
   CHECK(outputs_for(*edge, {1}, {{0}, {-1e-300}, {1e-300}}) ==
         std::vector<std::vector<double>>{{1}, {0}, {1}});
   // Element-wise, each element its own state and parameters.
-  const auto two =
-      make("Relay", {{"on_threshold", "1, 10"}, {"off_threshold", "0"}, {"on_value", "1, 2"}});
+  const auto two = make_builtin_block(
+      "Relay", {{"on_threshold", "1, 10"}, {"off_threshold", "0"}, {"on_value", "1, 2"}});
   CHECK(outputs_for(*two, {2}, {{5, 5}, {0.5, 0.5}}) ==
         std::vector<std::vector<double>>{{1, 0}, {1, 0}});
   CHECK(header_of(R"(<block type="Constant" name="u" value="1, 2"/>
@@ -195,8 +176,8 @@ TEST_CASE("Relay: parameter errors", "[blocks][discontinuities][errors]") {
   CHECK(error_of(R"(<block type="Relay" name="r" initial="true"/>)") ==
         "test.xml:3: error: block 'r' (Relay): initial is 'on' or 'off' (or 1 or 0), not 'true'");
   CHECK(error_of(R"(<block type="Relay" name="r" on_value="1, 2" off_value="1, 2, 3"/>)") ==
-        "test.xml:3: error: block 'r' (Relay): on_value has 2 elements and off_value 3; use one "
-        "length, or scalars");
+        "test.xml:3: error: block 'r' (Relay): on_threshold, off_threshold, on_value and "
+        "off_value: parameters have lengths 2 and 3; use one length, or scalars");
   CHECK(error_of(R"(<block type="Constant" name="u" value="1, 2, 3"/>
 <block type="Relay" name="r" on_value="1, 2"/><connect from="u" to="r"/>)") ==
         "test.xml:4: error: block 'r' (Relay): input 'u' has width 3, but on_value has 2 "
@@ -272,7 +253,7 @@ TEST_CASE("Relay: a sine through it only ends steps where it switches",
 // --- Quantizer ---------------------------------------------------------------------------
 
 TEST_CASE("Quantizer: ports, feedthrough, outputs element-wise", "[blocks][discontinuities]") {
-  const auto q = make("Quantizer", {{"interval", "0.5"}});
+  const auto q = make_builtin_block("Quantizer", {{"interval", "0.5"}});
   check_feedthrough(*q);
   // Halves round away from zero (MATLAB's round); no negative zero.
   const auto y = outputs_for(*q, {7}, {{0.24, 0.25, -0.25, -0.1, 1.3, -1.3, 2}});
@@ -332,7 +313,8 @@ TEST_CASE("Quantizer: a ramp and a sine through it, integrated, against the clos
 
 TEST_CASE("CoulombViscousFriction: ports, feedthrough, outputs element-wise",
           "[blocks][discontinuities]") {
-  const auto f = make("CoulombViscousFriction", {{"coulomb", "0.5"}, {"viscous", "2"}});
+  const auto f =
+      make_builtin_block("CoulombViscousFriction", {{"coulomb", "0.5"}, {"viscous", "2"}});
   check_feedthrough(*f);
   const auto y = outputs_for(*f, {4}, {{-2, 0, -0.0, 3}});
   CHECK(y == std::vector<std::vector<double>>{{-4.5, 0, 0, 6.5}});
@@ -342,7 +324,8 @@ TEST_CASE("CoulombViscousFriction: ports, feedthrough, outputs element-wise",
     <block type="CoulombViscousFriction" name="f" coulomb="1, 2, 3"/>
     <connect from="u" to="f"/><log signal="f" name="y"/>)") ==
         std::vector<std::string>{"time", "y[0]", "y[1]", "y[2]"});
-  const auto wide = make("CoulombViscousFriction", {{"coulomb", "1, 2, 3"}, {"viscous", "0"}});
+  const auto wide =
+      make_builtin_block("CoulombViscousFriction", {{"coulomb", "1, 2, 3"}, {"viscous", "0"}});
   CHECK(outputs_for(*wide, {1}, {{-1}}) == std::vector<std::vector<double>>{{-1, -2, -3}});
 }
 
@@ -350,8 +333,8 @@ TEST_CASE("CoulombViscousFriction: parameter errors", "[blocks][discontinuities]
   CHECK(
       error_of(
           R"(<block type="CoulombViscousFriction" name="f" coulomb="1, 2" viscous="1, 2, 3"/>)") ==
-      "test.xml:3: error: block 'f' (CoulombViscousFriction): coulomb has 2 elements and "
-      "viscous 3; use one length, or scalars");
+      "test.xml:3: error: block 'f' (CoulombViscousFriction): coulomb and viscous: "
+      "parameters have lengths 2 and 3; use one length, or scalars");
   CHECK(error_of(R"(<block type="CoulombViscousFriction" name="f" viscous=""/>)") ==
         "test.xml:3: error: block 'f' (CoulombViscousFriction): viscous is empty; give one "
         "value, or one per element");
@@ -387,13 +370,13 @@ TEST_CASE("CoulombViscousFriction: a sine through it, integrated, against the cl
 // --- MinMax ------------------------------------------------------------------------------
 
 TEST_CASE("MinMax: ports, feedthrough, outputs", "[blocks][discontinuities]") {
-  const auto one = make("MinMax");
+  const auto one = make_builtin_block("MinMax");
   check_feedthrough(*one);
   REQUIRE(one->inputs().size() == 1);
   CHECK(one->inputs()[0].name == "1");
   // One input: over its elements, a scalar.
   CHECK(outputs_for(*one, {4}, {{3, -1, 2, -1}}) == std::vector<std::vector<double>>{{-1}});
-  const auto max3 = make("MinMax", {{"function", "max"}, {"inputs", "3"}});
+  const auto max3 = make_builtin_block("MinMax", {{"function", "max"}, {"inputs", "3"}});
   check_feedthrough(*max3);
   REQUIRE(max3->inputs().size() == 3);
   CHECK(max3->inputs()[2].name == "3");

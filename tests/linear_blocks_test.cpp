@@ -20,13 +20,6 @@ using blocks::LinearSystem;
 
 namespace {
 
-const CompiledBlock& block_named(const CompiledModel& m, const std::string& name) {
-  for (const CompiledBlock& b : m.blocks) {
-    if (b.name == name) return b;
-  }
-  throw std::logic_error("no block " + name);
-}
-
 // The compile error of `body` alone in a diagram.
 std::string error_of(const std::string& body) {
   return compile_error(diagram(body));
@@ -40,14 +33,6 @@ std::size_t loops_around(const std::string& block, const std::string& source = "
                               block + R"(
     <connect from="r" to="e.1"/><connect from="e" to="b"/><connect from="b" to="e.2"/>)"))
       .algebraic_loops.size();
-}
-
-// The largest |a[i] - b[i]|.
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  REQUIRE(a.size() == b.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
-  return worst;
 }
 
 // y(t) of x' = Ax + Bu, y = Cx + Du for a constant u from x(0), by the matrix exponential

@@ -22,26 +22,6 @@ using namespace blockflow::testing;
 
 namespace {
 
-// A block of `type` built as the compiler builds one: its defaults, but for `given`.
-std::unique_ptr<Block> make(const std::string& type,
-                            const std::map<std::string, std::string>& given = {}) {
-  static const BlockRegistry registry = builtin_registry();
-  const BlockType* t = registry.find(type);
-  REQUIRE(t != nullptr);
-  ExpressionScope scope;
-  ParameterValues values;
-  for (const ParameterSpec& p : t->parameters) {
-    ParameterValues::Value v;
-    v.kind = p.kind;
-    v.text = given.count(p.name) ? given.at(p.name) : p.default_value.value();
-    if (p.kind == ParameterKind::kVector) v.numbers = scope.vector(v.text);
-    if (p.kind == ParameterKind::kScalar) v.numbers.setConstant(1, 1, scope.scalar(v.text));
-    if (p.kind == ParameterKind::kMatrix) v.numbers = scope.matrix(v.text, &v.has_rows);
-    values.set(p.name, v);
-  }
-  return t->factory(values);
-}
-
 std::vector<std::string> names(const std::vector<PortDeclaration>& ports) {
   std::vector<std::string> out;
   for (const PortDeclaration& p : ports) out.push_back(p.name);
@@ -117,7 +97,7 @@ const char* kDopri5Off =
 
 TEST_CASE("RelationalOperator: ports, widths, feedthrough and every operator's truth table",
           "[blocks][logic]") {
-  const auto block = make("RelationalOperator");
+  const auto block = make_builtin_block("RelationalOperator");
   CHECK(names(block->inputs()) == std::vector<std::string>{"u1", "u2"});
   CHECK(names(block->outputs()) == std::vector<std::string>{"y"});
   CHECK(all_direct(*block));
@@ -133,7 +113,7 @@ TEST_CASE("RelationalOperator: ports, widths, feedthrough and every operator's t
       {"<=", {1, 1, 0, 0}}, {">=", {0, 1, 1, 0}}, {">", {0, 0, 1, 0}}};
   for (const auto& [op, expected] : truth) {
     INFO(op);
-    const auto r = make("RelationalOperator", {{"operator", " " + op + " "}});
+    const auto r = make_builtin_block("RelationalOperator", {{"operator", " " + op + " "}});
     BlockHarness h(*r, {4, 1});
     h.set_input(0, {1, 2, 3, std::nan("")});
     h.set_input(1, {2});
@@ -196,7 +176,8 @@ TEST_CASE("RelationalOperator: a Clock against a constant, integrated across the
 // --- CompareToConstant ------------------------------------------------------------------
 
 TEST_CASE("CompareToConstant: ports, widths, truth table, errors", "[blocks][logic]") {
-  const auto block = make("CompareToConstant", {{"operator", ">="}, {"constant", "2"}});
+  const auto block =
+      make_builtin_block("CompareToConstant", {{"operator", ">="}, {"constant", "2"}});
   CHECK(names(block->inputs()) == std::vector<std::string>{"u"});
   CHECK(all_direct(*block));
   CHECK(output_width(*block, {3}) == 3);
@@ -206,7 +187,8 @@ TEST_CASE("CompareToConstant: ports, widths, truth table, errors", "[blocks][log
   CHECK(outputs(h, 3) == std::vector<double>{0, 1, 1});
 
   // A vector constant, element by element; a scalar input expands against it.
-  const auto vector = make("CompareToConstant", {{"operator", "=="}, {"constant", "1, 2, 3"}});
+  const auto vector =
+      make_builtin_block("CompareToConstant", {{"operator", "=="}, {"constant", "1, 2, 3"}});
   CHECK(output_width(*vector, {1}) == 3);
   BlockHarness hv(*vector, {1});
   hv.set_input(0, {2});
@@ -259,7 +241,7 @@ TEST_CASE("LogicalOperator: every operator's truth table, nonzero as true", "[bl
       {"NAND", {1, 1, 1, 0}}, {"NOR", {1, 0, 0, 0}}, {"and", {0, 0, 0, 1}}};
   for (const auto& [op, expected] : truth) {
     INFO(op);
-    const auto block = make("LogicalOperator", {{"operator", op}});
+    const auto block = make_builtin_block("LogicalOperator", {{"operator", op}});
     CHECK(names(block->inputs()) == std::vector<std::string>{"1", "2"});
     CHECK(all_direct(*block));
     CHECK(declared(*block, {4, 4}).crossings == 0);
@@ -269,14 +251,14 @@ TEST_CASE("LogicalOperator: every operator's truth table, nonzero as true", "[bl
     CHECK(outputs(h, 4) == expected);
   }
 
-  const auto no = make("LogicalOperator", {{"operator", "NOT"}});
+  const auto no = make_builtin_block("LogicalOperator", {{"operator", "NOT"}});
   CHECK(names(no->inputs()) == std::vector<std::string>{"1"});
   BlockHarness h(*no, {3});
   h.set_input(0, {0, 2, -1});
   CHECK(outputs(h, 3) == std::vector<double>{1, 0, 0});
 
   // Three inputs, one scalar: XOR is true for an odd number of trues.
-  const auto x3 = make("LogicalOperator", {{"operator", "XOR"}, {"inputs", "3"}});
+  const auto x3 = make_builtin_block("LogicalOperator", {{"operator", "XOR"}, {"inputs", "3"}});
   CHECK(output_width(*x3, {2, 1, 2}) == 2);
   BlockHarness h3(*x3, {2, 1, 2});
   h3.set_input(0, {1, 1});
@@ -288,7 +270,7 @@ TEST_CASE("LogicalOperator: every operator's truth table, nonzero as true", "[bl
   for (const auto& [op, expected] :
        std::map<std::string, double>{{"AND", 0}, {"OR", 1}, {"XOR", 0}, {"NAND", 1}, {"NOR", 0}}) {
     INFO(op << " over elements");
-    const auto one = make("LogicalOperator", {{"operator", op}, {"inputs", "1"}});
+    const auto one = make_builtin_block("LogicalOperator", {{"operator", op}, {"inputs", "1"}});
     CHECK(output_width(*one, {3}) == 1);
     BlockHarness h1(*one, {3});
     h1.set_input(0, {1, 0, 5});
@@ -314,7 +296,7 @@ TEST_CASE("LogicalOperator: parameter errors", "[blocks][logic]") {
 // --- Switch -----------------------------------------------------------------------------
 
 TEST_CASE("Switch: ports, widths, each criterion element-wise", "[blocks][logic]") {
-  const auto block = make("Switch");
+  const auto block = make_builtin_block("Switch");
   CHECK(names(block->inputs()) == std::vector<std::string>{"u1", "u2", "u3"});
   CHECK(all_direct(*block));
   CHECK(output_width(*block, {4, 1, 1}) == 4);
@@ -330,7 +312,7 @@ TEST_CASE("Switch: ports, widths, each criterion element-wise", "[blocks][logic]
                                                             {"u2!=0", {10, -1, 30, 40}}};
   for (const auto& [criterion, expected] : truth) {
     INFO(criterion);
-    const auto sw = make("Switch", {{"criterion", criterion}, {"threshold", "0.5"}});
+    const auto sw = make_builtin_block("Switch", {{"criterion", criterion}, {"threshold", "0.5"}});
     BlockHarness h(*sw, {4, 4, 1});
     h.set_input(0, {10, 20, 30, 40});
     h.set_input(1, {-1, 0, 0.5, 1});
@@ -390,7 +372,7 @@ TEST_CASE("Switch: a sine criterion, integrated across the switches", "[blocks][
 // --- MultiportSwitch --------------------------------------------------------------------
 
 TEST_CASE("MultiportSwitch: ports, widths, truncated selector, out of range", "[blocks][logic]") {
-  const auto block = make("MultiportSwitch");  // 3 data inputs
+  const auto block = make_builtin_block("MultiportSwitch");  // 3 data inputs
   CHECK(names(block->inputs()) == std::vector<std::string>{"1", "2", "3", "4"});
   CHECK(block->inputs()[0].width == 1);  // the selector
   CHECK(all_direct(*block));

@@ -22,25 +22,6 @@ using namespace blockflow::testing;
 
 namespace {
 
-std::unique_ptr<Block> make(const std::string& type,
-                            const std::map<std::string, std::string>& given = {}) {
-  static const BlockRegistry registry = builtin_registry();
-  const BlockType* t = registry.find(type);
-  REQUIRE(t != nullptr);
-  ExpressionScope scope;
-  ParameterValues values;
-  for (const ParameterSpec& p : t->parameters) {
-    ParameterValues::Value v;
-    v.kind = p.kind;
-    v.text = given.count(p.name) ? given.at(p.name) : p.default_value.value();
-    if (p.kind == ParameterKind::kVector) v.numbers = scope.vector(v.text);
-    if (p.kind == ParameterKind::kScalar) v.numbers.setConstant(1, 1, scope.scalar(v.text));
-    if (p.kind == ParameterKind::kMatrix) v.numbers = scope.matrix(v.text, &v.has_rows);
-    values.set(p.name, v);
-  }
-  return t->factory(values);
-}
-
 struct Counts {
   int width, modes, crossings;
 };
@@ -138,7 +119,7 @@ Points grid(double from, double to, double by) {
 // --- Lookup1D ---------------------------------------------------------------------------
 
 TEST_CASE("Lookup1D: ports, widths, feedthrough, crossings per interpolation", "[blocks][lookup]") {
-  const auto block = make("Lookup1D");
+  const auto block = make_builtin_block("Lookup1D");
   REQUIRE(block->inputs().size() == 1);
   CHECK(block->inputs()[0].name == "u");
   CHECK(block->inputs()[0].feedthrough == Feedthrough::kDirect);
@@ -151,9 +132,9 @@ TEST_CASE("Lookup1D: ports, widths, feedthrough, crossings per interpolation", "
   CHECK(linear.crossings == 5 * 2);  // a kink at each clipped end of the default table
   for (const char* interpolation : {"nearest", "flat"}) {
     INFO(interpolation);
-    const auto jumping = make("Lookup1D", {{"breakpoints", kBreakpointsText},
-                                           {"table", kTableText},
-                                           {"interpolation", interpolation}});
+    const auto jumping = make_builtin_block("Lookup1D", {{"breakpoints", kBreakpointsText},
+                                                         {"table", kTableText},
+                                                         {"interpolation", interpolation}});
     const Counts c = declared(*jumping, {5});
     CHECK(c.modes == 5);
     CHECK(c.crossings == 5 * 3);  // three jump points per element
@@ -171,10 +152,10 @@ TEST_CASE("Lookup1D: every interpolation and extrapolation against hand interpol
                                                         {"nearest", "clip"},
                                                         {"flat", "clip"}}) {
     INFO(interpolation << ", " << extrapolation);
-    const auto block = make("Lookup1D", {{"breakpoints", kBreakpointsText},
-                                         {"table", kTableText},
-                                         {"interpolation", interpolation},
-                                         {"extrapolation", extrapolation}});
+    const auto block = make_builtin_block("Lookup1D", {{"breakpoints", kBreakpointsText},
+                                                       {"table", kTableText},
+                                                       {"interpolation", interpolation},
+                                                       {"extrapolation", extrapolation}});
     BlockHarness h(*block, {n});
     h.set_input(0, u);
     h.output();
@@ -191,7 +172,7 @@ TEST_CASE("Lookup1D: every interpolation and extrapolation against hand interpol
                      << " points: max |y - hand| = " << worst);
   }
   // Spot values a reader can check: the table at its breakpoints, a tie, the ends.
-  const auto nearest = make(
+  const auto nearest = make_builtin_block(
       "Lookup1D",
       {{"breakpoints", kBreakpointsText}, {"table", kTableText}, {"interpolation", "nearest"}});
   BlockHarness h(*nearest, {5});
@@ -199,9 +180,9 @@ TEST_CASE("Lookup1D: every interpolation and extrapolation against hand interpol
   h.output();
   CHECK(std::vector<double>{h.value(0, 0), h.value(0, 1), h.value(0, 2), h.value(0, 3),
                             h.value(0, 4)} == std::vector<double>{-1, 1, 4, 1, 4.5});
-  const auto linear =
-      make("Lookup1D",
-           {{"breakpoints", kBreakpointsText}, {"table", kTableText}, {"extrapolation", "linear"}});
+  const auto linear = make_builtin_block(
+      "Lookup1D",
+      {{"breakpoints", kBreakpointsText}, {"table", kTableText}, {"extrapolation", "linear"}});
   BlockHarness hl(*linear, {3});
   hl.set_input(0, {-1, 1.25, 4});
   hl.output();
@@ -293,7 +274,7 @@ const char* kTable2Text = "0, 1, 2, 3; 10, 12, 15, 11; -4, 0, 4, 8";
 }  // namespace
 
 TEST_CASE("Lookup2D: ports, widths, feedthrough, crossings per interpolation", "[blocks][lookup]") {
-  const auto block = make("Lookup2D");
+  const auto block = make_builtin_block("Lookup2D");
   REQUIRE(block->inputs().size() == 2);
   CHECK(block->inputs()[0].name == "u1");
   CHECK(block->inputs()[1].name == "u2");
@@ -303,10 +284,10 @@ TEST_CASE("Lookup2D: ports, widths, feedthrough, crossings per interpolation", "
   CHECK(linear.width == 3);
   CHECK(linear.modes == 3 * 2);
   CHECK(linear.crossings == 3 * (2 + 2));  // each axis's clipped ends, per element
-  const auto flat = make("Lookup2D", {{"row_breakpoints", kRowsText},
-                                      {"column_breakpoints", kColsText},
-                                      {"table", kTable2Text},
-                                      {"interpolation", "flat"}});
+  const auto flat = make_builtin_block("Lookup2D", {{"row_breakpoints", kRowsText},
+                                                    {"column_breakpoints", kColsText},
+                                                    {"table", kTable2Text},
+                                                    {"interpolation", "flat"}});
   const Counts c = declared(*flat, {1, 3});
   CHECK(c.width == 3);
   CHECK(c.modes == 2 * 3);
@@ -327,11 +308,11 @@ TEST_CASE("Lookup2D: bilinear, nearest and flat against hand interpolation on a 
        std::vector<std::pair<std::string, std::string>>{
            {"linear", "clip"}, {"linear", "linear"}, {"nearest", "clip"}, {"flat", "clip"}}) {
     INFO(interpolation << ", " << extrapolation);
-    const auto block = make("Lookup2D", {{"row_breakpoints", kRowsText},
-                                         {"column_breakpoints", kColsText},
-                                         {"table", kTable2Text},
-                                         {"interpolation", interpolation},
-                                         {"extrapolation", extrapolation}});
+    const auto block = make_builtin_block("Lookup2D", {{"row_breakpoints", kRowsText},
+                                                       {"column_breakpoints", kColsText},
+                                                       {"table", kTable2Text},
+                                                       {"interpolation", interpolation},
+                                                       {"extrapolation", extrapolation}});
     BlockHarness h(*block, {n, n});
     h.set_input(0, u1);
     h.set_input(1, u2);
@@ -348,7 +329,7 @@ TEST_CASE("Lookup2D: bilinear, nearest and flat against hand interpolation on a 
                      << " points: max |y - hand| = " << worst);
   }
   // The table itself at its breakpoints, and a scalar u2 expanding.
-  const auto block = make(
+  const auto block = make_builtin_block(
       "Lookup2D",
       {{"row_breakpoints", kRowsText}, {"column_breakpoints", kColsText}, {"table", kTable2Text}});
   BlockHarness h(*block, {3, 1});

@@ -21,22 +21,8 @@ using namespace blockflow::testing;
 
 namespace {
 
-const CompiledBlock& block_named(const CompiledModel& m, const std::string& name) {
-  for (const CompiledBlock& b : m.blocks) {
-    if (b.name == name) return b;
-  }
-  throw std::logic_error("no block " + name);
-}
-
 std::string error_of(const std::string& body) {
   return compile_error(diagram(body));
-}
-
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  REQUIRE(a.size() == b.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
-  return worst;
 }
 
 using blocks::AntiWindup;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@
 #include "blockflow/detail/context_layout.h"
 #include "blockflow/diagram.h"
 #include "library.h"
+#include "parameter_evaluation.h"
 
 namespace blockflow::testing {
 
@@ -201,6 +203,33 @@ void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
   detail::Evaluation evaluation;
   Context c = context(ports, evaluation, t);
   (block_.*method)(c);
+}
+
+std::unique_ptr<Block> make_builtin_block(const std::string& type,
+                                          const std::map<std::string, std::string>& written) {
+  static const BlockRegistry registry = builtin_registry();
+  const BlockType* t = registry.find(type);
+  if (t == nullptr) throw std::logic_error("no built-in block type " + type);
+  BlockDefinition definition;
+  definition.type = type;
+  definition.name = "test";
+  definition.parameters.assign(written.begin(), written.end());
+  const ExpressionScope scope;
+  return t->factory(detail::evaluate_block_parameters(definition, *t, scope));
+}
+
+const CompiledBlock& block_named(const CompiledModel& model, const std::string& name) {
+  for (const CompiledBlock& b : model.blocks) {
+    if (b.name == name) return b;
+  }
+  throw std::logic_error("no block " + name);
+}
+
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) throw std::logic_error("max_difference of unequal lengths");
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
 }
 
 }  // namespace blockflow::testing

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,16 @@ Outcome run_outcome(const CompiledModel& model, const SimulationOptions& options
 // std::logic_error if the run ends normally, which fails the test that asked.
 SimulationError run_failure(const CompiledModel& model);
 Table run_text(const std::string& xml, const CompileOptions& options = {});
+
+// A built-in block of `type` as the compiler builds one: the parameters `written` as in a
+// diagram (expressions, lists, brackets), the rest at their defaults. Fails the test when
+// there is no such type; a bad parameter throws DiagramError as compile() would.
+std::unique_ptr<Block> make_builtin_block(const std::string& type,
+                                          const std::map<std::string, std::string>& written = {});
+// The compiled block named `name`; std::logic_error when there is none.
+const CompiledBlock& block_named(const CompiledModel& model, const std::string& name);
+// The largest |a[i] - b[i]|; the lengths must agree.
+double max_difference(const std::vector<double>& a, const std::vector<double>& b);
 
 // `<diagram>` around `body`, with a simulation element.
 std::string diagram(const std::string& body,
