@@ -5,6 +5,7 @@ add_library(blockflow_blocks
   continuous.cpp
   discontinuities.cpp
   discrete.cpp
+  expression_blocks.cpp
   library.cpp
   linear.cpp
   logic.cpp
@@ -17,5 +18,6 @@ add_library(blockflow_blocks
 )
 add_library(blockflow::blocks ALIAS blockflow_blocks)
 target_include_directories(blockflow_blocks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blockflow_blocks PUBLIC blockflow::core)
+# muParser: the expression blocks (Fcn, ODE) compile their own expressions.
+target_link_libraries(blockflow_blocks PUBLIC blockflow::core PRIVATE muparser::muparser)
 set_target_properties(blockflow_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)

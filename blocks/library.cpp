@@ -6,6 +6,7 @@
 #include "continuous.h"
 #include "discontinuities.h"
 #include "discrete.h"
+#include "expression_blocks.h"
 #include "linear.h"
 #include "logic.h"
 #include "lookup.h"
@@ -29,6 +30,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_adaptive_blocks(registry);
   blocks::register_logic_blocks(registry);
   blocks::register_lookup_blocks(registry);
+  blocks::register_expression_blocks(registry);
 }
 
 BlockRegistry builtin_registry() {
