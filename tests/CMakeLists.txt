@@ -10,6 +10,7 @@ add_executable(blockflow_tests
   docs_test.cpp
   engine_test.cpp
   error_control_test.cpp
+  expression_blocks_test.cpp
   errors_test.cpp
   hostile_input_test.cpp
   logic_blocks_test.cpp
