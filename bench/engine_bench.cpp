@@ -1,7 +1,7 @@
 // The engine against hand-written C++ (issue: performance). One workload per process, so
 // that the peak RSS printed is the workload's own:
 //   engine_bench w1 | w1-floor | w2 | w4 | w4-format | lags N | scale chain|fan N [whole]
-//                | scale-ratio chain|fan N1 N2 | subsystems N
+//                | scale-ratio chain|fan N1 N2 | subsystems N | ode
 //   engine_bench write-lags N FILE: writes the lag chain's diagram (no timing)
 // Each prints one CSV line: workload,engine_s,twin_s,ratio,steps_per_s,peak_rss_mib,check
 // Times are medians of 7 repetitions (3 for the scale runs), a ratio the median of
@@ -479,6 +479,97 @@ int subsystems(int n) {
   return right ? 0 : 1;
 }
 
+// ODE: a nonlinear system of 20 states and 60 terms, x_i' = -a_i x_i + b_i x_(i-1) +
+// c_i x_i x_(i+1) (indices cyclic), written as one ODE block's equations against the same
+// system hand-wired from Integrator, Gain, Product and Sum blocks (120 blocks): rk4, the
+// same steps. The check: both give the same logged states.
+std::string ode_system_diagram(bool as_equations) {
+  constexpr int n = 20;
+  const auto coefficient = [](double base, double step, int i) {
+    return number_text(base + step * i);
+  };
+  const auto state = [](int i) {
+    std::string name = "x";  // appended: g++ 12 warns, wrongly, on "x" + std::to_string(i)
+    name += std::to_string((i + n) % n + 1);
+    return name;
+  };
+  std::string xml =
+      "<diagram name=\"ode\" format=\"1\">\n"
+      "<simulation stop=\"20\" step=\"0.001\" solver=\"rk4\"/>\n";
+  if (as_equations) {
+    std::string derivatives, initial;
+    for (int i = 0; i < n; ++i) {
+      if (i > 0) {
+        derivatives += "; ";
+        initial += ", ";
+      }
+      derivatives += "-" + coefficient(1, 0.05, i) + "*" + state(i) + " + " +
+                     coefficient(0.5, 0.01, i) + "*" + state(i - 1) + " + " +
+                     coefficient(0.01, 0.002, i) + "*" + state(i) + "*" + state(i + 1);
+      initial += coefficient(1, 0.1, i);
+    }
+    xml += "<block type=\"ODE\" name=\"x\" states=\"20\" initial=\"" + initial +
+           "\" derivatives=\"" + derivatives + "\"/>\n<log signal=\"x\" every=\"0.1\"/>\n";
+    return xml + "</diagram>\n";
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::string x = state(i), k = std::to_string(i + 1);
+    xml += "<block type=\"Integrator\" name=\"" + x + "\" initial=\"" + coefficient(1, 0.1, i) +
+           "\"/>\n<block type=\"Gain\" name=\"a" + k + "\" gain=\"-" + coefficient(1, 0.05, i) +
+           "\"/>\n<block type=\"Gain\" name=\"b" + k + "\" gain=\"" + coefficient(0.5, 0.01, i) +
+           "\"/>\n<block type=\"Product\" name=\"p" + k + "\"/>\n<block type=\"Gain\" name=\"c" +
+           k + "\" gain=\"" + coefficient(0.01, 0.002, i) + "\"/>\n<block type=\"Sum\" name=\"d" +
+           k + "\" signs=\"+++\"/>\n";
+    xml += "<connect from=\"" + x + "\" to=\"a" + k + "\"/><connect from=\"" + state(i - 1) +
+           "\" to=\"b" + k + "\"/><connect from=\"" + x + "\" to=\"p" + k +
+           ".1\"/><connect from=\"" + state(i + 1) + "\" to=\"p" + k + ".2\"/><connect from=\"p" +
+           k + "\" to=\"c" + k + "\"/>\n<connect from=\"a" + k + "\" to=\"d" + k +
+           ".1\"/><connect from=\"b" + k + "\" to=\"d" + k + ".2\"/><connect from=\"c" + k +
+           "\" to=\"d" + k + ".3\"/><connect from=\"d" + k + "\" to=\"" + x + "\"/>\n";
+  }
+  for (int i = 0; i < n; ++i) xml += "<log signal=\"" + state(i) + "\" every=\"0.1\"/>\n";
+  return xml + "</diagram>\n";
+}
+
+int ode_against_hand_wired() {
+  const CompiledModel equations = compile_text(ode_system_diagram(true));
+  const CompiledModel wired = compile_text(ode_system_diagram(false));
+  SignalTable a, b;
+  RunSummary summary;
+  const Comparison timing = compare(
+      kRepetitions,
+      [&] {
+        a = SignalTable();
+        Simulation simulation(equations);
+        summary = simulation.run(&a);
+      },
+      [&] {
+        b = SignalTable();
+        Simulation simulation(wired);
+        simulation.run(&b);
+      });
+  double worst = 0;
+  bool same_shape = a.rows() == b.rows() && a.rows() > 0;
+  for (int i = 0; same_shape && i < 20; ++i) {
+    std::string element = "x[", state = "x";
+    element += std::to_string(i);
+    element += "]";
+    state += std::to_string(i + 1);
+    const int ca = a.find(element), cb = b.find(state);
+    same_shape = ca >= 0 && cb >= 0;
+    for (std::size_t r = 0; same_shape && r < a.rows(); ++r) {
+      worst = std::max(worst, std::abs(a.at(r, ca) - b.at(r, cb)));
+    }
+  }
+  char check[160];
+  std::snprintf(check, sizeof check,
+                "max|x_ode - x_wired| %.1e over %zu rows (twin_s: the hand-wired %zu blocks)",
+                worst, a.rows(), wired.blocks.size());
+  report("ODE 20 states 60 terms vs hand-wired (rk4 20000 steps)", timing.first, timing.second,
+         timing.ratio, static_cast<double>(summary.major_steps), check);
+  return same_shape && worst <= 1e-12 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -499,11 +590,12 @@ int main(int argc, char** argv) {
     return scale(argv[2], std::atoi(argv[3]), argc > 4 && std::string(argv[4]) == "whole");
   }
   if (what == "subsystems" && argc > 2) return subsystems(std::atoi(argv[2]));
+  if (what == "ode") return ode_against_hand_wired();
   if (what == "scale-ratio" && argc > 4) {
     return scale_ratio(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
   }
   std::fprintf(stderr,
                "usage: engine_bench w1|w1-floor|w2|w4|w4-format|lags N|write-lags N FILE|"
-               "scale chain|fan N [whole]|scale-ratio chain|fan N1 N2|subsystems N\n");
+               "scale chain|fan N [whole]|scale-ratio chain|fan N1 N2|subsystems N|ode\n");
   return 2;
 }
