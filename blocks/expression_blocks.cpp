@@ -385,8 +385,10 @@ BlockType ode_type() {
            {"derivatives", K::kText, "-x1",
             "x1', x2', ...: one expression per state, separated by ';': x2; -x1 + u1"},
            {"outputs", K::kText, "", "y's elements, separated by ';'; empty: y = x"},
-           {"inputs", K::kScalar, "0", std::string("0: none; ") + kInputsRule}},
-          {{"u", "as 'inputs' says; direct feedthrough only from an input an output names"}},
+           {"inputs", K::kScalar, "0",
+            std::string("0: none (the default); ") + kInputsRule +
+                "; direct feedthrough only from an input an output names"}},
+          {},  // none by default: the ports are the 'inputs' parameter's
           {{"y", "one element per output expression, or the state x"}},
           [](const ParameterValues& p) {
             return std::make_unique<ODE>(count_of(p.scalar("states"), "states", 1),
