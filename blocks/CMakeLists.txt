@@ -6,6 +6,7 @@ add_library(blockflow_blocks
   discontinuities.cpp
   discrete.cpp
   elementwise.cpp
+  expression_blocks.cpp
   library.cpp
   linear.cpp
   logic.cpp
@@ -20,7 +21,8 @@ add_library(blockflow_blocks
 )
 add_library(blockflow::blocks ALIAS blockflow_blocks)
 target_include_directories(blockflow_blocks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blockflow_blocks PUBLIC blockflow::core)
+# muParser: the expression blocks (Fcn, ODE) compile their own expressions.
+target_link_libraries(blockflow_blocks PUBLIC blockflow::core PRIVATE muparser::muparser)
 set_target_properties(blockflow_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The random sources promise the same numbers on every platform: each operation of theirs one
 # IEEE-754 rounding, never fused into an FMA (GCC contracts by default where FMA exists).
