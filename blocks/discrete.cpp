@@ -147,11 +147,8 @@ void DiscreteDerivative::initialize(InitialContext& c) const {
 
 // --- Memory ------------------------------------------------------------------------------
 //
-// Discrete state: u(k-1) per element, then the number of updates so far. Modes: the number
-// of major steps output() has seen, and the time of the last. At a discrete rate each hit's
-// output() is followed by an update(); at a continuous one no update() ever comes, and the
-// second major step finds one missing: an error, where a Memory updated nowhere would
-// silently hold its initial value for the whole run.
+// Discrete state: u(k-1). It inherits its rate; at any but a discrete one the compiler
+// refuses it (the engine updates discrete states at sample hits only).
 
 Memory::Memory(Eigen::VectorXd initial) : initial_(std::move(initial)) {
   declare_input("u", kInheritedWidth, Feedthrough::kNone);
@@ -164,40 +161,19 @@ void Memory::infer_output_widths(std::span<const int> in, std::span<int> out) co
 }
 
 void Memory::configure(Configuration& config) {
-  config.set_discrete_state_size(initial_.check(config) + 1);
-  config.set_mode_count(2);
+  config.set_discrete_state_size(initial_.check(config));
 }
 
 void Memory::initialize(InitialContext& c) const {
-  auto x = c.discrete_state();
-  initial_.fill(Context::Vector(x.data(), x.size() - 1));
-  x[x.size() - 1] = 0;
+  initial_.fill(c.discrete_state());
 }
 
 void Memory::output(Context& c) const {
-  const auto x = c.discrete_state();
-  const Eigen::Index n = x.size() - 1;
-  if (c.major_step()) {
-    auto seen = c.modes();
-    if (seen[0] == 0 || c.time() != seen[1]) {
-      if (seen[0] > 0 && x[n] < seen[0]) {
-        throw BlockError(
-            "Memory runs only at a discrete rate: its input here is continuous, and the engine "
-            "updates a block's state at discrete hits only; use a UnitDelay with a "
-            "sample_time, or drive the Memory from a discrete block");
-      }
-      seen[0] += 1;
-      seen[1] = c.time();
-    }
-  }
-  c.output(0) = x.head(n);
+  c.output(0) = c.discrete_state();
 }
 
 void Memory::update(Context& c) const {
-  auto x = c.discrete_state();
-  const Eigen::Index n = x.size() - 1;
-  x.head(n) = c.input(0);
-  x[n] += 1;
+  c.discrete_state() = c.input(0);
 }
 
 // --- TappedDelay -------------------------------------------------------------------------
@@ -303,7 +279,7 @@ void register_discrete_blocks(BlockRegistry& registry) {
   registry.add(
       {"Memory",
        "the input at the previous hit of the discrete rate it inherits from its input "
-       "(Simulink's Memory, but an error where the input is continuous)",
+       "(Simulink's Memory, but a compile error where the input is continuous or constant)",
        {{"initial", K::kVector, "0", "y at the first hit"}},
        {{"u", "any width, from a discrete block (no direct feedthrough)"}},
        {{"y", "u one hit ago"}},

@@ -133,8 +133,7 @@ class DiscreteDerivative final : public Block {
 
 // The input of the previous hit of the rate it inherits: a unit delay without a period of
 // its own. The engine updates discrete state at the hits of a discrete rate only, so a
-// Memory that would inherit a continuous rate (its input continuous) would never be
-// updated; it refuses to run there instead (see discrete.cpp).
+// Memory that would inherit a continuous or constant rate does not compile.
 class Memory final : public Block {
  public:
   // <block type="Memory" name="m" initial="0"/>

@@ -44,7 +44,9 @@ double PIDLaw::integrator_input(double e, double u, double y, int side) const {
 
 PID::PID(PIDLaw law) : law_(std::move(law)) {
   const PIDGains& g = law_.gains();
-  const bool direct = g.P != 0 || g.D != 0;  // else u is the integrator's state alone
+  // Else u is the integrator's state alone; but clamping reads e in output() (where it
+  // chooses the mode), which must then be this instant's.
+  const bool direct = g.P != 0 || g.D != 0 || g.antiwindup == AntiWindup::kClamping;
   declare_input("e", kInheritedWidth, direct ? Feedthrough::kDirect : Feedthrough::kNone);
   declare_output("u");
   declare_sample_time(SampleTime::continuous());

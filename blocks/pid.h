@@ -44,10 +44,11 @@ class PIDLaw {
   const Limits& limits() const { return limits_; }
   const InitialState& initial() const { return initial_; }
   bool has_filter() const { return g_.D != 0; }
-  // u from e, the integrator's output and the filtered derivative d.
+  // u from e, the integrator's output and the filtered derivative d. With P = 0 e is not
+  // read: without feedthrough it may not be this instant's (nor finite).
   double unlimited(double e, double integral, double d) const {
-    return g_.form == PIDForm::kIdeal ? g_.P * (e + integral + g_.D * d)
-                                      : g_.P * e + integral + g_.D * d;
+    if (g_.form == PIDForm::kIdeal) return g_.P != 0 ? g_.P * (e + integral + g_.D * d) : 0.0;
+    return (g_.P != 0 ? g_.P * e : 0.0) + integral + g_.D * d;
   }
   // The integrator's input: I e, stopped by clamping when `side` (the limit y is at: -1, 0,
   // +1) is where it pushes u, plus Kb (y - u) by back-calculation.

@@ -189,7 +189,14 @@ TEST_CASE("DiscreteDerivative: ports, feedthrough, errors and the difference quo
 // --- Memory ------------------------------------------------------------------------------
 
 TEST_CASE("Memory: the previous hit's input at the rate it inherits", "[blocks][discrete]") {
-  CHECK(loops_around(R"(<block type="Memory" name="b"/>)") == 0);
+  // No direct feedthrough: a loop through it is no algebraic loop (at a discrete rate: at
+  // the constant one of loops_around's it would not compile).
+  CHECK(compile_text(diagram(R"(<block type="Sine" name="r"/>
+    <block type="ZeroOrderHold" name="h" sample_time="0.1"/>
+    <block type="Sum" name="e" signs="+-"/><block type="Memory" name="b"/>
+    <connect from="r" to="h"/><connect from="h" to="e.1"/><connect from="e" to="b"/>
+    <connect from="b" to="e.2"/>)"))
+            .algebraic_loops.empty());
   const std::string body = std::string(kInput) + R"(
     <block type="ZeroOrderHold" name="h" sample_time="0.2"/>
     <block type="Memory" name="m" initial="-7"/>
@@ -210,10 +217,17 @@ TEST_CASE("Memory: the previous hit's input at the rate it inherits", "[blocks][
   INFO("error " << error);
   CHECK(error == 0);
 
-  // Its input continuous: the engine would never update it, so it refuses to run.
-  const SimulationError e = run_failure(compile_text(diagram(std::string(kInput) + R"(
-    <block type="Memory" name="m"/><connect from="s" to="m"/><log signal="m"/>)")));
-  CHECK(std::string(e.what()).find("Memory runs only at a discrete rate") != std::string::npos);
+  // Its input continuous or constant: nothing would update it, so it does not compile.
+  CHECK(compile_error(diagram(std::string(kInput) + R"(
+    <block type="Memory" name="m"/><connect from="s" to="m"/><log signal="m"/>)")) ==
+        "test.xml:5: error: block 'm' (Memory) keeps a discrete state, updated at sample hits, "
+        "but runs at a continuous rate, where nothing would update it: give it, or what drives "
+        "it, a sample time");
+  CHECK(compile_error(diagram(R"(<block type="Constant" name="c" value="2"/>
+    <block type="Memory" name="m"/><connect from="c" to="m"/>)")) ==
+        "test.xml:4: error: block 'm' (Memory) keeps a discrete state, updated at sample hits, "
+        "but runs at a constant rate, where nothing would update it: give it, or what drives "
+        "it, a sample time");
 }
 
 // --- TappedDelay -------------------------------------------------------------------------

@@ -21,11 +21,9 @@ using blocks::ODE;
 
 namespace {
 
-
 std::string error_of(const std::string& body) {
   return compile_error(diagram(body));
 }
-
 
 // `block` (named b, two scalar inputs u1, u2) with its output fed back to u2 and a constant
 // on u1: the number of algebraic loops the compiler finds.

@@ -319,3 +319,13 @@ TEST_CASE("DiscretePID: saturation and both anti-windups against a hand recurren
   CHECK(max_difference(outputs[0], outputs[4]) > 0.1);  // none, backcalculation
   CHECK(max_difference(outputs[2], outputs[4]) > 0.01);
 }
+
+TEST_CASE("an I-only PID reads e directly when clamping chooses its mode from it",
+          "[blocks][pid]") {
+  // Clamping decides at a major step from this instant's e: so e must be computed first.
+  const auto clamping = make_builtin_block(
+      "PID", {{"P", "0"}, {"I", "2"}, {"upper", "1"}, {"antiwindup", "clamping"}});
+  CHECK(clamping->inputs().at(0).feedthrough == Feedthrough::kDirect);
+  const auto free = make_builtin_block("PID", {{"P", "0"}, {"I", "2"}, {"upper", "1"}});
+  CHECK(free->inputs().at(0).feedthrough == Feedthrough::kNone);
+}

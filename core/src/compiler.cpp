@@ -772,6 +772,15 @@ class Compiler {
                                        ") has continuous state but runs at a " +
                                        cb.sample_time.to_string() + " rate");
       }
+      // update() runs at sample hits only: elsewhere the state would never change.
+      if (cb.discrete_size > 0 && !cb.sample_time.is_discrete()) {
+        diagnostics_.add(cb.where, "block '" + cb.name + "' (" + cb.type +
+                                       ") keeps a discrete state, updated at sample hits, but "
+                                       "runs at a " +
+                                       cb.sample_time.to_string() +
+                                       " rate, where nothing would update it: give it, or "
+                                       "what drives it, a sample time");
+      }
       if (cb.sample_time.is_discrete()) add_rate(cb.sample_time);
     }
   }

@@ -232,21 +232,17 @@ std::optional<ExpressionScope::Value> ExpressionScope::array(std::string_view ex
   if (text.back() != ']') {
     if (text.back() == '\'') {
       throw std::invalid_argument(
-          "transposing (') is not supported: write a column with ';', "
-          "as [1; 2; 3], not '" +
+          "transposing (') is not supported: write a column with ';', as [1; 2; 3], not '" +
           written + "'");
     }
     throw std::invalid_argument(
-        "a vector or matrix in brackets stands alone, without "
-        "arithmetic: '" +
-        written + "'");
+        "a vector or matrix in brackets stands alone, without arithmetic: '" + written + "'");
   }
   const std::string_view inside = text.substr(1, text.size() - 2);
   if (inside.find_first_of("[]") != std::string_view::npos) {
     throw std::invalid_argument(
-        "one vector or matrix in one pair of brackets, without "
-        "arithmetic, brackets inside or joining: write '[1 2; 3 4]', "
-        "not '" +
+        "one vector or matrix in one pair of brackets, without arithmetic, brackets inside or "
+        "joining: write '[1 2; 3 4]', not '" +
         written + "'");
   }
   int depth = 0;
