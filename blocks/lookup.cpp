@@ -114,8 +114,7 @@ Lookup1D::Lookup1D(Eigen::VectorXd breakpoints, Eigen::VectorXd table, Interpola
                    Extrapolation extrapolation)
     : axis_(std::move(breakpoints), "breakpoints", interpolation, extrapolation),
       table_(std::move(table)),
-      interpolation_(interpolation),
-      extrapolation_(extrapolation) {
+      interpolation_(interpolation) {
   if (table_.size() != axis_.size()) {
     throw BlockError("table has " + std::to_string(table_.size()) +
                      " values, but breakpoints has " + std::to_string(axis_.size()) +
@@ -176,8 +175,7 @@ Lookup2D::Lookup2D(Eigen::VectorXd row_breakpoints, Eigen::VectorXd column_break
     : rows_(std::move(row_breakpoints), "row_breakpoints", interpolation, extrapolation),
       columns_(std::move(column_breakpoints), "column_breakpoints", interpolation, extrapolation),
       table_(std::move(table)),
-      interpolation_(interpolation),
-      extrapolation_(extrapolation) {
+      interpolation_(interpolation) {
   if (table_.rows() != rows_.size() || table_.cols() != columns_.size()) {
     throw BlockError("table is " + std::to_string(table_.rows()) + " x " +
                      std::to_string(table_.cols()) + ", but row_breakpoints has " +

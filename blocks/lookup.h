@@ -56,7 +56,6 @@ class Lookup1D final : public Block {
   LookupAxis axis_;
   Eigen::VectorXd table_;
   Interpolation interpolation_;
-  Extrapolation extrapolation_;
 };
 
 class Lookup2D final : public Block {
@@ -74,7 +73,6 @@ class Lookup2D final : public Block {
   LookupAxis rows_, columns_;
   Eigen::MatrixXd table_;
   Interpolation interpolation_;
-  Extrapolation extrapolation_;
 };
 
 void register_lookup_blocks(BlockRegistry& registry);
