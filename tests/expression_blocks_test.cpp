@@ -67,6 +67,8 @@ TEST_CASE("Fcn: ports, widths and feedthrough per input", "[blocks][fcn]") {
   const Table t = run_text(diagram(R"(<block type="Constant" name="r" value="1"/>
     <block type="Fcn" name="b" inputs="2" expression="2*u1"/>
     <connect from="r" to="b.u1"/><connect from="b" to="b.u2"/><log signal="b"/>)"));
+  // No state, no sample time: rows at the start and the stop only. An empty log passes nothing.
+  REQUIRE(t.column("b").size() == 2);
   for (double y : t.column("b")) CHECK(y == 2);
 }
 
