@@ -12,11 +12,13 @@ add_library(blockflow_blocks
   logic.cpp
   lookup.cpp
   mechanical.cpp
+  memory_discontinuities.cpp
   noise.cpp
   pid.cpp
   routing.cpp
   sources.cpp
   state_initial.cpp
+  transport_delay.cpp
   waveforms.cpp
 )
 add_library(blockflow::blocks ALIAS blockflow_blocks)

@@ -28,6 +28,52 @@ void Integrator::initialize(InitialContext& c) const {
   c.derivatives() = c.input(0);
 }
 
+// --- Derivative --------------------------------------------------------------------------
+
+Derivative::Derivative() {
+  declare_input("u");
+  declare_output("y");
+  declare_sample_time(SampleTime::continuous());
+}
+
+void Derivative::configure(Configuration& config) {
+  config.set_discrete_state_size(2 + 2 * config.input_width(0));
+  config.set_updated_at_major_steps();
+}
+
+void Derivative::output(Context& c) const {
+  const auto last = c.discrete_state();
+  const int n = c.input_width(0);
+  const double dt = c.time() - last[1];
+  // At the first step, and at the last major step again: what was given there.
+  if (last[0] == 0 || !(dt > 0)) {
+    c.output(0) = last.segment(2 + n, n);
+    return;
+  }
+  c.output(0) = (c.input(0) - last.segment(2, n)) / dt;
+}
+
+void Derivative::update(Context& c) const {
+  auto last = c.discrete_state();
+  const int n = c.input_width(0);
+  last[0] = 1;
+  last[1] = c.time();
+  last.segment(2, n) = c.input(0);
+  last.segment(2 + n, n) = c.output(0);
+}
+
+BlockType Derivative::type() {
+  return {"Derivative",
+          "du/dt as Simulink's Derivative computes it: the difference quotient since the last "
+          "major step, (u(t) - u(t_k)) / (t - t_k); at a major step that of the last two, 0 at "
+          "the first. It follows the solver's steps, and amplifies noise: in a loop prefer a "
+          "filtered derivative (a TransferFunction s/(T s + 1), or the PID's N)",
+          {},
+          {{"u", "any width (direct feedthrough)"}},
+          {{"y", "the difference quotient, per element"}},
+          [](const ParameterValues&) { return std::make_unique<Derivative>(); }};
+}
+
 void register_continuous_blocks(BlockRegistry& registry) {
   registry.add(
       {"Integrator",
@@ -36,6 +82,7 @@ void register_continuous_blocks(BlockRegistry& registry) {
        {{"u", "any width (no direct feedthrough)"}},
        {{"y", "the state x"}},
        [](const ParameterValues& p) { return std::make_unique<Integrator>(p.vector("initial")); }});
+  registry.add(Derivative::type());
 }
 
 }  // namespace blockflow::blocks

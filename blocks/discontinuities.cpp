@@ -15,19 +15,6 @@ double sign_of(double u) {
   return u > 0 ? 1 : u < 0 ? -1 : 0;
 }
 
-// The parameters of a block whose output is as wide as its input u: each 1 or u wide.
-void check_against_input(int u, std::initializer_list<const Eigen::VectorXd*> values,
-                         std::initializer_list<const char*> names) {
-  const char* const* name = names.begin();
-  for (const Eigen::VectorXd* v : values) {
-    if (v->size() != 1 && v->size() != u) {
-      throw BlockError("input 'u' has width " + std::to_string(u) + ", but " + *name + " has " +
-                       std::to_string(v->size()) + " elements");
-    }
-    ++name;
-  }
-}
-
 }  // namespace
 
 // --- DeadZone ----------------------------------------------------------------------------

@@ -147,8 +147,8 @@ void DiscreteDerivative::initialize(InitialContext& c) const {
 
 // --- Memory ------------------------------------------------------------------------------
 //
-// Discrete state: u(k-1). It inherits its rate; at any but a discrete one the compiler
-// refuses it (the engine updates discrete states at sample hits only).
+// Discrete state: u at the last hit, or at the last major step where the rate it inherits
+// is continuous (or constant: it then runs at every major step).
 
 Memory::Memory(Eigen::VectorXd initial) : initial_(std::move(initial)) {
   declare_input("u", kInheritedWidth, Feedthrough::kNone);
@@ -162,6 +162,7 @@ void Memory::infer_output_widths(std::span<const int> in, std::span<int> out) co
 
 void Memory::configure(Configuration& config) {
   config.set_discrete_state_size(initial_.check(config));
+  config.set_updated_at_major_steps();
 }
 
 void Memory::initialize(InitialContext& c) const {
@@ -278,11 +279,12 @@ void register_discrete_blocks(BlockRegistry& registry) {
                 }});
   registry.add(
       {"Memory",
-       "the input at the previous hit of the discrete rate it inherits from its input "
-       "(Simulink's Memory, but a compile error where the input is continuous or constant)",
-       {{"initial", K::kVector, "0", "y at the first hit"}},
-       {{"u", "any width, from a discrete block (no direct feedthrough)"}},
-       {{"y", "u one hit ago"}},
+       "the input at the previous major step (Simulink's Memory): at a discrete rate it "
+       "inherits, the previous hit; at the continuous rate, the previous step the solver "
+       "took, so its output depends on the solver's steps",
+       {{"initial", K::kVector, "0", "y at the first step"}},
+       {{"u", "any width (no direct feedthrough)"}},
+       {{"y", "u one major step ago"}},
        [](const ParameterValues& p) { return std::make_unique<Memory>(p.vector("initial")); }});
   registry.add({"TappedDelay",
                 "the last n samples of a scalar as a vector, oldest first: "

@@ -6,7 +6,7 @@
 //                       trapezoidal     y(k) = x(k) + K T/2 u(k), x(k+1) = y(k) + K T/2 u(k)
 //                       with lower/upper: y and x clamped (Simulink's limited integrator)
 //   DiscreteDerivative  y(k) = K (u(k) - u(k-1)) / T; u(-1) = initial
-//   Memory              y(k) = u(k-1) at the rate it inherits (a discrete one; see below)
+//   Memory              y(k) = u(k-1) at the rate it inherits: k counts hits, or major steps
 //   TappedDelay         y(k) = [u(k-n), ..., u(k-1)], oldest first, scalar u
 // All but TappedDelay work element-wise on vectors.
 #pragma once
@@ -131,9 +131,8 @@ class DiscreteDerivative final : public Block {
   InitialState initial_;
 };
 
-// The input of the previous hit of the rate it inherits: a unit delay without a period of
-// its own. The engine updates discrete state at the hits of a discrete rate only, so a
-// Memory that would inherit a continuous or constant rate does not compile.
+// The input of the previous major step at the rate it inherits: a unit delay without a
+// period of its own. At the continuous rate it is updated after every major step.
 class Memory final : public Block {
  public:
   // <block type="Memory" name="m" initial="0"/>

@@ -32,4 +32,16 @@ int common_length(std::initializer_list<const Eigen::VectorXd*> values,
   return n;
 }
 
+void check_against_input(int u, std::initializer_list<const Eigen::VectorXd*> values,
+                         std::initializer_list<const char*> names) {
+  const char* const* name = names.begin();
+  for (const Eigen::VectorXd* v : values) {
+    if (v->size() != 1 && v->size() != u) {
+      throw BlockError("input 'u' has width " + std::to_string(u) + ", but " + *name + " has " +
+                       std::to_string(v->size()) + " elements");
+    }
+    ++name;
+  }
+}
+
 }  // namespace blockflow::blocks

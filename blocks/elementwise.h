@@ -25,4 +25,9 @@ inline Eigen::VectorXd expanded(const Eigen::VectorXd& v, int n) {
 int common_length(std::initializer_list<const Eigen::VectorXd*> values,
                   std::initializer_list<const char*> names);
 
+// The parameters of a block whose output is as wide as its input u: each 1 or u wide
+// (BlockError naming the first that is not).
+void check_against_input(int u, std::initializer_list<const Eigen::VectorXd*> values,
+                         std::initializer_list<const char*> names);
+
 }  // namespace blockflow::blocks

@@ -11,10 +11,12 @@
 #include "logic.h"
 #include "lookup.h"
 #include "mechanical.h"
+#include "memory_discontinuities.h"
 #include "noise.h"
 #include "pid.h"
 #include "routing.h"
 #include "sources.h"
+#include "transport_delay.h"
 #include "waveforms.h"
 
 namespace blockflow {
@@ -25,8 +27,10 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_noise_blocks(registry);
   blocks::register_arithmetic_blocks(registry);
   blocks::register_discontinuity_blocks(registry);
+  blocks::register_memory_discontinuity_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
+  blocks::register_transport_delay_blocks(registry);
   blocks::register_pid_blocks(registry);
   blocks::register_linear_blocks(registry);
   blocks::register_routing_blocks(registry);

@@ -233,6 +233,9 @@ BlockRegistry with_keeping_blocks() {
                   return std::make_unique<ScratchSum>(
                       SampleTime::periodic(p.vector("sample_time")));
                 }});
+  registry.add({"InheritedSum", "a test block", {}, {}, {}, [](const ParameterValues&) {
+                  return std::make_unique<ScratchSum>(SampleTime::inherited());
+                }});
   return registry;
 }
 
@@ -351,4 +354,32 @@ TEST_CASE("update() sees only its own discrete state, and reads the scratch outp
       CHECK(t.column(std::string("limit") + element)[k] == std::min(hits * 2 * u, 5.0));
     }
   }
+}
+
+TEST_CASE("A discrete state at a rate without hits is refused unless updated at major steps",
+          "[blocks][state][update]") {
+  // ScratchSum does not ask for set_updated_at_major_steps(): at the continuous or the
+  // constant rate nothing would update its state.
+  const std::string message =
+      "test.xml:4: error: block 's' (InheritedSum) keeps a discrete state, updated at sample "
+      "hits, but runs at a ";
+  const std::string ending =
+      " rate, where nothing would update it: give it, or what drives it, a sample time";
+  CHECK(diagram_error([] {
+          compile_with_keeping_blocks(diagram(R"(<block type="Sine" name="u"/>
+    <block type="Mux" name="two" inputs="2"/><block type="InheritedSum" name="s"/>
+    <connect from="u" to="two.1"/><connect from="u" to="two.2"/><connect from="two" to="s"/>)"));
+        }) == message + "continuous" + ending);
+  CHECK(diagram_error([] {
+          compile_with_keeping_blocks(diagram(R"(<block type="Constant" name="u" value="1, 2"/>
+    <block type="Gain" name="g" gain="1"/><block type="InheritedSum" name="s"/>
+    <connect from="u" to="g"/><connect from="g" to="s"/>)"));
+        }) == message + "constant" + ending);
+  // A continuous block that asks for it is updated after every major step.
+  const CompiledModel memory = compile_text(diagram(R"(<block type="Sine" name="u"/>
+    <block type="Memory" name="m"/><connect from="u" to="m"/>)"));
+  const detail::RunPlan plan = detail::plan_run(memory);
+  CHECK(plan.updates.empty());
+  REQUIRE(plan.step_updates.size() == 1);
+  CHECK(memory.blocks[static_cast<std::size_t>(plan.step_updates[0].block)].name == "m");
 }

@@ -188,9 +188,8 @@ TEST_CASE("DiscreteDerivative: ports, feedthrough, errors and the difference quo
 
 // --- Memory ------------------------------------------------------------------------------
 
-TEST_CASE("Memory: the previous hit's input at the rate it inherits", "[blocks][discrete]") {
-  // No direct feedthrough: a loop through it is no algebraic loop (at a discrete rate: at
-  // the constant one of loops_around's it would not compile).
+TEST_CASE("Memory: the previous hit's input at a discrete rate it inherits", "[blocks][discrete]") {
+  // No direct feedthrough: a loop through it is no algebraic loop.
   CHECK(compile_text(diagram(R"(<block type="Sine" name="r"/>
     <block type="ZeroOrderHold" name="h" sample_time="0.1"/>
     <block type="Sum" name="e" signs="+-"/><block type="Memory" name="b"/>
@@ -217,17 +216,40 @@ TEST_CASE("Memory: the previous hit's input at the rate it inherits", "[blocks][
   INFO("error " << error);
   CHECK(error == 0);
 
-  // Its input continuous or constant: nothing would update it, so it does not compile.
-  CHECK(compile_error(diagram(std::string(kInput) + R"(
-    <block type="Memory" name="m"/><connect from="s" to="m"/><log signal="m"/>)")) ==
-        "test.xml:5: error: block 'm' (Memory) keeps a discrete state, updated at sample hits, "
-        "but runs at a continuous rate, where nothing would update it: give it, or what drives "
-        "it, a sample time");
-  CHECK(compile_error(diagram(R"(<block type="Constant" name="c" value="2"/>
-    <block type="Memory" name="m"/><connect from="c" to="m"/>)")) ==
-        "test.xml:4: error: block 'm' (Memory) keeps a discrete state, updated at sample hits, "
-        "but runs at a constant rate, where nothing would update it: give it, or what drives "
-        "it, a sample time");
+}
+
+TEST_CASE("Memory: the previous major step's input at the continuous rate", "[blocks][discrete]") {
+  // Under fixed steps of 0.01 its output at each step is the input of the step before.
+  const Table t = run_text(diagram(std::string(kInput) + R"(
+    <block type="Memory" name="m" initial="-7"/><connect from="s" to="m"/><log signal="m"/>)",
+                                   R"(<simulation stop="1" step="0.01" solver="rk4"/>)"));
+  const std::vector<double> y = t.column("m"), input = t.column("s");
+  REQUIRE(y.size() == 101);
+  std::vector<double> exact{-7};
+  exact.insert(exact.end(), input.begin(), input.end() - 1);
+  CHECK(max_difference(y, exact) == 0);
+
+  // Under an error-controlled solver too: its steps, not a grid (a state makes them).
+  const Table adaptive = run_text(diagram(R"(<block type="Integrator" name="x" initial="1"/>
+    <block type="Gain" name="k" gain="-1"/><block type="Memory" name="m"/>
+    <connect from="x" to="k"/><connect from="k" to="x"/><connect from="x" to="m"/>
+    <log signal="x"/><log signal="m"/>)",
+                                          R"(<simulation stop="2" solver="dopri5"/>)"));
+  const std::vector<double> x = adaptive.column("x"), m = adaptive.column("m");
+  REQUIRE(x.size() > 5);
+  CHECK(m[0] == 0);
+  for (std::size_t k = 1; k < x.size(); ++k) CHECK(m[k] == x[k - 1]);
+
+  // A loop through it is no algebraic loop, and a constant input makes it continuous: its
+  // first output is the initial one, the constant after.
+  CHECK(loops_around(R"(<block type="Memory" name="b"/>)") == 0);
+  const CompiledModel constant = compile_text(diagram(R"(<block type="Constant" name="c" value="2"/>
+    <block type="Memory" name="m" initial="5"/><block type="Gain" name="g" gain="3"/>
+    <connect from="c" to="m"/><connect from="m" to="g"/><log signal="g"/>)",
+                                                      R"(<simulation stop="0.03" step="0.01"/>)"));
+  CHECK(block_named(constant, "m").sample_time == SampleTime::continuous());
+  CHECK(block_named(constant, "g").sample_time == SampleTime::continuous());
+  CHECK(run(constant).column("g") == std::vector<double>{15, 6, 6, 6});
 }
 
 // --- TappedDelay -------------------------------------------------------------------------

@@ -673,6 +673,7 @@ class Compiler {
       cb.mode_offset = append(model_.mode_count, cb.mode_count, "modes");
       cb.scratch_size = config.scratch_size();
       cb.scratch_offset = append(model_.scratch_size, cb.scratch_size, "scratch elements");
+      cb.updated_at_major_steps = config.updated_at_major_steps();
       cb.zero_crossing_count = config.zero_crossing_count();
       cb.zero_crossing_offset =
           append(model_.zero_crossing_size, cb.zero_crossing_count, "zero crossings");
@@ -747,21 +748,36 @@ class Compiler {
       }
     }
     // Passes in execution order until nothing changes; rates only get faster, so it ends.
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (int b : model_.execution_order) {
-        if (!inherited[b]) continue;
-        SampleTime fastest = model_.blocks[b].sample_time;
-        for (const PortRef& d : drivers_[b]) {
-          const SampleTime& s = model_.blocks[d.block].sample_time;
-          if (faster(s, fastest)) fastest = s;
-        }
-        if (!(fastest == model_.blocks[b].sample_time)) {
-          model_.blocks[b].sample_time = fastest;
-          changed = true;
+    auto inherit = [&] {
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (int b : model_.execution_order) {
+          if (!inherited[b]) continue;
+          SampleTime fastest = model_.blocks[b].sample_time;
+          for (const PortRef& d : drivers_[b]) {
+            const SampleTime& s = model_.blocks[d.block].sample_time;
+            if (faster(s, fastest)) fastest = s;
+          }
+          if (!(fastest == model_.blocks[b].sample_time)) {
+            model_.blocks[b].sample_time = fastest;
+            changed = true;
+          }
         }
       }
+    };
+    inherit();
+    // A memory of past major steps changes at every one, even when what it reads does not
+    // (a Memory of a constant gives its initial output first); what it drives follows it.
+    bool promoted = false;
+    for (std::size_t b = 0; b < n; ++b) {
+      CompiledBlock& cb = model_.blocks[b];
+      if (inherited[b] && cb.updated_at_major_steps && cb.discrete_size > 0 &&
+          cb.sample_time.kind() == SampleTime::Kind::kConstant) {
+        cb.sample_time = SampleTime::continuous();
+        promoted = true;
+      }
     }
+    if (promoted) inherit();
     for (CompiledBlock& cb : model_.blocks) {
       // Still inherited: only inherited blocks drive it, in a loop. Run it at every step.
       if (cb.sample_time.kind() == SampleTime::Kind::kInherited) {
@@ -772,8 +788,11 @@ class Compiler {
                                        ") has continuous state but runs at a " +
                                        cb.sample_time.to_string() + " rate");
       }
-      // update() runs at sample hits only: elsewhere the state would never change.
-      if (cb.discrete_size > 0 && !cb.sample_time.is_discrete()) {
+      // update() runs at sample hits, or at every major step if the block asked for it:
+      // elsewhere the state would never change.
+      const bool updated = cb.sample_time.is_discrete() ||
+                           (cb.updated_at_major_steps && cb.sample_time.is_continuous());
+      if (cb.discrete_size > 0 && !updated) {
         diagnostics_.add(cb.where, "block '" + cb.name + "' (" + cb.type +
                                        ") keeps a discrete state, updated at sample hits, but "
                                        "runs at a " +

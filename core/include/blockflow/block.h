@@ -192,11 +192,17 @@ class Configuration {
   void set_scratch_size(int n) { scratch_size_ = n; }
   // Functions of the inputs and states whose sign changes the engine locates in time.
   void set_zero_crossing_count(int n) { zero_crossing_count_ = n; }
+  // A discrete state that remembers past major steps (Simulink's Memory, Derivative,
+  // Transport Delay): at the continuous rate, update() runs after every major step's
+  // outputs, and a constant input makes the block continuous, not constant. Without it a
+  // discrete state needs a discrete rate, where update() runs at the rate's hits.
+  void set_updated_at_major_steps() { updated_at_major_steps_ = true; }
   int continuous_state_size() const { return continuous_size_; }
   int discrete_state_size() const { return discrete_size_; }
   int mode_count() const { return mode_count_; }
   int scratch_size() const { return scratch_size_; }
   int zero_crossing_count() const { return zero_crossing_count_; }
+  bool updated_at_major_steps() const { return updated_at_major_steps_; }
 
  private:
   std::span<const int> inputs_;
@@ -206,6 +212,7 @@ class Configuration {
   int mode_count_ = 0;
   int scratch_size_ = 0;
   int zero_crossing_count_ = 0;
+  bool updated_at_major_steps_ = false;
 };
 
 // Its allocation functions place a compiled model's blocks side by side (block_arena.h).
@@ -253,6 +260,8 @@ class Block : public detail::ArenaAllocated {
   // Discrete blocks with discrete state: the update x(k) -> x(k+1) at a hit, after the
   // outputs of every block at the hit (at least those of the block and of what it reads or
   // is read by), so after the block's own output() there: it may read the scratch that left.
+  // A continuous block that set_updated_at_major_steps(): the same after every major step
+  // (its inputs are then those of the major step, whatever its feedthrough).
   virtual void update(Context&) const {}
   // Blocks with continuous state: writes dx/dt into context.derivatives(). Called after
   // output() at the same time and state: it may read the scratch that left.

@@ -52,6 +52,7 @@ struct CompiledBlock {
   int zero_crossing_offset = 0;
   int zero_crossing_count = 0;
   bool computes_outputs = true;  // false: its outputs are all state outputs; never called
+  bool updated_at_major_steps = false;  // see Configuration::set_updated_at_major_steps
 };
 
 struct LogColumn {

@@ -15,7 +15,7 @@ bool is_continuous(const CompiledBlock& b) {
 // The model's blocks by role, in execution order (a block called once per output appears in
 // the output lists once per call; in the others once, where its first output call is).
 struct BlockLists {
-  std::vector<int> constant, major, continuous, derivatives, updates, crossings;
+  std::vector<int> constant, major, continuous, derivatives, updates, step_updates, crossings;
   std::vector<int> minor, every_step, measured;
 };
 
@@ -84,6 +84,7 @@ BlockLists block_lists(const CompiledModel& model) {
     seen[b] = 1;
     if (cb.continuous_size > 0) lists.derivatives.push_back(b);
     if (cb.rate >= 0 && cb.discrete_size > 0) lists.updates.push_back(b);
+    if (is_continuous(cb) && cb.discrete_size > 0) lists.step_updates.push_back(b);
     if (is_continuous(cb) && cb.zero_crossing_count > 0) lists.crossings.push_back(b);
   }
 
@@ -116,7 +117,9 @@ BlockLists block_lists(const CompiledModel& model) {
   for (const CompiledMetric& metric : model.metrics) measured.push_back(metric.block);
   roots.insert(roots.end(), measured.begin(), measured.end());
   const auto reads_declared = [](int) { return false; };
-  lists.every_step = continuous_closure(model, reads, lists.continuous, roots, reads_declared);
+  // A block updated at every major step reads its inputs there, with feedthrough or not.
+  const auto updated_at_steps = [&](int b) { return model.blocks[b].discrete_size > 0; };
+  lists.every_step = continuous_closure(model, reads, lists.continuous, roots, updated_at_steps);
   lists.measured = continuous_closure(model, reads, lists.continuous, measured, reads_declared);
   return lists;
 }
@@ -237,6 +240,7 @@ RunPlan plan_run(const CompiledModel& model, const PlanOptions& options) {
   plan.derivatives = calls_of(model, lists.derivatives, Calls::kOther);
   plan.updates = calls_of(model, lists.updates, Calls::kOther);
   plan.update_rates = rates_of(model, plan.updates);
+  plan.step_updates = calls_of(model, lists.step_updates, Calls::kOther);
   plan.crossings = calls_of(model, lists.crossings, Calls::kOther);
   plan.measured = calls_of(model, lists.measured, Calls::kOutputs);
   plan.changing_between_hits = changing_between_hits(model, lists.every_step);

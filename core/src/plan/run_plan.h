@@ -7,6 +7,8 @@
 //   every_step       at a major step without a hit: what changes between hits
 //   stage            a solver stage: the minor outputs with the derivatives among them
 //   updates          after a hit's row, those of the rates hit
+//   step_updates     after every major step's row, the continuous blocks' (a memory of the
+//                    past major steps: Configuration::set_updated_at_major_steps)
 //   crossings        the zero-crossing functions, at the ends of a step and while locating
 //   continuous       every continuous output, for a row logged inside a step
 //   measured         what continuous metrics read, evaluated inside a step
@@ -59,6 +61,7 @@ struct RunPlan {
   std::vector<PlannedCall> derivatives;
   std::vector<PlannedCall> updates;
   std::vector<int> update_rates;  // per update call
+  std::vector<PlannedCall> step_updates;
   std::vector<PlannedCall> crossings;
   std::vector<PlannedCall> measured;
   // The stage: output calls (PlannedCall::loop as in `minor`) and derivative calls, in runs.

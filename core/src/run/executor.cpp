@@ -132,6 +132,7 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
   minor_calls_ = schedule(plan_.minor);
   derivative_calls_ = schedule(plan_.derivatives);
   update_calls_ = schedule(plan_.updates);
+  step_update_calls_ = schedule(plan_.step_updates);
   crossing_calls_ = schedule(plan_.crossings);
   measured_calls_ = schedule(plan_.measured);
   stage_calls_ = schedule(plan_.stage);
@@ -263,6 +264,7 @@ void Executor::major_step_between_hits(double t, LogSink* log, bool first) {
   check_finite(t, false);
   if (log != nullptr && logs_every_step_) write_row(*log, t);
   if (metrics_every_step_ || first) add_metrics(t, first);
+  call_each(step_update_calls_, &Block::update);
 }
 
 void Executor::initialize_blocks() {
@@ -351,6 +353,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
       for (BlockCall& c : update_calls_) {
         if (hit_[*rate++]) call(c, &Block::update);
       }
+      call_each(step_update_calls_, &Block::update);
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (hit_[r]) next_hit_[r] = model_.rates[r].hit_time(++next_k_[r]);
       }

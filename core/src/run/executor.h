@@ -111,7 +111,8 @@ class Executor {
   RunSummary run_steps(LogSink* log, const Simulation::Progress& progress);
   OdeSystem& continuous_system();  // what the solver integrates
   void initialize_blocks();
-  // A major step's outputs, check, row and metrics (the updates are the caller's).
+  // A major step's outputs, check, row and metrics; between hits also the step updates (at
+  // a hit the updates are the caller's).
   void major_step_at_hit(double t, LogSink* log, bool first);
   void major_step_between_hits(double t, LogSink* log, bool first);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
@@ -172,7 +173,8 @@ class Executor {
   std::vector<BlockCall> loop_calls_;
   // The plan's call lists, as calls.
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
-      derivative_calls_, update_calls_, crossing_calls_, measured_calls_, stage_calls_;
+      derivative_calls_, update_calls_, step_update_calls_, crossing_calls_, measured_calls_,
+      stage_calls_;
   std::vector<double> part_values_;  // per stage, per shared signal (see SharedSignal)
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
