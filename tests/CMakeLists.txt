@@ -22,6 +22,7 @@ add_executable(blockflow_tests
   mechanical_test.cpp
   noise_blocks_test.cpp
   matrix_parameters_test.cpp
+  examples_test.cpp
   metrics_test.cpp
   paper_test.cpp
   pid_test.cpp
@@ -61,9 +62,10 @@ if(BLOCKFLOW_MPI)
            $<TARGET_FILE:blockflow> ${PROJECT_SOURCE_DIR} ${MPIEXEC_PROGRAM})
 endif()
 
-# Every shipped diagram validates against the format's schema.
+# Every shipped diagram validates against the format's schema. CONFIGURE_DEPENDS: a diagram
+# added (say to examples/models/) is picked up by the next build, without rerunning cmake.
 find_program(XMLLINT xmllint REQUIRED)
-file(GLOB_RECURSE shipped_diagrams ${PROJECT_SOURCE_DIR}/diagrams/*.xml
+file(GLOB_RECURSE shipped_diagrams CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/diagrams/*.xml
      ${PROJECT_SOURCE_DIR}/examples/*.xml ${PROJECT_SOURCE_DIR}/tests/data/*.xml)
 list(FILTER shipped_diagrams EXCLUDE REGEX "/invalid/")
 foreach(diagram ${shipped_diagrams})

@@ -1,0 +1,333 @@
+// The worked examples of examples/models/: each diagram, run as shipped, must give its numbers,
+// which are computed here independently of blockflow (closed forms, hand sums), each within a
+// tolerance that says where it comes from. Each example broken on purpose (one parameter
+// overridden with a plausible mistake) must fail at least one of its checks: a check that
+// cannot fail checks nothing.
+//
+// Adding an example: its diagram in examples/models/ and one entry in examples() below. A
+// diagram there without an entry fails "every worked example has an entry".
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iomanip>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "support.h"
+
+using namespace blockflow;
+using namespace blockflow::testing;
+
+namespace {
+
+using Measure = std::function<double(const Table&)>;
+
+struct Check {
+  std::string what;
+  Measure measured;
+  double reference = 0;
+  double tolerance = 0;  // the largest |measured - reference| allowed
+  std::string why;       // where the tolerance comes from
+};
+
+struct Example {
+  std::string file;  // under examples/models/
+  std::vector<Check> checks;
+  ParameterOverride broken;  // a plausible mistake in the diagram: some check must fail
+};
+
+// The run's metric `name`.
+Measure metric(const std::string& name) {
+  return [name](const Table& t) {
+    for (const MetricValue& m : t.summary.metrics) {
+      if (m.name == name) return m.value;
+    }
+    throw std::invalid_argument("no metric " + name);
+  };
+}
+
+// The square of the run's metric `name` (an rms, to compare as a variance).
+Measure squared(const std::string& name) {
+  return [m = metric(name)](const Table& t) { return m(t) * m(t); };
+}
+
+// --- dc_motor_pid -------------------------------------------------------------------------
+// The closed loop from the motor's physical equations (not the diagram's polynomial), states
+// x = [i, w, z, f]: L i' = v - R i - Kt w, J w' = Kt i - b w, the PID's integrator z' = e and
+// derivative filter f' = e - N f, its output v = P e + I z + D N (e - N f), e = r - w.
+struct Loop {
+  Eigen::Matrix4d A;
+  Eigen::Vector4d B;     // of the reference r
+  Eigen::RowVector4d C;  // w = C x
+  double r = 1;          // the reference after its step
+  double t_step = 0.5;
+  double t_stop = 5.5;
+};
+
+Loop motor_loop() {
+  const double J = 0.01, b = 0.1, Kt = 0.01, R = 1, L = 0.5;
+  const double P = 100, I = 200, D = 10, N = 100;
+  Loop loop;
+  loop.A << -R / L, (-Kt - (P + D * N)) / L, I / L, -D * N * N / L,  //
+      Kt / J, -b / J, 0, 0,                                          //
+      0, -1, 0, 0,                                                   //
+      0, -1, 0, -N;
+  loop.B << (P + D * N) / L, 0, 1, 1;
+  loop.C << 0, 1, 0, 0;
+  return loop;
+}
+
+// The steady state, and x(t_step + s) - x_inf = e^(A s) (x(t_step) - x_inf), x(t_step) = 0.
+Eigen::Vector4d steady_state(const Loop& loop) {
+  return -loop.A.partialPivLu().solve(loop.B * loop.r);
+}
+
+double motor_speed_after(double s) {
+  const Loop loop = motor_loop();
+  const Eigen::Vector4d x_inf = steady_state(loop);
+  const Eigen::Matrix4d transition = (loop.A * s).exp();
+  return loop.C * (x_inf - transition * x_inf);
+}
+
+// The integral of e^2 = (C (x - x_inf))^2 from the step to the end: with A'P + PA = -C'C,
+// the integral over [0, T] of e^(A's) C'C e^(As) is P - e^(A'T) P e^(AT).
+double motor_ise() {
+  const Loop loop = motor_loop();
+  const Eigen::Vector4d x0 = -steady_state(loop);
+  const Eigen::Matrix4d A = loop.A;
+  const Eigen::Matrix4d Q = loop.C.transpose() * loop.C;
+  // A'P + PA = -Q, column-major vec(P): P(i, j) is unknown i + 4 j.
+  Eigen::Matrix<double, 16, 16> M = Eigen::Matrix<double, 16, 16>::Zero();
+  Eigen::Matrix<double, 16, 1> rhs;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      for (int k = 0; k < 4; ++k) {
+        M(i + 4 * j, k + 4 * j) += A(k, i);  // (A'P)(i, j) = sum_k A(k, i) P(k, j)
+        M(i + 4 * j, i + 4 * k) += A(k, j);  // (PA)(i, j) = sum_k P(i, k) A(k, j)
+      }
+      rhs(i + 4 * j) = -Q(i, j);
+    }
+  }
+  const Eigen::Matrix<double, 16, 1> p = M.fullPivLu().solve(rhs);
+  const Eigen::Matrix4d Pm = Eigen::Map<const Eigen::Matrix4d>(p.data());
+  const Eigen::Matrix4d E = (A * (loop.t_stop - loop.t_step)).exp();
+  return x0.dot((Pm - E.transpose() * Pm * E) * x0);
+}
+
+Example dc_motor_pid() {
+  const Loop loop = motor_loop();
+  const double solver = 1e-9;
+  const std::string why =
+      "dopri5 at rtol 1e-10 and atol 1e-12 controls each step's error; the global error of "
+      "this stable, smooth loop (signals of order 1) stays a small multiple of it: 1e-9";
+  return {
+      "dc_motor_pid.xml",
+      {{"w 0.2 s after the step [rad/s]", metric("w_probe"), motor_speed_after(0.2), solver, why},
+       {"w at the end [rad/s]", metric("w_final"), motor_speed_after(loop.t_stop - loop.t_step),
+        solver, why},
+       {"ise [(rad/s)^2 s]", metric("ise"), motor_ise(), solver,
+        why + " (the metric integrates the dense output by Boole's rule, order 6)"}},
+      {"Kt", "0.011"}};  // the torque constant 10 % off
+}
+
+// --- thermostat ---------------------------------------------------------------------------
+// C T' = P_h u - (T - T_a)/R_th: each phase is an exponential of time constant tau = R_th C,
+// taking tau ln((T_inf - T1)/(T_inf - T2)) from T1 to T2 toward T_inf.
+struct Room {
+  double tau = 5e-3 * 2e5;
+  double T_a = 5, T_on = 5 + 4000 * 5e-3;  // where the room tends to with the heater off, on
+  double T_low = 20 - 0.5, T_high = 20 + 0.5;
+  double stop = 3000;
+
+  static double phase(double tau, double T_inf, double T1, double T2) {
+    return tau * std::log((T_inf - T1) / (T_inf - T2));
+  }
+  double first_off() const { return phase(tau, T_on, T_a, T_high); }
+  double period() const { return phase(tau, T_a, T_high, T_low) + phase(tau, T_on, T_low, T_high); }
+};
+
+// The times at which the logged heater switches off: the first row at 0 after rows at 1.
+// The Relay's switch is a zero crossing, and the step ends just past it.
+std::vector<double> switch_offs(const Table& t) {
+  const std::vector<double> time = t.times(), heater = t.column("heater");
+  std::vector<double> offs;
+  for (std::size_t k = 1; k < heater.size(); ++k) {
+    if (heater[k - 1] == 1 && heater[k] == 0) offs.push_back(time[k]);
+  }
+  return offs;
+}
+
+Example thermostat() {
+  const Room room;
+  const std::string timing =
+      "the switch times are located zero crossings (to a few ulps), as accurate as the "
+      "temperature: its error, at most about 1e-8 K at rtol 1e-10 (20 degC times rtol, a few "
+      "times over), over the slowest slope at a switch (4.5e-3 K/s) is 2e-6 s: 1e-5 s";
+  // The cycle whose period is farthest from the closed form's.
+  const double period = room.period();
+  const Measure worst_period = [period](const Table& t) {
+    const std::vector<double> offs = switch_offs(t);
+    if (offs.size() < 2) return 0.0;
+    double worst = offs[1] - offs[0];
+    for (std::size_t k = 1; k + 1 < offs.size(); ++k) {
+      const double p = offs[k + 1] - offs[k];
+      if (std::abs(p - period) > std::abs(worst - period)) worst = p;
+    }
+    return worst;
+  };
+  // As many switch-offs as fit before the stop: the limit cycle is kept, none lost or added.
+  const double cycles = std::floor((room.stop - room.first_off()) / period) + 1;
+  return {"thermostat.xml",
+          {{"first switch-off [s]", metric("first_off"), room.first_off(), 1e-5, timing},
+           {"first switch-off from the CSV [s]",
+            [](const Table& t) {
+              const std::vector<double> offs = switch_offs(t);
+              return offs.empty() ? 0.0 : offs[0];
+            },
+            room.first_off(), 1e-5, timing},
+           {"limit-cycle period, the worst cycle [s]", worst_period, period, 1e-5, timing},
+           {"switch-offs in the run",
+            [](const Table& t) { return static_cast<double>(switch_offs(t).size()); }, cycles, 0,
+            "a count"},
+           {"highest temperature [degC]", metric("T_high"), room.T_high, 1e-8,
+            "the relay's threshold, where the crossing is located: the temperature's error at "
+            "rtol 1e-10, at most about 1e-8 K"},
+           {"lowest temperature in the cycle [degC]", metric("T_low"), room.T_low, 1e-8,
+            "as the highest"}},
+          {"P_h", "3800"}};  // the heater 5 % weaker
+}
+
+// --- lookup_actuator ----------------------------------------------------------------------
+// The valve's table, copied by hand from the diagram: flow per unit against opening.
+const std::vector<double> kOpening = {0, 0.1, 0.2, 0.4, 0.6, 0.8, 1};
+const std::vector<double> kFlow = {0, 0.03, 0.044, 0.096, 0.21, 0.46, 1};
+
+double valve(double x) {
+  if (x <= kOpening.front()) return kFlow.front();
+  for (std::size_t k = 1; k < kOpening.size(); ++k) {
+    if (x <= kOpening[k]) {
+      const double f = (x - kOpening[k - 1]) / (kOpening[k] - kOpening[k - 1]);
+      return kFlow[k - 1] + f * (kFlow[k] - kFlow[k - 1]);
+    }
+  }
+  return kFlow.back();
+}
+
+// The area under the table over [0, 1]: the trapezoid rule, exact for a piecewise-linear curve.
+double valve_area() {
+  double area = 0;
+  for (std::size_t k = 1; k < kOpening.size(); ++k) {
+    area += (kOpening[k] - kOpening[k - 1]) * (kFlow[k] + kFlow[k - 1]) / 2;
+  }
+  return area;
+}
+
+Example lookup_actuator() {
+  const double q_max = 0.02, T_stroke = 10, T_full = 2;
+  const std::string exact =
+      "the flow is piecewise linear in t and its kinks are located zero crossings: dopri5 "
+      "integrates each piece exactly, to rounding (1e-15 relative); 1e-12 leaves a margin";
+  return {
+      "lookup_actuator.xml",
+      {{"flow at x = 0.65 [m^3/s]", metric("q_probe"), q_max * valve(0.65), 1e-12 * q_max, exact},
+       {"mean flow over the stroke [m^3/s]", metric("q_mean"), q_max * valve_area(), 1e-12 * q_max,
+        exact + " (the mean: Boole's rule on each step, exact for it)"},
+       {"volume at the end [m^3]", metric("volume"), q_max * (T_stroke * valve_area() + T_full),
+        1e-12 * q_max * (T_stroke + T_full), exact}},
+      {"flow_pu", "[0 0.03 0.044 0.096 0.21 0.48 1]"}};  // one entry of the table mistyped
+}
+
+// --- noisy_measurement --------------------------------------------------------------------
+Example noisy_measurement() {
+  const double c = 2, sigma2 = 0.01, Ts = 1e-3, tau = 0.01, T_avg = 1000;
+  const double a = std::exp(-Ts / tau);
+  const double N = T_avg / Ts;  // samples averaged
+  const double var_y = sigma2 * (1 - a) / (1 + a);
+  // Standard deviations of the estimates (y - c an AR(1) of coefficient a, autocorrelation
+  // a^|j|): the mean of N samples, sqrt(var_y sum_j a^|j| / N) = sqrt(sigma2 / N); the mean
+  // of N squares, var_y sqrt(2 sum_j a^2|j| / N); of N independent squares, sigma2 sqrt(2/N).
+  const double sd_mean = std::sqrt(var_y * (1 + a) / (1 - a) / N);
+  const double sd_var = var_y * std::sqrt(2 * (1 + a * a) / (1 - a * a) / N);
+  const double sd_noise = sigma2 * std::sqrt(2 / N);
+  const std::string bound =
+      "4 standard deviations of the estimate (a seed's chance of failing a correct model: "
+      "6e-5); the metric is the exact sum over the held samples, so the bound is the whole "
+      "error";
+  return {
+      "noisy_measurement.xml",
+      {{"mean of the filtered signal [V]", metric("mean_y"), c, 4 * sd_mean, bound},
+       {"variance of the filtered signal [V^2]", squared("rms_error"), var_y, 4 * sd_var, bound},
+       {"variance of the noise [V^2]", squared("rms_noise"), sigma2, 4 * sd_noise, bound}},
+      {"tau", "0.012"}};  // the filter's time constant 20 % off: 17 % less noise through
+}
+
+const std::vector<Example>& examples() {
+  static const std::vector<Example> all = {
+      dc_motor_pid(),
+      thermostat(),
+      lookup_actuator(),
+      noisy_measurement(),
+  };
+  return all;
+}
+
+Table run_example(const Example& example, const CompileOptions& options = {}) {
+  return run(compile_file(source_path("examples/models/" + example.file), options));
+}
+
+}  // namespace
+
+TEST_CASE("every worked example has an entry", "[examples]") {
+  std::set<std::string> listed;
+  for (const Example& e : examples()) listed.insert(e.file);
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("examples/models"))) {
+    if (entry.path().extension() != ".xml") continue;
+    INFO(entry.path().filename().string() << " needs an entry in tests/examples_test.cpp");
+    CHECK(listed.count(entry.path().filename().string()) == 1);
+  }
+}
+
+TEST_CASE("each worked example gives its number", "[examples]") {
+  for (const Example& example : examples()) {
+    DYNAMIC_SECTION(example.file) {
+      const Table t = run_example(example);
+      for (const Check& check : example.checks) {
+        const double measured = check.measured(t);
+        const double error = std::abs(measured - check.reference);
+        INFO(std::setprecision(12)
+             << example.file << ": " << check.what << " = " << measured << ", reference "
+             << check.reference << ", error " << std::setprecision(3) << error << ", tolerance "
+             << check.tolerance << " (" << check.why << ")");
+        CHECK(error <= check.tolerance);
+      }
+    }
+  }
+}
+
+TEST_CASE("each worked example broken on purpose fails a check", "[examples]") {
+  for (const Example& example : examples()) {
+    DYNAMIC_SECTION(example.file << " with " << example.broken.name << " = "
+                                 << example.broken.expression) {
+      CompileOptions broken;
+      broken.parameter_overrides.push_back(example.broken);
+      const Table t = run_example(example, broken);
+      int failed = 0;
+      std::string errors;
+      for (const Check& check : example.checks) {
+        const double error = std::abs(check.measured(t) - check.reference);
+        if (!(error <= check.tolerance)) ++failed;
+        errors += check.what + ": error " + std::to_string(error) + "; ";
+      }
+      INFO(errors);
+      CHECK(failed > 0);
+    }
+  }
+}
