@@ -147,13 +147,17 @@ void Backlash::output(Context& c) const {
   for (int i = 0; i < y.size(); ++i) {
     const double half = at(width_, i) / 2;
     const double previous = last[0] == 0 ? at(initial_, i) : last[1 + i];
-    int contact = static_cast<int>(mode[i]);
-    if (!c.hold_mode() || contact == kNoContact) {
-      contact = previous < u[i] - half   ? kPushedUp
-                : previous > u[i] + half ? kPushedDown
-                                         : kFree;
+    const int contact = previous < u[i] - half   ? kPushedUp
+                        : previous > u[i] + half ? kPushedDown
+                                                 : kFree;
+    // Free at the last major step, it stays free through the step: engaging is located.
+    // Pushed, y follows u while u goes on, and holds where u turns back (y is continuous
+    // in u, so the turn needs no crossing).
+    if (c.hold_mode() && static_cast<int>(mode[i]) == kFree) {
+      y[i] = previous;
+    } else {
+      y[i] = contact == kPushedUp ? u[i] - half : contact == kPushedDown ? u[i] + half : previous;
     }
-    y[i] = contact == kPushedUp ? u[i] - half : contact == kPushedDown ? u[i] + half : previous;
     if (c.major_step()) mode[i] = contact;
   }
 }
@@ -165,17 +169,16 @@ void Backlash::update(Context& c) const {
 }
 
 void Backlash::zero_crossings(Context& c, std::span<double> g) const {
-  // Free, the input reaching the upper or the lower side engages it; pushed, it lets go where
-  // the input turns, which the next major step sees.
+  // The input reaching either side from where y was at the last major step: from free, it
+  // engages; pushed against one side (that function 0 there), reaching the other is the
+  // reversal through the play.
   const auto last = c.discrete_state();
   const auto u = c.input(0);
-  const auto mode = c.modes();
   for (int i = 0; i < u.size(); ++i) {
     const double half = at(width_, i) / 2;
     const double previous = last[0] == 0 ? at(initial_, i) : last[1 + i];
-    const bool free = static_cast<int>(mode[i]) == kFree;
-    g[2 * static_cast<std::size_t>(i)] = free ? u[i] - half - previous : 1;
-    g[2 * static_cast<std::size_t>(i) + 1] = free ? u[i] + half - previous : 1;
+    g[2 * static_cast<std::size_t>(i)] = u[i] - half - previous;
+    g[2 * static_cast<std::size_t>(i) + 1] = u[i] + half - previous;
   }
 }
 
@@ -185,9 +188,10 @@ BlockType Backlash::type() {
       "Backlash",
       "play between a driving and a driven part (Simulink's Backlash): y holds while u moves "
       "within width/2 of it, and is pushed along, y = u - width/2 or u + width/2, once u reaches "
-      "a side. Engaging is located; letting go, where u turns, is seen at the major step after "
-      "the turn, so y holds its value there (a turn at a major step, as a triangle wave's corner, "
-      "is exact)",
+      "a side. Reaching a side is located; where u turns while pushing, y holds from the "
+      "turn on if it lies at a major step (a triangle wave's corner), else from where u "
+      "comes back to y's side at the last major step (the input's turn inside a step is not "
+      "known to the block)",
       {{"width", K::kVector, "1", "the play, >= 0"},
        {"initial", K::kVector, "0", "y before the first step"}},
       {{"u", "any width"}},
@@ -195,7 +199,7 @@ BlockType Backlash::type() {
       [](const ParameterValues& p) {
         return std::make_unique<Backlash>(p.vector("width"), p.vector("initial"));
       },
-      "while free, u - width/2 - y and u + width/2 - y (the sides)"};
+      "u - width/2 - y and u + width/2 - y, y at the last major step (the sides)"};
 }
 
 void register_memory_discontinuity_blocks(BlockRegistry& registry) {

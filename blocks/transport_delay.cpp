@@ -62,6 +62,14 @@ int History::older_than(const Context::ConstVector& s, double t) const {
   return lo;
 }
 
+bool History::landed_at(const Context::ConstVector& s, double t) const {
+  if (!std::isfinite(t)) return false;
+  const int j = older_than(s, t);
+  // Just past it, as the engine ends a step at a located crossing.
+  return j < held(s) && time(s, j) - t <= 64 * std::numeric_limits<double>::epsilon() *
+                                               std::max(1.0, std::abs(t));
+}
+
 void History::record(Context::Vector s, double t, const Context::ConstVector& u,
                      double earliest_needed) const {
   const Context::ConstVector view(s.data(), s.size());
@@ -153,8 +161,12 @@ void TransportDelay::output(Context& c) const {
   // The smooth stretch `at` lies in: between two breakpoints, or after the last (-1: before
   // the start). Through a step that locates the next breakpoint, the stretch of the last
   // major step, continued: the solver integrates a smooth function up to the breakpoint.
+  // In the input's time the stretches start at t0 and at the breakpoints but the last
+  // (t0 + k delay for k < kBreakpoints), where the input was sampled as the solver landed
+  // on them. One the solver did not land on (fixed steps) bounds no stretch: a kink there
+  // was smeared anyway, and a smooth input keeps its four samples.
   const double t0 = History::start(s);
-  double k = std::min(std::floor((at - t0) / delay_), double{kBreakpoints});
+  double k = std::min(std::floor((at - t0) / delay_), double{kBreakpoints - 1});
   const double next = s[3];
   if (c.hold_mode() && next <= kBreakpoints) k = std::min(k, next - 2);
   if (k < 0) {
@@ -162,8 +174,9 @@ void TransportDelay::output(Context& c) const {
     return;
   }
   const double from = t0 + k * delay_;
-  const double to = k < kBreakpoints ? t0 + (k + 1) * delay_ : kInfinity;
-  history_.value_at(s, at, from, to, c.output(0));
+  const double to = k + 1 < kBreakpoints ? t0 + (k + 1) * delay_ : kInfinity;
+  history_.value_at(s, at, history_.landed_at(s, from) ? from : -kInfinity,
+                    history_.landed_at(s, to) ? to : kInfinity, c.output(0));
 }
 
 void TransportDelay::update(Context& c) const {

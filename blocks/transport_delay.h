@@ -47,6 +47,8 @@ class History {
   // extrapolated past the newest one. Needs a sample.
   void value_at(const Context::ConstVector& s, double at, double from, double to,
                 Context::Vector y) const;
+  // Whether a sample was taken at time t (or just past it).
+  bool landed_at(const Context::ConstVector& s, double t) const;
 
  private:
   int held(const Context::ConstVector& s) const { return static_cast<int>(s[0]); }

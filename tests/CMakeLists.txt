@@ -5,6 +5,7 @@ add_executable(blockflow_tests
   adaptive_test.cpp
   algebraic_loop_test.cpp
   blocks_test.cpp
+  continuous_blocks_test.cpp
   custom_block_test.cpp
   discrete_blocks_test.cpp
   discontinuities_test.cpp
@@ -20,6 +21,7 @@ add_executable(blockflow_tests
   linear_blocks_test.cpp
   main.cpp
   mechanical_test.cpp
+  memory_discontinuities_test.cpp
   noise_blocks_test.cpp
   matrix_parameters_test.cpp
   examples_test.cpp
@@ -31,6 +33,7 @@ add_executable(blockflow_tests
   solver_test.cpp
   source_blocks_test.cpp
   support.cpp
+  transport_delay_test.cpp
 )
 target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks blockflow_twins
                       Catch2::Catch2)
