@@ -14,14 +14,14 @@
 #include <tinyxml2.h>
 
 #include "blockflow/diagram.h"
+#include "blockflow/parameters.h"
 #include "blockflow/registry.h"
 #include "blockflow/text.h"
 
 namespace blockflow {
 namespace {
 
-// A diagram of 100 000 blocks is about 8 MiB.
-constexpr std::uintmax_t kMaxDiagramBytes = std::uintmax_t{64} << 20;
+// kMaxDiagramBytes (parameters.h) caps the file: a block's data files share it.
 
 using tinyxml2::XMLAttribute;
 using tinyxml2::XMLDocument;

@@ -29,6 +29,7 @@ ParameterValues evaluate_block_parameters(const BlockDefinition& block, const Bl
   ParameterValues values;
   values.reserve(type.parameters.size());
   values.set_scope(&scope);
+  values.set_where(block.where);
   for (const ParameterSpec& spec : type.parameters) {
     const std::string* written = nullptr;
     for (const auto& [name, expression] : block.parameters) {

@@ -1,6 +1,7 @@
 // Block parameters: what a block type declares, and the values a block is built from.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -9,9 +10,16 @@
 
 #include <Eigen/Core>
 
+#include "blockflow/error.h"
+
 namespace blockflow {
 
 class ExpressionScope;
+
+// The largest file blockflow reads: a diagram, or a data file a block's parameter names
+// (FromFile's CSV), so that a mistyped path to a huge file gets an error, not all memory.
+// A diagram of 100 000 blocks is about 8 MiB.
+inline constexpr std::uintmax_t kMaxDiagramBytes = std::uintmax_t{64} << 20;
 
 enum class ParameterKind {
   kScalar,  // one expression: gain="1/tau"
@@ -56,12 +64,19 @@ class ParameterValues {
   std::vector<std::pair<std::string, double>> numbers_in_scope() const;
   void set_scope(const ExpressionScope* scope) { scope_ = scope; }
 
+  // Where the block was written: the diagram file (a subsystem's own file for a block in
+  // one) and line, for a block that reads a file its parameters name relative to the
+  // diagram's directory. Empty when built outside a diagram.
+  const SourceLocation& where() const { return where_; }
+  void set_where(SourceLocation where) { where_ = std::move(where); }
+
  private:
   const Value& find(std::string_view name) const;
   // A block has a handful of parameters: a vector searched in order costs one allocation,
   // where a map costs one per parameter (a generated diagram builds 10^5 of these).
   std::vector<std::pair<std::string, Value>> values_;
   const ExpressionScope* scope_ = nullptr;
+  SourceLocation where_;
 };
 
 }  // namespace blockflow
