@@ -7,6 +7,7 @@ add_library(blockflow_blocks
   discrete.cpp
   elementwise.cpp
   expression_blocks.cpp
+  from_file.cpp
   library.cpp
   linear.cpp
   logic.cpp

@@ -7,6 +7,7 @@
 #include "discontinuities.h"
 #include "discrete.h"
 #include "expression_blocks.h"
+#include "from_file.h"
 #include "linear.h"
 #include "logic.h"
 #include "lookup.h"
@@ -22,6 +23,7 @@ namespace blockflow {
 void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_source_blocks(registry);
   blocks::register_waveform_blocks(registry);
+  blocks::register_from_file_blocks(registry);
   blocks::register_noise_blocks(registry);
   blocks::register_arithmetic_blocks(registry);
   blocks::register_discontinuity_blocks(registry);
