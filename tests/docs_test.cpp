@@ -63,7 +63,11 @@ Names registered(const BlockRegistry& registry) {
 // Values for the parameters a type requires, by parameter name: a type with a required
 // parameter not listed here fails the tests below until it is added.
 const std::map<std::string, std::string> kRequiredExamples = {
-    {"sample_time", "0.1"}, {"J", "0.01"}, {"indices", "2, 1"}};
+    {"sample_time", "0.1"},
+    {"J", "0.01"},
+    {"indices", "2, 1"},
+    {"file", BLOCKFLOW_SOURCE_DIR "/tests/data/from_file_pwl.csv"},
+    {"column", "u"}};
 
 // A block of `type` built from its defaults (and the examples above), as the compiler
 // builds one.
