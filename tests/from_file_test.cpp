@@ -135,7 +135,7 @@ bool lands_on(const Table& run, const std::vector<double>& times) {
 
 }  // namespace
 
-TEST_CASE("FromFile: ports and widths, no inputs, one crossing and one mode",
+TEST_CASE("FromFile: ports and widths and no inputs with one crossing and one mode",
           "[blocks][from_file]") {
   const auto block = make_builtin_block("FromFile", {{"file", kPwl}, {"column", "v, u"}});
   CHECK(block->inputs().empty());  // no feedthrough: nothing to feed through
@@ -322,6 +322,7 @@ TEST_CASE("FromFile: a piecewise-linear file integrated by dopri5 lands on every
   // u and v of tests/data/from_file_pwl.csv: kinks at 1 and 1.5, a jump at 2.5 (two rows),
   // held from 4 on. Between the file's times the integral is a quadratic, which dopri5
   // integrates exactly: a step over a time would be off by a part of the step past it.
+  // Measured: 7.1e-15 (u) and 6.2e-15 (v); 3.2e-9 for u with zero_crossings="off".
   const std::string body = R"(
     <block type="FromFile" name="f" file=")" +
                            kPwl + R"(" column="u, v"/>
@@ -355,11 +356,11 @@ TEST_CASE("FromFile: a piecewise-linear file integrated by dopri5 lands on every
   WARN("... and with zero_crossings=\"off\": " << worst_error(off, "x[0]", exact(kPwlU)));
 }
 
-TEST_CASE("FromFile: a zoh file's jumps integrated exactly, zero after its end",
+TEST_CASE("FromFile: a zoh file's jumps integrated exactly and zero after its end",
           "[blocks][from_file][zc]") {
   // level of tests/data/from_file_steps.csv held from each row: 0 before 0.5, 1, then -2
   // from 1 (the later of two rows), 0.5 from 2.25, and 0 from 3 on (extrapolation zero).
-  // Its integral at 4: 0.5 - 2.5 + 0.375 = -1.625.
+  // Its integral at 4: 0.5 - 2.5 + 0.375 = -1.625. Measured: 4.1e-15 at worst.
   const std::string body = R"(
     <block type="FromFile" name="f" file=")" +
                            kSteps +
