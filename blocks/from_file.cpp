@@ -189,13 +189,17 @@ TimeSeries read_time_series(const std::string& path, const std::vector<std::stri
 
   TimeSeries series;
   std::vector<double> values;  // row by row
-  const auto at_line = [&] { return path + ":" + std::to_string(lines.number()) + ": "; };
+  // A bad row is reported at its own place in the CSV file (the compiler adds whose it is).
+  const auto row_error = [&](const std::string& message) {
+    return DiagramError({path, lines.number()}, message);
+  };
   while (lines.next(line)) {
     if (trimmed(line).empty()) continue;
     split_cells(line, cells);
     if (cells.size() != header.size()) {
-      throw BlockError(at_line() + "the row has " + std::to_string(cells.size()) +
-                       " cells, but the header has " + std::to_string(header.size()));
+      throw row_error("the row has " + std::to_string(cells.size()) +
+                      (cells.size() == 1 ? " cell" : " cells") + ", but the header has " +
+                      std::to_string(header.size()));
     }
     // A log's row of another rate's signal leaves the columns asked for empty: not a time of
     // theirs. Some empty and some not would need a hold per column: refused.
@@ -206,24 +210,24 @@ TimeSeries read_time_series(const std::string& path, const std::vector<std::stri
     if (empty > 0) {
       const std::size_t blank = *std::find_if(cell_of.begin(), cell_of.end(), is_empty);
       const std::size_t full = *std::find_if_not(cell_of.begin(), cell_of.end(), is_empty);
-      throw BlockError(at_line() + "column '" + header[blank] + "' is empty but column '" +
-                       header[full] + "' is not (signals logged at different rates): read " +
-                       "them with a FromFile each");
+      throw row_error("column '" + header[blank] + "' is empty but column '" + header[full] +
+                      "' is not (signals logged at different rates): read " +
+                      "them with a FromFile each");
     }
     const auto parsed = [&](std::size_t c) {
       double v = 0;
       const bool number = parse_number(cells[c], v);
       if (number && std::isfinite(v)) return v;
       const std::string what = c == 0 ? "the time" : "column '" + header[c] + "'";
-      if (cells[c].empty()) throw BlockError(at_line() + what + " is empty");
-      throw BlockError(at_line() + "'" + std::string(cells[c]) + "' in " + what + " is not " +
-                       (number ? "finite" : "a number"));
+      if (cells[c].empty()) throw row_error(what + " is empty");
+      throw row_error("'" + std::string(cells[c]) + "' in " + what + " is not " +
+                      (number ? "finite" : "a number"));
     };
     const double t = parsed(0);
     if (!series.times.empty() && t < series.times.back()) {
-      throw BlockError(at_line() + "the time " + number_text(t) + " is before the previous row's " +
-                       number_text(series.times.back()) +
-                       ": the times must not decrease (two rows at one time make a jump)");
+      throw row_error("the time " + number_text(t) + " is before the previous row's " +
+                      number_text(series.times.back()) +
+                      ": the times must not decrease (two rows at one time make a jump)");
     }
     series.times.push_back(t);
     for (std::size_t c : cell_of) values.push_back(parsed(c));

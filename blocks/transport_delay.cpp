@@ -66,8 +66,8 @@ bool History::landed_at(const Context::ConstVector& s, double t) const {
   if (!std::isfinite(t)) return false;
   const int j = older_than(s, t);
   // Just past it, as the engine ends a step at a located crossing.
-  return j < held(s) && time(s, j) - t <= 64 * std::numeric_limits<double>::epsilon() *
-                                               std::max(1.0, std::abs(t));
+  return j < held(s) &&
+         time(s, j) - t <= 64 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
 }
 
 void History::record(Context::Vector s, double t, const Context::ConstVector& u,
@@ -191,8 +191,8 @@ void TransportDelay::update(Context& c) const {
 void TransportDelay::zero_crossings(Context& c, std::span<double> g) const {
   const Context::ConstVector s(c.discrete_state().data(), c.discrete_state().size());
   const double next = s[3];
-  g[0] = History::empty(s) || next > kBreakpoints ? 1
-                                                  : c.time() - (History::start(s) + next * delay_);
+  g[0] =
+      History::empty(s) || next > kBreakpoints ? 1 : c.time() - (History::start(s) + next * delay_);
 }
 
 BlockType TransportDelay::type() {
@@ -223,10 +223,11 @@ VariableTransportDelay::VariableTransportDelay(double maximum_delay, Eigen::Vect
                                                int buffer)
     : maximum_delay_(maximum_delay), initial_(std::move(initial)), buffer_(checked_buffer(buffer)) {
   if (!(maximum_delay > 0) || !std::isfinite(maximum_delay)) {
-    throw BlockError("maximum_delay (" + number_text(maximum_delay) + ") must be positive and finite");
+    throw BlockError("maximum_delay (" + number_text(maximum_delay) +
+                     ") must be positive and finite");
   }
   declare_input("u", kInheritedWidth, Feedthrough::kNone);
-  declare_input("d", kInheritedWidth);  // read now: y depends on it directly
+  declare_input("d", 1);  // one delay for every element, read now: y depends on it directly
   declare_output("y");
   declare_sample_time(SampleTime::continuous());
 }
@@ -239,10 +240,6 @@ void VariableTransportDelay::infer_output_widths(std::span<const int> in,
 void VariableTransportDelay::configure(Configuration& config) {
   const int u = config.input_width(0);
   check_initial(initial_, u);
-  if (config.input_width(1) != 1) {
-    throw BlockError("input 'd' has width " + std::to_string(config.input_width(1)) +
-                     "; the delay is one scalar for every element of u");
-  }
   history_ = History(buffer_, u);
   config.set_discrete_state_size(history_.state_size());
   config.set_updated_at_major_steps();
@@ -256,16 +253,14 @@ void VariableTransportDelay::output(Context& c) const {
   const double at = c.time() - delay;
   auto mode = c.modes();
   // Through a step that locates t - d reaching the start: the branch of the last major step.
-  const bool initial = c.hold_mode() && mode[0] != 0
-                           ? mode[0] < 0
-                           : History::empty(s) || at < History::start(s);
+  const bool initial =
+      c.hold_mode() && mode[0] != 0 ? mode[0] < 0 : History::empty(s) || at < History::start(s);
   if (c.major_step()) mode[0] = initial ? -1 : 1;
   if (initial) {
     fill_initial(initial_, c.output(0));
     return;
   }
-  history_.value_at(s, std::max(at, History::start(s)), History::start(s), kInfinity,
-                    c.output(0));
+  history_.value_at(s, std::max(at, History::start(s)), History::start(s), kInfinity, c.output(0));
 }
 
 void VariableTransportDelay::update(Context& c) const {
@@ -280,21 +275,22 @@ void VariableTransportDelay::zero_crossings(Context& c, std::span<double> g) con
 
 BlockType VariableTransportDelay::type() {
   using K = ParameterKind;
-  return {"VariableTransportDelay",
-          "y(t) = u(t - d(t)), the delay d an input clamped to [0, maximum_delay], initial "
-          "while t - d is before the start (Simulink's Variable Transport Delay); the history "
-          "interpolated as TransportDelay's",
-          {{"maximum_delay", K::kScalar, "10", "the largest delay kept, > 0"},
-           {"initial", K::kVector, "0", "y while t - d is before the start"},
-           {"buffer", K::kScalar, "4096",
-            "the samples kept: at least the major steps maximum_delay spans"}},
-          {{"u", "any width (no direct feedthrough)"}, {"d", "the delay, scalar (direct feedthrough)"}},
-          {{"y", "u delayed by d"}},
-          [](const ParameterValues& p) {
-            return std::make_unique<VariableTransportDelay>(
-                p.scalar("maximum_delay"), p.vector("initial"), checked_buffer(p.scalar("buffer")));
-          },
-          "t - d - t0: where y leaves its initial value"};
+  return {
+      "VariableTransportDelay",
+      "y(t) = u(t - d(t)), the delay d an input clamped to [0, maximum_delay], initial "
+      "while t - d is before the start (Simulink's Variable Transport Delay); the history "
+      "interpolated as TransportDelay's",
+      {{"maximum_delay", K::kScalar, "10", "the largest delay kept, > 0"},
+       {"initial", K::kVector, "0", "y while t - d is before the start"},
+       {"buffer", K::kScalar, "4096",
+        "the samples kept: at least the major steps maximum_delay spans"}},
+      {{"u", "any width (no direct feedthrough)"}, {"d", "the delay, scalar (direct feedthrough)"}},
+      {{"y", "u delayed by d"}},
+      [](const ParameterValues& p) {
+        return std::make_unique<VariableTransportDelay>(
+            p.scalar("maximum_delay"), p.vector("initial"), checked_buffer(p.scalar("buffer")));
+      },
+      "t - d - t0: where y leaves its initial value"};
 }
 
 void register_transport_delay_blocks(BlockRegistry& registry) {

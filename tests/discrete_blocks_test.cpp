@@ -215,7 +215,6 @@ TEST_CASE("Memory: the previous hit's input at a discrete rate it inherits", "[b
   const double error = max_difference(y, exact);
   INFO("error " << error);
   CHECK(error == 0);
-
 }
 
 TEST_CASE("Memory: the previous major step's input at the continuous rate", "[blocks][discrete]") {

@@ -269,12 +269,31 @@ Example noisy_measurement() {
       {"tau", "0.012"}};  // the filter's time constant 20 % off: 17 % less noise through
 }
 
+// --- fopdt_p_control ---------------------------------------------------------------------
+// y' = (K u(t - theta) - y) / tau, u = Kp (1 - y), u(t < 0) = 0, by the method of steps
+// (the diagram's comment derives it), to t = 3 theta.
+double fopdt_output(double t) {
+  const double K = 2, tau = 5, theta = 2, Kp = 0.4, g = K * Kp;
+  if (t <= theta) return 0;
+  if (t <= 2 * theta) return g * (1 - std::exp(-(t - theta) / tau));
+  const double s = t - 2 * theta, a = g * (1 - g), b = g * g;
+  const double y2 = g * (1 - std::exp(-theta / tau));
+  return a + (b / tau) * s * std::exp(-s / tau) + (y2 - a) * std::exp(-s / tau);
+}
+
+Example fopdt_p_control() {
+  const std::string why =
+      "dopri5 at rtol 1e-10 on a loop of order 1, plus the delay's cubic through the history "
+      "between steps (its error ~ h^4 |y''''|, about 1e-10 at these steps): 1e-8";
+  return {"fopdt_p_control.xml",
+          {{"y at 1.5 theta", metric("y_probe"), fopdt_output(3), 1e-8, why},
+           {"y at 3 theta", metric("y_end"), fopdt_output(6), 1e-8, why}},
+          {"theta", "2.2"}};  // the dead time 10 % off
+}
+
 const std::vector<Example>& examples() {
   static const std::vector<Example> all = {
-      dc_motor_pid(),
-      thermostat(),
-      lookup_actuator(),
-      noisy_measurement(),
+      dc_motor_pid(), thermostat(), lookup_actuator(), noisy_measurement(), fopdt_p_control(),
   };
   return all;
 }

@@ -260,25 +260,33 @@ TEST_CASE("FromFile: parameter and file errors", "[blocks][from_file]") {
         prefix + "the CSV file '" + bad +
             "' has no rows with values in the columns asked for, only its header");
 
-  // A bad row: the CSV file's line.
+  // A bad row: at the CSV file's line, saying whose file it is.
+  const std::string whose = " (read by block 'f' (FromFile) at test.xml:3)";
   CHECK(file_error("time,u\n0,1\n1,abc\n") ==
-        prefix + bad + ":3: 'abc' in column 'u' is not a number");
-  CHECK(file_error("time,u\n0,1\nx,2\n") == prefix + bad + ":3: 'x' in the time is not a number");
+        bad + ":3: error: 'abc' in column 'u' is not a number" + whose);
+  CHECK(file_error("time,u\n0,1\nx,2\n") ==
+        bad + ":3: error: 'x' in the time is not a number" + whose);
   CHECK(file_error("time,u\n0,1\n1,2,3\n") ==
-        prefix + bad + ":3: the row has 3 cells, but the header has 2");
+        bad + ":3: error: the row has 3 cells, but the header has 2" + whose);
   CHECK(file_error("time,u\n0,1\n1\n") ==
-        prefix + bad + ":3: the row has 1 cells, but the header has 2");
-  CHECK(file_error("time,u\n0,1\n2,2\n1,3\n") ==
-        prefix + bad +
-            ":4: the time 1 is before the previous row's 2: the times must not decrease (two "
-            "rows at one time make a jump)");
-  CHECK(file_error("time,u\n0,nan\n") == prefix + bad + ":2: 'nan' in column 'u' is not finite");
-  CHECK(file_error("time,u\ninf,1\n") == prefix + bad + ":2: 'inf' in the time is not finite");
-  CHECK(file_error("time,u\n0,1\n,2\n") == prefix + bad + ":3: the time is empty");
+        bad + ":3: error: the row has 1 cell, but the header has 2" + whose);
+  CHECK(
+      file_error("time,u\n0,1\n2,2\n1,3\n") ==
+      bad +
+          ":4: error: the time 1 is before the previous row's 2: the times must not decrease (two "
+          "rows at one time make a jump)" +
+          whose);
+  CHECK(file_error("time,u\n0,nan\n") ==
+        bad + ":2: error: 'nan' in column 'u' is not finite" + whose);
+  CHECK(file_error("time,u\ninf,1\n") ==
+        bad + ":2: error: 'inf' in the time is not finite" + whose);
+  CHECK(file_error("time,u\n0,1\n,2\n") == bad + ":3: error: the time is empty" + whose);
   CHECK(file_error("time,u,v\n0,1,2\n1,,3\n", "u, v") ==
-        prefix + bad +
-            ":3: column 'u' is empty but column 'v' is not (signals logged at different rates): "
-            "read them with a FromFile each");
+        bad +
+            ":3: error: column 'u' is empty but column 'v' is not (signals logged at different "
+            "rates): "
+            "read them with a FromFile each" +
+            whose);
 
   // The choices.
   CHECK(error_of(from_file(kPwl, "u", R"(interpolation="cubic")")) ==
@@ -432,6 +440,6 @@ TEST_CASE("FromFile: a blockflow log played back gives its values at its times",
     CHECK(back[i] == held);
   }
   CHECK(error_of(from_file(csv, "s, d"))
-            .find(csv + ":3: column 'd' is empty but column 's' is "
+            .find(csv + ":3: error: column 'd' is empty but column 's' is "
                         "not") != std::string::npos);
 }

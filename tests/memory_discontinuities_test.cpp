@@ -160,7 +160,8 @@ TEST_CASE("Backlash: a triangle wave through the play against the closed form",
   };
   const std::vector<double> time = t.times(), y = t.column("y");
   double error = 0;
-  for (std::size_t k = 0; k < time.size(); ++k) error = std::max(error, std::abs(y[k] - exact(time[k])));
+  for (std::size_t k = 0; k < time.size(); ++k)
+    error = std::max(error, std::abs(y[k] - exact(time[k])));
   INFO("error " << error << " over " << time.size() << " steps");
   CHECK(error < 1e-12);
   // Between the steps too: y is piecewise linear between its engagements (0.25, then 0.5

@@ -112,7 +112,8 @@ TEST_CASE("TransportDelay: a first-order loop with dead time against the method 
                                    R"(<simulation stop="6" solver="dopri5" rtol="1e-8"/>)"));
   const std::vector<double> time = t.times(), y = t.column("y");
   double error = 0;
-  for (std::size_t k = 0; k < y.size(); ++k) error = std::max(error, std::abs(y[k] - exact(time[k])));
+  for (std::size_t k = 0; k < y.size(); ++k)
+    error = std::max(error, std::abs(y[k] - exact(time[k])));
   INFO("error " << error);
   CHECK(error <= 1e-6);  // the issue's bound; measured 8.6e-9
   // The jump at 2 and the kink at 4 are major steps (located), so no cubic spans them.
@@ -135,7 +136,8 @@ TEST_CASE("TransportDelay: a cubic delayed exactly at any delay and step", "[blo
                                    R"(<simulation stop="2" step="0.013" solver="rk4"/>)"}) {
       INFO("delay " << delay << ", " << simulation);
       const Table t = run_text(diagram(std::string(kCube) + R"(
-        <block type="TransportDelay" name="d" delay=")" + delay + R"("/>
+        <block type="TransportDelay" name="d" delay=")" +
+                                           delay + R"("/>
         <connect from="cube" to="d"/><log signal="d" name="y"/>)",
                                        simulation));
       const double tau = std::stod(delay);
@@ -185,8 +187,8 @@ TEST_CASE("TransportDelay: a delay shorter than the steps, in a loop, under dopr
   CHECK(over == 0);
   CHECK(std::isfinite(t.column("x").back()));
 
-  const Table fine = run_text(diagram(
-      body, R"(<simulation stop="10" solver="dopri5" rtol="1e-9" max_step="0.0008"/>)"));
+  const Table fine = run_text(
+      diagram(body, R"(<simulation stop="10" solver="dopri5" rtol="1e-9" max_step="0.0008"/>)"));
   double error = 0;
   const std::vector<double> fine_time = fine.times(), fine_y = fine.column("y");
   for (std::size_t k = 0; k < fine_y.size(); ++k) {
@@ -216,8 +218,8 @@ TEST_CASE("VariableTransportDelay: ports, feedthrough and errors", "[blocks][del
   CHECK(error_of(R"(<block type="Constant" name="u" value="1, 2"/>
 <block type="VariableTransportDelay" name="d"/><connect from="u" to="d.1"/>
 <connect from="u" to="d.2"/>)") ==
-        "test.xml:4: error: block 'd' (VariableTransportDelay): input 'd' has width 2; the delay "
-        "is one scalar for every element of u");
+        "test.xml:4: error: width mismatch: input 'd' of block 'd' (VariableTransportDelay) "
+        "takes width 1, but output 'y' of block 'u' (Constant) has width 2");
 }
 
 TEST_CASE("VariableTransportDelay: a cubic through a growing and a clamped delay",

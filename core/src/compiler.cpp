@@ -220,6 +220,12 @@ class Compiler {
     } catch (const BlockError& e) {
       diagnostics_.add(def.where, detail::describe(def) + ": " + e.what());
       return nullptr;
+    } catch (const DiagramError& e) {
+      // A fault in a file the block reads (a data file's row): that place first, so that an
+      // editor jumps there, and whose file it is.
+      diagnostics_.add(e.where(), e.message() + " (read by " + detail::describe(def) + " at " +
+                                      def.where.to_string() + ")");
+      return nullptr;
     } catch (...) {
       diagnostics_.add(def.where, detail::describe(def) + ": the factory of " + origin +
                                       " failed: " + describe_exception());
