@@ -75,12 +75,17 @@ std::vector<std::string> candidates(const ExpressionNames& names) {
   return all;
 }
 
+// A fault in the expressions of `parameter`: reported at its attribute's line.
+BlockError parameter_error(const std::string& parameter, const std::string& message) {
+  return BlockError("parameter '" + parameter + "': " + message, parameter);
+}
+
 // Where `name` comes from, or none when the block does not know it.
 std::optional<ExpressionVariable> classify(const std::string& name, const ExpressionNames& names,
                                            const std::string& parameter, const std::string& text) {
   using Source = ExpressionVariable::Source;
   const auto out_of_range = [&](const std::string& what) {
-    return BlockError("parameter '" + parameter + "': '" + name + "' in '" + text + "': " + what);
+    return parameter_error(parameter, "'" + name + "' in '" + text + "': " + what);
   };
   if (name == "t" && names.time) return ExpressionVariable{name, Source::kTime, 0, 0};
   if (name == "u" && names.inputs == 1) return ExpressionVariable{name, Source::kInput, 0, 0};
@@ -121,8 +126,8 @@ std::string muparser_text(const std::string& parameter, const std::string& text,
                                      return std::isspace(static_cast<unsigned char>(ch));
                                    });
     if (blank) {
-      throw BlockError("parameter '" + parameter + "': expression " + std::to_string(count) +
-                       " of '" + text + "' is empty");
+      throw parameter_error(parameter,
+                            "expression " + std::to_string(count) + " of '" + text + "' is empty");
     }
     begin = i + 1;
   }
@@ -134,9 +139,10 @@ std::string muparser_text(const std::string& parameter, const std::string& text,
       continue;
     }
     if (i > 0 && (out[i - 1] == '<' || out[i - 1] == '>' || out[i - 1] == '!')) continue;
-    throw BlockError("parameter '" + parameter + "': '" + text +
-                     "' assigns with '='; an expression only computes a value (compare with "
-                     "'==')");
+    throw parameter_error(
+        parameter, "'" + text +
+                       "' assigns with '='; an expression only computes a value (compare with "
+                       "'==')");
   }
   return out;
 }
@@ -159,8 +165,9 @@ ExpressionList::ExpressionList(std::string parameter, const std::string& text,
     for (const std::string& name : used) {
       std::optional<ExpressionVariable> v = classify(name, names, parameter_, text_);
       if (!v) {
-        throw BlockError("parameter '" + parameter_ + "': unknown name '" + name + "' in '" +
-                         text_ + "'" + did_you_mean(name, candidates(names)) + what_names(names));
+        throw parameter_error(parameter_, "unknown name '" + name + "' in '" + text_ + "'" +
+                                              did_you_mean(name, candidates(names)) +
+                                              what_names(names));
       }
       variables_.push_back(std::move(*v));
     }
@@ -171,12 +178,12 @@ ExpressionList::ExpressionList(std::string parameter, const std::string& text,
     int results = 0;
     p.Eval(results);  // compiles the bytecode, which every later call runs
     if (results != size_) {
-      throw BlockError("parameter '" + parameter_ + "': '" + text_ + "' gives " +
-                       std::to_string(results) + " values, but is written as " +
-                       std::to_string(size_) + " expressions");
+      throw parameter_error(parameter_, "'" + text_ + "' gives " + std::to_string(results) +
+                                            " values, but is written as " + std::to_string(size_) +
+                                            " expressions");
     }
   } catch (const mu::ParserError& e) {
-    throw BlockError("parameter '" + parameter_ + "': cannot read '" + text_ + "': " + e.GetMsg());
+    throw parameter_error(parameter_, "cannot read '" + text_ + "': " + e.GetMsg());
   }
 }
 
@@ -255,8 +262,9 @@ void check_elements(const ExpressionList& list, const Configuration& config) {
   if (highest < config.input_width(0)) return;
   const int width = config.input_width(0);
   throw BlockError("parameter '" + list.parameter() + "' names u" + std::to_string(highest + 1) +
-                   ", but input 'u' has " + std::to_string(width) +
-                   (width == 1 ? " element" : " elements"));
+                       ", but input 'u' has " + std::to_string(width) +
+                       (width == 1 ? " element" : " elements"),
+                   list.parameter());
 }
 
 }  // namespace
@@ -302,10 +310,11 @@ ODE::ODE(int states, const Eigen::VectorXd& initial, const std::string& derivati
     : derivatives_("derivatives", derivatives, ode_names(states, inputs), constants) {
   if (derivatives_.size() != states) {
     throw BlockError("derivatives has " + std::to_string(derivatives_.size()) +
-                     (derivatives_.size() == 1 ? " expression" : " expressions") +
-                     ", but the block has " + std::to_string(states) +
-                     (states == 1 ? " state" : " states") +
-                     ": give one per state, separated by ';'");
+                         (derivatives_.size() == 1 ? " expression" : " expressions") +
+                         ", but the block has " + std::to_string(states) +
+                         (states == 1 ? " state" : " states") +
+                         ": give one per state, separated by ';'",
+                     "derivatives");
   }
   if (initial.size() == 1) {
     initial_ = Eigen::VectorXd::Constant(states, initial[0]);
@@ -313,8 +322,9 @@ ODE::ODE(int states, const Eigen::VectorXd& initial, const std::string& derivati
     initial_ = initial;
   } else {
     throw BlockError("initial has " + std::to_string(initial.size()) +
-                     " elements, but the block has " + std::to_string(states) +
-                     " states: give one value, or " + std::to_string(states));
+                         " elements, but the block has " + std::to_string(states) +
+                         " states: give one value, or " + std::to_string(states),
+                     "initial");
   }
   if (!blank(outputs)) {
     outputs_ =

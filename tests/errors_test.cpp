@@ -395,3 +395,34 @@ TEST_CASE("double_to_chars writes exactly what std::to_chars writes", "[text][cs
   INFO(compared << " compared");
   CHECK(compared > 3000000);
 }
+
+TEST_CASE("A fault in an attribute written on a later line is reported at that line",
+          "[errors][parameters]") {
+  // The parser gives an element's line only; the loader finds its attributes' lines, past a
+  // commented-out block and another block on the same line.
+  const std::string xml = R"(<diagram name="test">
+  <block type="Constant" name="c" value="1"/><block type="Gain"
+     name="g"
+     gain="2*"/>
+  <!-- <block type="Gain" name="x" gain="3*"/> -->
+  <block type="Sine" name="s" amplitude="1"
+         frequncy="2"/>
+  <block type="Fcn" name="f"
+         expression="sin(u1) +* 2"/>
+  <block type="ODE" name="p" states="2" initial="1, 0"
+         derivatives="x2; -x1 - q*x2"/>
+  <connect from="c" to="g"/><connect from="c" to="f"/>
+</diagram>)";
+  const std::string error = diagram_error([&] { compile_text(xml); });
+  CHECK(error.find("test.xml:4: error: block 'g' (Gain), parameter 'gain': cannot evaluate "
+                   "'2*'") == 0);
+  CHECK(error.find("\ntest.xml:7: error: block 's' (Sine) has no parameter 'frequncy'") !=
+        std::string::npos);
+  CHECK(error.find("\ntest.xml:9: error: block 'f' (Fcn): parameter 'expression': cannot read "
+                   "'sin(u1) +* 2'") != std::string::npos);
+  CHECK(error.find("\ntest.xml:11: error: block 'p' (ODE): parameter 'derivatives': unknown "
+                   "name 'q'") != std::string::npos);
+  // On one line, the element's line.
+  CHECK(compile_error(diagram(R"(<block type="Gain" name="g" gain="2*"/>)"))
+            .rfind("test.xml:3: error: block 'g' (Gain), parameter 'gain'", 0) == 0);
+}

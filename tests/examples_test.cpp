@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <set>
@@ -289,6 +290,41 @@ Example fopdt_p_control() {
           {{"y at 1.5 theta", metric("y_probe"), fopdt_output(3), 1e-8, why},
            {"y at 3 theta", metric("y_end"), fopdt_output(6), 1e-8, why}},
           {"theta", "2.2"}};  // the dead time 10 % off
+}
+
+// --- measured_voltage --------------------------------------------------------------------
+// The speed and the angle of w' = (K u - w) / tau, u the CSV's samples joined by straight
+// lines, piece by piece in closed form (the diagram's comment); the CSV read here by hand.
+std::pair<double, double> motor_on_recorded_voltage() {
+  const double K = 10, tau = 0.8;
+  std::ifstream in(source_path("examples/models/data/bench_voltage.csv"));
+  std::string line;
+  std::getline(in, line);  // the header
+  std::vector<double> t, u;
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.find(',');
+    t.push_back(std::stod(line.substr(0, comma)));
+    u.push_back(std::stod(line.substr(comma + 1)));
+  }
+  double w = 0, angle = 0;
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const double s = t[i + 1] - t[i], m = (u[i + 1] - u[i]) / s;
+    const double c = w - K * (u[i] - m * tau);  // the transient's coefficient
+    angle += K * (u[i] * s + m * (s * s / 2 - tau * s)) + c * tau * (1 - std::exp(-s / tau));
+    w = K * (u[i] + m * (s - tau)) + c * std::exp(-s / tau);
+  }
+  return {w, angle};
+}
+
+Example measured_voltage() {
+  const auto [w, angle] = motor_on_recorded_voltage();
+  const std::string why =
+      "dopri5 at rtol and atol 1e-10, stepping on every sample (each a located breakpoint), "
+      "on a lag of signals up to 120 rad/s: 1e-8 relative";
+  return {"measured_voltage.xml",
+          {{"speed at 10 s [rad/s]", metric("w_end"), w, 1e-8 * std::abs(w), why},
+           {"angle at 10 s [rad]", metric("angle_end"), angle, 1e-8 * std::abs(angle), why}},
+          {"tau", "0.88"}};  // the time constant 10 % off
 }
 
 const std::vector<Example>& examples() {

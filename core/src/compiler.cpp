@@ -218,7 +218,7 @@ class Compiler {
       const BlockArena::Scope in_arena(model_.arena.get());
       block = type->factory(values);
     } catch (const BlockError& e) {
-      diagnostics_.add(def.where, detail::describe(def) + ": " + e.what());
+      diagnostics_.add(def.where_of(e.parameter()), detail::describe(def) + ": " + e.what());
       return nullptr;
     } catch (const DiagramError& e) {
       // A fault in a file the block reads (a data file's row): that place first, so that an

@@ -1,5 +1,6 @@
 // XML diagram format 1 -> DiagramDefinition. tinyxml2 stays inside this file.
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -32,6 +33,7 @@ class Loader {
   explicit Loader(std::string file) : file_(std::move(file)) {}
 
   DiagramDefinition load(const std::string& text) {
+    text_ = text;
     XMLDocument doc(true, tinyxml2::COLLAPSE_WHITESPACE);
     if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
       fail(std::max(1, doc.ErrorLineNum()), "malformed XML: " + describe(doc));
@@ -290,7 +292,65 @@ class Loader {
           b.parameters.emplace_back(attribute, value);
         });
     b.where = where(e);
+    b.parameter_lines = attribute_lines(e, b.parameters);
     d.blocks.push_back(std::move(b));
+  }
+
+  // The lines of a block element's `parameters` (its attributes but type and name), where it
+  // spans several lines; empty when it does not. The parser gives an element's line only,
+  // so its text is read again from there: blocks come in the order written, and a cursor
+  // (scanned_, at line scanned_line_) moves forward through the text once.
+  std::vector<int> attribute_lines(
+      const XMLElement* e, const std::vector<std::pair<std::string, std::string>>& parameters) {
+    const int line = e->GetLineNum();
+    if (line < scanned_line_) scanned_ = 0, scanned_line_ = 1;
+    const std::string_view text = text_;
+    auto advance_to = [&](std::size_t to) {
+      for (; scanned_ < to && scanned_ < text.size(); ++scanned_)
+        scanned_line_ += text[scanned_] == '\n';
+    };
+    while (scanned_line_ < line && scanned_ < text.size()) advance_to(scanned_ + 1);
+    // The element's start on its line: "<block" not inside a comment.
+    std::size_t at = scanned_;
+    for (;;) {
+      at = text.find('<', at);
+      if (at == std::string_view::npos) return {};
+      if (text.compare(at, 4, "<!--") == 0) {
+        at = text.find("-->", at);
+        if (at == std::string_view::npos) return {};
+        continue;
+      }
+      if (text.compare(at, 6, "<block") == 0 && at + 6 < text.size() &&
+          std::isspace(static_cast<unsigned char>(text[at + 6]))) {
+        break;
+      }
+      ++at;
+    }
+    advance_to(at + 6);
+    // Its attributes, NAME = "VALUE" or 'VALUE', in order, to its end.
+    std::vector<int> lines;
+    bool spans = false;
+    const int first = scanned_line_;
+    for (;;) {
+      while (scanned_ < text.size() && std::isspace(static_cast<unsigned char>(text[scanned_]))) {
+        advance_to(scanned_ + 1);
+      }
+      if (scanned_ >= text.size() || text[scanned_] == '/' || text[scanned_] == '>') break;
+      const std::size_t name_end = text.find_first_of("= \t\r\n", scanned_);
+      if (name_end == std::string_view::npos) return {};
+      const std::string_view name = text.substr(scanned_, name_end - scanned_);
+      const int name_line = scanned_line_;
+      const std::size_t quote = text.find_first_of("\"'", name_end);
+      if (quote == std::string_view::npos) return {};
+      const std::size_t close = text.find(text[quote], quote + 1);
+      if (close == std::string_view::npos) return {};
+      advance_to(close + 1);
+      spans |= name_line != first;
+      if (name != "type" && name != "name") lines.push_back(name_line);
+    }
+    // Read as the parser read it, or not at all.
+    if (!spans || lines.size() != parameters.size()) return {};
+    return lines;
   }
 
   void connection(const XMLElement* e, DiagramDefinition& d) {
@@ -308,6 +368,9 @@ class Loader {
   }
 
   std::string file_;
+  std::string_view text_;
+  std::size_t scanned_ = 0;  // attribute_lines' cursor: an offset in text_, and its line
+  int scanned_line_ = 1;
 };
 
 }  // namespace

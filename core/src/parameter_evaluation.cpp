@@ -22,7 +22,7 @@ ParameterValues evaluate_block_parameters(const BlockDefinition& block, const Bl
       std::string message =
           describe(block) + " has no parameter '" + name + "'" + did_you_mean(name, names);
       message += names.empty() ? "; it takes none" : " (parameters: " + join(names, ", ") + ")";
-      throw DiagramError(block.where, message);
+      throw DiagramError(block.where_of(name), message);
     }
   }
 
@@ -58,7 +58,7 @@ ParameterValues evaluate_block_parameters(const BlockDefinition& block, const Bl
           break;
       }
     } catch (const std::invalid_argument& e) {
-      throw DiagramError(block.where,
+      throw DiagramError(block.where_of(spec.name),
                          describe(block) + ", parameter '" + spec.name + "': " + e.what());
     }
     values.set(spec.name, std::move(value));

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -24,6 +25,16 @@ struct BlockDefinition {
   // The block's parameters in the order written: (attribute name, expression).
   std::vector<std::pair<std::string, std::string>> parameters;
   SourceLocation where;
+  // Per parameter, the line its attribute is written on, where the element spans several
+  // lines (empty: all on where's line), so that a fault in one is reported there.
+  std::vector<int> parameter_lines;
+
+  SourceLocation where_of(std::string_view parameter) const {
+    for (std::size_t i = 0; i < parameter_lines.size(); ++i) {
+      if (parameters[i].first == parameter) return {where.file, parameter_lines[i]};
+    }
+    return where;
+  }
 };
 
 struct ConnectionDefinition {

@@ -54,10 +54,17 @@ class SimulationStopped : public SimulationError {
 };
 
 // Thrown by a block (from its constructor or configure()) about its own parameters or
-// ports. The compiler adds the block's name, type and location.
+// ports. The compiler adds the block's name, type and location: that of the attribute
+// `parameter`, when the fault is in one.
 class BlockError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  BlockError(const std::string& message, std::string parameter)
+      : std::runtime_error(message), parameter_(std::move(parameter)) {}
+  const std::string& parameter() const { return parameter_; }
+
+ private:
+  std::string parameter_;
 };
 
 // Inside a catch handler: the message of the exception being handled, whatever its type
