@@ -329,7 +329,8 @@ Example measured_voltage() {
 
 const std::vector<Example>& examples() {
   static const std::vector<Example> all = {
-      dc_motor_pid(), thermostat(), lookup_actuator(), noisy_measurement(), fopdt_p_control(),
+      dc_motor_pid(),      thermostat(),      lookup_actuator(),
+      noisy_measurement(), fopdt_p_control(), measured_voltage(),
   };
   return all;
 }
