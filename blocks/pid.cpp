@@ -32,7 +32,7 @@ PIDLaw::PIDLaw(PIDGains gains, Limits limits, Eigen::VectorXd initial)
 
 double PIDLaw::integrator_input(double e, double u, double y, int side) const {
   if (clamped(e, side)) return 0;
-  const double in = g_.I * e;
+  const double in = push(e);
   return g_.antiwindup == AntiWindup::kBackCalculation ? in + g_.Kb * (y - u) : in;
 }
 
@@ -116,7 +116,7 @@ void PID::derivatives(Context& c) const {
   const PIDGains& g = law_.gains();
   for (int i = 0; i < n; ++i) {
     const Point p = at(c, i);
-    double in = p.clamped ? 0 : g.I * p.e;
+    double in = p.clamped ? 0 : law_.push(p.e);
     if (g.antiwindup == AntiWindup::kBackCalculation) in += g.Kb * (p.y - p.u);
     dx[i] = in;
     if (law_.has_filter()) dx[n + i] = p.d;
@@ -146,7 +146,7 @@ void PID::zero_crossings(Context& c, std::span<double> g) const {
 // With share s (0 forward, 1 backward, 1/2 trapezoidal) of the current input in each
 // integrator's output:
 //   d(k) = N (e(k) - x_f(k)) / (1 + s N T),   x_f(k+1) = x_f(k) + T d(k)
-//   i(k) = x_i(k) + s T I e(k),               x_i(k+1) = x_i(k) + T w(k)
+//   i(k) = x_i(k) + s T push(e(k)),           x_i(k+1) = x_i(k) + T w(k)
 // with w(k) the integrator's input (PIDLaw::integrator_input) from u(k) and y(k): the
 // anti-windup of step k acts from step k+1 on, so there is no algebraic loop (Simulink's
 // exactly, for forward Euler).
@@ -184,7 +184,7 @@ DiscretePID::Point DiscretePID::at(const Context& c, int i) const {
   Point p{};
   p.e = c.input(0)[i];
   p.d = law_.has_filter() ? g.N * (p.e - x[n + i]) / (1 + share_ * g.N * T_) : 0;
-  p.u = law_.unlimited(p.e, x[i] + share_ * T_ * g.I * p.e, p.d);
+  p.u = law_.unlimited(p.e, x[i] + share_ * T_ * law_.push(p.e), p.d);
   p.side = law_.limits().side(p.u, i);
   p.y = law_.limits().clamp(p.u, i);
   return p;
@@ -216,7 +216,8 @@ std::vector<ParameterSpec> pid_parameters() {
           {"D", K::kScalar, "0", "derivative gain [s]"},
           {"N", K::kScalar, "100", "derivative filter coefficient [1/s]: D N s/(s+N)"},
           {"form", K::kText, "parallel",
-           "parallel: P + I/s + D N s/(s+N); ideal: P (1 + I/s + D N s/(s+N))"},
+           "parallel: P + I/s + D N s/(s+N); ideal: P (1 + I/s + D N s/(s+N)), P applied "
+           "before the branches (Simulink's), so that initial and Kb act on u as in parallel"},
           {"lower", K::kVector, "", "lower limit of the output (empty: none)"},
           {"upper", K::kVector, "", "upper limit of the output (empty: none)"},
           {"antiwindup", K::kText, "none",
@@ -224,8 +225,8 @@ std::vector<ParameterSpec> pid_parameters() {
            "pushes further out) or backcalculation (its input gains Kb (y - u)); needs a limit"},
           {"Kb", K::kScalar, "1", "back-calculation gain [1/s]"},
           {"initial", K::kVector, "0",
-           "the integrator's output at the start, one value or one per element (the "
-           "derivative filter starts at 0)"}};
+           "the integrator's output at the start, in u's units in both forms, one value or one "
+           "per element (the derivative filter starts at 0)"}};
 }
 
 PIDLaw pid_law(const ParameterValues& p) {

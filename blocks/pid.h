@@ -45,12 +45,15 @@ class PIDLaw {
   const InitialState& initial() const { return initial_; }
   bool has_filter() const { return g_.D != 0; }
   // u from e, the integrator's output and the filtered derivative d. With P = 0 e is not
-  // read: without feedthrough it may not be this instant's (nor finite).
+  // read: without feedthrough it may not be this instant's (nor finite). The integrator's
+  // output is in u's units in both forms: the ideal form applies P before its three branches
+  // (Simulink's), so its integrator integrates P I e, `initial` is u's, and
+  // back-calculation's Kb (y - u) enters it as in the parallel form.
   double unlimited(double e, double integral, double d) const {
-    if (g_.form == PIDForm::kIdeal) return g_.P != 0 ? g_.P * (e + integral + g_.D * d) : 0.0;
+    if (g_.form == PIDForm::kIdeal) return (g_.P != 0 ? g_.P * (e + g_.D * d) : 0.0) + integral;
     return (g_.P != 0 ? g_.P * e : 0.0) + integral + g_.D * d;
   }
-  // The integrator's input: I e, stopped by clamping when `side` (the limit y is at: -1, 0,
+  // The integrator's input: push(e), stopped by clamping when `side` (the limit y is at: -1, 0,
   // +1) is where it pushes u, plus Kb (y - u) by back-calculation.
   double integrator_input(double e, double u, double y, int side) const;
   // True when clamping stops the integrator at limit `side` for error e.

@@ -96,7 +96,11 @@ TEST_CASE("PID: outputs, derivatives and the anti-windups for a given state", "[
     h.continuous_state = {0.7, 0.2};
     h.set_input(0, {1.5});
     h.output();
-    CHECK(h.value(0) == 2 * (1.5 + 0.7 + 0.5 * 10 * (1.5 - 0.2)));
+    h.derivatives();
+    // P before the branches (Simulink's): the integrator's output 0.7 is u's, and it
+    // integrates P I e.
+    CHECK(h.value(0) == 2 * (1.5 + 0.5 * 10 * (1.5 - 0.2)) + 0.7);
+    CHECK(h.derivative[0] == 2 * 3 * 1.5);
   }
   SECTION("clamping stops the integrator only while it pushes further out") {
     blocks::PID b(
@@ -270,13 +274,13 @@ TEST_CASE("DiscretePID: saturation and both anti-windups against a hand recurren
     std::vector<double> y;
     for (const double e : error) {
       const double d = N * (e - xf) / (1 + s * N * T);
-      const double integral = xi + s * T * I * e;
-      const double u = c.form == "ideal" ? P * (e + integral + D * d) : P * e + integral + D * d;
+      // The ideal form: P before the branches, its integrator integrating P I e.
+      double w = (c.form == "ideal" ? P : 1) * I * e;
+      const double integral = xi + s * T * w;
+      const double u = c.form == "ideal" ? P * (e + D * d) + integral : P * e + integral + D * d;
       const double sat = std::min(std::max(u, lo), hi);
       y.push_back(sat);
-      double w = I * e;
-      const double push = (c.form == "ideal" ? P : 1) * w;
-      if (c.antiwindup == "clamping" && ((u > hi && push > 0) || (u < lo && push < 0))) w = 0;
+      if (c.antiwindup == "clamping" && ((u > hi && w > 0) || (u < lo && w < 0))) w = 0;
       if (c.antiwindup == "backcalculation") w += Kb * (sat - u);
       xi += T * w;
       xf += T * d;
@@ -328,4 +332,48 @@ TEST_CASE("an I-only PID reads e directly when clamping chooses its mode from it
   CHECK(clamping->inputs().at(0).feedthrough == Feedthrough::kDirect);
   const auto free = make_builtin_block("PID", {{"P", "0"}, {"I", "2"}, {"upper", "1"}});
   CHECK(free->inputs().at(0).feedthrough == Feedthrough::kNone);
+}
+
+TEST_CASE("PID in the ideal form: P applied before its branches, against closed forms",
+          "[blocks][pid]") {
+  // e = 1.5 from t = 0 into P (1 + I/s + D N s/(s + N)), the integrator starting at x0 (u's
+  // units): u(t) = P e + x0 + P I e t + P D N e exp(-N t), the filter starting at 0.
+  const double P = 2, I = 3, D = 0.5, N = 10, e = 1.5, x0 = 0.25;
+  const Table t =
+      run_text(diagram(R"(<block type="Constant" name="e" value="1.5"/>
+    <block type="PID" name="c" P="2" I="3" D="0.5" N="10" form="ideal" initial="0.25"/>
+    <connect from="e" to="c"/><log signal="c" name="u"/>)",
+                       R"(<simulation stop="1" solver="dopri5" rtol="1e-11" atol="1e-12"/>)"));
+  const std::vector<double> time = t.times(), u = t.column("u");
+  double error = 0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const double exact = P * e + x0 + P * I * e * time[k] + P * D * N * e * std::exp(-N * time[k]);
+    error = std::max(error, std::abs(u[k] - exact));
+  }
+  INFO("error " << error);
+  CHECK(error < 1e-9);
+
+  // Limited at upper = 1 with back-calculation (D = 0), e = 1.5 until t = 1: u = P e + x
+  // stays above the limit while x' = P I e + Kb (1 - P e - x), so x(t) = x_inf + (x0 - x_inf)
+  // exp(-Kb t), x_inf = P I e / Kb + 1 - P e (Kb acts on x as in the parallel form, not
+  // scaled by P). From t = 1, e = -1.5: u = -1.5 P + x(1) - 1.5 P I (t - 1), below the limit.
+  const double Kb = 2, x_inf = P * I * e / Kb + 1 - P * e;
+  const double x1 = x_inf + (x0 - x_inf) * std::exp(-Kb);
+  const Table limited =
+      run_text(diagram(R"(<block type="Step" name="e" before="1.5" after="-1.5"/>
+    <block type="PID" name="c" P="2" I="3" form="ideal" initial="0.25" upper="1"
+           antiwindup="backcalculation" Kb="2"/>
+    <connect from="e" to="c"/><log signal="c" name="y"/>)",
+                       R"(<simulation stop="1.5" solver="dopri5" rtol="1e-11" atol="1e-12"/>)"));
+  const std::vector<double> when = limited.times(), y = limited.column("y");
+  double after = 0;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    if (when[k] < 1) {
+      CHECK(y[k] == 1);
+    } else {
+      after = std::max(after, std::abs(y[k] - (-P * e + x1 - P * I * e * (when[k] - 1))));
+    }
+  }
+  INFO("error after the step " << after);
+  CHECK(after < 1e-9);
 }
