@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <vector>
+#include "choice.h"
 #include "elementwise.h"
 
 #include "blockflow/error.h"
@@ -83,10 +84,7 @@ BlockType DeadZone::type() {
 namespace {
 
 bool relay_initial(const std::string& text) {
-  if (text == "on" || text == "1") return true;
-  if (text == "off" || text == "0") return false;
-  throw BlockError("initial is 'on' or 'off' (or 1 or 0), not '" + text + "'" +
-                   did_you_mean(text, {"on", "off"}));
+  return choice("initial", text, {"off", "on"}, {{"0", 0}, {"1", 1}}) == 1;
 }
 
 }  // namespace
@@ -300,10 +298,7 @@ BlockType CoulombViscousFriction::type() {
 namespace {
 
 bool minmax_function(const std::string& text) {
-  if (text == "max") return true;
-  if (text == "min") return false;
-  throw BlockError("function is 'min' or 'max', not '" + text + "'" +
-                   did_you_mean(text, {"min", "max"}));
+  return choice("function", text, {"min", "max"}) == 1;
 }
 
 int minmax_inputs(double inputs) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "blockflow/error.h"
+#include "choice.h"
 
 namespace blockflow::blocks {
 UnitDelay::UnitDelay(SampleTime sample_time, Eigen::VectorXd initial)
@@ -32,11 +33,7 @@ ZeroOrderHold::ZeroOrderHold(SampleTime sample_time) {
 }
 
 IntegrationMethod integration_method(const std::string& text, const std::string& parameter) {
-  if (text == "forward") return IntegrationMethod::kForward;
-  if (text == "backward") return IntegrationMethod::kBackward;
-  if (text == "trapezoidal") return IntegrationMethod::kTrapezoidal;
-  throw BlockError(parameter + " must be \"forward\", \"backward\" or \"trapezoidal\", not \"" +
-                   text + "\"");
+  return choice_of<IntegrationMethod>(parameter, text, {"forward", "backward", "trapezoidal"});
 }
 
 double current_share(IntegrationMethod method) {

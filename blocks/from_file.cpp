@@ -14,6 +14,7 @@
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
+#include "choice.h"
 
 namespace blockflow::blocks {
 namespace {
@@ -107,25 +108,6 @@ class Lines {
   std::size_t at_ = 0;
   int number_ = 0;
 };
-
-std::string lower_trimmed(const std::string& text) {
-  std::string out;
-  for (char ch : trimmed(text))
-    out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
-  return out;
-}
-
-template <typename Choice>
-Choice parse_choice(const char* parameter, const std::string& text,
-                    const std::vector<std::string>& names, const std::string& listed) {
-  const std::string name = lower_trimmed(text);
-  const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end()) {
-    throw BlockError(std::string(parameter) + " must be " + listed + ", not '" + text + "'" +
-                     did_you_mean(name, names));
-  }
-  return static_cast<Choice>(it - names.begin());
-}
 
 std::vector<std::string> column_names(const std::string& text) {
   std::vector<std::string> names = split_trimmed(text, ',');
@@ -334,11 +316,10 @@ void register_from_file_blocks(BlockRegistry& registry) {
        {},
        {{"y", "the columns at t, as wide as the columns named"}},
        [](const ParameterValues& p) {
-         const auto interpolation = parse_choice<FromFile::Interpolation>(
-             "interpolation", p.text("interpolation"), {"linear", "zoh"}, "'linear' or 'zoh'");
-         const auto extrapolation = parse_choice<FromFile::Extrapolation>(
-             "extrapolation", p.text("extrapolation"), {"hold", "zero", "error"},
-             "'hold', 'zero' or 'error'");
+         const auto interpolation = choice_of<FromFile::Interpolation>(
+             "interpolation", p.text("interpolation"), {"linear", "zoh"});
+         const auto extrapolation = choice_of<FromFile::Extrapolation>(
+             "extrapolation", p.text("extrapolation"), {"hold", "zero", "error"});
          const std::vector<std::string> columns = column_names(p.text("column"));
          const std::string& file = p.text("file");
          if (trimmed(file).empty()) throw BlockError("file is empty: name a CSV file");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include "choice.h"
 #include "elementwise.h"
 
 #include "blockflow/error.h"
@@ -10,39 +11,6 @@
 
 namespace blockflow::blocks {
 namespace {
-
-std::string trimmed(const std::string& text) {
-  const std::size_t first = text.find_first_not_of(" \t\n");
-  if (first == std::string::npos) return "";
-  return text.substr(first, text.find_last_not_of(" \t\n") - first + 1);
-}
-
-// Without spaces, in upper or lower case: "u2 >= Threshold" -> "u2>=threshold".
-std::string squeezed(const std::string& text, bool upper) {
-  std::string out;
-  for (char ch : text) {
-    if (ch == ' ' || ch == '\t') continue;
-    const auto c = static_cast<unsigned char>(ch);
-    out.push_back(static_cast<char>(upper ? std::toupper(c) : std::tolower(c)));
-  }
-  return out;
-}
-
-std::string quoted_list(const std::vector<std::string>& names) {
-  std::string text;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
-    text += "'" + names[i] + "'";
-  }
-  return text;
-}
-
-// The one-line error for a choice parameter written as none of `choices`.
-BlockError unknown_choice(const std::string& parameter, const std::string& written,
-                          const std::vector<std::string>& choices) {
-  return BlockError(parameter + " must be " + quoted_list(choices) + ", not '" + written + "'" +
-                    did_you_mean(written, choices));
-}
 
 bool holds(Relation r, double a, double b) {
   switch (r) {
@@ -78,13 +46,8 @@ std::string width_text(int w) {
 }  // namespace
 
 Relation parse_relation(const std::string& text, const std::string& parameter) {
-  const std::string op = trimmed(text);
-  static const std::vector<std::string> kNames = {"==", "~=", "<", "<=", ">=", ">"};
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (op == kNames[i]) return static_cast<Relation>(i);
-  }
-  if (op == "!=") return Relation::kNotEqual;  // C's spelling of MATLAB's ~=
-  throw unknown_choice(parameter, op, kNames);
+  // C's spelling of MATLAB's ~= too.
+  return choice_of<Relation>(parameter, text, {"==", "~=", "<", "<=", ">=", ">"}, {{"!=", 1}});
 }
 
 // --- RelationalOperator and CompareToConstant -------------------------------------------
@@ -365,12 +328,8 @@ void register_logic_blocks(BlockRegistry& registry) {
        {{"1, 2, ...", "one per input, equal widths or scalars"}},
        {{"y", "1 or 0 per element (one input: over its elements)"}},
        [](const ParameterValues& p) {
-         static const std::vector<std::string> kNames = {"AND", "OR", "NOT", "XOR", "NAND", "NOR"};
-         const std::string op = squeezed(p.text("operator"), true);
-         const auto it = std::find(kNames.begin(), kNames.end(), op);
-         if (it == kNames.end())
-           throw unknown_choice("operator", trimmed(p.text("operator")), kNames);
-         const Logic logic = static_cast<Logic>(it - kNames.begin());
+         const Logic logic = choice_of<Logic>("operator", p.text("operator"),
+                                              {"AND", "OR", "NOT", "XOR", "NAND", "NOR"});
          const Eigen::VectorXd n = p.vector("inputs");
          if (n.size() > 1) throw BlockError("inputs is one number, the count of inputs");
          const int inputs =
@@ -388,15 +347,10 @@ void register_logic_blocks(BlockRegistry& registry) {
         {"u3", "passed elsewhere; u1's width, or scalar"}},
        {{"y", "u1 or u3, per element"}},
        [](const ParameterValues& p) {
-         static const std::vector<std::string> kNames = {"u2>=threshold", "u2>threshold", "u2~=0"};
-         std::string written = squeezed(p.text("criterion"), false);
-         if (written == "u2!=0") written = "u2~=0";
-         const auto it = std::find(kNames.begin(), kNames.end(), written);
-         if (it == kNames.end()) {
-           throw unknown_choice("criterion", trimmed(p.text("criterion")), kNames);
-         }
-         return std::make_unique<Switch>(static_cast<SwitchCriterion>(it - kNames.begin()),
-                                         p.scalar("threshold"));
+         const auto criterion =
+             choice_of<SwitchCriterion>("criterion", p.text("criterion"),
+                                        {"u2>=threshold", "u2>threshold", "u2~=0"}, {{"u2!=0", 2}});
+         return std::make_unique<Switch>(criterion, p.scalar("threshold"));
        },
        "u2 - threshold (u2 for u2~=0), per element of u2"});
   registry.add(

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include "choice.h"
 #include "elementwise.h"
 
 #include "blockflow/error.h"
@@ -22,35 +23,12 @@ void check_finite(const Eigen::MatrixXd& values, const std::string& parameter) {
   }
 }
 
-std::string lower_trimmed(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    if (ch != ' ' && ch != '\t')
-      out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
-  }
-  return out;
-}
-
 Interpolation parse_interpolation(const std::string& text) {
-  static const std::vector<std::string> kNames = {"linear", "nearest", "flat"};
-  const std::string name = lower_trimmed(text);
-  const auto it = std::find(kNames.begin(), kNames.end(), name);
-  if (it == kNames.end()) {
-    throw BlockError("interpolation must be 'linear', 'nearest' or 'flat', not '" + text + "'" +
-                     did_you_mean(name, kNames));
-  }
-  return static_cast<Interpolation>(it - kNames.begin());
+  return choice_of<Interpolation>("interpolation", text, {"linear", "nearest", "flat"});
 }
 
 Extrapolation parse_extrapolation(const std::string& text, Interpolation interpolation) {
-  static const std::vector<std::string> kNames = {"clip", "linear"};
-  const std::string name = lower_trimmed(text);
-  const auto it = std::find(kNames.begin(), kNames.end(), name);
-  if (it == kNames.end()) {
-    throw BlockError("extrapolation must be 'clip' or 'linear', not '" + text + "'" +
-                     did_you_mean(name, kNames));
-  }
-  const auto e = static_cast<Extrapolation>(it - kNames.begin());
+  const auto e = choice_of<Extrapolation>("extrapolation", text, {"clip", "linear"});
   if (e == Extrapolation::kLinear && interpolation != Interpolation::kLinear) {
     throw BlockError(
         "extrapolation 'linear' takes interpolation 'linear': a nearest or flat table has no "

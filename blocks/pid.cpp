@@ -1,21 +1,16 @@
 #include "pid.h"
 
 #include "blockflow/error.h"
+#include "choice.h"
 
 namespace blockflow::blocks {
 
 PIDForm pid_form(const std::string& text) {
-  if (text == "parallel") return PIDForm::kParallel;
-  if (text == "ideal") return PIDForm::kIdeal;
-  throw BlockError("form must be \"parallel\" or \"ideal\", not \"" + text + "\"");
+  return choice_of<PIDForm>("form", text, {"parallel", "ideal"});
 }
 
 AntiWindup anti_windup(const std::string& text) {
-  if (text == "none") return AntiWindup::kNone;
-  if (text == "clamping") return AntiWindup::kClamping;
-  if (text == "backcalculation") return AntiWindup::kBackCalculation;
-  throw BlockError("antiwindup must be \"none\", \"clamping\" or \"backcalculation\", not \"" +
-                   text + "\"");
+  return choice_of<AntiWindup>("antiwindup", text, {"none", "clamping", "backcalculation"});
 }
 
 // --- PIDLaw ------------------------------------------------------------------------------

@@ -8,6 +8,7 @@
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
+#include "choice.h"
 #include "sources.h"
 
 namespace blockflow::blocks {
@@ -116,13 +117,8 @@ void PulseGenerator::zero_crossings(Context& c, std::span<double> g) const {
 namespace {
 
 SignalGenerator::Waveform waveform_named(const std::string& name) {
-  using W = SignalGenerator::Waveform;
-  if (name == "sine") return W::kSine;
-  if (name == "square") return W::kSquare;
-  if (name == "sawtooth") return W::kSawtooth;
-  if (name == "triangle") return W::kTriangle;
-  throw BlockError("unknown waveform '" + name + "': sine, square, sawtooth or triangle" +
-                   did_you_mean(name, {"sine", "square", "sawtooth", "triangle"}));
+  return choice_of<SignalGenerator::Waveform>("waveform", name,
+                                              {"sine", "square", "sawtooth", "triangle"});
 }
 
 }  // namespace
