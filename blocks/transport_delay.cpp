@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
@@ -62,16 +63,8 @@ int History::older_than(const Context::ConstVector& s, double t) const {
   return lo;
 }
 
-bool History::landed_at(const Context::ConstVector& s, double t) const {
-  if (!std::isfinite(t)) return false;
-  const int j = older_than(s, t);
-  // Just past it, as the engine ends a step at a located crossing.
-  return j < held(s) &&
-         time(s, j) - t <= 64 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
-}
-
 void History::record(Context::Vector s, double t, const Context::ConstVector& u,
-                     double earliest_needed) const {
+                     const Context::ConstVector& integral, double earliest_needed) const {
   const Context::ConstVector view(s.data(), s.size());
   int n = held(view);
   if (n > 0 && time(view, n - 1) == t) {
@@ -80,29 +73,88 @@ void History::record(Context::Vector s, double t, const Context::ConstVector& u,
     // The oldest may go once two newer ones precede every time still asked for (the cubic
     // around the earliest of them keeps a sample on each side).
     if (!(time(view, 2) <= earliest_needed)) {
+      const double held_span = t - time(view, 0), needed = t - earliest_needed;
+      const double enough = std::ceil(capacity_ * needed / held_span) + 4;
       throw std::runtime_error(
-          "its buffer of " + std::to_string(capacity_) +
-          " samples is full: the delay spans more major steps than that; raise buffer");
+          "its buffer of " + std::to_string(capacity_) + " samples is full, holding " +
+          number_text(held_span) + " s of the " + number_text(needed) +
+          " s it keeps: raise buffer, to about " + number_text(enough) + " at these steps");
     }
     s[1] = (static_cast<int>(s[1]) + 1) % capacity_;
     --n;
   }
   if (held(view) == 0) s[2] = t;
   const int at = slot(view, n);
-  s[kHeader + at] = t;
-  s.segment(kHeader + capacity_ + at * width_, width_) = u;
+  s[first_sample() + at] = t;
+  s.segment(first_sample() + capacity_ + at * width_, width_) = u;
+  s.segment(integral_at(), width_) = integral;
   s[0] = n + 1;
+}
+
+void History::mark(Context::Vector s, double t, int generation) {
+  int n = marks(s);
+  if (n > 0 && mark_time(s, n - 1) >= t) return;  // marked already
+  if (n == kMarks) {  // the oldest goes: long passed, as marks come one per jump
+    for (int i = 2; i < 2 * n; ++i) s[kHeader + i - 2] = s[kHeader + i];
+    --n;
+  }
+  s[kHeader + 2 * n] = t;
+  s[kHeader + 2 * n + 1] = generation;
+  s[3] = n + 1;
+}
+
+std::pair<double, double> History::stretch(const Context::ConstVector& s, double at) const {
+  const auto between = [&](bool jumps_only) {
+    double from = -kInfinity, to = kInfinity;
+    for (int i = 0; i < marks(s); ++i) {
+      if (jumps_only && mark_generation(s, i) > 0) continue;
+      const double m = mark_time(s, i);
+      if (m <= at) {
+        from = m;
+      } else {
+        to = m;
+        break;
+      }
+    }
+    return std::pair{from, to};
+  };
+  const auto bounds = between(false);
+  const auto [first, end] = samples_in(s, bounds.first, bounds.second);
+  if (end - first >= 2) return bounds;
+  return between(true);
+}
+
+std::pair<int, int> History::samples_in(const Context::ConstVector& s, double from,
+                                        double to) const {
+  int end = older_than(s, to);
+  // A kink's own sample belongs to both sides: the input is continuous there.
+  if (end < held(s) && time(s, end) == to) {
+    for (int i = 0; i < marks(s); ++i) {
+      if (mark_time(s, i) == to && mark_generation(s, i) > 0) ++end;
+    }
+  }
+  return {older_than(s, from), end};
+}
+
+double History::mark_before(const Context::ConstVector& s, double t) {
+  double before = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < marks(s) && mark_time(s, i) < t; ++i) before = mark_time(s, i);
+  return before;
 }
 
 void History::value_at(const Context::ConstVector& s, double at, double from, double to,
                        Context::Vector y) const {
   // The samples of the stretch [from, to): [first, end).
-  const int first = older_than(s, from);
-  int end = older_than(s, to);
+  auto [first, end] = samples_in(s, from, to);
   int lo = first;
   if (end <= first) {
-    // None there yet (the stretch just began after the newest): extrapolate what precedes it.
-    lo = std::max(0, end - 4);
+    // None there yet (the stretch just began after the newest): what precedes it, held.
+    lo = std::max(0, end - 1);
+  } else if (end == held(s) && at > time(s, end - 1)) {
+    // Past the newest sample (a delay shorter than the step): a straight line through the
+    // last two. A cubic's extrapolation would feed a loop an unstable guess under a fixed
+    // step. (Up to a mark, from the samples before it, the cubic goes on.)
+    lo = std::max(first, end - 2);
   } else {
     // Two samples at or before `at` and two after, as far as the stretch allows.
     const int j = std::clamp(older_than(s, at) - 2, first, std::max(first, end - 4));
@@ -126,6 +178,21 @@ void History::value_at(const Context::ConstVector& s, double at, double from, do
   }
 }
 
+bool History::jumped(const Context::ConstVector& s, const Context::ConstVector& u,
+                     const Context::ConstVector& integral, double t) const {
+  if (held(s) == 0) return false;
+  const int newest = held(s) - 1;
+  const double h = t - time(s, newest);
+  if (!(h > 0)) return false;
+  for (int i = 0; i < width_; ++i) {
+    const double before = value(s, newest, i), change = u[i] - before;
+    const double area = integral[i] - s[integral_at() + i];
+    const double off = std::abs(area - h * (before + u[i]) / 2);
+    if (change != 0 && off > 0.25 * h * std::abs(change)) return true;
+  }
+  return false;
+}
+
 // --- TransportDelay ----------------------------------------------------------------------
 
 TransportDelay::TransportDelay(double delay, Eigen::VectorXd initial, int buffer)
@@ -144,68 +211,101 @@ void TransportDelay::infer_output_widths(std::span<const int> in, std::span<int>
 }
 
 void TransportDelay::configure(Configuration& config) {
-  check_initial(initial_, config.input_width(0));
-  history_ = History(buffer_, config.input_width(0));
+  const int u = config.input_width(0);
+  check_initial(initial_, u);
+  history_ = History(buffer_, u);
   config.set_discrete_state_size(history_.state_size());
   config.set_updated_at_major_steps();
-  config.set_zero_crossing_count(1);  // the next breakpoint
+  config.set_continuous_state_size(u);  // the input's integral: for the solver's steps
+  config.set_zero_crossing_count(1);    // the next passage of a mark
+}
+
+double TransportDelay::next_passage(const Context::ConstVector& s) const {
+  if (History::empty(s)) return kInfinity;
+  // Those at or before the last major step were landed on (or stepped over, at fixed steps).
+  const double newest = history_.newest(s);
+  for (int i = 0; i < History::marks(s); ++i) {
+    const double passage = History::mark_time(s, i) + delay_;
+    if (passage > newest) return passage;
+  }
+  return kInfinity;
 }
 
 void TransportDelay::output(Context& c) const {
   const Context::ConstVector s(c.discrete_state().data(), c.discrete_state().size());
   const double at = c.time() - delay_;
-  if (History::empty(s) || at < History::start(s)) {
+  // Off a major step (a stage, a row inside a step) at a mark's time exactly: its left side,
+  // as a Step gives before its time.
+  const bool left = !c.major_step();
+  if (History::empty(s) || at < History::start(s) || (left && at == History::start(s))) {
     fill_initial(initial_, c.output(0));
     return;
   }
-  // The smooth stretch `at` lies in: between two breakpoints, or after the last (-1: before
-  // the start). Through a step that locates the next breakpoint, the stretch of the last
-  // major step, continued: the solver integrates a smooth function up to the breakpoint.
-  // In the input's time the stretches start at t0 and at the breakpoints but the last
-  // (t0 + k delay for k < kBreakpoints), where the input was sampled as the solver landed
-  // on them. One the solver did not land on (fixed steps) bounds no stretch: a kink there
-  // was smeared anyway, and a smooth input keeps its four samples.
-  const double t0 = History::start(s);
-  double k = std::min(std::floor((at - t0) / delay_), double{kBreakpoints - 1});
-  const double next = s[3];
-  if (c.hold_mode() && next <= kBreakpoints) k = std::min(k, next - 2);
-  if (k < 0) {
-    fill_initial(initial_, c.output(0));
-    return;
+  auto [from, to] = history_.stretch(s, at);
+  if (left && at == from) {
+    to = from;
+    from = History::mark_before(s, to);
   }
-  const double from = t0 + k * delay_;
-  const double to = k + 1 < kBreakpoints ? t0 + (k + 1) * delay_ : kInfinity;
-  history_.value_at(s, at, history_.landed_at(s, from) ? from : -kInfinity,
-                    history_.landed_at(s, to) ? to : kInfinity, c.output(0));
+  // Through a step that locates the output's next passage of a mark, the stretch before
+  // that mark, continued: the solver integrates a smooth function up to the passage.
+  if (c.hold_mode()) {
+    const double mark = next_passage(s) - delay_;
+    if (at >= mark) {
+      if (mark <= History::start(s)) {
+        fill_initial(initial_, c.output(0));
+        return;
+      }
+      from = History::mark_before(s, mark);
+      to = mark;
+    }
+  }
+  history_.value_at(s, at, from, to, c.output(0));
 }
 
 void TransportDelay::update(Context& c) const {
   auto s = c.discrete_state();
+  const Context::ConstVector view(s.data(), s.size());
   const double t = c.time();
-  history_.record(s, t, c.input(0), t - delay_);
-  // Past a breakpoint: watch for the next one.
-  if (s[3] == 0) s[3] = 1;
-  while (s[3] <= kBreakpoints && t >= History::start(s) + s[3] * delay_) s[3] += 1;
+  const auto u = c.input(0);
+  // The start (y jumps from initial at t0 + delay); a switch located just before this step
+  // where the input jumped with it; its own passage of a mark, which in a loop comes back as
+  // a kink (up to kGenerations).
+  int generation = -1;  // of the mark this sample makes; -1: none
+  if (History::empty(view)) {
+    generation = 0;
+  } else if (c.after_crossing()) {
+    const double newest = history_.newest(view);
+    for (int i = 0; i < History::marks(view); ++i) {
+      const double passage = History::mark_time(view, i) + delay_;
+      if (passage > newest && passage <= t) {
+        generation = std::max(generation, History::mark_generation(view, i) + 1);
+      }
+    }
+    if (generation >= kGenerations) generation = -1;
+    if (history_.jumped(view, u, c.continuous_state(), t)) generation = 0;
+  }
+  history_.record(s, t, u, c.continuous_state(), t - delay_);
+  if (generation >= 0) History::mark(s, t, generation);
 }
 
 void TransportDelay::zero_crossings(Context& c, std::span<double> g) const {
   const Context::ConstVector s(c.discrete_state().data(), c.discrete_state().size());
-  const double next = s[3];
-  g[0] =
-      History::empty(s) || next > kBreakpoints ? 1 : c.time() - (History::start(s) + next * delay_);
+  const double passage = next_passage(s);
+  g[0] = std::isfinite(passage) ? c.time() - passage : 1;
 }
 
 BlockType TransportDelay::type() {
   using K = ParameterKind;
   return {"TransportDelay",
           "y(t) = u(t - delay), initial before t0 + delay (Simulink's Transport Delay): the "
-          "input kept at each major step and interpolated by a cubic through four samples, "
-          "extrapolated for a delay shorter than the step; t0 + delay, where y jumps, and the "
-          "kinks it causes at t0 + 2 delay and t0 + 3 delay are located. An input that jumps "
-          "between major steps is delayed interpolated: delay a discrete signal at its rate",
+          "input kept at each major step, the solver's steps resolving it (the block integrates "
+          "it as states of its own), and interpolated by a cubic through four samples, "
+          "extrapolated along the last two for a delay shorter than the step. No cubic spans the "
+          "start or a jump of the input at a located switch, and where y passes one (mark + "
+          "delay) is located",
           {{"delay", K::kScalar, "1", "the delay, > 0"},
            {"initial", K::kVector, "0", "y while t - delay is before the start"},
-           {"buffer", K::kScalar, "4096",
+           {"buffer", K::kScalar, "65536",
             "the samples kept: at least the major steps one delay spans (an error says when it "
             "is too few)"}},
           {{"u", "any width (no direct feedthrough)"}},
@@ -214,10 +314,15 @@ BlockType TransportDelay::type() {
             return std::make_unique<TransportDelay>(p.scalar("delay"), p.vector("initial"),
                                                     checked_buffer(p.scalar("buffer")));
           },
-          "t - (t0 + k delay) for the next k of 1, 2, 3: where y jumps, then the kinks"};
+          "t - (mark + delay) for the next mark (the start, a jump of u at a switch) y has yet to "
+          "pass"};
 }
 
 // --- VariableTransportDelay --------------------------------------------------------------
+//
+// Modes: whether y was still initial at the last major step (-1) or not (1), and the
+// stretch [from, to) of the history the delayed time was in, held through a step that
+// locates the delayed time reaching `to`.
 
 VariableTransportDelay::VariableTransportDelay(double maximum_delay, Eigen::VectorXd initial,
                                                int buffer)
@@ -243,34 +348,59 @@ void VariableTransportDelay::configure(Configuration& config) {
   history_ = History(buffer_, u);
   config.set_discrete_state_size(history_.state_size());
   config.set_updated_at_major_steps();
-  config.set_zero_crossing_count(1);  // t - d(t) reaching the start
-  config.set_mode_count(1);           // 1: delaying the history, -1: still initial
+  config.set_continuous_state_size(u);  // the input's integral: for the solver's steps
+  config.set_mode_count(3);
+  config.set_zero_crossing_count(1);  // the delayed time reaching the next mark
 }
 
 void VariableTransportDelay::output(Context& c) const {
   const Context::ConstVector s(c.discrete_state().data(), c.discrete_state().size());
-  const double delay = std::clamp(c.input_value(1), 0.0, maximum_delay_);
-  const double at = c.time() - delay;
+  const double at = c.time() - std::clamp(c.input_value(1), 0.0, maximum_delay_);
   auto mode = c.modes();
-  // Through a step that locates t - d reaching the start: the branch of the last major step.
-  const bool initial =
-      c.hold_mode() && mode[0] != 0 ? mode[0] < 0 : History::empty(s) || at < History::start(s);
-  if (c.major_step()) mode[0] = initial ? -1 : 1;
+  bool initial = false;
+  double from = -kInfinity, to = kInfinity;
+  if (c.hold_mode() && mode[0] != 0) {
+    initial = mode[0] < 0;
+    from = mode[1];
+    to = mode[2];
+  } else if (History::empty(s) || at < History::start(s) ||
+             (!c.major_step() && at == History::start(s))) {
+    initial = true;
+    to = History::empty(s) ? c.time() : History::start(s);
+  } else {
+    std::tie(from, to) = history_.stretch(s, at);
+    if (!c.major_step() && at == from) {  // a mark's left side, off a major step
+      to = from;
+      from = History::mark_before(s, to);
+    }
+  }
+  if (c.major_step()) {
+    mode[0] = initial ? -1 : 1;
+    mode[1] = from;
+    mode[2] = to;
+  }
   if (initial) {
     fill_initial(initial_, c.output(0));
     return;
   }
-  history_.value_at(s, std::max(at, History::start(s)), History::start(s), kInfinity, c.output(0));
+  history_.value_at(s, std::max(at, History::start(s)), from, to, c.output(0));
 }
 
 void VariableTransportDelay::update(Context& c) const {
-  history_.record(c.discrete_state(), c.time(), c.input(0), c.time() - maximum_delay_);
+  auto s = c.discrete_state();
+  const Context::ConstVector view(s.data(), s.size());
+  const double t = c.time();
+  const bool mark =
+      History::empty(view) ||
+      (c.after_crossing() && history_.jumped(view, c.input(0), c.continuous_state(), t));
+  history_.record(s, t, c.input(0), c.continuous_state(), t - maximum_delay_);
+  if (mark) History::mark(s, t, 0);
 }
 
 void VariableTransportDelay::zero_crossings(Context& c, std::span<double> g) const {
-  const Context::ConstVector s(c.discrete_state().data(), c.discrete_state().size());
-  const double delay = std::clamp(c.input_value(1), 0.0, maximum_delay_);
-  g[0] = History::empty(s) ? 1 : c.time() - delay - History::start(s);
+  const double at = c.time() - std::clamp(c.input_value(1), 0.0, maximum_delay_);
+  const double to = c.modes()[2];
+  g[0] = c.modes()[0] != 0 && std::isfinite(to) ? at - to : 1;
 }
 
 BlockType VariableTransportDelay::type() {
@@ -279,10 +409,11 @@ BlockType VariableTransportDelay::type() {
       "VariableTransportDelay",
       "y(t) = u(t - d(t)), the delay d an input clamped to [0, maximum_delay], initial "
       "while t - d is before the start (Simulink's Variable Transport Delay); the history "
-      "interpolated as TransportDelay's",
+      "kept and interpolated as TransportDelay's, and where t - d reaches the start or a "
+      "jump of u is located",
       {{"maximum_delay", K::kScalar, "10", "the largest delay kept, > 0"},
        {"initial", K::kVector, "0", "y while t - d is before the start"},
-       {"buffer", K::kScalar, "4096",
+       {"buffer", K::kScalar, "65536",
         "the samples kept: at least the major steps maximum_delay spans"}},
       {{"u", "any width (no direct feedthrough)"}, {"d", "the delay, scalar (direct feedthrough)"}},
       {{"y", "u delayed by d"}},
@@ -290,7 +421,7 @@ BlockType VariableTransportDelay::type() {
         return std::make_unique<VariableTransportDelay>(
             p.scalar("maximum_delay"), p.vector("initial"), checked_buffer(p.scalar("buffer")));
       },
-      "t - d - t0: where y leaves its initial value"};
+      "t - d - the next mark (the start, a jump of u at a switch) of the stretch it is in"};
 }
 
 void register_transport_delay_blocks(BlockRegistry& registry) {

@@ -86,8 +86,8 @@ TEST_CASE("TransportDelay: parameter errors", "[blocks][delay][errors]") {
   const SimulationError e = run_failure(model);
   CHECK(std::string(e.what()) ==
         "test.xml:4: error: block 'd' (TransportDelay, built-in) threw at t = "
-        "0.10000000000000001: its buffer of 10 samples is full: the delay spans more major steps "
-        "than that; raise buffer");
+        "0.10000000000000001: its buffer of 10 samples is full, holding 0.1 s of the 1 s it "
+        "keeps: raise buffer, to about 104 at these steps");
 }
 
 TEST_CASE("TransportDelay: a first-order loop with dead time against the method of steps",
@@ -128,9 +128,10 @@ TEST_CASE("TransportDelay: a first-order loop with dead time against the method 
 }
 
 TEST_CASE("TransportDelay: a cubic delayed exactly at any delay and step", "[blocks][delay]") {
-  // Its samples interpolated (or, for a delay shorter than the step, extrapolated) by a
-  // cubic, a cubic input comes out as exact as rounding allows once four samples precede
-  // (from the fourth step on; before, fewer samples give a lower degree).
+  // Its samples interpolated by a cubic, a cubic input comes out as exact as rounding allows
+  // once four samples precede (from the fourth step on; before, fewer give a lower degree).
+  // A delay shorter than the step extrapolates along the last two samples: within the
+  // remainder |(s - t_k-1)(s - t_k-2)| max|u''| / 2, u'' = 6t.
   for (const char* delay : {"0.0237", "0.003", "0.7"}) {
     for (const char* simulation : {R"(<simulation stop="2" step="0.01"/>)",
                                    R"(<simulation stop="2" step="0.013" solver="rk4"/>)"}) {
@@ -143,11 +144,18 @@ TEST_CASE("TransportDelay: a cubic delayed exactly at any delay and step", "[blo
       const double tau = std::stod(delay);
       const std::vector<double> time = t.times(), y = t.column("y");
       double error = 0;
+      int over = 0;
       for (std::size_t k = 0; k < y.size(); ++k) {
         const double at = time[k] - tau;
         if (at >= 0 && k < 4) continue;
-        error = std::max(error, std::abs(y[k] - (at < 0 ? 0 : at * at * at)));
+        const double e = std::abs(y[k] - (at < 0 ? 0 : at * at * at));
+        if (at > time[k - 1]) {  // extrapolated
+          if (e > 3 * time[k] * std::abs((at - time[k - 1]) * (at - time[k - 2])) + 1e-12) ++over;
+        } else {
+          error = std::max(error, e);
+        }
       }
+      CHECK(over == 0);
       INFO("error " << error);
       CHECK(error < 1e-12);
     }
@@ -157,8 +165,8 @@ TEST_CASE("TransportDelay: a cubic delayed exactly at any delay and step", "[blo
 TEST_CASE("TransportDelay: a delay shorter than the steps, in a loop, under dopri5",
           "[blocks][delay]") {
   // sin t delayed by 0.001 beside x' = sin t - x(t - 0.001). At each major step the delayed
-  // time lies past the newest sample, so the cubic through the last four extrapolates: its
-  // error is within Lagrange's remainder |prod (s - t_i)| / 4! (max |sin^(4)| = 1), computed
+  // time lies past the newest sample, so the line through the last two extrapolates: its
+  // error is within the remainder |(s - t_k-1)(s - t_k-2)| / 2 (max |sin''| = 1), computed
   // here from the steps taken (the rows are the major steps, so the samples). With max_step
   // below the delay it interpolates instead, and is as exact as the solver.
   const std::string body = R"xml(<block type="Sine" name="s" frequency="1/(2*pi)"/>
@@ -172,13 +180,13 @@ TEST_CASE("TransportDelay: a delay shorter than the steps, in a loop, under dopr
       diagram(body, R"(<simulation stop="10" solver="dopri5" rtol="1e-9" atol="1e-12"/>)"));
   const std::vector<double> time = t.times(), y = t.column("y");
   REQUIRE(y.size() > 8);
-  CHECK(y.size() < 1000);  // steps far longer than the delay
+  CHECK(y.size() < 10000);  // steps longer than the delay
   int over = 0;
   double largest = 0;
   for (std::size_t k = 8; k < y.size(); ++k) {
     const double at = time[k] - 0.001;
-    double remainder = 1.0 / 24;
-    for (std::size_t i = k - 4; i < k; ++i) remainder *= std::abs(at - time[i]);
+    double remainder = 1.0 / 2;
+    for (std::size_t i = k - 2; i < k; ++i) remainder *= std::abs(at - time[i]);
     const double error = std::abs(y[k] - std::sin(at));
     largest = std::max(largest, error);
     if (error > remainder + 1e-13) ++over;
@@ -240,4 +248,90 @@ TEST_CASE("VariableTransportDelay: a cubic through a growing and a clamped delay
   }
   INFO("error " << error);
   CHECK(error < 1e-12);
+}
+
+TEST_CASE("TransportDelay: a jump after the start is kept apart and located", "[blocks][delay]") {
+  // A Step at 1 through a delay of 1.5 into an Integrator: y = 0 until 2.5, 1 after, and
+  // the area to 4 is 1.5. The history is sampled sparsely (nothing else asks for steps), so
+  // a cubic spanning the jump would ring; the jump is marked where the Step's switch was
+  // located, and y's jump at 2.5 is located in turn.
+  const Table t = run_text(diagram(R"(<block type="Step" name="r" time="1"/>
+    <block type="TransportDelay" name="d" delay="1.5"/><block type="Integrator" name="area"/>
+    <connect from="r" to="d"/><connect from="d" to="area"/>
+    <log signal="d" name="y"/><log signal="area" name="area"/>)",
+                                   R"(<simulation stop="4" solver="dopri5" rtol="1e-10"/>)"));
+  const std::vector<double> time = t.times(), y = t.column("y");
+  for (std::size_t k = 0; k < y.size(); ++k) CHECK(y[k] == (time[k] <= 2.5 ? 0 : 1));
+  CHECK(std::abs(t.column("area").back() - 1.5) < 1e-12);
+
+  // A ramp, its history as sparse: the marks of the start's passages leave it one cubic.
+  const Table ramp = run_text(diagram(R"(<block type="Ramp" name="r"/>
+    <block type="TransportDelay" name="d" delay="1.5"/><block type="Integrator" name="area"/>
+    <connect from="r" to="d"/><connect from="d" to="area"/><log signal="area" name="area"/>)",
+                                      R"(<simulation stop="4" solver="dopri5" rtol="1e-10"/>)"));
+  CHECK(std::abs(ramp.column("area").back() - 2.5 * 2.5 / 2) < 1e-12);
+}
+
+TEST_CASE("TransportDelay: a PI loop with dead time and a setpoint step against the closed form",
+          "[blocks][delay]") {
+  // y' = (2 u(t - 1.5) - y) / 4, u = 0.5 e + 0.2 integral of e, e = 1 - y from t = 1. Until 2.5
+  // nothing has come through: y = 0, u = 0.5 + 0.2 (t - 1); on [2.5, 4] the loop is still
+  // open, and with s = t - 2.5, y = 0.4 s - 0.6 + 0.6 exp(-s/4).
+  const Table t =
+      run_text(diagram(R"(<block type="Step" name="r" time="1"/>
+    <block type="Sum" name="e" signs="+-"/><block type="PID" name="pi" P="0.5" I="0.2"/>
+    <block type="TransportDelay" name="dead" delay="1.5"/>
+    <block type="TransferFunction" name="plant" numerator="2" denominator="[4 1]"/>
+    <connect from="r" to="e.1"/><connect from="plant" to="e.2"/><connect from="e" to="pi"/>
+    <connect from="pi" to="dead"/><connect from="dead" to="plant"/><log signal="plant" name="y"/>)",
+                       R"(<simulation stop="4" solver="dopri5" rtol="1e-10" atol="1e-12"/>)"));
+  const std::vector<double> time = t.times(), y = t.column("y");
+  double error = 0;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    const double s = time[k] - 2.5;
+    error = std::max(error, std::abs(y[k] - (s <= 0 ? 0 : 0.4 * s - 0.6 + 0.6 * std::exp(-s / 4))));
+  }
+  INFO("error " << error);
+  CHECK(error < 1e-9);  // measured 2.3e-13
+}
+
+TEST_CASE("TransportDelay: stable under fixed steps longer than the delay, and left limits",
+          "[blocks][delay]") {
+  // x' = -10 x(t - 0.001) under rk4 steps of 0.1: what lies past the newest sample is a line
+  // through the last two (a cubic's extrapolation made this loop diverge to 1e60).
+  const Table t = run_text(diagram(R"(<block type="Integrator" name="x" initial="1"/>
+    <block type="TransportDelay" name="d" delay="0.001" initial="1"/>
+    <block type="Gain" name="g" gain="-10"/>
+    <connect from="x" to="d"/><connect from="d" to="g"/><connect from="g" to="x"/>
+    <log signal="x" name="x"/>)",
+                                   R"(<simulation stop="20" solver="rk4" step="0.1"/>)"));
+  CHECK(std::abs(t.column("x").back()) < 1e-30);
+  // A solver stage exactly at t0 + delay sees the left limit, initial, as a Step's: the
+  // area of 1 delayed by 1 to t = 2 is 1 under every fixed-step solver.
+  for (const char* solver : {"euler", "heun", "rk4"}) {
+    INFO(solver);
+    const Table area = run_text(
+        diagram(R"(<block type="Constant" name="one" value="1"/>
+      <block type="TransportDelay" name="d" delay="1"/><block type="Integrator" name="x"/>
+      <connect from="one" to="d"/><connect from="d" to="x"/><log signal="x" name="x"/>)",
+                std::string(R"(<simulation stop="2" step="0.1" solver=")") + solver + R"("/>)"));
+    CHECK(std::abs(area.column("x").back() - 1) < 1e-12);
+  }
+}
+
+TEST_CASE("VariableTransportDelay: a sine through a growing delay, its history resolved",
+          "[blocks][delay]") {
+  // y = sin(pi (t - d)), d = 1 + t/2: 0 until t = 2, then sin(pi (t/2 - 1)), whose area to 8
+  // is 4/pi. Nothing but the delay asks for steps: its integral of u, a state, makes the
+  // solver resolve u (without it, steps of 1.6 s left the history three samples a period).
+  const Table t =
+      run_text(diagram(R"(<block type="Sine" name="u" frequency="0.5"/>
+    <block type="Ramp" name="d" slope="0.5" initial="1"/>
+    <block type="VariableTransportDelay" name="vtd"/><block type="Integrator" name="area"/>
+    <connect from="u" to="vtd.u"/><connect from="d" to="vtd.d"/><connect from="vtd" to="area"/>
+    <log signal="area" name="area"/>)",
+                       R"(<simulation stop="8" solver="dopri5" rtol="1e-10" atol="1e-12"/>)"));
+  const double error = std::abs(t.column("area").back() - 4 / std::numbers::pi);
+  INFO("error " << error);
+  CHECK(error < 1e-7);  // measured 1.2e-8
 }

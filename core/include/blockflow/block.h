@@ -125,6 +125,9 @@ class Context {
   // saturation's limits, a sign) must keep the mode it chose at the last major step, so
   // that the solver integrates a smooth function and the engine finds the switch.
   bool hold_mode() const { return evaluation_->hold_mode; }
+  // True at the major step that ends a step just past a located zero crossing: where a
+  // signal may have jumped since the last major step (a delay's history keeps it apart).
+  bool after_crossing() const { return evaluation_->after_crossing; }
 
   ConstVector continuous_state() const {
     return ConstVector(evaluation_->state + continuous_offset_, ports_[states_].width);

@@ -291,6 +291,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   hold_mode_ = adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;
   const bool leaves_state_in_stage = solver_->leaves_state_in_stage();
   state_placed_ = false;
+  after_crossing_ = false;
 
   const double start = model_.start_time;
   const double stop = model_.stop_time;

@@ -59,6 +59,7 @@ class Executor {
     evaluation_.derivatives = dx;
     evaluation_.major_step = major;
     evaluation_.hold_mode = !major && hold_mode_;
+    evaluation_.after_crossing = major && after_crossing_;
   }
   // Before outputs are computed at the continuous state x: its copy at the start of the
   // signal buffer, which state outputs are read from (a solver's stage built there is
@@ -129,7 +130,8 @@ class Executor {
 
   // inside_step.cpp
   void evaluate_crossings(double t, double* x, std::vector<double>& g);
-  // Error-controlled integration from t to at most t_limit; returns the time reached.
+  // Error-controlled integration from t to at most t_limit; returns the time reached, and
+  // sets after_crossing_ when it ends just past a located crossing.
   double integrate_adaptive(double t, double t_limit, LogSink* log, RunSummary& summary);
   // The fraction of the step (t, h) just past the earliest crossing in (0, hi]; the
   // crossing functions at hi are in crossings_end_.
@@ -179,6 +181,7 @@ class Executor {
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
   bool hold_mode_ = false;  // at stages: locating zero crossings
+  bool after_crossing_ = false;  // the step just taken ended at a located crossing
   // The signal buffer's copy of the state is continuous_state_, left there by the step just
   // taken (Solver::leaves_state_in_stage), until the next place_state.
   bool state_placed_ = false;

@@ -168,6 +168,7 @@ double Executor::integrate_adaptive(double t, double t_limit, LogSink* log, RunS
       ++summary.zero_crossings;
     }
   }
+  after_crossing_ = at_crossing;
   if (log != nullptr) log_inside_step(t, h, t1, *log);
   // A step that ends within rounding of a log's next hit ends on it, so that the row is at
   // the hit's time (0.0006, not 0.0006000000000000001). Not one ended just past a crossing.

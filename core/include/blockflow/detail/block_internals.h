@@ -19,6 +19,7 @@ struct Evaluation {
   double* derivatives = nullptr;
   bool major_step = true;
   bool hold_mode = false;
+  bool after_crossing = false;
   double* signals = nullptr;
   double* discrete_state = nullptr;
   double* modes = nullptr;
