@@ -34,6 +34,10 @@ int choice(const std::string& parameter, const std::string& written,
     if (i > 0) listed += i + 1 == names.size() ? " or " : ", ";
     listed += "'" + names[i] + "'";
   }
+  for (std::size_t i = 0; i < aliases.size(); ++i) {
+    listed +=
+        (i == 0 ? " (or '" : ", '") + aliases[i].first + "'" + (i + 1 == aliases.size() ? ")" : "");
+  }
   const std::size_t first = written.find_first_not_of(" \t\r\n");
   const std::string shown =
       first == std::string::npos

@@ -80,10 +80,12 @@ void split_cells(std::string_view line, std::vector<std::string_view>& cells) {
 }
 
 // A whole cell as a double (a leading '+' allowed); false if it is not one.
-bool parse_number(std::string_view cell, double& value) {
+// Whether `cell` is a number; `out_of_range` when it is one a double cannot hold (1e400).
+bool parse_number(std::string_view cell, double& value, bool* out_of_range = nullptr) {
   if (cell.size() > 1 && cell[0] == '+' && cell[1] != '-') cell.remove_prefix(1);
   const char* last = cell.data() + cell.size();
   const auto [end, ec] = std::from_chars(cell.data(), last, value);
+  if (out_of_range != nullptr) *out_of_range = ec == std::errc::result_out_of_range && end == last;
   return !cell.empty() && ec == std::errc() && end == last;
 }
 
@@ -153,7 +155,13 @@ TimeSeries read_time_series(const std::string& path, const std::vector<std::stri
   const std::vector<std::string> names(header.begin() + 1, header.end());  // besides the time
   std::vector<std::size_t> cell_of;  // per column asked for, its cell in a row
   for (const std::string& column : columns) {
-    const auto it = std::find(header.begin(), header.end(), column);
+    // The time is the first cell, not a column to read.
+    if (column == header[0]) {
+      throw BlockError("column '" + column + "' of the CSV file '" + path +
+                       "' is its time, not a signal to play back" +
+                       (names.empty() ? "" : " (columns: " + join(names, ", ") + ")"));
+    }
+    const auto it = std::find(header.begin() + 1, header.end(), column);
     if (it == header.end()) {
       throw BlockError(
           "the CSV file '" + path + "' has no column '" + column + "'" +
@@ -170,6 +178,7 @@ TimeSeries read_time_series(const std::string& path, const std::vector<std::stri
   }
 
   TimeSeries series;
+  bool any_row = false;        // a line besides the header and blank ones
   std::vector<double> values;  // row by row
   // A bad row is reported at its own place in the CSV file (the compiler adds whose it is).
   const auto row_error = [&](const std::string& message) {
@@ -177,6 +186,7 @@ TimeSeries read_time_series(const std::string& path, const std::vector<std::stri
   };
   while (lines.next(line)) {
     if (trimmed(line).empty()) continue;
+    any_row = true;
     split_cells(line, cells);
     if (cells.size() != header.size()) {
       throw row_error("the row has " + std::to_string(cells.size()) +
@@ -198,12 +208,15 @@ TimeSeries read_time_series(const std::string& path, const std::vector<std::stri
     }
     const auto parsed = [&](std::size_t c) {
       double v = 0;
-      const bool number = parse_number(cells[c], v);
+      bool out_of_range = false;
+      const bool number = parse_number(cells[c], v, &out_of_range);
       if (number && std::isfinite(v)) return v;
       const std::string what = c == 0 ? "the time" : "column '" + header[c] + "'";
       if (cells[c].empty()) throw row_error(what + " is empty");
       throw row_error("'" + std::string(cells[c]) + "' in " + what + " is not " +
-                      (number ? "finite" : "a number"));
+                      (out_of_range ? "within a double's range"
+                       : number     ? "finite"
+                                    : "a number"));
     };
     const double t = parsed(0);
     if (!series.times.empty() && t < series.times.back()) {
@@ -216,7 +229,7 @@ TimeSeries read_time_series(const std::string& path, const std::vector<std::stri
   }
   if (series.times.empty()) {
     throw BlockError("the CSV file '" + path + "' has no rows" +
-                     (lines.number() > 1 ? " with values in the columns asked for" : "") +
+                     (any_row ? " with values in the columns asked for" : "") +
                      ", only its header");
   }
   series.values =

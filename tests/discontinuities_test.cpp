@@ -171,10 +171,11 @@ TEST_CASE("Relay: parameter errors", "[blocks][discontinuities][errors]") {
   CHECK(error_of(R"(<block type="Relay" name="r" on_threshold="1" off_threshold="2"/>)") ==
         "test.xml:3: error: block 'r' (Relay): off_threshold (2) is above on_threshold (1)");
   CHECK(error_of(R"(<block type="Relay" name="r" initial="offf"/>)") ==
-        "test.xml:3: error: block 'r' (Relay): initial is 'on' or 'off' (or 1 or 0), not 'offf'; "
-        "did you mean 'off'?");
+        "test.xml:3: error: block 'r' (Relay): initial must be 'off' or 'on' (or '0', '1'), not "
+        "'offf'; did you mean 'off'?");
   CHECK(error_of(R"(<block type="Relay" name="r" initial="true"/>)") ==
-        "test.xml:3: error: block 'r' (Relay): initial is 'on' or 'off' (or 1 or 0), not 'true'");
+        "test.xml:3: error: block 'r' (Relay): initial must be 'off' or 'on' (or '0', '1'), not "
+        "'true'");
   CHECK(error_of(R"(<block type="Relay" name="r" on_value="1, 2" off_value="1, 2, 3"/>)") ==
         "test.xml:3: error: block 'r' (Relay): on_threshold, off_threshold, on_value and "
         "off_value: parameters have lengths 2 and 3; use one length, or scalars");
@@ -393,10 +394,10 @@ TEST_CASE("MinMax: ports, feedthrough, outputs", "[blocks][discontinuities]") {
 
 TEST_CASE("MinMax: parameter errors", "[blocks][discontinuities][errors]") {
   CHECK(error_of(R"(<block type="MinMax" name="m" function="mn"/>)") ==
-        "test.xml:3: error: block 'm' (MinMax): function is 'min' or 'max', not 'mn'; did you "
-        "mean 'min'?");
+        "test.xml:3: error: block 'm' (MinMax): function must be 'min' or 'max', not 'mn'; did "
+        "you mean 'min'?");
   CHECK(error_of(R"(<block type="MinMax" name="m" function="mean"/>)") ==
-        "test.xml:3: error: block 'm' (MinMax): function is 'min' or 'max', not 'mean'");
+        "test.xml:3: error: block 'm' (MinMax): function must be 'min' or 'max', not 'mean'");
   CHECK(error_of(R"(<block type="MinMax" name="m" inputs="0"/>)") ==
         "test.xml:3: error: block 'm' (MinMax): inputs must be a whole number from 1 to 65536 "
         "(got 0)");

@@ -84,8 +84,8 @@ TEST_CASE("DiscreteIntegrator: ports, feedthrough by method, outputs and updates
 
 TEST_CASE("DiscreteIntegrator: parameter and width errors", "[blocks][discrete][errors]") {
   CHECK(error_of(R"(<block type="DiscreteIntegrator" name="x" sample_time="0.1" method="rk4"/>)") ==
-        "test.xml:3: error: block 'x' (DiscreteIntegrator): method must be \"forward\", "
-        "\"backward\" or \"trapezoidal\", not \"rk4\"");
+        "test.xml:3: error: block 'x' (DiscreteIntegrator): method must be 'forward', "
+        "'backward' or 'trapezoidal', not 'rk4'");
   CHECK(
       error_of(
           R"(<block type="DiscreteIntegrator" name="x" sample_time="0.1" lower="2" upper="1"/>)") ==

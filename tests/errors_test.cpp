@@ -422,6 +422,19 @@ TEST_CASE("A fault in an attribute written on a later line is reported at that l
                    "'sin(u1) +* 2'") != std::string::npos);
   CHECK(error.find("\ntest.xml:11: error: block 'p' (ODE): parameter 'derivatives': unknown "
                    "name 'q'") != std::string::npos);
+  // A comment opening on an earlier line, with a quote and a '<block' inside: the element's
+  // own text is found past it.
+  const std::string commented = R"(<diagram name="test">
+  <block type="Constant" name="c" value="1"/>
+  <!-- an older version:
+<block type="--><block type='Gain'
+         name="g"
+         gain="1/"/>
+  <connect from="c" to="g"/>
+</diagram>)";
+  CHECK(diagram_error([&] {
+          compile_text(commented);
+        }).rfind("test.xml:6: error: block 'g' (Gain), parameter 'gain'", 0) == 0);
   // On one line, the element's line.
   CHECK(compile_error(diagram(R"(<block type="Gain" name="g" gain="2*"/>)"))
             .rfind("test.xml:3: error: block 'g' (Gain), parameter 'gain'", 0) == 0);

@@ -276,6 +276,13 @@ TEST_CASE("FromFile: parameter and file errors", "[blocks][from_file]") {
           ":4: error: the time 1 is before the previous row's 2: the times must not decrease (two "
           "rows at one time make a jump)" +
           whose);
+  CHECK(file_error("time,u\n0,1e400\n") ==
+        bad + ":2: error: '1e400' in column 'u' is not within a double's range" + whose);
+  CHECK(file_error("time,u\n\n\n") ==
+        prefix + "the CSV file '" + bad + "' has no rows, only its header");
+  CHECK(file_error("time,u\n0,1\n", "time") ==
+        prefix + "column 'time' of the CSV file '" + bad +
+            "' is its time, not a signal to play back (columns: u)");
   CHECK(file_error("time,u\n0,nan\n") ==
         bad + ":2: error: 'nan' in column 'u' is not finite" + whose);
   CHECK(file_error("time,u\ninf,1\n") ==

@@ -134,10 +134,10 @@ TEST_CASE("RelationalOperator: < as the XML writes it, and its errors", "[blocks
 
   CHECK(error_of(R"(<block type="RelationalOperator" name="r" operator="=&lt;"/>)") ==
         "test.xml:3: error: block 'r' (RelationalOperator): operator must be '==', '~=', '<', "
-        "'<=', '>=' or '>', not '=<'; did you mean '==', '<' or '<='?");
+        "'<=', '>=' or '>' (or '!='), not '=<'; did you mean '==', '<' or '<='?");
   CHECK(error_of(R"(<block type="RelationalOperator" name="r" operator="equals"/>)") ==
         "test.xml:3: error: block 'r' (RelationalOperator): operator must be '==', '~=', '<', "
-        "'<=', '>=' or '>', not 'equals'");
+        "'<=', '>=' or '>' (or '!='), not 'equals'");
   CHECK(compile_error(diagram(R"(
     <block type="Constant" name="a" value="1, 2, 3"/><block type="Constant" name="b" value="1, 2"/>
     <block type="RelationalOperator" name="r"/>
@@ -196,7 +196,7 @@ TEST_CASE("CompareToConstant: ports, widths, truth table, errors", "[blocks][log
 
   CHECK(error_of(R"(<block type="CompareToConstant" name="c" operator="=>"/>)") ==
         "test.xml:3: error: block 'c' (CompareToConstant): operator must be '==', '~=', '<', "
-        "'<=', '>=' or '>', not '=>'; did you mean '==', '>=' or '>'?");
+        "'<=', '>=' or '>' (or '!='), not '=>'; did you mean '==', '>=' or '>'?");
   CHECK(error_of(R"(<block type="CompareToConstant" name="c" constant=""/>)") ==
         "test.xml:3: error: block 'c' (CompareToConstant): constant is empty; give a number, or "
         "one per element");
@@ -330,11 +330,12 @@ TEST_CASE("Switch: ports, widths, each criterion element-wise", "[blocks][logic]
 
   CHECK(error_of(R"(<block type="Switch" name="s" criterion="u2=>threshold"/>)") ==
         "test.xml:3: error: block 's' (Switch): criterion must be 'u2>=threshold', "
-        "'u2>threshold' or 'u2~=0', not 'u2=>threshold'; did you mean 'u2>=threshold' or "
+        "'u2>threshold' or 'u2~=0' (or 'u2!=0'), not 'u2=>threshold'; did you mean 'u2>=threshold' "
+        "or "
         "'u2>threshold'?");
   CHECK(error_of(R"(<block type="Switch" name="s" criterion="u1>0"/>)") ==
         "test.xml:3: error: block 's' (Switch): criterion must be 'u2>=threshold', "
-        "'u2>threshold' or 'u2~=0', not 'u1>0'");
+        "'u2>threshold' or 'u2~=0' (or 'u2!=0'), not 'u1>0'");
 }
 
 TEST_CASE("Switch: a sine criterion, integrated across the switches", "[blocks][logic][zc]") {

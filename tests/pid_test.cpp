@@ -139,11 +139,10 @@ TEST_CASE("PID: parameter and width errors", "[blocks][pid][errors]") {
         "test.xml:3: error: block 'c' (PID): N must be positive: the derivative filter is "
         "N/(s+N)");
   CHECK(error_of(R"(<block type="PID" name="c" form="series"/>)") ==
-        "test.xml:3: error: block 'c' (PID): form must be \"parallel\" or \"ideal\", not "
-        "\"series\"");
+        "test.xml:3: error: block 'c' (PID): form must be 'parallel' or 'ideal', not 'series'");
   CHECK(error_of(R"(<block type="PID" name="c" antiwindup="clamp" upper="1"/>)") ==
-        "test.xml:3: error: block 'c' (PID): antiwindup must be \"none\", \"clamping\" or "
-        "\"backcalculation\", not \"clamp\"");
+        "test.xml:3: error: block 'c' (PID): antiwindup must be 'none', 'clamping' or "
+        "'backcalculation', not 'clamp'; did you mean 'clamping'?");
   CHECK(error_of(R"(<block type="PID" name="c" antiwindup="clamping"/>)") ==
         "test.xml:3: error: block 'c' (PID): antiwindup=\"clamping\" needs an output limit: "
         "give lower or upper");
@@ -154,8 +153,8 @@ TEST_CASE("PID: parameter and width errors", "[blocks][pid][errors]") {
         "test.xml:4: error: block 'c' (PID): input 'e' has width 3, but the limits have 2 "
         "elements");
   CHECK(error_of(R"(<block type="DiscretePID" name="c" sample_time="0.1" method="euler"/>)") ==
-        "test.xml:3: error: block 'c' (DiscretePID): method must be \"forward\", \"backward\" or "
-        "\"trapezoidal\", not \"euler\"");
+        "test.xml:3: error: block 'c' (DiscretePID): method must be 'forward', 'backward' or "
+        "'trapezoidal', not 'euler'");
 }
 
 TEST_CASE("PID: P + I + filtered D of a step and of sin t against their closed forms",

@@ -316,11 +316,11 @@ TEST_CASE("SignalGenerator: ports, and the four waveforms at chosen times", "[bl
 
 TEST_CASE("SignalGenerator: parameter errors", "[blocks][sources]") {
   CHECK(error_of(R"(<block type="SignalGenerator" name="g" waveform="sqare"/>)") ==
-        "test.xml:3: error: block 'g' (SignalGenerator): unknown waveform 'sqare': sine, "
-        "square, sawtooth or triangle; did you mean 'square'?");
+        "test.xml:3: error: block 'g' (SignalGenerator): waveform must be 'sine', 'square', "
+        "'sawtooth' or 'triangle', not 'sqare'; did you mean 'square'?");
   CHECK(error_of(R"(<block type="SignalGenerator" name="g" waveform="random"/>)") ==
-        "test.xml:3: error: block 'g' (SignalGenerator): unknown waveform 'random': sine, "
-        "square, sawtooth or triangle");
+        "test.xml:3: error: block 'g' (SignalGenerator): waveform must be 'sine', 'square', "
+        "'sawtooth' or 'triangle', not 'random'");
   CHECK(error_of(R"(<block type="SignalGenerator" name="g" waveform="square" frequency="0"/>)") ==
         "test.xml:3: error: block 'g' (SignalGenerator): frequency must be positive for a "
         "square wave, not 0");

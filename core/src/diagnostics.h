@@ -24,6 +24,8 @@ class Diagnostics {
   static constexpr std::size_t kMaxListed = 20;
 
   void add(SourceLocation where, std::string message) {
+    // One line each: an expression quoted from a multi-line attribute keeps its line ends.
+    std::replace(message.begin(), message.end(), '\n', ' ');
     if (!seen_.insert(where.to_string() + ": " + message).second) return;
     Fault fault{std::move(where), std::move(message), found_++};
     if (listed_.size() == kMaxListed) {

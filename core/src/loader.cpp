@@ -298,35 +298,59 @@ class Loader {
 
   // The lines of a block element's `parameters` (its attributes but type and name), where it
   // spans several lines; empty when it does not. The parser gives an element's line only,
-  // so its text is read again from there: blocks come in the order written, and a cursor
-  // (scanned_, at line scanned_line_) moves forward through the text once.
+  // so the text is read again, lexed as markup (comments, CDATA, processing instructions,
+  // tags with their quoted values) by a cursor (scanned_, at line scanned_line_) that blocks,
+  // coming in the order written, move forward through the text once.
   std::vector<int> attribute_lines(
       const XMLElement* e, const std::vector<std::pair<std::string, std::string>>& parameters) {
     const int line = e->GetLineNum();
     if (line < scanned_line_) scanned_ = 0, scanned_line_ = 1;
     const std::string_view text = text_;
     auto advance_to = [&](std::size_t to) {
-      for (; scanned_ < to && scanned_ < text.size(); ++scanned_)
+      for (; scanned_ < to && scanned_ < text.size(); ++scanned_) {
         scanned_line_ += text[scanned_] == '\n';
+      }
     };
-    while (scanned_line_ < line && scanned_ < text.size()) advance_to(scanned_ + 1);
-    // The element's start on its line: "<block" not inside a comment.
-    std::size_t at = scanned_;
+    // Past `what` (the end of a comment, ...) from scanned_; false at the text's end.
+    auto skip_past = [&](std::string_view what) {
+      const std::size_t end = text.find(what, scanned_);
+      if (end == std::string_view::npos) return false;
+      advance_to(end + what.size());
+      return true;
+    };
+    // To the element's start: "<block" at its line, outside any comment or other markup.
     for (;;) {
-      at = text.find('<', at);
+      const std::size_t at = text.find('<', scanned_);
       if (at == std::string_view::npos) return {};
-      if (text.compare(at, 4, "<!--") == 0) {
-        at = text.find("-->", at);
-        if (at == std::string_view::npos) return {};
-        continue;
-      }
-      if (text.compare(at, 6, "<block") == 0 && at + 6 < text.size() &&
-          std::isspace(static_cast<unsigned char>(text[at + 6]))) {
+      advance_to(at);
+      const std::string_view rest = text.substr(at);
+      if (rest.starts_with("<!--")) {
+        if (!skip_past("-->")) return {};
+      } else if (rest.starts_with("<![CDATA[")) {
+        if (!skip_past("]]>")) return {};
+      } else if (rest.starts_with("<?")) {
+        if (!skip_past("?>")) return {};
+      } else if (rest.starts_with("<!")) {
+        if (!skip_past(">")) return {};
+      } else if (scanned_line_ == line && rest.starts_with("<block") && rest.size() > 6 &&
+                 std::isspace(static_cast<unsigned char>(rest[6]))) {
+        advance_to(at + 6);
         break;
+      } else if (scanned_line_ > line) {
+        return {};  // passed it: read otherwise than the parser did
+      } else {
+        // Another tag: to its end, past the quoted values (which may hold '>').
+        std::size_t p = at + 1;
+        while (p < text.size() && text[p] != '>') {
+          if (text[p] == '"' || text[p] == '\'') {
+            p = text.find(text[p], p + 1);
+            if (p == std::string_view::npos) return {};
+          }
+          ++p;
+        }
+        advance_to(p + 1);
       }
-      ++at;
     }
-    advance_to(at + 6);
     // Its attributes, NAME = "VALUE" or 'VALUE', in order, to its end.
     std::vector<int> lines;
     bool spans = false;

@@ -30,7 +30,7 @@ struct BlockDefinition {
   std::vector<int> parameter_lines;
 
   SourceLocation where_of(std::string_view parameter) const {
-    for (std::size_t i = 0; i < parameter_lines.size(); ++i) {
+    for (std::size_t i = 0; i < parameter_lines.size() && i < parameters.size(); ++i) {
       if (parameters[i].first == parameter) return {where.file, parameter_lines[i]};
     }
     return where;
