@@ -193,31 +193,45 @@ bool History::jumped(const Context::ConstVector& s, const Context::ConstVector& 
   return false;
 }
 
-// --- TransportDelay ----------------------------------------------------------------------
+// --- HistoryDelay ------------------------------------------------------------------------
 
-TransportDelay::TransportDelay(double delay, Eigen::VectorXd initial, int buffer)
-    : delay_(delay), initial_(std::move(initial)), buffer_(checked_buffer(buffer)) {
-  if (!(delay > 0) || !std::isfinite(delay)) {
-    throw BlockError("delay (" + number_text(delay) +
-                     ") must be positive and finite (a delay of 0 is the signal itself)");
-  }
+HistoryDelay::HistoryDelay(Eigen::VectorXd initial, int buffer)
+    : initial_(std::move(initial)), buffer_(checked_buffer(buffer)) {
   declare_input("u", kInheritedWidth, Feedthrough::kNone);
-  declare_output("y");
-  declare_sample_time(SampleTime::continuous());
 }
 
-void TransportDelay::infer_output_widths(std::span<const int> in, std::span<int> out) const {
+void HistoryDelay::infer_output_widths(std::span<const int> in, std::span<int> out) const {
   out[0] = width_from(initial_, in[0]);
 }
 
-void TransportDelay::configure(Configuration& config) {
+void HistoryDelay::configure_history(Configuration& config) {
   const int u = config.input_width(0);
   check_initial(initial_, u);
   history_ = History(buffer_, u);
   config.set_discrete_state_size(history_.state_size());
   config.set_updated_at_major_steps();
   config.set_continuous_state_size(u);  // the input's integral: for the solver's steps
-  config.set_zero_crossing_count(1);    // the next passage of a mark
+}
+
+void HistoryDelay::give_initial(Context& c) const {
+  fill_initial(initial_, c.output(0));
+}
+
+// --- TransportDelay ----------------------------------------------------------------------
+
+TransportDelay::TransportDelay(double delay, Eigen::VectorXd initial, int buffer)
+    : HistoryDelay(std::move(initial), buffer), delay_(delay) {
+  if (!(delay > 0) || !std::isfinite(delay)) {
+    throw BlockError("delay (" + number_text(delay) +
+                     ") must be positive and finite (a delay of 0 is the signal itself)");
+  }
+  declare_output("y");
+  declare_sample_time(SampleTime::continuous());
+}
+
+void TransportDelay::configure(Configuration& config) {
+  configure_history(config);
+  config.set_zero_crossing_count(1);  // the next passage of a mark
 }
 
 double TransportDelay::next_passage(const Context::ConstVector& s) const {
@@ -238,7 +252,7 @@ void TransportDelay::output(Context& c) const {
   // as a Step gives before its time.
   const bool left = !c.major_step();
   if (History::empty(s) || at < History::start(s) || (left && at == History::start(s))) {
-    fill_initial(initial_, c.output(0));
+    give_initial(c);
     return;
   }
   auto [from, to] = history_.stretch(s, at);
@@ -252,7 +266,7 @@ void TransportDelay::output(Context& c) const {
     const double mark = next_passage(s) - delay_;
     if (at >= mark) {
       if (mark <= History::start(s)) {
-        fill_initial(initial_, c.output(0));
+        give_initial(c);
         return;
       }
       from = History::mark_before(s, mark);
@@ -326,29 +340,18 @@ BlockType TransportDelay::type() {
 
 VariableTransportDelay::VariableTransportDelay(double maximum_delay, Eigen::VectorXd initial,
                                                int buffer)
-    : maximum_delay_(maximum_delay), initial_(std::move(initial)), buffer_(checked_buffer(buffer)) {
+    : HistoryDelay(std::move(initial), buffer), maximum_delay_(maximum_delay) {
   if (!(maximum_delay > 0) || !std::isfinite(maximum_delay)) {
     throw BlockError("maximum_delay (" + number_text(maximum_delay) +
                      ") must be positive and finite");
   }
-  declare_input("u", kInheritedWidth, Feedthrough::kNone);
   declare_input("d", 1);  // one delay for every element, read now: y depends on it directly
   declare_output("y");
   declare_sample_time(SampleTime::continuous());
 }
 
-void VariableTransportDelay::infer_output_widths(std::span<const int> in,
-                                                 std::span<int> out) const {
-  out[0] = width_from(initial_, in[0]);
-}
-
 void VariableTransportDelay::configure(Configuration& config) {
-  const int u = config.input_width(0);
-  check_initial(initial_, u);
-  history_ = History(buffer_, u);
-  config.set_discrete_state_size(history_.state_size());
-  config.set_updated_at_major_steps();
-  config.set_continuous_state_size(u);  // the input's integral: for the solver's steps
+  configure_history(config);
   config.set_mode_count(3);
   config.set_zero_crossing_count(1);  // the delayed time reaching the next mark
 }
@@ -380,7 +383,7 @@ void VariableTransportDelay::output(Context& c) const {
     mode[2] = to;
   }
   if (initial) {
-    fill_initial(initial_, c.output(0));
+    give_initial(c);
     return;
   }
   history_.value_at(s, std::max(at, History::start(s)), from, to, c.output(0));

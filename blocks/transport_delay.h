@@ -105,7 +105,27 @@ class History {
   int width_;
 };
 
-class TransportDelay final : public Block {
+// What both delays share: the input u (input 0, no direct feedthrough), its history, its
+// integral as continuous states, and the output `initial` before the history reaches back.
+class HistoryDelay : public Block {
+ public:
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void derivatives(Context& c) const override { c.derivatives() = c.input(0); }
+
+ protected:
+  // Throws BlockError for a bad `initial` or buffer.
+  HistoryDelay(Eigen::VectorXd initial, int buffer);
+  // Checks `initial` against u, sizes the history and declares the states.
+  void configure_history(Configuration& config);
+  void give_initial(Context& c) const;
+  History history_{0, 0};  // sized by configure_history()
+
+ private:
+  Eigen::VectorXd initial_;
+  int buffer_;
+};
+
+class TransportDelay final : public HistoryDelay {
  public:
   // A jump's passage through y, in a loop, comes back as a kink: marked up to this
   // generation (t0 + delay and t0 + 2 delay from the start), and located.
@@ -114,39 +134,29 @@ class TransportDelay final : public Block {
   // <block type="TransportDelay" name="dead_time" delay="2" initial="0"/>
   TransportDelay(double delay, Eigen::VectorXd initial, int buffer);
   static BlockType type();
-  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void output(Context& c) const override;
   void update(Context& c) const override;
-  void derivatives(Context& c) const override { c.derivatives() = c.input(0); }
   void zero_crossings(Context& c, std::span<double> g) const override;
 
  private:
   // The next time the output passes a mark, after the last major step (infinite: none).
   double next_passage(const Context::ConstVector& s) const;
   double delay_;
-  Eigen::VectorXd initial_;
-  int buffer_;
-  History history_{0, 0};  // sized by configure()
 };
 
-class VariableTransportDelay final : public Block {
+class VariableTransportDelay final : public HistoryDelay {
  public:
   // <block type="VariableTransportDelay" name="d" maximum_delay="5" initial="0"/>
   VariableTransportDelay(double maximum_delay, Eigen::VectorXd initial, int buffer);
   static BlockType type();
-  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void output(Context& c) const override;
   void update(Context& c) const override;
-  void derivatives(Context& c) const override { c.derivatives() = c.input(0); }
   void zero_crossings(Context& c, std::span<double> g) const override;
 
  private:
   double maximum_delay_;
-  Eigen::VectorXd initial_;
-  int buffer_;
-  History history_{0, 0};
 };
 
 void register_transport_delay_blocks(BlockRegistry& registry);
