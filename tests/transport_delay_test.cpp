@@ -147,8 +147,12 @@ TEST_CASE("TransportDelay: a cubic delayed exactly at any delay and step", "[blo
       int over = 0;
       for (std::size_t k = 0; k < y.size(); ++k) {
         const double at = time[k] - tau;
-        if (at >= 0 && k < 4) continue;
-        const double e = std::abs(y[k] - (at < 0 ? 0 : at * at * at));
+        if (at < 0) {  // initial
+          error = std::max(error, std::abs(y[k]));
+          continue;
+        }
+        if (k < 4) continue;
+        const double e = std::abs(y[k] - at * at * at);
         if (at > time[k - 1]) {  // extrapolated
           if (e > 3 * time[k] * std::abs((at - time[k - 1]) * (at - time[k - 2])) + 1e-12) ++over;
         } else {
