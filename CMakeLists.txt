@@ -37,7 +37,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS graph)
-find_package(tinyxml2 REQUIRED)
+find_package(EXPAT REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)

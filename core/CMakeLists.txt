@@ -31,6 +31,7 @@ add_library(blockflow_core SHARED
   src/solver.cpp
   src/step_control.cpp
   src/text.cpp
+  src/error.cpp
   src/double_to_chars.cpp
 )
 add_library(blockflow::core ALIAS blockflow_core)
@@ -41,7 +42,7 @@ target_include_directories(blockflow_core PUBLIC
 target_include_directories(blockflow_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(blockflow_core
   PUBLIC Eigen3::Eigen
-  PRIVATE Boost::graph tinyxml2::tinyxml2 muparser::muparser Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE Boost::graph EXPAT::EXPAT muparser::muparser Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(blockflow_core PROPERTIES
   OUTPUT_NAME blockflow
   EXPORT_NAME core

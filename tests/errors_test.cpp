@@ -33,9 +33,39 @@ class Widest final : public Block {
 }  // namespace
 
 TEST_CASE("malformed XML", "[errors]") {
+  // The parser's verdict at the line it stopped on; a tag closed out of turn names the
+  // element left open.
   CHECK(compile_error("<diagram name=\"x\">\n  <block type=\"Sine\" name=\"s\">\n</diagram>\n") ==
-        "test.xml:2: error: malformed XML: mismatched element");
-  CHECK(compile_error("") == "test.xml:1: error: malformed XML: empty document");
+        "test.xml:3: error: malformed XML: mismatched tag; <block> of line 2 is not closed");
+  CHECK(compile_error("") == "test.xml:1: error: malformed XML: no element found");
+  CHECK(compile_error("<diagram name=\"x\">\n<block type=\"Sine\" name=\"s\"/>\n") ==
+        "test.xml:3: error: malformed XML: no element found");
+  CHECK(compile_error("<diagram name=\"x\"><block type=\"Sine\" name=\"s\" name=\"t\"/>"
+                      "</diagram>") == "test.xml:1: error: malformed XML: duplicate attribute");
+  CHECK(compile_error("<!DOCTYPE diagram>\n<diagram name=\"x\"/>") ==
+        "test.xml:1: error: a diagram has no <!DOCTYPE>: its entities are not read");
+}
+
+TEST_CASE("every element but a container is empty", "[errors]") {
+  CHECK(compile_error(diagram(R"(<block type="Sine" name="s"/><block type="Gain" name="g"/>
+    <connect from="s" to="g"><block type="Sine" name="t"/></connect>)")) ==
+        "test.xml:4: error: unexpected element <block> inside <connect>");
+  CHECK(compile_error(diagram(R"(<block type="Sine" name="s"><log signal="s"/></block>)")) ==
+        "test.xml:3: error: unexpected element <log> inside <block>");
+}
+
+TEST_CASE("a diagram read in pieces keeps its lines", "[errors]") {
+  // The reader takes the text 64 KiB at a time: a fault far past the first piece, in an
+  // attribute on a later line than its element, is still reported at its own line.
+  std::string blocks;
+  for (int i = 0; i < 3000; ++i) {
+    blocks += "<block type=\"Constant\" name=\"c" + std::to_string(i) + "\" value=\"1\"/>\n";
+  }
+  const std::string xml = diagram(blocks + "<block type=\"Gain\" name=\"g\"\n  gain=\"2*\"/>\n" +
+                                  "<connect from=\"c0\" to=\"g\"/>");
+  REQUIRE(xml.size() > 2 * 65536);
+  CHECK_THAT(compile_error(xml), Catch::StartsWith("test.xml:3004: error: block 'g' (Gain), "
+                                                   "parameter 'gain'"));
 }
 
 TEST_CASE("unknown element or attribute, with close matches", "[errors]") {

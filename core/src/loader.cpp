@@ -1,18 +1,21 @@
-// XML diagram format 1 -> DiagramDefinition. tinyxml2 stays inside this file.
+// XML diagram format 1 -> DiagramDefinition. Read as a stream of elements (expat, one
+// callback per start and end tag): a 300 000-block diagram never exists as a document tree
+// beside its definition. expat stays inside this file.
 #include <algorithm>
 #include <cctype>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <tuple>
 #include <utility>
 #include <vector>
 
-#include <tinyxml2.h>
+#include <expat.h>
 
 #include "blockflow/diagram.h"
 #include "blockflow/parameters.h"
@@ -23,176 +26,300 @@ namespace blockflow {
 namespace {
 
 // kMaxDiagramBytes (parameters.h) caps the file: a block's data files share it.
+// Elements nest no deeper than this (subsystems, themselves capped at 32 when flattened,
+// are most of the depth), so that a hostile file cannot grow the reader's stack of frames.
+constexpr std::size_t kMaxElementDepth = 256;
+// The text is given to expat in pieces of this size: its own buffer stays that small.
+constexpr std::size_t kPieceBytes = 1 << 16;
 
-using tinyxml2::XMLAttribute;
-using tinyxml2::XMLDocument;
-using tinyxml2::XMLElement;
+// A start tag as expat reports it.
+struct Element {
+  std::string_view name;
+  const XML_Char** attributes;  // name, value, name, value, ..., null; in the order written
+  int line;                     // of its '<'
+  std::size_t offset;           // of its '<' in the text
+};
 
 class Loader {
  public:
-  explicit Loader(std::string file) : file_(std::move(file)) {}
+  Loader(const std::string& file, std::string_view text) : file_(file), text_(text) {}
 
-  DiagramDefinition load(const std::string& text) {
-    text_ = text;
-    XMLDocument doc(true, tinyxml2::COLLAPSE_WHITESPACE);
-    if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-      fail(std::max(1, doc.ErrorLineNum()), "malformed XML: " + describe(doc));
+  DiagramDefinition load() {
+    std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(XML_ParserCreate("UTF-8"),
+                                                                        &XML_ParserFree);
+    if (!parser) throw std::bad_alloc();
+    parser_ = parser.get();
+    XML_SetUserData(parser_, this);
+    XML_SetElementHandler(parser_, &callback<&Loader::start>, &callback<&Loader::end>);
+    XML_SetStartDoctypeDeclHandler(parser_, &callback<&Loader::doctype>);
+    for (std::size_t at = 0;; at += kPieceBytes) {
+      const std::size_t size = std::min(kPieceBytes, text_.size() - std::min(at, text_.size()));
+      const bool last = at + size >= text_.size();
+      if (XML_Parse(parser_, text_.data() + at, static_cast<int>(size), last) != XML_STATUS_OK) {
+        if (fault_) std::rethrow_exception(fault_);
+        malformed();
+      }
+      if (last) break;
     }
-    const XMLElement* root = doc.RootElement();
-    if (root == nullptr) fail(1, "no root element; expected <diagram>");
-    if (std::string(root->Name()) != "diagram") {
-      fail(root, "the root element is <" + std::string(root->Name()) + ">; expected <diagram>");
-    }
-    return diagram(root);
+    return std::move(diagram_);
   }
 
  private:
+  // What an element may hold: which of its children are read, and where they go.
+  struct Frame {
+    enum class Kind { kContents, kFileSubsystem, kParameters, kFigure, kLeaf };
+    Kind kind = Kind::kLeaf;
+    std::string name;  // the element's
+    int line = 0;
+    DiagramDefinition* diagram = nullptr;  // kContents, kParameters: where children go
+    bool is_diagram = false;               // kContents: the top level (not a subsystem)
+    bool seen_simulation = false;
+    std::optional<SubsystemDefinition> subsystem;  // a subsystem's: added to its parent at its end
+    std::shared_ptr<DiagramDefinition> body;       // an inline subsystem's contents
+    std::optional<FigureDefinition> figure;
+  };
+
+  // expat's callbacks are C: no exception may cross them. A fault is kept, the parse
+  // stopped, and the fault thrown again once XML_Parse has returned.
+  template <auto Handler, typename... Args>
+  static void XMLCALL callback(void* data, Args... args) {
+    auto* self = static_cast<Loader*>(data);
+    if (self->fault_) return;
+    try {
+      (self->*Handler)(args...);
+    } catch (...) {
+      self->fault_ = std::current_exception();
+      XML_StopParser(self->parser_, XML_FALSE);
+    }
+  }
+
   [[noreturn]] void fail(int line, const std::string& message) const {
     throw DiagramError({file_, line}, message);
   }
-  [[noreturn]] void fail(const XMLElement* e, const std::string& message) const {
-    fail(e->GetLineNum(), message);
+  [[noreturn]] void fail(const Element& e, const std::string& message) const {
+    fail(e.line, message);
   }
-  SourceLocation where(const XMLElement* e) const { return {file_, e->GetLineNum()}; }
+  SourceLocation where(const Element& e) const { return {file_, e.line}; }
 
-  static std::string describe(const XMLDocument& doc) {
-    std::string name = XMLDocument::ErrorIDToName(doc.ErrorID());
-    if (name.rfind("XML_ERROR_", 0) == 0) name = name.substr(10);
-    for (char& c : name) c = c == '_' ? ' ' : static_cast<char>(std::tolower(c));
-    return name;
+  // The parser's own verdict, at the line it stopped on; a tag closed out of turn also
+  // names the element left open.
+  [[noreturn]] void malformed() const {
+    const XML_Error code = XML_GetErrorCode(parser_);
+    std::string message = "malformed XML: " + std::string(XML_ErrorString(code));
+    if (code == XML_ERROR_TAG_MISMATCH && !stack_.empty()) {
+      message += "; <" + stack_.back().name + "> of line " + std::to_string(stack_.back().line) +
+                 " is not closed";
+    }
+    fail(std::max(1, static_cast<int>(XML_GetCurrentLineNumber(parser_))), message);
   }
+
+  void doctype(const XML_Char*, const XML_Char*, const XML_Char*, int) {
+    fail(static_cast<int>(XML_GetCurrentLineNumber(parser_)),
+         "a diagram has no <!DOCTYPE>: its entities are not read");
+  }
+
+  void start(const XML_Char* name, const XML_Char** attributes) {
+    const Element e{name, attributes, static_cast<int>(XML_GetCurrentLineNumber(parser_)),
+                    static_cast<std::size_t>(XML_GetCurrentByteIndex(parser_))};
+    if (stack_.size() >= kMaxElementDepth) {
+      fail(e, "elements nested deeper than " + std::to_string(kMaxElementDepth));
+    }
+    if (stack_.empty()) return root(e);
+    Frame& parent = stack_.back();
+    switch (parent.kind) {
+      case Frame::Kind::kContents:
+        return contents(e, parent);
+      case Frame::Kind::kFileSubsystem:
+        if (e.name != "set") {
+          fail(e, "a <subsystem> read from a file holds only <set> elements, not <" +
+                      std::string(e.name) + ">");
+        }
+        return set(e, *parent.subsystem);
+      case Frame::Kind::kParameters:
+        if (e.name != "parameter") {
+          fail(e, "unknown element <" + std::string(e.name) + "> in <parameters>" +
+                      did_you_mean(e.name, {"parameter"}));
+        }
+        check_attributes(e, {"name", "value"});
+        parent.diagram->parameters.push_back({required(e, "name"), required(e, "value"), where(e)});
+        return leaf(e);
+      case Frame::Kind::kFigure:
+        return plot(e, *parent.figure);
+      case Frame::Kind::kLeaf:
+        fail(e, "unexpected element <" + std::string(e.name) + "> inside <" + parent.name + ">");
+    }
+  }
+
+  void end(const XML_Char*) {
+    Frame frame = std::move(stack_.back());
+    stack_.pop_back();
+    if (frame.subsystem) {
+      frame.subsystem->body = std::move(frame.body);
+      stack_.back().diagram->subsystems.push_back(std::move(*frame.subsystem));
+    } else if (frame.figure) {
+      if (frame.figure->plots.empty()) {
+        fail(frame.line, "<figure> '" + frame.figure->name + "' has no <plot>");
+      }
+      stack_.back().diagram->figures.push_back(std::move(*frame.figure));
+    }
+  }
+
+  void push(const Element& e, Frame::Kind kind, DiagramDefinition* diagram = nullptr) {
+    Frame frame;
+    frame.kind = kind;
+    frame.name = e.name;
+    frame.line = e.line;
+    frame.diagram = diagram;
+    stack_.push_back(std::move(frame));
+  }
+  void leaf(const Element& e) { push(e, Frame::Kind::kLeaf); }
 
   // Every attribute of `e` must be one of `allowed`.
   // A list, not a vector: it is checked for every element of a diagram of 10^5 blocks.
-  void check_attributes(const XMLElement* e,
-                        std::initializer_list<std::string_view> allowed) const {
-    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string_view name = a->Name();
+  void check_attributes(const Element& e, std::initializer_list<std::string_view> allowed) const {
+    for (const XML_Char** a = e.attributes; *a; a += 2) {
+      const std::string_view name = a[0];
       if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
-      fail(e, "unknown attribute '" + std::string(name) + "' of <" + e->Name() + ">" +
+      fail(e, "unknown attribute '" + std::string(name) + "' of <" + std::string(e.name) + ">" +
                   did_you_mean(name, std::vector<std::string>(allowed.begin(), allowed.end())));
     }
   }
 
-  std::string required(const XMLElement* e, const char* attribute) const {
-    return required(e, attribute, e->Attribute(attribute));
+  static const char* attribute(const Element& e, std::string_view name) {
+    for (const XML_Char** a = e.attributes; *a; a += 2) {
+      if (name == a[0]) return a[1];
+    }
+    return nullptr;
+  }
+
+  std::string required(const Element& e, const char* name) const {
+    return required(e, name, attribute(e, name));
   }
   // `value`: the attribute's, found by the caller (null when absent).
-  std::string required(const XMLElement* e, const char* attribute, const char* value) const {
+  std::string required(const Element& e, const char* name, const char* value) const {
     if (value == nullptr) {
-      fail(e, "<" + std::string(e->Name()) + "> needs the attribute '" + attribute + "'");
+      fail(e, "<" + std::string(e.name) + "> needs the attribute '" + name + "'");
     }
     if (*value == '\0') {
-      fail(e, "attribute '" + std::string(attribute) + "' of <" + e->Name() + "> is empty");
+      fail(e, "attribute '" + std::string(name) + "' of <" + std::string(e.name) + "> is empty");
     }
     return value;
   }
 
-  static std::optional<std::string> optional(const XMLElement* e, const char* attribute) {
-    const char* value = e->Attribute(attribute);
+  static std::optional<std::string> optional(const Element& e, const char* name) {
+    const char* value = attribute(e, name);
     if (value == nullptr) return std::nullopt;
     return std::string(value);
   }
 
-  DiagramDefinition diagram(const XMLElement* root) {
-    check_attributes(root, {"name", "format"});
-    DiagramDefinition d;
-    d.name = required(root, "name");
-    d.where = where(root);
-    if (auto format = optional(root, "format"); format && *format != "1") {
-      fail(root, "unsupported diagram format '" + *format + "'; this blockflow reads format 1");
+  void root(const Element& e) {
+    if (e.name != "diagram") {
+      fail(e, "the root element is <" + std::string(e.name) + ">; expected <diagram>");
     }
-    contents(root, d, true);
-    return d;
+    check_attributes(e, {"name", "format"});
+    diagram_.name = required(e, "name");
+    diagram_.where = where(e);
+    if (auto format = optional(e, "format"); format && *format != "1") {
+      fail(e, "unsupported diagram format '" + *format + "'; this blockflow reads format 1");
+    }
+    // Counted first: grown by doubling, the two largest arrays would be up to twice their
+    // size. Over all the text (a subsystem's count too): a bound, not the count.
+    diagram_.blocks.reserve(occurrences("<block"));
+    diagram_.connections.reserve(occurrences("<connect"));
+    push(e, Frame::Kind::kContents, &diagram_);
+    stack_.back().is_diagram = true;
   }
 
-  // The elements of a diagram or of an inline subsystem.
-  void contents(const XMLElement* parent, DiagramDefinition& d, bool is_diagram) {
-    std::vector<std::string> elements = {"requires", "parameters", "block",   "subsystem",
-                                         "inport",   "outport",    "connect", "log"};
-    if (is_diagram) elements.insert(elements.end(), {"simulation", "metric", "figure"});
-    bool seen_simulation = false;
-    // Counted first: grown by doubling, the two largest arrays would be up to twice their size.
-    std::size_t blocks = 0, connections = 0;
-    for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const std::string_view name = e->Name();
-      blocks += name == "block";
-      connections += name == "connect";
+  std::size_t occurrences(std::string_view what) const {
+    std::size_t count = 0;
+    for (std::size_t at = text_.find(what); at != std::string_view::npos;
+         at = text_.find(what, at + what.size())) {
+      ++count;
     }
-    d.blocks.reserve(d.blocks.size() + blocks);
-    d.connections.reserve(d.connections.size() + connections);
-    for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const std::string_view name = e->Name();
-      if (name == "requires") {
-        check_attributes(e, {"plugin"});
-        no_children(e);
-        d.requirements.push_back({required(e, "plugin"), where(e)});
-      } else if (name == "parameters") {
-        parameters(e, d);
-      } else if (name == "simulation" && is_diagram) {
-        if (seen_simulation) fail(e, "a second <simulation> element");
-        seen_simulation = true;
-        simulation(e, d);
-      } else if (name == "block") {
-        block(e, d);
-      } else if (name == "subsystem") {
-        subsystem(e, d);
-      } else if (name == "inport" || name == "outport") {
-        check_attributes(e, {"name"});
-        no_children(e);
-        (name == "inport" ? d.inports : d.outports).push_back({required(e, "name"), where(e)});
-      } else if (name == "connect") {
-        connection(e, d);
-      } else if (name == "log") {
-        check_attributes(e, {"signal", "name", "every"});
-        d.logs.push_back({required(e, "signal"), optional(e, "name").value_or(""),
-                          optional(e, "every").value_or(""), where(e)});
-      } else if (name == "metric" && is_diagram) {
-        check_attributes(e, {"name", "signal", "reduce", "from", "to", "band", "target"});
-        no_children(e);
-        d.metrics.push_back({required(e, "name"), required(e, "signal"), required(e, "reduce"),
-                             optional(e, "from").value_or(""), optional(e, "to").value_or(""),
-                             optional(e, "band").value_or(""), optional(e, "target").value_or(""),
-                             where(e)});
-      } else if (name == "figure" && is_diagram) {
-        figure(e, d);
-      } else if (!(name == "set" && !is_diagram)) {
-        fail(e, "unknown element <" + std::string(name) + "> in <" + parent->Name() + ">" +
-                    did_you_mean(name, elements));
-      }
+    return count;
+  }
+
+  // An element of a diagram or of an inline subsystem.
+  void contents(const Element& e, Frame& parent) {
+    DiagramDefinition& d = *parent.diagram;
+    const std::string_view name = e.name;
+    if (name == "block") {
+      block(e, d);
+    } else if (name == "connect") {
+      connection(e, d);
+    } else if (name == "requires") {
+      check_attributes(e, {"plugin"});
+      d.requirements.push_back({required(e, "plugin"), where(e)});
+      leaf(e);
+    } else if (name == "parameters") {
+      check_attributes(e, {});
+      push(e, Frame::Kind::kParameters, &d);
+    } else if (name == "simulation" && parent.is_diagram) {
+      if (parent.seen_simulation) fail(e, "a second <simulation> element");
+      parent.seen_simulation = true;
+      simulation(e, d);
+    } else if (name == "subsystem") {
+      subsystem(e);
+    } else if (name == "inport" || name == "outport") {
+      check_attributes(e, {"name"});
+      (name == "inport" ? d.inports : d.outports).push_back({required(e, "name"), where(e)});
+      leaf(e);
+    } else if (name == "log") {
+      check_attributes(e, {"signal", "name", "every"});
+      d.logs.push_back({required(e, "signal"), optional(e, "name").value_or(""),
+                        optional(e, "every").value_or(""), where(e)});
+      leaf(e);
+    } else if (name == "metric" && parent.is_diagram) {
+      check_attributes(e, {"name", "signal", "reduce", "from", "to", "band", "target"});
+      d.metrics.push_back({required(e, "name"), required(e, "signal"), required(e, "reduce"),
+                           optional(e, "from").value_or(""), optional(e, "to").value_or(""),
+                           optional(e, "band").value_or(""), optional(e, "target").value_or(""),
+                           where(e)});
+      leaf(e);
+    } else if (name == "figure" && parent.is_diagram) {
+      figure(e);
+    } else if (name == "set" && parent.subsystem) {
+      set(e, *parent.subsystem);
+    } else {
+      std::vector<std::string> elements = {"requires", "parameters", "block",   "subsystem",
+                                           "inport",   "outport",    "connect", "log"};
+      if (parent.is_diagram) elements.insert(elements.end(), {"simulation", "metric", "figure"});
+      fail(e, "unknown element <" + std::string(name) + "> in <" + parent.name + ">" +
+                  did_you_mean(name, elements));
     }
   }
 
-  void figure(const XMLElement* e, DiagramDefinition& d) {
+  void figure(const Element& e) {
     check_attributes(e, {"name", "file", "title"});
     FigureDefinition f;
     f.name = required(e, "name");
     f.file = required(e, "file");
     f.title = optional(e, "title").value_or("");
     f.where = where(e);
-    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-      if (std::string(c->Name()) != "plot") {
-        fail(c, "unknown element <" + std::string(c->Name()) + "> in <figure>" +
-                    did_you_mean(c->Name(), {"plot"}));
-      }
-      check_attributes(c, {"signals", "ylabel", "title", "yrange"});
-      no_children(c);
-      PlotDefinition plot;
-      plot.signals = split_list(required(c, "signals"));
-      if (plot.signals.empty()) fail(c, "attribute 'signals' of <plot> names no signal");
-      plot.ylabel = optional(c, "ylabel").value_or("");
-      plot.title = optional(c, "title").value_or("");
-      if (auto range = optional(c, "yrange")) {
-        plot.yrange = number_range(*range);
-        if (!plot.yrange) {
-          fail(c, "attribute 'yrange' of <plot> must be LO:HI with LO < HI, not '" + *range + "'");
-        }
-      }
-      plot.where = where(c);
-      f.plots.push_back(std::move(plot));
+    push(e, Frame::Kind::kFigure);
+    stack_.back().figure = std::move(f);
+  }
+
+  void plot(const Element& e, FigureDefinition& f) {
+    if (e.name != "plot") {
+      fail(e, "unknown element <" + std::string(e.name) + "> in <figure>" +
+                  did_you_mean(e.name, {"plot"}));
     }
-    if (f.plots.empty()) fail(e, "<figure> '" + f.name + "' has no <plot>");
-    d.figures.push_back(std::move(f));
+    check_attributes(e, {"signals", "ylabel", "title", "yrange"});
+    PlotDefinition plot;
+    plot.signals = split_list(required(e, "signals"));
+    if (plot.signals.empty()) fail(e, "attribute 'signals' of <plot> names no signal");
+    plot.ylabel = optional(e, "ylabel").value_or("");
+    plot.title = optional(e, "title").value_or("");
+    if (auto range = optional(e, "yrange")) {
+      plot.yrange = number_range(*range);
+      if (!plot.yrange) {
+        fail(e, "attribute 'yrange' of <plot> must be LO:HI with LO < HI, not '" + *range + "'");
+      }
+    }
+    plot.where = where(e);
+    f.plots.push_back(std::move(plot));
+    leaf(e);
   }
 
   // "yd, y" -> {"yd", "y"}; empty names dropped.
@@ -202,7 +329,8 @@ class Loader {
     return items;
   }
 
-  void subsystem(const XMLElement* e, DiagramDefinition& d) {
+  // <subsystem>: its <set>s, and an inline one's contents, are its children.
+  void subsystem(const Element& e) {
     check_attributes(e, {"name", "file"});
     SubsystemDefinition s;
     s.name = required(e, "name");
@@ -211,43 +339,28 @@ class Loader {
       if (file->empty()) fail(e, "attribute 'file' of <subsystem> is empty");
       s.file = *file;
     }
-    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-      if (std::string(c->Name()) == "set") {
-        check_attributes(c, {"name", "value"});
-        no_children(c);
-        s.sets.push_back({required(c, "name"), required(c, "value"), where(c)});
-      } else if (!s.file.empty()) {
-        fail(c, "a <subsystem> read from a file holds only <set> elements, not <" +
-                    std::string(c->Name()) + ">");
-      }
-    }
-    if (s.file.empty()) {
+    if (!s.file.empty()) {
+      push(e, Frame::Kind::kFileSubsystem);
+    } else {
       auto body = std::make_shared<DiagramDefinition>();
       body->name = s.name;
       body->where = s.where;
-      contents(e, *body, false);
-      s.body = std::move(body);
+      push(e, Frame::Kind::kContents, body.get());
+      stack_.back().body = std::move(body);
     }
-    d.subsystems.push_back(std::move(s));
+    stack_.back().subsystem = std::move(s);
   }
 
-  void parameters(const XMLElement* list, DiagramDefinition& d) {
-    check_attributes(list, {});
-    for (const XMLElement* e = list->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      if (std::string(e->Name()) != "parameter") {
-        fail(e, "unknown element <" + std::string(e->Name()) + "> in <parameters>" +
-                    did_you_mean(e->Name(), {"parameter"}));
-      }
-      check_attributes(e, {"name", "value"});
-      d.parameters.push_back({required(e, "name"), required(e, "value"), where(e)});
-    }
+  void set(const Element& e, SubsystemDefinition& s) {
+    check_attributes(e, {"name", "value"});
+    s.sets.push_back({required(e, "name"), required(e, "value"), where(e)});
+    leaf(e);
   }
 
-  void simulation(const XMLElement* e, DiagramDefinition& d) {
+  void simulation(const Element& e, DiagramDefinition& d) {
     check_attributes(
         e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step", "initial_step",
             "zero_crossings", "algebraic_loops", "algebraic_tolerance", "algebraic_iterations"});
-    no_children(e);
     SimulationDefinition& s = d.simulation;
     s.start = optional(e, "start");
     s.stop = optional(e, "stop");
@@ -262,139 +375,84 @@ class Loader {
     s.algebraic_tolerance = optional(e, "algebraic_tolerance");
     s.algebraic_iterations = optional(e, "algebraic_iterations");
     s.where = where(e);
+    leaf(e);
   }
 
   // <block> and <connect> are most of a large diagram: their attributes are read in one
   // pass. Returns the values of the required attributes `first` and `second`; every other
   // attribute goes to other(name, value).
   template <typename Other>
-  std::pair<std::string, std::string> read_pair(const XMLElement* e, const char* first,
+  std::pair<std::string, std::string> read_pair(const Element& e, const char* first,
                                                 const char* second, Other other) const {
     const char* values[2] = {nullptr, nullptr};
-    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string_view attribute = a->Name();
-      if (attribute == first) {
-        values[0] = a->Value();
-      } else if (attribute == second) {
-        values[1] = a->Value();
+    for (const XML_Char** a = e.attributes; *a; a += 2) {
+      const std::string_view name = a[0];
+      if (name == first) {
+        values[0] = a[1];
+      } else if (name == second) {
+        values[1] = a[1];
       } else {
-        other(attribute, a->Value());
+        other(name, a[1]);
       }
     }
     return {required(e, first, values[0]), required(e, second, values[1])};
   }
 
-  void block(const XMLElement* e, DiagramDefinition& d) {
-    no_children(e);
+  void block(const Element& e, DiagramDefinition& d) {
     BlockDefinition b;
-    std::tie(b.type, b.name) =
-        read_pair(e, "type", "name", [&](std::string_view attribute, const char* value) {
-          b.parameters.emplace_back(attribute, value);
-        });
+    std::tie(b.type, b.name) = read_pair(
+        e, "type", "name",
+        [&](std::string_view name, const char* value) { b.parameters.emplace_back(name, value); });
     b.where = where(e);
-    b.parameter_lines = attribute_lines(e, b.parameters);
+    b.parameter_lines = attribute_lines(e, b.parameters.size());
     d.blocks.push_back(std::move(b));
+    leaf(e);
   }
 
-  // The lines of a block element's `parameters` (its attributes but type and name), where it
-  // spans several lines; empty when it does not. The parser gives an element's line only,
-  // so the text is read again, lexed as markup (comments, CDATA, processing instructions,
-  // tags with their quoted values) by a cursor (scanned_, at line scanned_line_) that blocks,
-  // coming in the order written, move forward through the text once.
-  std::vector<int> attribute_lines(
-      const XMLElement* e, const std::vector<std::pair<std::string, std::string>>& parameters) {
-    const int line = e->GetLineNum();
-    if (line < scanned_line_) scanned_ = 0, scanned_line_ = 1;
+  // The lines of a block's `parameter_count` parameters (its attributes but type and name),
+  // where its start tag spans several lines; empty when it does not. expat gives the tag's
+  // line only, so the tag's text is read again: NAME = "VALUE" or 'VALUE', in order (a value
+  // holds no quote of its own kind).
+  std::vector<int> attribute_lines(const Element& e, std::size_t parameter_count) const {
     const std::string_view text = text_;
-    auto advance_to = [&](std::size_t to) {
-      for (; scanned_ < to && scanned_ < text.size(); ++scanned_) {
-        scanned_line_ += text[scanned_] == '\n';
-      }
-    };
-    // Past `what` (the end of a comment, ...) from scanned_; false at the text's end.
-    auto skip_past = [&](std::string_view what) {
-      const std::size_t end = text.find(what, scanned_);
-      if (end == std::string_view::npos) return false;
-      advance_to(end + what.size());
-      return true;
-    };
-    // To the element's start: "<block" at its line, outside any comment or other markup.
-    for (;;) {
-      const std::size_t at = text.find('<', scanned_);
-      if (at == std::string_view::npos) return {};
-      advance_to(at);
-      const std::string_view rest = text.substr(at);
-      if (rest.starts_with("<!--")) {
-        if (!skip_past("-->")) return {};
-      } else if (rest.starts_with("<![CDATA[")) {
-        if (!skip_past("]]>")) return {};
-      } else if (rest.starts_with("<?")) {
-        if (!skip_past("?>")) return {};
-      } else if (rest.starts_with("<!")) {
-        if (!skip_past(">")) return {};
-      } else if (scanned_line_ == line && rest.starts_with("<block") && rest.size() > 6 &&
-                 std::isspace(static_cast<unsigned char>(rest[6]))) {
-        advance_to(at + 6);
-        break;
-      } else if (scanned_line_ > line) {
-        return {};  // passed it: read otherwise than the parser did
-      } else {
-        // Another tag: to its end, past the quoted values (which may hold '>').
-        std::size_t p = at + 1;
-        while (p < text.size() && text[p] != '>') {
-          if (text[p] == '"' || text[p] == '\'') {
-            p = text.find(text[p], p + 1);
-            if (p == std::string_view::npos) return {};
-          }
-          ++p;
-        }
-        advance_to(p + 1);
-      }
-    }
-    // Its attributes, NAME = "VALUE" or 'VALUE', in order, to its end.
+    if (e.offset >= text.size() || text[e.offset] != '<') return {};
+    auto is_space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
     std::vector<int> lines;
     bool spans = false;
-    const int first = scanned_line_;
-    for (;;) {
-      while (scanned_ < text.size() && std::isspace(static_cast<unsigned char>(text[scanned_]))) {
-        advance_to(scanned_ + 1);
-      }
-      if (scanned_ >= text.size() || text[scanned_] == '/' || text[scanned_] == '>') break;
-      const std::size_t name_end = text.find_first_of("= \t\r\n", scanned_);
-      if (name_end == std::string_view::npos) return {};
-      const std::string_view name = text.substr(scanned_, name_end - scanned_);
-      const int name_line = scanned_line_;
+    int line = e.line;
+    for (std::size_t p = e.offset + 1 + e.name.size();;) {
+      for (; p < text.size() && is_space(text[p]); ++p) line += text[p] == '\n';
+      if (p >= text.size() || text[p] == '/' || text[p] == '>') break;
+      const std::size_t name_end = text.find_first_of("= \t\r\n", p);
       const std::size_t quote = text.find_first_of("\"'", name_end);
       if (quote == std::string_view::npos) return {};
       const std::size_t close = text.find(text[quote], quote + 1);
       if (close == std::string_view::npos) return {};
-      advance_to(close + 1);
-      spans |= name_line != first;
-      if (name != "type" && name != "name") lines.push_back(name_line);
+      const std::string_view name = text.substr(p, name_end - p);
+      spans |= line != e.line;
+      if (name != "type" && name != "name") lines.push_back(line);
+      line += static_cast<int>(std::count(text.begin() + p, text.begin() + close, '\n'));
+      p = close + 1;
     }
     // Read as the parser read it, or not at all.
-    if (!spans || lines.size() != parameters.size()) return {};
+    if (!spans || lines.size() != parameter_count) return {};
     return lines;
   }
 
-  void connection(const XMLElement* e, DiagramDefinition& d) {
+  void connection(const Element& e, DiagramDefinition& d) {
     auto [from, to] = read_pair(e, "from", "to", [&](std::string_view, const char*) {
       check_attributes(e, {"from", "to"});  // names the unknown attribute
     });
     d.connections.push_back({std::move(from), std::move(to), where(e)});
+    leaf(e);
   }
 
-  void no_children(const XMLElement* e) const {
-    if (const XMLElement* child = e->FirstChildElement()) {
-      fail(child,
-           "unexpected element <" + std::string(child->Name()) + "> inside <" + e->Name() + ">");
-    }
-  }
-
-  std::string file_;
+  FileName file_;  // named once: every element's location holds it
   std::string_view text_;
-  std::size_t scanned_ = 0;  // attribute_lines' cursor: an offset in text_, and its line
-  int scanned_line_ = 1;
+  XML_Parser parser_ = nullptr;
+  std::exception_ptr fault_;  // thrown in a callback, thrown again past the parser
+  DiagramDefinition diagram_;
+  std::vector<Frame> stack_;  // the open elements, the root first
 };
 
 }  // namespace
@@ -404,7 +462,7 @@ DiagramDefinition load_diagram_text(const std::string& text, const std::string& 
     throw DiagramError({file_name, 0}, "the diagram is larger than " +
                                            std::to_string(kMaxDiagramBytes >> 20) + " MiB");
   }
-  return Loader(file_name).load(text);
+  return Loader(file_name, text).load();
 }
 
 DiagramDefinition load_diagram_file(const std::string& path) {
@@ -413,14 +471,15 @@ DiagramDefinition load_diagram_file(const std::string& path) {
                                        std::to_string(kMaxDiagramBytes >> 20) + " MiB");
   };
   std::error_code ec;
-  if (std::filesystem::is_regular_file(path, ec) &&
-      std::filesystem::file_size(path, ec) > kMaxDiagramBytes) {
-    throw too_large();
+  std::string text;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxDiagramBytes) throw too_large();
+    if (!ec) text.reserve(size);  // read into one allocation of the file's size
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DiagramError({path, 0}, "cannot open the diagram file");
   // Read in large pieces straight into the string (a stream copy costs twice as much).
-  std::string text;
   char piece[1 << 16];
   while (in.read(piece, sizeof piece) || in.gcount() > 0) {
     text.append(piece, static_cast<std::size_t>(in.gcount()));
