@@ -138,14 +138,16 @@ TEST_CASE("Ground drives an input with zeros, and Terminator ends a signal", "[b
                                                    R"(<simulation stop="0.5" step="0.25"/>)"));
   const CompiledBlock& ground = model.blocks[0];
   REQUIRE(ground.name == "zero");
-  CHECK(ground.outputs.at(0).width == 2);
+  REQUIRE(ground.outputs.size() == 1);
+  CHECK(ground.outputs[0].width == 2);
   CHECK(ground.block->inputs().empty());
   CHECK(ground.sample_time.kind() == SampleTime::Kind::kConstant);
   const CompiledBlock& end = model.blocks[4];
   REQUIRE(end.name == "end");
   CHECK(end.block->outputs().empty());
   CHECK(end.block->inputs().at(0).feedthrough == Feedthrough::kNone);
-  CHECK(end.inputs.at(0).width == 2);  // any width
+  REQUIRE(end.inputs.size() == 1);
+  CHECK(end.inputs[0].width == 2);  // any width
   const Table t = run(model);
   CHECK(t.header == std::vector<std::string>{"time", "g[0]", "g[1]", "s[0]", "s[1]"});
   for (const std::vector<double>& row : t.rows) {

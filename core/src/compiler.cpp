@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <tuple>
@@ -60,6 +61,19 @@ bool faster(const SampleTime& a, const SampleTime& b) {
   }
   return false;
 }
+
+// Lists of ints in one array, one after another: a vector per block would be an
+// allocation each, 10^5 of them in a large diagram.
+struct Lists {
+  std::vector<std::size_t> first{0};  // where each list starts in items; then items' end
+  std::vector<int> items;
+
+  void end_list() { first.push_back(items.size()); }
+  std::size_t size() const { return first.size() - 1; }
+  std::span<const int> operator[](std::size_t i) const {
+    return {items.data() + first[i], first[i + 1] - first[i]};
+  }
+};
 
 class Compiler {
  public:
@@ -167,33 +181,37 @@ class Compiler {
   void build_blocks() {
     std::vector<std::string> type_names;
     for (const BlockType* t : registry_.types()) type_names.push_back(t->name);
-    index_.reserve(flat_.blocks.size());
     model_.blocks.reserve(flat_.blocks.size());
-    for (detail::FlatBlock& flat : flat_.blocks) {
-      BlockDefinition& def = flat.definition;
-      auto [it, inserted] = index_.emplace(def.name, static_cast<int>(model_.blocks.size()));
-      if (!inserted) {
-        diagnostics_.add(def.where, "duplicate block name '" + def.name +
-                                        "' (first defined at line " +
-                                        std::to_string(model_.blocks[it->second].where.line) + ")");
-      }
+    for (; !flat_.blocks.empty(); flat_.blocks.pop_front()) {
+      detail::FlatBlock& flat = flat_.blocks.front();
+      BlockDefinition& def = flat.definition;  // its name unique: flatten() checks
       CompiledBlock b;
       b.block = make_block(flat, type_names, b.origin);
       b.name = std::move(def.name);
       b.type = std::move(def.type);
       b.parameters = std::move(def.parameters);
       b.where = std::move(def.where);
-      if (b.block != nullptr) {
-        b.inputs.resize(b.block->inputs().size());
-        b.outputs.resize(b.block->outputs().size());
-        b.drivers.resize(b.inputs.size());
-      }
       model_.blocks.push_back(std::move(b));
     }
-    flat_.blocks = std::vector<detail::FlatBlock>();  // freed: what follows reads the model
+    first_input_.reserve(model_.blocks.size() + 1);
+    first_output_.reserve(model_.blocks.size() + 1);
+    for (const CompiledBlock& b : model_.blocks) {
+      const bool built = b.block != nullptr;
+      first_input_.push_back(first_input_.back() + (built ? b.block->inputs().size() : 0));
+      first_output_.push_back(first_output_.back() + (built ? b.block->outputs().size() : 0));
+    }
+    model_.input_slices.resize(first_input_.back());
+    model_.output_slices.resize(first_output_.back());
+    model_.input_drivers.resize(first_input_.back());
     drivers_.reserve(model_.blocks.size());
-    for (const CompiledBlock& b : model_.blocks) drivers_.emplace_back(b.drivers);
-    consumers_.resize(model_.blocks.size());
+    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+      CompiledBlock& cb = model_.blocks[b];
+      const std::size_t inputs = first_input_[b + 1] - first_input_[b];
+      cb.inputs = {model_.input_slices.data() + first_input_[b], inputs};
+      cb.outputs = {model_.output_slices.data() + first_output_[b], output_count(b)};
+      cb.drivers = {model_.input_drivers.data() + first_input_[b], inputs};
+      drivers_.emplace_back(cb.drivers);
+    }
   }
 
   // A flat block's Block, or null and its fault reported. `origin`: its type's.
@@ -242,6 +260,13 @@ class Compiler {
   // no such port (reported).
   std::optional<PortRef> resolve_port(const std::string& text, bool output,
                                       const SourceLocation& where) {
+    // Built on first use (by a log or metric): connections come resolved from flatten().
+    if (index_.empty()) {
+      index_.reserve(model_.blocks.size());
+      for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+        index_.emplace(model_.blocks[b].name, static_cast<int>(b));
+      }
+    }
     auto it = index_.find(text);
     std::string block_name = text;
     std::string port_name;
@@ -322,10 +347,9 @@ class Compiler {
   void resolve_connections() {
     const std::size_t n = model_.blocks.size();
     // Per input, block after block: the line of the connection that drives it, or -1.
-    std::vector<std::size_t> first_input(n + 1, 0);
-    for (std::size_t b = 0; b < n; ++b) first_input[b + 1] = first_input[b] + drivers_[b].size();
-    std::vector<int> driven_at(first_input[n], -1);
-    std::vector<char> misnamed(n, 0);  // named by a connection to a missing input
+    std::vector<int> driven_at(first_input_[n], -1);
+    std::vector<std::pair<int, int>> drives;  // (driver, reader) blocks, as connected
+    std::vector<char> misnamed(n, 0);         // named by a connection to a missing input
     auto built = [&](int block) { return block >= 0 && model_.blocks[block].block != nullptr; };
     for (const detail::FlatConnection& c : flat_.connections) {
       if (!built(c.to.block)) continue;
@@ -337,7 +361,7 @@ class Compiler {
         if (c.from.block >= 0) misnamed[c.from.block] = 1;  // if it was written backwards
         continue;
       }
-      int& line = driven_at[first_input[to->block] + to->port];
+      int& line = driven_at[first_input_[to->block] + to->port];
       if (line >= 0) {
         diagnostics_.add(c.where, input_name(to->block, to->port) +
                                       " is driven twice (already connected at line " +
@@ -346,13 +370,23 @@ class Compiler {
       }
       line = c.where.line;
       if (!from) continue;
-      model_.blocks[to->block].drivers[to->port] = *from;
-      consumers_[from->block].push_back(to->block);
+      model_.input_drivers[first_input_[to->block] + to->port] = *from;
+      drives.emplace_back(from->block, to->block);
     }
+    flat_.connections = std::vector<detail::FlatConnection>();  // freed: resolved
+    // Each driver's readers, in the order connected.
+    std::vector<std::size_t> count(n + 1, 0);
+    for (const auto& [from, to] : drives) ++count[static_cast<std::size_t>(from) + 1];
+    consumers_.first.resize(n + 1);
+    for (std::size_t b = 0; b < n; ++b)
+      consumers_.first[b + 1] = consumers_.first[b] + count[b + 1];
+    consumers_.items.resize(drives.size());
+    std::vector<std::size_t> filled(consumers_.first.begin(), consumers_.first.end() - 1);
+    for (const auto& [from, to] : drives) consumers_.items[filled[from]++] = to;
     for (std::size_t b = 0; b < n; ++b) {
       if (misnamed[b]) continue;
       for (std::size_t p = 0; p < drivers_[b].size(); ++p) {
-        if (driven_at[first_input[b] + p] < 0) {
+        if (driven_at[first_input_[b] + p] < 0) {
           report_at_block(
               static_cast<int>(b),
               input_name(static_cast<int>(b), static_cast<int>(p)) + " is not connected");
@@ -366,8 +400,7 @@ class Compiler {
   // outputs depend on (a block without outputs runs for its effect: its direct inputs).
   void resolve_dependences() {
     const std::size_t n = model_.blocks.size();
-    depends_.resize(n);
-    reads_.resize(n);
+    reads_.reserve(first_input_[n]);
     for (std::size_t b = 0; b < n; ++b) {
       const Block& block = *model_.blocks[b].block;
       for (std::size_t o = 0; o < block.outputs().size(); ++o) {
@@ -379,21 +412,36 @@ class Compiler {
                                 std::to_string(block.inputs().size()) + " inputs");
           }
         }
-        depends_[b].push_back(detail::inputs_of_output(block, o));
+        const std::vector<int> on = detail::inputs_of_output(block, o);
+        depends_.items.insert(depends_.items.end(), on.begin(), on.end());
+        depends_.end_list();
       }
-      reads_[b] = detail::inputs_read_by_outputs(block);
+      const std::vector<char> reads = detail::inputs_read_by_outputs(block);
+      reads_.insert(reads_.end(), reads.begin(), reads.end());
     }
+  }
+  // Output o of block b: the inputs it depends on.
+  std::span<const int> depends(std::size_t b, std::size_t o) const {
+    return depends_[first_output_[b] + o];
+  }
+  std::size_t output_count(std::size_t b) const { return first_output_[b + 1] - first_output_[b]; }
+  std::span<int> widths(std::size_t b) {
+    return {widths_.data() + first_output_[b], output_count(b)};
+  }
+  std::span<const int> widths(std::size_t b) const {
+    return {widths_.data() + first_output_[b], output_count(b)};
   }
 
   // A block whose computed outputs depend on different inputs may be called once per
   // output, each where it is due (see Block::output), when that breaks a cycle through it.
   bool may_split(int b) const {
     const CompiledBlock& cb = model_.blocks[b];
-    const std::vector<int>* first = nullptr;
-    for (std::size_t o = 0; o < depends_[b].size(); ++o) {
+    std::optional<std::span<const int>> first;
+    for (std::size_t o = 0; o < output_count(b); ++o) {
       if (cb.block->outputs()[o].state != kNotState) continue;
-      if (first != nullptr && depends_[b][o] != *first) return true;
-      first = &depends_[b][o];
+      const std::span<const int> on = depends(b, o);
+      if (first && !std::ranges::equal(on, *first)) return true;
+      first = on;
     }
     return false;
   }
@@ -403,8 +451,8 @@ class Compiler {
   // each call that reads the output at the same instant; a state output is read where the
   // state is, and needs no call.
   struct CallGraph {
-    std::vector<int> block_of;                    // per vertex
-    std::vector<std::vector<int>> output_vertex;  // per split block, per output
+    std::vector<int> block_of;       // per vertex
+    std::vector<int> output_vertex;  // per output of a split block: its vertex (by first_output_)
     std::vector<std::pair<int, int>> edges;
     std::vector<detail::FeedthroughEdge> labels;  // per edge: the ports it joins
   };
@@ -412,23 +460,25 @@ class Compiler {
     const std::size_t n = model_.blocks.size();
     CallGraph g;
     g.block_of.resize(n);
-    g.output_vertex.resize(n);
     for (std::size_t b = 0; b < n; ++b) g.block_of[b] = static_cast<int>(b);
+    if (std::find(split.begin(), split.end(), 1) != split.end()) {
+      g.output_vertex.assign(first_output_[n], -1);
+    }
     for (std::size_t b = 0; b < n; ++b) {
       if (!split[b]) continue;
       bool first = true;
-      for (std::size_t o = 0; o < depends_[b].size(); ++o) {
+      for (std::size_t o = 0; o < output_count(b); ++o) {
         int vertex = -1;
         if (model_.blocks[b].block->outputs()[o].state == kNotState) {
           vertex = first ? static_cast<int>(b) : static_cast<int>(g.block_of.size());
           if (!first) g.block_of.push_back(static_cast<int>(b));
           first = false;
         }
-        g.output_vertex[b].push_back(vertex);
+        g.output_vertex[first_output_[b] + o] = vertex;
       }
     }
     auto vertex_of_output = [&](PortRef d) {
-      return split[d.block] ? g.output_vertex[d.block][d.port] : d.block;
+      return split[d.block] ? g.output_vertex[first_output_[d.block] + d.port] : d.block;
     };
     auto add = [&](PortRef driver, int reader_vertex, int reader, int input) {
       if (model_.blocks[driver.block].block->outputs()[driver.port].state != kNotState) return;
@@ -438,15 +488,15 @@ class Compiler {
     for (std::size_t b = 0; b < n; ++b) {
       const int reader = static_cast<int>(b);
       if (!split[b]) {
-        for (std::size_t p = 0; p < reads_[b].size(); ++p) {
-          if (reads_[b][p]) add(drivers_[b][p], reader, reader, static_cast<int>(p));
+        for (std::size_t p = 0; p < drivers_[b].size(); ++p) {
+          if (reads_[first_input_[b] + p]) add(drivers_[b][p], reader, reader, static_cast<int>(p));
         }
         continue;
       }
-      for (std::size_t o = 0; o < depends_[b].size(); ++o) {
-        const int vertex = g.output_vertex[b][o];
+      for (std::size_t o = 0; o < output_count(b); ++o) {
+        const int vertex = g.output_vertex[first_output_[b] + o];
         if (vertex < 0) continue;
-        for (int p : depends_[b][o])
+        for (int p : depends(b, o))
           add(drivers_[b][static_cast<std::size_t>(p)], vertex, reader, p);
       }
     }
@@ -511,6 +561,8 @@ class Compiler {
                 return written_before(a.front(), b.front());
               });
     edges_ = std::move(graph.labels);
+    depends_ = Lists();  // freed: read by the sort only
+    reads_ = std::vector<char>();
     if (!settings_.refuse_loops()) return;
     for (const std::vector<int>& loop : loops_) {
       report_at_block(loop.front(),
@@ -535,10 +587,10 @@ class Compiler {
 
   void propagate_widths() {
     const std::size_t n = model_.blocks.size();
-    widths_.resize(n);
+    widths_.reserve(first_output_[n]);
     for (std::size_t b = 0; b < n; ++b) {
       for (const PortDeclaration& p : model_.blocks[b].block->outputs()) {
-        widths_[b].push_back(p.width);
+        widths_.push_back(p.width);
       }
     }
     // A work list: a block is revisited when an output driving it changes. A loop that
@@ -563,7 +615,7 @@ class Compiler {
         queued[b] = 0;
         if (--budget < 0) fail_at_block(b, "port widths do not settle around " + describe(b));
         input_widths(b, in);
-        out = widths_[b];
+        out.assign(widths(b).begin(), widths(b).end());
         // A fault here leaves the widths after it unknown: the first ends the propagation.
         try {
           if (!guarded(b, "infer_output_widths()",
@@ -574,28 +626,28 @@ class Compiler {
           fail_at_block(b, describe(b) + ": " + e.what());
         }
         for (std::size_t p = 0; p < out.size(); ++p) {
-          if (out[p] == kInheritedWidth) out[p] = widths_[b][p];  // known widths stay known
+          if (out[p] == kInheritedWidth) out[p] = widths(b)[p];  // known widths stay known
           if (out[p] < kInheritedWidth || out[p] > kMaxWidth) {
             fail_at_block(b, output_name(b, static_cast<int>(p)) + " would be " +
                                  std::to_string(out[p]) + " wide (at most " +
                                  std::to_string(kMaxWidth) + ")");
           }
         }
-        if (out != widths_[b]) {
-          widths_[b] = out;
+        if (!std::ranges::equal(out, widths(b))) {
+          std::ranges::copy(out, widths(b).begin());
           enqueue_consumers(b);
         }
       }
       const int seed = first_unknown_output();
       if (seed < 0) break;
-      for (int& w : widths_[seed]) {
+      for (int& w : widths(seed)) {
         if (w == kInheritedWidth) w = 1;
       }
       enqueue_consumers(seed);
     }
     for (std::size_t b = 0; b < n; ++b) {
-      for (std::size_t p = 0; p < widths_[b].size(); ++p) {
-        if (widths_[b][p] < 1) {
+      for (std::size_t p = 0; p < output_count(b); ++p) {
+        if (widths(b)[p] < 1) {
           report_at_block(
               static_cast<int>(b),
               "cannot infer the width of " + output_name(static_cast<int>(b), static_cast<int>(p)));
@@ -606,7 +658,7 @@ class Compiler {
 
   int first_unknown_output() const {
     for (int b : model_.execution_order) {
-      for (int w : widths_[b]) {
+      for (int w : widths(b)) {
         if (w == kInheritedWidth) return b;
       }
     }
@@ -619,8 +671,8 @@ class Compiler {
     in.assign(declared.size(), kInheritedWidth);
     for (std::size_t p = 0; p < declared.size(); ++p) {
       const PortRef d = drivers_[b][p];
-      in[p] = widths_[d.block][d.port] != kInheritedWidth ? widths_[d.block][d.port]
-                                                          : declared[p].width;
+      const int driver = widths(d.block)[d.port];
+      in[p] = driver != kInheritedWidth ? driver : declared[p].width;
     }
   }
 
@@ -635,7 +687,7 @@ class Compiler {
       bool widths_agree = true;
       for (std::size_t p = 0; p < declared.size(); ++p) {
         const PortRef d = drivers_[b][p];
-        const int width = widths_[d.block][d.port];
+        const int width = widths(d.block)[d.port];
         if (declared[p].width != kInheritedWidth && declared[p].width != width) {
           report_at_block(
               static_cast<int>(b),
@@ -647,7 +699,7 @@ class Compiler {
       }
       if (!widths_agree) continue;  // its configure() would only say so again
       input_widths(static_cast<int>(b), in);
-      Configuration config(in, widths_[b]);
+      Configuration config(in, widths(b));
       try {
         if (!guarded(static_cast<int>(b), "configure()", [&] { cb.block->configure(config); })) {
           continue;
@@ -696,8 +748,8 @@ class Compiler {
       CompiledBlock& cb = model_.blocks[b];
       const auto& declared = cb.block->outputs();
       cb.computes_outputs = false;
-      for (std::size_t p = 0; p < widths_[b].size(); ++p) {
-        const int width = widths_[b][p];
+      for (std::size_t p = 0; p < output_count(b); ++p) {
+        const int width = widths(b)[p];
         if (declared[p].state != kNotState) {
           if (declared[p].state + std::int64_t{width} > cb.continuous_size) {
             report_at_block(b, output_name(b, static_cast<int>(p)) +
@@ -708,7 +760,8 @@ class Compiler {
                                    " continuous states");
             continue;
           }
-          cb.outputs[p] = {cb.continuous_offset + declared[p].state, width};
+          model_.output_slices[first_output_[b] + p] = {cb.continuous_offset + declared[p].state,
+                                                        width};
           continue;
         }
         cb.computes_outputs = true;
@@ -717,11 +770,11 @@ class Compiler {
                                output_name(b, static_cast<int>(p)) + " (at most " +
                                std::to_string(kMaxSignalElements) + ")");
         }
-        cb.outputs[p] = {static_cast<int>(offset), width};
+        model_.output_slices[first_output_[b] + p] = {static_cast<int>(offset), width};
         offset += width;
       }
       // A block without outputs runs for its effect.
-      if (widths_[b].empty()) cb.computes_outputs = true;
+      if (output_count(b) == 0) cb.computes_outputs = true;
     };
     std::vector<char> placed(model_.blocks.size(), 0);  // a block called apart appears again
     for (bool continuous : {true, false}) {
@@ -737,7 +790,7 @@ class Compiler {
       CompiledBlock& cb = model_.blocks[b];
       for (std::size_t p = 0; p < cb.inputs.size(); ++p) {
         const PortRef d = drivers_[b][p];
-        cb.inputs[p] = model_.blocks[d.block].outputs[d.port];
+        model_.input_slices[first_input_[b] + p] = model_.blocks[d.block].outputs[d.port];
       }
     }
   }
@@ -1023,11 +1076,11 @@ class Compiler {
       for (int b : members) model_.loop_of_block[b] = index;
       loop.names = join(quoted, ", ");
       const detail::LoopCut cut =
-          detail::cut_loop(members, edges_, [&](int b, int port) { return widths_[b][port]; });
+          detail::cut_loop(members, edges_, [&](int b, int port) { return widths(b)[port]; });
       loop.blocks = cut.order;
       for (const auto& [b, port] : cut.outputs) {
         loop.cuts.push_back({b, port});
-        loop.elements += widths_[b][port];
+        loop.elements += widths(b)[port];
       }
       // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.
       constexpr int kMaxUnknowns = 1024;
@@ -1063,14 +1116,19 @@ class Compiler {
   detail::FlatDiagram flat_;
   const ExpressionScope* scope_ = nullptr;  // the diagram's own parameters
   CompiledModel model_;
-  std::unordered_map<std::string, int> index_;
+  // The blocks by name (the keys view the model's names, which never move: the blocks are
+  // reserved).
+  std::unordered_map<std::string_view, int> index_;
   DiagramDefinition* consumed_;
   // Per block, per input: its CompiledBlock::drivers, which do not move.
   std::vector<std::span<const PortRef>> drivers_;
-  std::vector<std::vector<int>> consumers_;  // per block: blocks it drives (repeats allowed)
-  std::vector<std::vector<int>> widths_;     // per block, per output
-  std::vector<std::vector<std::vector<int>>> depends_;  // per block, per output: its inputs
-  std::vector<std::vector<char>> reads_;        // per block, per input: read by its output call
+  // Every block's inputs, and outputs, numbered block after block: block b's start at
+  // first_input_[b] (first_output_[b]); one more at the end.
+  std::vector<std::size_t> first_input_{0}, first_output_{0};
+  Lists consumers_;                             // per block: blocks it drives (repeats allowed)
+  std::vector<int> widths_;                     // per output
+  Lists depends_;                               // per output: the inputs of its block it depends on
+  std::vector<char> reads_;                     // per input: read by its block's output call
   std::vector<detail::FeedthroughEdge> edges_;  // of the feedthrough graph
   std::vector<std::vector<int>> loops_;         // algebraic loops: their blocks, sorted
 };

@@ -33,8 +33,9 @@ struct Instance {
   SourceLocation where;  // the <subsystem> element (the diagram's own element for 0)
   std::map<std::string, int> children;
   // Its blocks, by name: their indices in FlatDiagram::blocks. Hashed: a generated diagram
-  // has 10^5 of them.
-  std::unordered_map<std::string, int> blocks;
+  // has 10^5 of them. The names are the definitions' (or, for a diagram whose blocks were
+  // moved, the flat blocks'): neither moves while the diagram is flattened.
+  std::unordered_map<std::string_view, int> blocks;
   std::map<std::string, Endpoint> inport_drivers;   // set by the parent's connections
   std::map<std::string, Endpoint> outport_drivers;  // set by its own connections
   std::map<std::string, SourceLocation> driven_at;  // "in:NAME" / "out:NAME" -> connect line
@@ -46,11 +47,13 @@ struct Instance {
     return path.empty() ? name : path + "." + name;
   }
   // The block `text` names, or a port of it ("block.port"): none has a '.' in its name.
-  std::optional<FlatPort> block_port(const std::string& text) const {
+  std::optional<FlatPort> block_port(std::string_view text) const {
     const std::size_t dot = text.find('.');
-    const auto found = blocks.find(dot == std::string::npos ? text : text.substr(0, dot));
+    const auto found = blocks.find(text.substr(0, dot));
     if (found == blocks.end()) return std::nullopt;
-    return FlatPort{found->second, dot == std::string::npos ? "" : text.substr(dot + 1)};
+    return FlatPort{found->second, dot == std::string_view::npos
+                                       ? std::string()
+                                       : std::string(text.substr(dot + 1))};
   }
   std::string title() const {
     return path.empty() ? "diagram '" + definition->name + "'" : "subsystem '" + path + "'";
@@ -146,10 +149,10 @@ class Flattener {
     std::string option;  // --set, --vary
     bool used = false;
   };
+  // A connection from a subsystem's port: its source is found once every port is driven.
   struct Pending {
+    std::size_t connection;  // in FlatDiagram::connections
     Endpoint from;
-    FlatPort to;  // a block's input
-    SourceLocation where;
   };
 
   // The scope of instance i: its parent's, then its own parameters, each from (first found)
@@ -245,7 +248,7 @@ class Flattener {
   std::shared_ptr<const DiagramDefinition> read(const SubsystemDefinition& s,
                                                 const std::vector<std::string>& files) {
     namespace fs = std::filesystem;
-    const fs::path including = fs::path(s.where.file).parent_path();
+    const fs::path including = fs::path(s.where.file.str()).parent_path();
     const fs::path path = (including / s.file).lexically_normal();
     const std::string key = canonical(path.string());
     if (std::find(files.begin(), files.end(), key) != files.end()) {
@@ -287,7 +290,6 @@ class Flattener {
     // (one hash per block), the others' here, with the line that used them.
     std::unordered_map<std::string, int> names;
     instances_[i].blocks.reserve(d.blocks.size());
-    out_.blocks.reserve(out_.blocks.size() + d.blocks.size());
     // (instances_[i] by index throughout: a subsystem's expansion adds instances.)
     auto claim = [&](const std::string& name, const SourceLocation& where, const char* what,
                      int block = -1) {
@@ -295,7 +297,7 @@ class Flattener {
         throw DiagramError(where, std::string(what) + " name '" + name +
                                       "' contains '.', which separates the parts of a path");
       }
-      std::unordered_map<std::string, int>& blocks = instances_[i].blocks;
+      std::unordered_map<std::string_view, int>& blocks = instances_[i].blocks;
       std::optional<int> first_line;
       if (auto other = names.find(name); other != names.end()) {
         first_line = other->second;
@@ -321,11 +323,14 @@ class Flattener {
     // The diagram's own blocks are moved when it is consumed: their names need no prefix.
     DiagramDefinition* own = i == 0 ? consumed_ : nullptr;
     for (const BlockDefinition& b : d.blocks) {
-      claim(b.name, b.where, "block", static_cast<int>(out_.blocks.size()));
+      const int index = static_cast<int>(out_.blocks.size());
       if (own != nullptr) {
         out_.blocks.push_back({std::move(const_cast<BlockDefinition&>(b)), instances_[i].scope});
+        const BlockDefinition& moved = out_.blocks.back().definition;
+        claim(moved.name, moved.where, "block", index);
         continue;
       }
+      claim(b.name, b.where, "block", index);
       FlatBlock flat{b, instances_[i].scope};
       flat.definition.name = instances_[i].prefixed(b.name);
       out_.blocks.push_back(std::move(flat));
@@ -346,6 +351,7 @@ class Flattener {
       if (!s.file.empty()) child_files.push_back(canonical(body->where.file));
       expand(c, child_files, depth + 1);
     }
+    if (i == 0) out_.connections.reserve(out_.connections.size() + d.connections.size());
     for (const ConnectionDefinition& c : d.connections) connect(i, c);
     if (own != nullptr) own->connections = std::vector<ConnectionDefinition>();
     for (const LogDefinition& log : d.logs) {
@@ -384,7 +390,7 @@ class Flattener {
     }
     const Instance& in = instances_[i];
     std::vector<std::string> known;
-    for (const auto& [name, block] : in.blocks) known.push_back(name);
+    for (const auto& [name, block] : in.blocks) known.emplace_back(name);
     std::sort(known.begin(), known.end());  // the suggestion must not depend on hashing
     for (const auto& [name, c] : in.children) known.push_back(name);
     for (const PortDefinition& p : in.definition->inports) known.push_back(p.name);
@@ -440,7 +446,11 @@ class Flattener {
       in.driven_at[key] = c.where;
     };
     if (auto to = in.block_port(c.to)) {
-      pending_.push_back({from, std::move(*to), c.where});
+      const bool from_port =
+          from.kind == Endpoint::Kind::kInport || from.kind == Endpoint::Kind::kOutport;
+      if (from_port) pending_.push_back({out_.connections.size(), from});
+      out_.connections.push_back(
+          {from.kind == Endpoint::Kind::kBlock ? from.block : FlatPort{}, std::move(*to), c.where});
       return;
     }
     if (in.outport(c.to)) {
@@ -489,11 +499,9 @@ class Flattener {
   }
 
   void resolve_pending() {
-    out_.connections.reserve(pending_.size());
-    for (Pending& p : pending_) {
-      FlatPort from;
-      diagnostics_.collect([&] { from = resolve(p.from, p.where); });
-      out_.connections.push_back({std::move(from), std::move(p.to), p.where});
+    for (const Pending& p : pending_) {
+      FlatConnection& c = out_.connections[p.connection];
+      diagnostics_.collect([&] { c.from = resolve(p.from, c.where); });
     }
   }
 

@@ -3,6 +3,7 @@
 // evaluated in nested scopes. Nothing of the hierarchy is left for the run.
 #pragma once
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -41,7 +42,9 @@ struct FlatLog {
 };
 
 struct FlatDiagram {
-  std::vector<FlatBlock> blocks;
+  // A deque: the compiler takes the blocks one by one from the front, each one's memory
+  // freed as it goes (a 300 000-block diagram's are 40 MB).
+  std::deque<FlatBlock> blocks;
   std::vector<FlatConnection> connections;  // between blocks
   std::vector<FlatLog> logs;
   // Per metric of the top-level diagram: its signal as a block's output by path, found

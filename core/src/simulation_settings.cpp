@@ -111,12 +111,13 @@ void SimulationSettings::read_error_control(CompiledModel& model) {
   if (max_step) s.max_step = *max_step;
   const std::optional<double> initial_step =
       setting(std::nullopt, sim.initial_step, "initial_step", 0.0);
+  const std::optional<std::string> no_option;  // settings that only the file gives
   if (initial_step && *initial_step < 0) {
-    diagnostics_.add(place(std::nullopt), "initial_step must not be negative");
+    diagnostics_.add(place(no_option), "initial_step must not be negative");
   }
   if (initial_step) s.initial_step = *initial_step;
   if (sim.zero_crossings && *sim.zero_crossings != "on" && *sim.zero_crossings != "off") {
-    diagnostics_.add(place(std::nullopt),
+    diagnostics_.add(place(no_option),
                      "zero_crossings is 'on' or 'off', not '" + *sim.zero_crossings + "'");
   }
   model.zero_crossings = sim.zero_crossings.value_or("on") == "on";

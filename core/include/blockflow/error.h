@@ -1,20 +1,55 @@
 // Errors with a place: every message a user sees reads `FILE:LINE: error: ...`.
 #pragma once
 
+#include <compare>
 #include <stdexcept>
 #include <string>
 
 namespace blockflow {
 
+// A file's name, kept once per process however many places name it: a 300 000-block
+// diagram has a location per element, and a copy of its name in each would be 40 MB.
+// Reads as the std::string it stands for; two are equal when their names are.
+class FileName {
+ public:
+  FileName() = default;               // ""
+  FileName(const std::string& name);  // NOLINT(google-explicit-constructor): as a string
+  FileName(const char* name) : FileName(std::string(name)) {}  // NOLINT
+
+  const std::string& str() const {
+    static const std::string none;
+    return name_ != nullptr ? *name_ : none;
+  }
+  operator const std::string&() const { return str(); }  // NOLINT
+  const char* c_str() const { return str().c_str(); }
+  bool empty() const { return str().empty(); }
+
+  // Kept once: the same name is the same pointer.
+  friend bool operator==(const FileName& a, const FileName& b) { return a.name_ == b.name_; }
+  friend bool operator==(const FileName& a, const std::string& b) { return a.str() == b; }
+  friend std::strong_ordering operator<=>(const FileName& a, const FileName& b) {
+    return a.str() <=> b.str();
+  }
+  friend std::string operator+(const FileName& a, const std::string& b) { return a.str() + b; }
+  friend std::string operator+(const FileName& a, const char* b) { return a.str() + b; }
+  friend std::string operator+(const std::string& a, const FileName& b) { return a + b.str(); }
+  friend std::string operator+(const char* a, const FileName& b) { return a + b.str(); }
+
+ private:
+  const std::string* name_ = nullptr;  // interned; null for ""
+};
+
 // Where something was written: a file and a 1-based line, or command_line() for the
 // runner's options, whose faults read `blockflow: error: ...` like its other errors.
 struct SourceLocation {
-  std::string file;
+  FileName file;
   int line = 0;
 
   static SourceLocation command_line() { return {"blockflow", 0}; }
 
-  std::string to_string() const { return line > 0 ? file + ":" + std::to_string(line) : file; }
+  std::string to_string() const {
+    return line > 0 ? file + ":" + std::to_string(line) : file.str();
+  }
 };
 
 // A fault in a diagram or its options, found before the simulation starts (exit status 2).

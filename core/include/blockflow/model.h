@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,9 +35,11 @@ struct CompiledBlock {
   std::string type;
   std::string origin;  // whose code it runs: "built-in" or "plugin NAME (FILE)"
   SourceLocation where;
-  std::vector<SignalSlice> inputs;   // the slice of the output driving each input
-  std::vector<SignalSlice> outputs;  // this block's own outputs (a state output's: its state's)
-  std::vector<PortRef> drivers;      // per input: the output driving it
+  // Views of the model's port arrays (CompiledModel::input_slices, ...): one array for all
+  // blocks, not three per block (a large model has 10^5 blocks).
+  std::span<const SignalSlice> inputs;   // the slice of the output driving each input
+  std::span<const SignalSlice> outputs;  // its own outputs (a state output's: its state's)
+  std::span<const PortRef> drivers;      // per input: the output driving it
   // The parameters as written, (name, expression): for pictures and messages.
   std::vector<std::pair<std::string, std::string>> parameters;
   SampleTime sample_time = SampleTime::inherited();  // resolved: never inherited
@@ -51,7 +54,7 @@ struct CompiledBlock {
   int scratch_size = 0;
   int zero_crossing_offset = 0;
   int zero_crossing_count = 0;
-  bool computes_outputs = true;  // false: its outputs are all state outputs; never called
+  bool computes_outputs = true;         // false: its outputs are all state outputs; never called
   bool updated_at_major_steps = false;  // see Configuration::set_updated_at_major_steps
 };
 
@@ -93,6 +96,10 @@ struct CompiledModel {
   std::string file;
   BlockArena::Handle arena;           // where the blocks live
   std::vector<CompiledBlock> blocks;  // as declared
+  // Behind each block's inputs, outputs and drivers: every block's, block after block.
+  std::vector<SignalSlice> input_slices;
+  std::vector<SignalSlice> output_slices;
+  std::vector<PortRef> input_drivers;
   // All blocks, sorted by direct feedthrough; a block whose outputs are called apart (see
   // Block::output) once per call. What is called when is planned from it (core/src/plan).
   std::vector<int> execution_order;
