@@ -33,9 +33,9 @@ struct Instance {
   SourceLocation where;  // the <subsystem> element (the diagram's own element for 0)
   std::map<std::string, int> children;
   // Its blocks, by name: their indices in FlatDiagram::blocks. Hashed: a generated diagram
-  // has 10^5 of them. The names are the definitions' (or, for a diagram whose blocks were
-  // moved, the flat blocks'): neither moves while the diagram is flattened.
-  std::unordered_map<std::string_view, int> blocks;
+  // has 10^5 of them. Keys are copies (short names are kept in the node): a key viewing the
+  // block's own name cost a cache miss more per lookup.
+  std::unordered_map<std::string, int> blocks;
   std::map<std::string, Endpoint> inport_drivers;   // set by the parent's connections
   std::map<std::string, Endpoint> outport_drivers;  // set by its own connections
   std::map<std::string, SourceLocation> driven_at;  // "in:NAME" / "out:NAME" -> connect line
@@ -49,7 +49,7 @@ struct Instance {
   // The block `text` names, or a port of it ("block.port"): none has a '.' in its name.
   std::optional<FlatPort> block_port(std::string_view text) const {
     const std::size_t dot = text.find('.');
-    const auto found = blocks.find(text.substr(0, dot));
+    const auto found = blocks.find(std::string(text.substr(0, dot)));
     if (found == blocks.end()) return std::nullopt;
     return FlatPort{found->second, dot == std::string_view::npos
                                        ? std::string()
@@ -297,7 +297,7 @@ class Flattener {
         throw DiagramError(where, std::string(what) + " name '" + name +
                                       "' contains '.', which separates the parts of a path");
       }
-      std::unordered_map<std::string_view, int>& blocks = instances_[i].blocks;
+      std::unordered_map<std::string, int>& blocks = instances_[i].blocks;
       std::optional<int> first_line;
       if (auto other = names.find(name); other != names.end()) {
         first_line = other->second;

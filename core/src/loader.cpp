@@ -38,6 +38,7 @@ struct Element {
   const XML_Char** attributes;  // name, value, name, value, ..., null; in the order written
   int line;                     // of its '<'
   std::size_t offset;           // of its '<' in the text
+  std::size_t length;           // of its start tag, in bytes
 };
 
 class Loader {
@@ -120,7 +121,8 @@ class Loader {
 
   void start(const XML_Char* name, const XML_Char** attributes) {
     const Element e{name, attributes, static_cast<int>(XML_GetCurrentLineNumber(parser_)),
-                    static_cast<std::size_t>(XML_GetCurrentByteIndex(parser_))};
+                    static_cast<std::size_t>(XML_GetCurrentByteIndex(parser_)),
+                    static_cast<std::size_t>(XML_GetCurrentByteCount(parser_))};
     if (stack_.size() >= kMaxElementDepth) {
       fail(e, "elements nested deeper than " + std::to_string(kMaxElementDepth));
     }
@@ -416,6 +418,7 @@ class Loader {
   std::vector<int> attribute_lines(const Element& e, std::size_t parameter_count) const {
     const std::string_view text = text_;
     if (e.offset >= text.size() || text[e.offset] != '<') return {};
+    if (text.substr(e.offset, e.length).find('\n') == std::string_view::npos) return {};
     auto is_space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
     std::vector<int> lines;
     bool spans = false;
