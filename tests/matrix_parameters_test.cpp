@@ -224,3 +224,39 @@ TEST_CASE("a block's factory sees the numbers of its scope, a subsystem's inside
   // Built outside a diagram, a block's parameters have no scope.
   CHECK(ParameterValues().numbers_in_scope().empty());
 }
+
+TEST_CASE("a line end inside a matrix attribute ends a row as in MATLAB", "[expression][matrix]") {
+  // The XML parser turns a line end in an attribute into a space; the loader keeps it, and
+  // what a reference stands for (&#10; is a line end too, &amp; an ampersand).
+  const DiagramDefinition d = load_diagram_text(R"(<diagram name="m" format="1">
+  <parameters><parameter name="A" value="[0 1
+      -2 -3]"/><parameter name="B" value="[1&#10;2]"/></parameters>
+  <block type="Constant" name="c" value="[1	2
+ 3 4]" note="a &amp; b
+c"/>
+</diagram>)",
+                                                "m.xml");
+  REQUIRE(d.parameters.size() == 2);
+  CHECK(d.parameters[0].expression == "[0 1\n      -2 -3]");
+  CHECK(d.parameters[1].expression == "[1\n2]");
+  REQUIRE(d.blocks.size() == 1);
+  REQUIRE(d.blocks[0].parameters.size() == 2);
+  CHECK(d.blocks[0].parameters[0].second == "[1\t2\n 3 4]");
+  CHECK(d.blocks[0].parameters[1].second == "a & b\nc");
+  // A "\r\n" reads as one line end.
+  const DiagramDefinition crlf = load_diagram_text(
+      "<diagram name=\"m\">\r\n<parameters><parameter name=\"A\" "
+      "value=\"[1 2\r\n3 4]\"/></parameters></diagram>",
+      "m.xml");
+  REQUIRE(crlf.parameters.size() == 1);
+  CHECK(crlf.parameters[0].expression == "[1 2\n3 4]");
+
+  // And the matrix has two rows.
+  const Table t = run_text(diagram(R"(<block type="StateSpace" name="p" A="[0 1
+      -2 -3]" B="[0; 1]" C="[1 0]" D="0"/><block type="Step" name="u" time="0"/>
+    <connect from="u" to="p"/><log signal="p" name="y"/>)",
+                                   R"(<simulation stop="1" step="1e-3" solver="rk4"/>)"));
+  // y = 1/2 - e^{-t} + e^{-2t}/2 for 1/((s+1)(s+2)).
+  const double y = t.column("y").back();
+  CHECK(std::abs(y - (0.5 - std::exp(-1.0) + 0.5 * std::exp(-2.0))) < 1e-9);
+}

@@ -3,6 +3,8 @@
 // beside its definition. expat stays inside this file.
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <deque>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -120,9 +122,10 @@ class Loader {
   }
 
   void start(const XML_Char* name, const XML_Char** attributes) {
-    const Element e{name, attributes, static_cast<int>(XML_GetCurrentLineNumber(parser_)),
-                    static_cast<std::size_t>(XML_GetCurrentByteIndex(parser_)),
-                    static_cast<std::size_t>(XML_GetCurrentByteCount(parser_))};
+    Element e{name, attributes, static_cast<int>(XML_GetCurrentLineNumber(parser_)),
+              static_cast<std::size_t>(XML_GetCurrentByteIndex(parser_)),
+              static_cast<std::size_t>(XML_GetCurrentByteCount(parser_))};
+    e.attributes = with_white_space_kept(e);
     if (stack_.size() >= kMaxElementDepth) {
       fail(e, "elements nested deeper than " + std::to_string(kMaxElementDepth));
     }
@@ -411,6 +414,88 @@ class Loader {
     leaf(e);
   }
 
+  // expat turns each tab and line end in an attribute's value into a space (XML 1.0 §3.3.3,
+  // attribute-value normalisation), but a matrix literal's rows may end at line ends, as in
+  // MATLAB (docs/diagram-format.md). A value written with them is read again from the tag's
+  // text, what expat made of each reference (&amp;, &#10;) kept. The attributes of `e`, those
+  // values restored (in values_, pointed to by attributes_); expat's own when there are none,
+  // or when the text does not read as expat read it (another encoding).
+  const XML_Char** with_white_space_kept(const Element& e) {
+    const std::string_view text = text_;
+    if (e.offset >= text.size() || text[e.offset] != '<') return e.attributes;
+    const std::string_view tag = text.substr(e.offset, e.length);
+    if (tag.find_first_of("\t\n\r") == std::string_view::npos) return e.attributes;
+    attributes_.clear();
+    values_.clear();
+    bool restored = false;
+    std::size_t p = 1 + e.name.size();
+    for (const XML_Char** a = e.attributes; *a; a += 2) {
+      attributes_.push_back(a[0]);
+      attributes_.push_back(a[1]);
+      const std::size_t quote = tag.find_first_of("\"'", p);
+      if (quote == std::string_view::npos) return e.attributes;
+      const std::size_t close = tag.find(tag[quote], quote + 1);
+      if (close == std::string_view::npos) return e.attributes;
+      const std::string_view raw = tag.substr(quote + 1, close - quote - 1);
+      p = close + 1;
+      if (raw.find_first_of("\t\n\r") == std::string_view::npos) continue;
+      std::optional<std::string> kept = white_space_kept(raw, a[1]);
+      if (!kept) return e.attributes;
+      attributes_.back() = values_.emplace_back(std::move(*kept)).c_str();
+      restored = true;
+    }
+    if (!restored) return e.attributes;
+    attributes_.push_back(nullptr);
+    return attributes_.data();
+  }
+
+  // `raw` as written, with what expat made of it (`read`): its tabs and line ends back (a
+  // "\r\n" or lone '\r' as '\n', as tinyxml2 read them); none if the two do not match.
+  static std::optional<std::string> white_space_kept(std::string_view raw, std::string_view read) {
+    std::string kept;
+    std::size_t r = 0;  // in `read`
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const char c = raw[i];
+      if (c == '&') {
+        const std::size_t end = raw.find(';', i);
+        if (end == std::string_view::npos) return std::nullopt;
+        const std::size_t n = reference_length(raw.substr(i + 1, end - i - 1));
+        if (n == 0 || r + n > read.size()) return std::nullopt;
+        kept.append(read.substr(r, n));
+        r += n;
+        i = end;
+        continue;
+      }
+      if (r >= read.size()) return std::nullopt;
+      if (c == '\t' || c == '\n' || c == '\r') {
+        if (read[r] != ' ') return std::nullopt;
+        kept += c == '\t' ? '\t' : '\n';
+        if (c == '\r' && i + 1 < raw.size() && raw[i + 1] == '\n') ++i;
+      } else {
+        if (read[r] != c) return std::nullopt;
+        kept += c;
+      }
+      ++r;
+    }
+    if (r != read.size()) return std::nullopt;
+    return kept;
+  }
+
+  // The bytes (UTF-8) a reference "&NAME;" stands for, NAME given: 0 if it is none.
+  static std::size_t reference_length(std::string_view name) {
+    if (name == "amp" || name == "lt" || name == "gt" || name == "quot" || name == "apos") {
+      return 1;
+    }
+    if (name.size() < 2 || name[0] != '#') return 0;
+    const bool hex = name[1] == 'x';
+    const std::string_view digits = name.substr(hex ? 2 : 1);
+    unsigned long code = 0;
+    const auto [end, ec] =
+        std::from_chars(digits.data(), digits.data() + digits.size(), code, hex ? 16 : 10);
+    if (ec != std::errc() || end != digits.data() + digits.size()) return 0;
+    return code < 0x80 ? 1 : code < 0x800 ? 2 : code < 0x10000 ? 3 : 4;
+  }
+
   // The lines of a block's `parameter_count` parameters (its attributes but type and name),
   // where its start tag spans several lines; empty when it does not. expat gives the tag's
   // line only, so the tag's text is read again: NAME = "VALUE" or 'VALUE', in order (a value
@@ -456,6 +541,9 @@ class Loader {
   std::exception_ptr fault_;  // thrown in a callback, thrown again past the parser
   DiagramDefinition diagram_;
   std::vector<Frame> stack_;  // the open elements, the root first
+  // The current element's attributes when white space in a value was restored.
+  std::vector<const XML_Char*> attributes_;
+  std::deque<std::string> values_;  // a deque: pointers to its strings stay valid as it grows
 };
 
 }  // namespace
