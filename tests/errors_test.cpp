@@ -44,6 +44,21 @@ TEST_CASE("malformed XML", "[errors]") {
                       "</diagram>") == "test.xml:1: error: malformed XML: duplicate attribute");
   CHECK(compile_error("<!DOCTYPE diagram>\n<diagram name=\"x\"/>") ==
         "test.xml:1: error: a diagram has no <!DOCTYPE>: its entities are not read");
+  // What a hand-written file most often has wrong, with the way to write it.
+  CHECK(compile_error(diagram(R"(<block type="RelationalOperator" name="r" operator="<"/>)")) ==
+        "test.xml:3: error: malformed XML: not well-formed (invalid token) ('<' in an "
+        "attribute's value is written &lt;)");
+  CHECK(compile_error(diagram(R"(<block type="Gain" name="g" gain="a &b"/>)")) ==
+        "test.xml:3: error: malformed XML: not well-formed (invalid token) ('&' is written "
+        "&amp;)");
+  CHECK(compile_error("<diagram name=\"x\">\n<!-- \xb5 -->\n</diagram>") ==
+        "test.xml:2: error: malformed XML: not well-formed (invalid token) (the text is not "
+        "UTF-8: declare its encoding, as in <?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>)");
+  // Declared, it is read.
+  CHECK_NOTHROW(
+      compile_text("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<diagram "
+                   "name=\"x\">\n<!-- \xb5 -->\n<block type=\"Constant\" "
+                   "name=\"c\"/></diagram>"));
 }
 
 TEST_CASE("every element but a container is empty", "[errors]") {

@@ -31,8 +31,9 @@ namespace {
 // Elements nest no deeper than this (subsystems, themselves capped at 32 when flattened,
 // are most of the depth), so that a hostile file cannot grow the reader's stack of frames.
 constexpr std::size_t kMaxElementDepth = 256;
-// The text is given to expat in pieces of this size: its own buffer stays that small.
-constexpr std::size_t kPieceBytes = 1 << 16;
+// The shortest <block> or <connect> there can be (`<block type="X" name="y"/>`): the
+// count of either is at most the text's size over this.
+constexpr std::size_t kShortestElement = 26;
 
 // A start tag as expat reports it.
 struct Element {
@@ -48,21 +49,20 @@ class Loader {
   Loader(const std::string& file, std::string_view text) : file_(file), text_(text) {}
 
   DiagramDefinition load() {
-    std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(XML_ParserCreate("UTF-8"),
+    // The encoding the text declares (UTF-8 if none).
+    std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(XML_ParserCreate(nullptr),
                                                                         &XML_ParserFree);
     if (!parser) throw std::bad_alloc();
     parser_ = parser.get();
     XML_SetUserData(parser_, this);
     XML_SetElementHandler(parser_, &callback<&Loader::start>, &callback<&Loader::end>);
     XML_SetStartDoctypeDeclHandler(parser_, &callback<&Loader::doctype>);
-    for (std::size_t at = 0;; at += kPieceBytes) {
-      const std::size_t size = std::min(kPieceBytes, text_.size() - std::min(at, text_.size()));
-      const bool last = at + size >= text_.size();
-      if (XML_Parse(parser_, text_.data() + at, static_cast<int>(size), last) != XML_STATUS_OK) {
-        if (fault_) std::rethrow_exception(fault_);
-        malformed();
-      }
-      if (last) break;
+    // In one call: expat 2.5, given pieces, scans a token that spans them again from its
+    // start at each (a long comment or value would take quadratic time).
+    if (XML_Parse(parser_, text_.data(), static_cast<int>(text_.size()), XML_TRUE) !=
+        XML_STATUS_OK) {
+      if (fault_) std::rethrow_exception(fault_);
+      malformed();
     }
     return std::move(diagram_);
   }
@@ -113,7 +113,40 @@ class Loader {
       message += "; <" + stack_.back().name + "> of line " + std::to_string(stack_.back().line) +
                  " is not closed";
     }
+    // What a hand-written file most often has there, and tinyxml2 once let pass.
+    const auto at = static_cast<std::size_t>(XML_GetCurrentByteIndex(parser_));
+    if (code == XML_ERROR_INVALID_TOKEN && at < text_.size()) {
+      const unsigned char c = static_cast<unsigned char>(text_[at]);
+      if (c == '<' && inside_value(at)) {
+        message += " ('<' in an attribute's value is written &lt;)";
+      } else if (const std::size_t amp = text_.rfind('&', at);
+                 amp != std::string_view::npos && at - amp < 32 && text_.find(';', amp) > at) {
+        message += " ('&' is written &amp;)";
+      } else if (c >= 0x80) {
+        message +=
+            " (the text is not UTF-8: declare its encoding, as in <?xml version=\"1.0\" "
+            "encoding=\"ISO-8859-1\"?>)";
+      }
+    }
     fail(std::max(1, static_cast<int>(XML_GetCurrentLineNumber(parser_))), message);
+  }
+
+  // Whether offset `at` is inside a quoted value of a tag: past the tag's '<', after an odd
+  // number of its quotes.
+  bool inside_value(std::size_t at) const {
+    const std::size_t open = text_.rfind('<', at == 0 ? 0 : at - 1);
+    if (open == std::string_view::npos || at == 0) return false;
+    const std::size_t close = text_.rfind('>', at - 1);
+    if (close != std::string_view::npos && close > open) return false;
+    char quote = 0;
+    for (std::size_t i = open; i < at; ++i) {
+      if (quote == 0 && (text_[i] == '"' || text_[i] == '\'')) {
+        quote = text_[i];
+      } else if (text_[i] == quote) {
+        quote = 0;
+      }
+    }
+    return quote != 0;
   }
 
   void doctype(const XML_Char*, const XML_Char*, const XML_Char*, int) {
@@ -228,9 +261,11 @@ class Loader {
       fail(e, "unsupported diagram format '" + *format + "'; this blockflow reads format 1");
     }
     // Counted first: grown by doubling, the two largest arrays would be up to twice their
-    // size. Over all the text (a subsystem's count too): a bound, not the count.
-    diagram_.blocks.reserve(occurrences("<block"));
-    diagram_.connections.reserve(occurrences("<connect"));
+    // size. Over all the text (a subsystem's count too, and a comment's): a bound, itself
+    // bounded by what the text could hold.
+    const std::size_t most = text_.size() / kShortestElement;
+    diagram_.blocks.reserve(std::min(occurrences("<block"), most));
+    diagram_.connections.reserve(std::min(occurrences("<connect"), most));
     push(e, Frame::Kind::kContents, &diagram_);
     stack_.back().is_diagram = true;
   }

@@ -45,7 +45,10 @@ struct SourceLocation {
   FileName file;
   int line = 0;
 
-  static SourceLocation command_line() { return {"blockflow", 0}; }
+  static SourceLocation command_line() {
+    static const SourceLocation kCommandLine{"blockflow", 0};  // its name interned once
+    return kCommandLine;
+  }
 
   std::string to_string() const {
     return line > 0 ? file + ":" + std::to_string(line) : file.str();
