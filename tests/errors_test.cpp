@@ -69,9 +69,9 @@ TEST_CASE("every element but a container is empty", "[errors]") {
         "test.xml:3: error: unexpected element <log> inside <block>");
 }
 
-TEST_CASE("a diagram read in pieces keeps its lines", "[errors]") {
-  // The reader takes the text 64 KiB at a time: a fault far past the first piece, in an
-  // attribute on a later line than its element, is still reported at its own line.
+TEST_CASE("a fault far into a large diagram is reported at its own line", "[errors]") {
+  // Attribute lines come from the parser's byte offset of the element: far into the text,
+  // an attribute on a later line than its element is still reported at its own line.
   std::string blocks;
   for (int i = 0; i < 3000; ++i) {
     blocks += "<block type=\"Constant\" name=\"c" + std::to_string(i) + "\" value=\"1\"/>\n";
