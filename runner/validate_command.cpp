@@ -107,10 +107,6 @@ int run_validate(const ValidateOptions& options) {
       std::printf("  %3d  %s\n", step++, model.blocks[b].name.c_str());
     }
   }
-  // Not freed block by block as the process ends (clang leaves its AST so): for 10^5
-  // blocks that is a tenth of the command's time, and the memory goes with the process.
-  static const CompiledModel* const kept = new CompiledModel(std::move(model));
-  static_cast<void>(kept);
   return kSuccess;
 }
 
