@@ -33,6 +33,7 @@
 #include "dependence.h"
 #include "diagnostics.h"
 #include "flatten.h"
+#include "lists.h"
 #include "parameter_evaluation.h"
 #include "simulation_settings.h"
 
@@ -62,18 +63,7 @@ bool faster(const SampleTime& a, const SampleTime& b) {
   return false;
 }
 
-// Lists of ints in one array, one after another: a vector per block would be an
-// allocation each, 10^5 of them in a large diagram.
-struct Lists {
-  std::vector<std::size_t> first{0};  // where each list starts in items; then items' end
-  std::vector<int> items;
-
-  void end_list() { first.push_back(items.size()); }
-  std::size_t size() const { return first.size() - 1; }
-  std::span<const int> operator[](std::size_t i) const {
-    return {items.data() + first[i], first[i + 1] - first[i]};
-  }
-};
+using detail::Lists;
 
 class Compiler {
  public:
@@ -203,14 +193,12 @@ class Compiler {
     model_.input_slices.resize(first_input_.back());
     model_.output_slices.resize(first_output_.back());
     model_.input_drivers.resize(first_input_.back());
-    drivers_.reserve(model_.blocks.size());
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
       CompiledBlock& cb = model_.blocks[b];
       const std::size_t inputs = first_input_[b + 1] - first_input_[b];
       cb.inputs = {model_.input_slices.data() + first_input_[b], inputs};
       cb.outputs = {model_.output_slices.data() + first_output_[b], output_count(b)};
       cb.drivers = {model_.input_drivers.data() + first_input_[b], inputs};
-      drivers_.emplace_back(cb.drivers);
     }
   }
 
@@ -374,18 +362,10 @@ class Compiler {
       drives.emplace_back(from->block, to->block);
     }
     flat_.connections = std::vector<detail::FlatConnection>();  // freed: resolved
-    // Each driver's readers, in the order connected.
-    std::vector<std::size_t> count(n + 1, 0);
-    for (const auto& [from, to] : drives) ++count[static_cast<std::size_t>(from) + 1];
-    consumers_.first.resize(n + 1);
-    for (std::size_t b = 0; b < n; ++b)
-      consumers_.first[b + 1] = consumers_.first[b] + count[b + 1];
-    consumers_.items.resize(drives.size());
-    std::vector<std::size_t> filled(consumers_.first.begin(), consumers_.first.end() - 1);
-    for (const auto& [from, to] : drives) consumers_.items[filled[from]++] = to;
+    consumers_ = Lists::grouped(n, drives);  // each driver's readers, in the order connected
     for (std::size_t b = 0; b < n; ++b) {
       if (misnamed[b]) continue;
-      for (std::size_t p = 0; p < drivers_[b].size(); ++p) {
+      for (std::size_t p = 0; p < model_.blocks[b].drivers.size(); ++p) {
         if (driven_at[first_input_[b] + p] < 0) {
           report_at_block(
               static_cast<int>(b),
@@ -488,8 +468,9 @@ class Compiler {
     for (std::size_t b = 0; b < n; ++b) {
       const int reader = static_cast<int>(b);
       if (!split[b]) {
-        for (std::size_t p = 0; p < drivers_[b].size(); ++p) {
-          if (reads_[first_input_[b] + p]) add(drivers_[b][p], reader, reader, static_cast<int>(p));
+        for (std::size_t p = 0; p < model_.blocks[b].drivers.size(); ++p) {
+          if (reads_[first_input_[b] + p])
+            add(model_.blocks[b].drivers[p], reader, reader, static_cast<int>(p));
         }
         continue;
       }
@@ -497,7 +478,7 @@ class Compiler {
         const int vertex = g.output_vertex[first_output_[b] + o];
         if (vertex < 0) continue;
         for (int p : depends(b, o))
-          add(drivers_[b][static_cast<std::size_t>(p)], vertex, reader, p);
+          add(model_.blocks[b].drivers[static_cast<std::size_t>(p)], vertex, reader, p);
       }
     }
     return g;
@@ -670,7 +651,7 @@ class Compiler {
     const auto& declared = model_.blocks[b].block->inputs();
     in.assign(declared.size(), kInheritedWidth);
     for (std::size_t p = 0; p < declared.size(); ++p) {
-      const PortRef d = drivers_[b][p];
+      const PortRef d = model_.blocks[b].drivers[p];
       const int driver = widths(d.block)[d.port];
       in[p] = driver != kInheritedWidth ? driver : declared[p].width;
     }
@@ -686,7 +667,7 @@ class Compiler {
       const auto& declared = cb.block->inputs();
       bool widths_agree = true;
       for (std::size_t p = 0; p < declared.size(); ++p) {
-        const PortRef d = drivers_[b][p];
+        const PortRef d = model_.blocks[b].drivers[p];
         const int width = widths(d.block)[d.port];
         if (declared[p].width != kInheritedWidth && declared[p].width != width) {
           report_at_block(
@@ -789,7 +770,7 @@ class Compiler {
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
       CompiledBlock& cb = model_.blocks[b];
       for (std::size_t p = 0; p < cb.inputs.size(); ++p) {
-        const PortRef d = drivers_[b][p];
+        const PortRef d = model_.blocks[b].drivers[p];
         model_.input_slices[first_input_[b] + p] = model_.blocks[d.block].outputs[d.port];
       }
     }
@@ -813,7 +794,7 @@ class Compiler {
         for (int b : model_.execution_order) {
           if (!inherited[b]) continue;
           SampleTime fastest = model_.blocks[b].sample_time;
-          for (const PortRef& d : drivers_[b]) {
+          for (const PortRef& d : model_.blocks[b].drivers) {
             const SampleTime& s = model_.blocks[d.block].sample_time;
             if (faster(s, fastest)) fastest = s;
           }
@@ -1120,8 +1101,6 @@ class Compiler {
   // reserved).
   std::unordered_map<std::string_view, int> index_;
   DiagramDefinition* consumed_;
-  // Per block, per input: its CompiledBlock::drivers, which do not move.
-  std::vector<std::span<const PortRef>> drivers_;
   // Every block's inputs, and outputs, numbered block after block: block b's start at
   // first_input_[b] (first_output_[b]); one more at the end.
   std::vector<std::size_t> first_input_{0}, first_output_{0};

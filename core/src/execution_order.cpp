@@ -7,6 +7,7 @@
 #include <boost/graph/topological_sort.hpp>
 
 #include "blockflow/compiler.h"
+#include "lists.h"
 
 namespace blockflow {
 namespace {
@@ -39,19 +40,19 @@ ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<
   std::vector<int> component(n);
   const int count = boost::strong_components(
       graph, boost::make_iterator_property_map(component.begin(), get(boost::vertex_index, graph)));
-  // Each component's blocks in index order, side by side (first: where each starts).
-  std::vector<int> first(static_cast<std::size_t>(count) + 1, 0);
-  for (int c : component) ++first[static_cast<std::size_t>(c) + 1];
-  for (int c = 0; c < count; ++c) first[c + 1] += first[c];
-  std::vector<int> members(n), filled(first.begin(), first.end() - 1);
-  for (int b = 0; b < block_count; ++b) members[filled[component[b]]++] = b;
+  // Each component's blocks, in index order.
+  std::vector<std::pair<int, int>> component_of;
+  component_of.reserve(n);
+  for (int b = 0; b < block_count; ++b) component_of.emplace_back(component[b], b);
+  const detail::Lists members =
+      detail::Lists::grouped(static_cast<std::size_t>(count), component_of);
   std::vector<char> feeds_itself(static_cast<std::size_t>(count), 0);
   for (const auto& [from, to] : edges) {
     if (from == to) feeds_itself[component[from]] = 1;
   }
   for (int c = 0; c < count; ++c) {
-    if (first[c + 1] - first[c] > 1 || feeds_itself[c]) {
-      result.loops.emplace_back(members.begin() + first[c], members.begin() + first[c + 1]);
+    if (members[c].size() > 1 || feeds_itself[c]) {
+      result.loops.emplace_back(members[c].begin(), members[c].end());
     }
   }
   std::sort(result.loops.begin(), result.loops.end());
@@ -69,8 +70,7 @@ ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<
     components.reserve(static_cast<std::size_t>(count));
     boost::topological_sort(condensed, std::back_inserter(components));
     for (int c : components) {
-      result.order.insert(result.order.end(), members.begin() + first[c],
-                          members.begin() + first[c + 1]);
+      result.order.insert(result.order.end(), members[c].begin(), members[c].end());
     }
     return result;
   }

@@ -35,6 +35,14 @@ constexpr std::size_t kMaxElementDepth = 256;
 // count of either is at most the text's size over this.
 constexpr std::size_t kShortestElement = 26;
 
+// An attribute as its start tag's text has it: the value before expat read it, and the
+// line its name is on.
+struct WrittenAttribute {
+  std::string_view name;
+  std::string_view value;
+  int line;
+};
+
 // A start tag as expat reports it.
 struct Element {
   std::string_view name;
@@ -158,6 +166,13 @@ class Loader {
     Element e{name, attributes, static_cast<int>(XML_GetCurrentLineNumber(parser_)),
               static_cast<std::size_t>(XML_GetCurrentByteIndex(parser_)),
               static_cast<std::size_t>(XML_GetCurrentByteCount(parser_))};
+    // A tag with a tab or line end is read again as written: for its values' white space
+    // and its attributes' lines.
+    written_.clear();
+    if (e.offset < text_.size() &&
+        text_.substr(e.offset, e.length).find_first_of("\t\n\r") != std::string_view::npos) {
+      written_ = written_attributes(e);
+    }
     e.attributes = with_white_space_kept(e);
     if (stack_.size() >= kMaxElementDepth) {
       fail(e, "elements nested deeper than " + std::to_string(kMaxElementDepth));
@@ -451,37 +466,54 @@ class Loader {
 
   // expat turns each tab and line end in an attribute's value into a space (XML 1.0 §3.3.3,
   // attribute-value normalisation), but a matrix literal's rows may end at line ends, as in
-  // MATLAB (docs/diagram-format.md). A value written with them is read again from the tag's
-  // text, what expat made of each reference (&amp;, &#10;) kept. The attributes of `e`, those
+  // MATLAB (docs/diagram-format.md). A value written with them is taken as written (written_),
+  // what expat made of each reference (&amp;, &#10;) kept. The attributes of `e`, those
   // values restored (in values_, pointed to by attributes_); expat's own when there are none,
   // or when the text does not read as expat read it (another encoding).
   const XML_Char** with_white_space_kept(const Element& e) {
-    const std::string_view text = text_;
-    if (e.offset >= text.size() || text[e.offset] != '<') return e.attributes;
-    const std::string_view tag = text.substr(e.offset, e.length);
-    if (tag.find_first_of("\t\n\r") == std::string_view::npos) return e.attributes;
+    if (written_.empty()) return e.attributes;
     attributes_.clear();
     values_.clear();
     bool restored = false;
-    std::size_t p = 1 + e.name.size();
-    for (const XML_Char** a = e.attributes; *a; a += 2) {
+    std::size_t k = 0;
+    for (const XML_Char** a = e.attributes; *a; a += 2, ++k) {
+      if (k >= written_.size()) return e.attributes;
       attributes_.push_back(a[0]);
       attributes_.push_back(a[1]);
-      const std::size_t quote = tag.find_first_of("\"'", p);
-      if (quote == std::string_view::npos) return e.attributes;
-      const std::size_t close = tag.find(tag[quote], quote + 1);
-      if (close == std::string_view::npos) return e.attributes;
-      const std::string_view raw = tag.substr(quote + 1, close - quote - 1);
-      p = close + 1;
+      const std::string_view raw = written_[k].value;
       if (raw.find_first_of("\t\n\r") == std::string_view::npos) continue;
       std::optional<std::string> kept = white_space_kept(raw, a[1]);
       if (!kept) return e.attributes;
       attributes_.back() = values_.emplace_back(std::move(*kept)).c_str();
       restored = true;
     }
-    if (!restored) return e.attributes;
+    if (!restored || k != written_.size()) return e.attributes;
     attributes_.push_back(nullptr);
     return attributes_.data();
+  }
+
+  // The attributes of `e` as its start tag's text has them, NAME = "VALUE" or 'VALUE', in
+  // order (a value holds no quote of its own kind); none if the text does not read as a tag.
+  std::vector<WrittenAttribute> written_attributes(const Element& e) const {
+    if (e.offset >= text_.size() || text_[e.offset] != '<') return {};
+    const std::string_view tag = text_.substr(e.offset, e.length);
+    auto is_space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+    std::vector<WrittenAttribute> written;
+    int line = e.line;
+    for (std::size_t p = 1 + e.name.size();;) {
+      for (; p < tag.size() && is_space(tag[p]); ++p) line += tag[p] == '\n';
+      if (p >= tag.size() || tag[p] == '/' || tag[p] == '>') break;
+      const std::size_t name_end = tag.find_first_of("= \t\r\n", p);
+      const std::size_t quote = tag.find_first_of("\"'", name_end);
+      if (quote == std::string_view::npos) return {};
+      const std::size_t close = tag.find(tag[quote], quote + 1);
+      if (close == std::string_view::npos) return {};
+      written.push_back(
+          {tag.substr(p, name_end - p), tag.substr(quote + 1, close - quote - 1), line});
+      line += static_cast<int>(std::count(tag.begin() + p, tag.begin() + close, '\n'));
+      p = close + 1;
+    }
+    return written;
   }
 
   // `raw` as written, with what expat made of it (`read`): its tabs and line ends back (a
@@ -533,29 +565,13 @@ class Loader {
 
   // The lines of a block's `parameter_count` parameters (its attributes but type and name),
   // where its start tag spans several lines; empty when it does not. expat gives the tag's
-  // line only, so the tag's text is read again: NAME = "VALUE" or 'VALUE', in order (a value
-  // holds no quote of its own kind).
+  // line only: they are the lines of the attributes as written (written_).
   std::vector<int> attribute_lines(const Element& e, std::size_t parameter_count) const {
-    const std::string_view text = text_;
-    if (e.offset >= text.size() || text[e.offset] != '<') return {};
-    if (text.substr(e.offset, e.length).find('\n') == std::string_view::npos) return {};
-    auto is_space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
     std::vector<int> lines;
     bool spans = false;
-    int line = e.line;
-    for (std::size_t p = e.offset + 1 + e.name.size();;) {
-      for (; p < text.size() && is_space(text[p]); ++p) line += text[p] == '\n';
-      if (p >= text.size() || text[p] == '/' || text[p] == '>') break;
-      const std::size_t name_end = text.find_first_of("= \t\r\n", p);
-      const std::size_t quote = text.find_first_of("\"'", name_end);
-      if (quote == std::string_view::npos) return {};
-      const std::size_t close = text.find(text[quote], quote + 1);
-      if (close == std::string_view::npos) return {};
-      const std::string_view name = text.substr(p, name_end - p);
-      spans |= line != e.line;
-      if (name != "type" && name != "name") lines.push_back(line);
-      line += static_cast<int>(std::count(text.begin() + p, text.begin() + close, '\n'));
-      p = close + 1;
+    for (const WrittenAttribute& a : written_) {
+      spans |= a.line != e.line;
+      if (a.name != "type" && a.name != "name") lines.push_back(a.line);
     }
     // Read as the parser read it, or not at all.
     if (!spans || lines.size() != parameter_count) return {};
@@ -575,7 +591,8 @@ class Loader {
   XML_Parser parser_ = nullptr;
   std::exception_ptr fault_;  // thrown in a callback, thrown again past the parser
   DiagramDefinition diagram_;
-  std::vector<Frame> stack_;  // the open elements, the root first
+  std::vector<Frame> stack_;               // the open elements, the root first
+  std::vector<WrittenAttribute> written_;  // the current element's, when read again
   // The current element's attributes when white space in a value was restored.
   std::vector<const XML_Char*> attributes_;
   std::deque<std::string> values_;  // a deque: pointers to its strings stay valid as it grows
