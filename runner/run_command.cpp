@@ -307,15 +307,23 @@ int run_run(const RunOptions& options) {
       }
       solver += ", " + std::to_string(summary.zero_crossings) + " zero crossings";
     }
+    if (summary.resets > 0) solver += ", " + std::to_string(summary.resets) + " state resets";
     if (!model.algebraic_loops.empty()) {
       solver += "; algebraic loops: " + std::to_string(summary.algebraic_solves) + " solves, " +
                 std::to_string(summary.newton_iterations) + " Newton iterations";
     }
+    std::string stopped;
+    if (!summary.stopped_by.empty()) {
+      char at[32];
+      std::snprintf(at, sizeof at, "%.17g", summary.end_time);
+      stopped = " (stopped by block '" + summary.stopped_by + "' at t = " + at + ")";
+    }
     std::fprintf(stderr,
-                 "%s: simulated %g s to %g s in %ld major steps (%s) in %.3f s; wrote %ld rows "
-                 "to %s\n",
-                 model.name.c_str(), model.start_time, summary.end_time, summary.major_steps,
-                 solver.c_str(), seconds_since(began), summary.rows, out.where().c_str());
+                 "%s: simulated %g s to %g s%s in %ld major steps (%s) in %.3f s; wrote %ld "
+                 "rows to %s\n",
+                 model.name.c_str(), model.start_time, summary.end_time, stopped.c_str(),
+                 summary.major_steps, solver.c_str(), seconds_since(began), summary.rows,
+                 out.where().c_str());
     // The metrics are results: on standard output, unless something else is there.
     print_metrics(on_stdout > 0 ? stderr : stdout, summary.metrics);
   }

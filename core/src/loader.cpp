@@ -413,9 +413,9 @@ class Loader {
   }
 
   void simulation(const Element& e, DiagramDefinition& d) {
-    check_attributes(
-        e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step", "initial_step",
-            "zero_crossings", "algebraic_loops", "algebraic_tolerance", "algebraic_iterations"});
+    check_attributes(e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step",
+                         "initial_step", "zero_crossings", "algebraic_loops", "algebraic_tolerance",
+                         "algebraic_iterations", "min_event_interval", "max_consecutive_events"});
     SimulationDefinition& s = d.simulation;
     s.start = optional(e, "start");
     s.stop = optional(e, "stop");
@@ -429,6 +429,8 @@ class Loader {
     s.algebraic_loops = optional(e, "algebraic_loops");
     s.algebraic_tolerance = optional(e, "algebraic_tolerance");
     s.algebraic_iterations = optional(e, "algebraic_iterations");
+    s.min_event_interval = optional(e, "min_event_interval");
+    s.max_consecutive_events = optional(e, "max_consecutive_events");
     s.where = where(e);
     leaf(e);
   }

@@ -84,6 +84,8 @@ class Rosenbrock23 final : public Solver {
     for (Eigen::Index i = 0; i < x0_.size(); ++i) out[i] = x0_[i] + h_ * (a * k1_[i] + b * k2_[i]);
   }
 
+  void restart() override { control_.restart(); }
+
  private:
   // Forward differences around (t, x), from f0 = f(t, x).
   template <typename Eval>

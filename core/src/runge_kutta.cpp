@@ -261,6 +261,7 @@ class EmbeddedRungeKutta final : public Solver {
   }
 
   void interpolate(double theta, std::span<double> out) const override;
+  void restart() override { control_.restart(); }
 
  private:
   std::string_view name_;

@@ -74,6 +74,7 @@ void SimulationSettings::read(const ExpressionScope& scope, CompiledModel& model
                                                  " (known: " + known + ")");
   }
   read_algebraic_loops(model);
+  read_event_guard(model);
 }
 
 void SimulationSettings::read_error_control(CompiledModel& model) {
@@ -147,6 +148,24 @@ void SimulationSettings::read_algebraic_loops(CompiledModel& model) {
     diagnostics_.add(sim.where, "algebraic_iterations must be a whole number from 1 to 1e6");
   } else if (iterations) {
     model.algebraic_iterations = static_cast<int>(*iterations);
+  }
+}
+
+void SimulationSettings::read_event_guard(CompiledModel& model) {
+  const SimulationDefinition& sim = diagram_.simulation;
+  const std::optional<double> interval =
+      setting(std::nullopt, sim.min_event_interval, "min_event_interval", 1e-10);
+  if (interval && !(*interval >= 0 && *interval < 1e300)) {
+    diagnostics_.add(sim.where, "min_event_interval must be a time of at least 0");
+  } else if (interval) {
+    model.min_event_interval = *interval;
+  }
+  const std::optional<double> events =
+      setting(std::nullopt, sim.max_consecutive_events, "max_consecutive_events", 1000);
+  if (events && (!(*events >= 1 && *events <= 1e9) || *events != std::floor(*events))) {
+    diagnostics_.add(sim.where, "max_consecutive_events must be a whole number from 1 to 1e9");
+  } else if (events) {
+    model.max_consecutive_events = static_cast<long>(*events);
   }
 }
 

@@ -33,6 +33,7 @@ class SimulationSettings {
   SourceLocation place(const std::optional<std::string>& option) const;
   void read_error_control(CompiledModel& model);
   void read_algebraic_loops(CompiledModel& model);
+  void read_event_guard(CompiledModel& model);
 
   const DiagramDefinition& diagram_;
   const CompileOptions& options_;

@@ -41,6 +41,13 @@ class StepControl {
   bool judge(double t, double& h, double h_max, const Eigen::VectorXd& err,
              std::span<const double> x0, const Eigen::VectorXd& x1);
 
+  // Forgets the proposal and the error history (Solver::restart).
+  void restart() {
+    proposal_ = 0;
+    previous_error_ = 1e-4;
+    rejections_in_a_row_ = 0;
+  }
+
   // The weight atol_i + rtol·|x_i| (for the automatic first step).
   double scale(int i, double x) const {
     const double atol = settings_.atol.size() == 1 ? settings_.atol[0] : settings_.atol[i];

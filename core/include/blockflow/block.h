@@ -125,9 +125,17 @@ class Context {
   // saturation's limits, a sign) must keep the mode it chose at the last major step, so
   // that the solver integrates a smooth function and the engine finds the switch.
   bool hold_mode() const { return evaluation_->hold_mode; }
-  // True at the major step that ends a step just past a located zero crossing: where a
-  // signal may have jumped since the last major step (a delay's history keeps it apart).
+  // True at the major step that ends a step just past a located zero crossing, and at the
+  // evaluation after a block reset its state: where a signal may have jumped since the last
+  // major step (a delay's history keeps it apart).
   bool after_crossing() const { return evaluation_->after_crossing; }
+
+  // From output() at a major step: ends the run successfully at this instant, once every
+  // block's outputs are computed and the row written (Simulink's Stop Simulation). Ignored
+  // at the solver's stages.
+  void stop_run() const {
+    if (evaluation_->major_step && evaluation_->stop != nullptr) *evaluation_->stop = ports_;
+  }
 
   ConstVector continuous_state() const {
     return ConstVector(evaluation_->state + continuous_offset_, ports_[states_].width);
@@ -142,6 +150,7 @@ class Context {
  private:
   friend struct detail::ContextAccess;
   friend class InitialContext;
+  friend class ResetContext;
   Context(const SignalSlice* ports, int states, const detail::Evaluation* evaluation)
       : ports_(ports),
         evaluation_(evaluation),
@@ -177,6 +186,20 @@ class InitialContext : public Context {
   explicit InitialContext(const Context& context) : Context(context) {}
 };
 
+// What reset() sees at a major step: a Context whose continuous state it may set (an
+// integrator reset on an edge, or held at its limit) and whose modes it may change (what it
+// remembers of the signal whose edges it watches).
+class ResetContext : public Context {
+ public:
+  Vector continuous_state() const {
+    return Vector(evaluation_->state + continuous_offset_, ports_[states_].width);
+  }
+
+ private:
+  friend struct detail::ContextAccess;
+  explicit ResetContext(const Context& context) : Context(context) {}
+};
+
 // What configure() sees and declares once every port width is known.
 class Configuration {
  public:
@@ -200,12 +223,15 @@ class Configuration {
   // outputs, and a constant input makes the block continuous, not constant. Without it a
   // discrete state needs a discrete rate, where update() runs at the rate's hits.
   void set_updated_at_major_steps() { updated_at_major_steps_ = true; }
+  // The block may set its continuous state at a major step (Block::reset): an event.
+  void set_resets_state() { resets_state_ = true; }
   int continuous_state_size() const { return continuous_size_; }
   int discrete_state_size() const { return discrete_size_; }
   int mode_count() const { return mode_count_; }
   int scratch_size() const { return scratch_size_; }
   int zero_crossing_count() const { return zero_crossing_count_; }
   bool updated_at_major_steps() const { return updated_at_major_steps_; }
+  bool resets_state() const { return resets_state_; }
 
  private:
   std::span<const int> inputs_;
@@ -216,6 +242,7 @@ class Configuration {
   int scratch_size_ = 0;
   int zero_crossing_count_ = 0;
   bool updated_at_major_steps_ = false;
+  bool resets_state_ = false;
 };
 
 // Its allocation functions place a compiled model's blocks side by side (block_arena.h).
@@ -245,6 +272,7 @@ class Block : public detail::ArenaAllocated {
   //   output         the outputs; the modes at a major step; the scratch
   //   update         the discrete state
   //   derivatives    the derivatives
+  //   reset          the continuous state and the modes
   // and nothing else: the engine calls them in whatever order and as often as its schedules
   // need, relying on that.
   //
@@ -272,6 +300,14 @@ class Block : public detail::ArenaAllocated {
   // Blocks that declared zero crossings: writes each function's value into g. A sign
   // change between two major steps makes the engine end the step where it happens.
   virtual void zero_crossings(Context&, std::span<double> /*g*/) const {}
+  // Blocks that set_resets_state(): at every major step, after every block's outputs (and
+  // the row they make), may set the continuous state to a new value and change the modes;
+  // returns true if it changed the state or what its outputs show. Each block's reset() reads the
+  // outputs of before any reset at the instant. After a reset the engine computes the outputs again
+  // at the same time, writes a second row there, and restarts the solver: an event
+  // (docs/events.md). Locate the instant with a zero crossing; the updates of discrete blocks
+  // follow, from the outputs after the reset.
+  virtual bool reset(ResetContext&) const { return false; }
 
  protected:
   Block() : declarations_(std::make_unique<Declarations>()) {}

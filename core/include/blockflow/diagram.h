@@ -101,6 +101,8 @@ struct SimulationDefinition {
   std::optional<std::string> algebraic_loops;  // "solve" (default) or "error"
   std::optional<std::string> algebraic_tolerance;
   std::optional<std::string> algebraic_iterations;
+  std::optional<std::string> min_event_interval;      // Zeno guard: see docs/events.md
+  std::optional<std::string> max_consecutive_events;
   SourceLocation where;
 };
 

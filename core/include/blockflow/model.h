@@ -56,6 +56,7 @@ struct CompiledBlock {
   int zero_crossing_count = 0;
   bool computes_outputs = true;         // false: its outputs are all state outputs; never called
   bool updated_at_major_steps = false;  // see Configuration::set_updated_at_major_steps
+  bool resets_state = false;            // see Configuration::set_resets_state
 };
 
 struct LogColumn {
@@ -129,6 +130,10 @@ struct CompiledModel {
   std::vector<int> loop_of_block;      // per block: its loop in algebraic_loops, or -1
   double algebraic_tolerance = 1e-12;  // on each unknown, relative to max(1, |value|)
   int algebraic_iterations = 50;       // Newton iterations per solve, at most
+  // Events (located crossings, resets) closer than this to the one before, more than
+  // max_consecutive_events times in a row, stop the run (Zeno behaviour).
+  double min_event_interval = 1e-10;
+  long max_consecutive_events = 1000;
   std::vector<CompileWarning> warnings;
 };
 

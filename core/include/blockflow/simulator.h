@@ -48,6 +48,8 @@ struct RunSummary {
   long rows = 0;
   SolverStats solver;                // steps, evaluations, Jacobians, factorisations
   long zero_crossings = 0;           // located and stepped to
+  long resets = 0;                   // major steps at which a block reset its state
+  std::string stopped_by;            // the block whose stop_run() ended the run, or empty
   long algebraic_solves = 0;         // of the model's algebraic loops, all together
   long newton_iterations = 0;        // theirs
   std::vector<MetricValue> metrics;  // the model's, in order

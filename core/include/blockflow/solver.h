@@ -118,6 +118,10 @@ class Solver {
   // theta <= 1, written to `out`.
   virtual void interpolate(double theta, std::span<double> out) const;
 
+  // After an event set the state anew: the next step starts as the first did, from a step
+  // chosen for the state as it now is (no proposal or error history from before the event).
+  virtual void restart() {}
+
   const SolverStats& stats() const { return stats_; }
 
  protected:

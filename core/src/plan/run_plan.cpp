@@ -15,7 +15,8 @@ bool is_continuous(const CompiledBlock& b) {
 // The model's blocks by role, in execution order (a block called once per output appears in
 // the output lists once per call; in the others once, where its first output call is).
 struct BlockLists {
-  std::vector<int> constant, major, continuous, derivatives, updates, step_updates, crossings;
+  std::vector<int> constant, major, continuous, derivatives, updates, step_updates, crossings,
+      resets;
   std::vector<int> minor, every_step, measured;
 };
 
@@ -86,6 +87,7 @@ BlockLists block_lists(const CompiledModel& model) {
     if (cb.rate >= 0 && cb.discrete_size > 0) lists.updates.push_back(b);
     if (is_continuous(cb) && cb.discrete_size > 0) lists.step_updates.push_back(b);
     if (is_continuous(cb) && cb.zero_crossing_count > 0) lists.crossings.push_back(b);
+    if (cb.resets_state) lists.resets.push_back(b);
   }
 
   const InputsRead reads(model);
@@ -242,6 +244,7 @@ RunPlan plan_run(const CompiledModel& model, const PlanOptions& options) {
   plan.update_rates = rates_of(model, plan.updates);
   plan.step_updates = calls_of(model, lists.step_updates, Calls::kOther);
   plan.crossings = calls_of(model, lists.crossings, Calls::kOther);
+  plan.resets = calls_of(model, lists.resets, Calls::kOther);
   plan.measured = calls_of(model, lists.measured, Calls::kOutputs);
   plan.changing_between_hits = changing_between_hits(model, lists.every_step);
   plan_stage(model, plan);

@@ -10,6 +10,7 @@
 //   step_updates     after every major step's row, the continuous blocks' (a memory of the
 //                    past major steps: Configuration::set_updated_at_major_steps)
 //   crossings        the zero-crossing functions, at the ends of a step and while locating
+//   resets           after every major step's row, the blocks that may reset their state
 //   continuous       every continuous output, for a row logged inside a step
 //   measured         what continuous metrics read, evaluated inside a step
 #pragma once
@@ -63,6 +64,7 @@ struct RunPlan {
   std::vector<int> update_rates;  // per update call
   std::vector<PlannedCall> step_updates;
   std::vector<PlannedCall> crossings;
+  std::vector<PlannedCall> resets;
   std::vector<PlannedCall> measured;
   // The stage: output calls (PlannedCall::loop as in `minor`) and derivative calls, in runs.
   std::vector<PlannedCall> stage;

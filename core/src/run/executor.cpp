@@ -113,6 +113,7 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
   evaluation_.discrete_state = discrete_state_.data();
   evaluation_.modes = modes_.data();
   evaluation_.scratch = scratch_.data();
+  evaluation_.stop = &stop_request_;
   calls_.reserve(model.blocks.size());
   for (std::size_t i = 0; i < model.blocks.size(); ++i) {
     calls_.push_back({model.blocks[i].block.get(),
@@ -136,6 +137,7 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
   crossing_calls_ = schedule(plan_.crossings);
   measured_calls_ = schedule(plan_.measured);
   stage_calls_ = schedule(plan_.stage);
+  reset_calls_ = schedule(plan_.resets);
   for (const LogColumn& column : model.logs) logs_every_step_ |= column.rate == kContinuousRate;
   for (const CompiledMetric& m : model.metrics) metrics_every_step_ |= !m.spec.held;
   const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
@@ -251,20 +253,86 @@ void Executor::major_step_at_hit(double t, LogSink* log, bool first) {
   check_finite(t, true);
   if (log != nullptr) write_row(*log, t);
   add_metrics(t, first);
+  if (!reset_calls_.empty() && reset_states(t)) {  // the instant's second row
+    compute_outputs(t);
+    check_finite(t, true);
+    if (log != nullptr) write_row(*log, t);
+    add_metrics(t, false);
+  }
+}
+
+void Executor::outputs_between_hits(double t) {
+  double* x = continuous_state_.data();
+  begin_evaluation(t, x, nullptr, true);
+  place_state(x);
+  call_each(every_step_calls_, &Block::output);
 }
 
 // Only the continuous blocks change between hits (most major steps of a plant that is
 // integrated finer than it is controlled), and only the logs and metrics of every step are
 // due; `first`: the run's first major step, where every metric starts.
 void Executor::major_step_between_hits(double t, LogSink* log, bool first) {
-  double* x = continuous_state_.data();
-  begin_evaluation(t, x, nullptr, true);
-  place_state(x);
-  call_each(every_step_calls_, &Block::output);
+  outputs_between_hits(t);
   check_finite(t, false);
   if (log != nullptr && logs_every_step_) write_row(*log, t);
   if (metrics_every_step_ || first) add_metrics(t, first);
+  if (!reset_calls_.empty() && reset_states(t)) {  // the instant's second row
+    outputs_between_hits(t);
+    check_finite(t, false);
+    if (log != nullptr && logs_every_step_) write_row(*log, t);
+    if (metrics_every_step_) add_metrics(t, false);
+  }
   call_each(step_update_calls_, &Block::update);
+}
+
+bool Executor::reset_states(double t) {
+  begin_evaluation(t, continuous_state_.data(), nullptr, true);
+  const Block* first = nullptr;
+  for (BlockCall& c : reset_calls_) {
+    ResetContext context = ContextAccess::reset(c.context);
+    bool reset = false;
+    try {
+      reset = c.block->reset(context);
+    } catch (...) {
+      calling_block_ = c.block;  // as call() records it
+      throw;
+    }
+    if (reset && first == nullptr) first = c.block;
+  }
+  if (first == nullptr) return false;
+  ++resets_;
+  note_event(t, first);
+  // The signal buffer's copy of the state is the old one; the outputs of the instant's
+  // second evaluation, and the updates after it, see a jump; the solver starts afresh.
+  state_placed_ = false;
+  after_crossing_ = true;
+  solver_->restart();
+  return true;
+}
+
+void Executor::note_event(double t, const Block* block) {
+  if (t == last_event_) return;  // a crossing and the reset it causes: one event
+  events_in_a_row_ = t - last_event_ < model_.min_event_interval ? events_in_a_row_ + 1 : 0;
+  last_event_ = t;
+  if (events_in_a_row_ <= model_.max_consecutive_events) return;
+  const CompiledBlock* cb = nullptr;
+  for (const BlockCall& c : calls_) {
+    if (c.block == block) cb = &model_.blocks[static_cast<std::size_t>(&c - calls_.data())];
+  }
+  throw SimulationError(
+      cb != nullptr ? cb->where : SourceLocation{model_.file, 0},
+      "events recur faster than the run can go on (Zeno behaviour): " +
+          std::to_string(events_in_a_row_) + " in a row less than min_event_interval = " +
+          time_text(model_.min_event_interval) + " s apart, the last at block '" +
+          (cb != nullptr ? cb->name : std::string("?")) + "' at t = " + time_text(t) +
+          " (raise max_consecutive_events, or end the run with a Stop block)",
+      t);
+}
+
+const CompiledBlock& Executor::block_of(const void* ports) const {
+  std::size_t b = 0;
+  while (b + 1 < calls_.size() && ContextAccess::ports(calls_[b].context) != ports) ++b;
+  return model_.blocks[b];
 }
 
 void Executor::initialize_blocks() {
@@ -292,6 +360,10 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   const bool leaves_state_in_stage = solver_->leaves_state_in_stage();
   state_placed_ = false;
   after_crossing_ = false;
+  stop_request_ = nullptr;
+  last_event_ = -std::numeric_limits<double>::infinity();
+  events_in_a_row_ = 0;
+  resets_ = 0;
 
   const double start = model_.start_time;
   const double stop = model_.stop_time;
@@ -365,6 +437,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     }
     ++summary.major_steps;
     if (progress && summary.major_steps % 4096 == 0) progress(t);
+    if (stop_request_ != nullptr) break;  // a block's stop_run()
     if (t >= stop || same_time(t, stop)) break;
     stop_if_requested();
 
@@ -391,6 +464,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
       if (model_.continuous_state_size > 0) {
         const double h = solver_->step(continuous_system(), t, t_next - t, continuous_state_);
         state_placed_ = leaves_state_in_stage;
+        after_crossing_ = false;  // a reset's jump lies behind
         t = h < t_next - t ? t + h : t_next;
       } else {
         // Without states a continuous signal is known at any time: its metrics reduce the
@@ -402,11 +476,15 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
       major_step_between_hits(t, log, false);
       ++summary.major_steps;
       if (progress && summary.major_steps % 4096 == 0) progress(t);
+      if (stop_request_ != nullptr) break;
       stop_if_requested();
     }
+    if (stop_request_ != nullptr) break;
   }
+  if (stop_request_ != nullptr) summary.stopped_by = block_of(stop_request_).name;
   summary.end_time = t;
   summary.rows = rows_;
+  summary.resets = resets_;
   for (std::size_t i = 0; i < metrics_.size(); ++i) {
     metrics_[i].add(t, signals_[model_.metrics[i].offset]);  // a held signal's last stretch
     summary.metrics.push_back({model_.metrics[i].name, metrics_[i].value()});

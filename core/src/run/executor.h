@@ -116,6 +116,17 @@ class Executor {
   // a hit the updates are the caller's).
   void major_step_at_hit(double t, LogSink* log, bool first);
   void major_step_between_hits(double t, LogSink* log, bool first);
+  // The outputs of a major step without a hit: those that change between hits.
+  void outputs_between_hits(double t);
+  // The resets due at the major step t (Block::reset), from the outputs computed there;
+  // returns whether any block set its state: an event, after which the caller computes the
+  // outputs again and writes the instant's second row. Restarts the solver.
+  bool reset_states(double t);
+  // Counts an event (a located crossing or a reset) at t of `block`'s, and stops a run
+  // whose events recur closer than min_event_interval too many times in a row (Zeno).
+  void note_event(double t, const Block* block);
+  // The block whose call list entry has this Context's ports.
+  const CompiledBlock& block_of(const void* ports) const;
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
   // `all`, every one (at the ends of the run).
   void add_metrics(double t, bool all);
@@ -130,6 +141,8 @@ class Executor {
 
   // inside_step.cpp
   void evaluate_crossings(double t, double* x, std::vector<double>& g);
+  // The block of the crossing function that changed sign between crossings_start_ and g.
+  const Block* crossing_block(const std::vector<double>& g) const;
   // Error-controlled integration from t to at most t_limit; returns the time reached, and
   // sets after_crossing_ when it ends just past a located crossing.
   double integrate_adaptive(double t, double t_limit, LogSink* log, RunSummary& summary);
@@ -176,12 +189,17 @@ class Executor {
   // The plan's call lists, as calls.
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
       derivative_calls_, update_calls_, step_update_calls_, crossing_calls_, measured_calls_,
-      stage_calls_;
+      stage_calls_, reset_calls_;
   std::vector<double> part_values_;  // per stage, per shared signal (see SharedSignal)
   std::unique_ptr<Solver> solver_;
   std::unique_ptr<Continuous> continuous_;
   bool hold_mode_ = false;  // at stages: locating zero crossings
-  bool after_crossing_ = false;  // the step just taken ended at a located crossing
+  // The step just taken ended at a located crossing, or a block reset its state at its end.
+  bool after_crossing_ = false;
+  const void* stop_request_ = nullptr;  // the ports of the block that called stop_run()
+  double last_event_ = -std::numeric_limits<double>::infinity();
+  long events_in_a_row_ = 0;  // each within min_event_interval of the one before
+  long resets_ = 0;           // major steps at which a block reset its state
   // The signal buffer's copy of the state is continuous_state_, left there by the step just
   // taken (Solver::leaves_state_in_stage), until the next place_state.
   bool state_placed_ = false;

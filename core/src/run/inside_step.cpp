@@ -33,6 +33,17 @@ void Executor::watch_stage(double t, double* x) {
   }
 }
 
+const Block* Executor::crossing_block(const std::vector<double>& g) const {
+  for (const PlannedCall& c : plan_.crossings) {
+    const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(c.block)];
+    for (int i = cb.zero_crossing_offset; i < cb.zero_crossing_offset + cb.zero_crossing_count;
+         ++i) {
+      if (sign_changed(crossings_start_[i], g[i])) return cb.block.get();
+    }
+  }
+  return nullptr;
+}
+
 bool Executor::sign_changed(double a, double b) {
   return (a < 0 && b >= 0) || (a > 0 && b <= 0);
 }
@@ -164,6 +175,7 @@ double Executor::integrate_adaptive(double t, double t_limit, LogSink* log, RunS
         solver_->interpolate(theta, continuous_state_);
         t1 = t + theta * h;
         at_crossing = true;
+        note_event(t1, crossing_block(crossings_hi_));
       }
       ++summary.zero_crossings;
     }

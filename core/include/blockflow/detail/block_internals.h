@@ -24,6 +24,8 @@ struct Evaluation {
   double* discrete_state = nullptr;
   double* modes = nullptr;
   double* scratch = nullptr;
+  // Where Context::stop_run() leaves the ports of the block that asked (null: no run).
+  const void** stop = nullptr;
 };
 
 // Builds the Contexts, whose constructors are the engine's (see detail/context_layout.h).

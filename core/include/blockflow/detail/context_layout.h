@@ -44,6 +44,10 @@ struct ContextAccess {
   }
   // What initialize() gets: the same view, with the continuous state writable.
   static InitialContext initial(const Context& context) { return InitialContext(context); }
+  // What reset() gets: the same again.
+  static ResetContext reset(const Context& context) { return ResetContext(context); }
+  // What identifies a block's Context (Context::stop_run leaves it).
+  static const void* ports(const Context& context) { return context.ports_; }
 };
 
 }  // namespace blockflow::detail
