@@ -7,6 +7,7 @@ add_library(blockflow_blocks
   discontinuities.cpp
   discrete.cpp
   elementwise.cpp
+  events.cpp
   expression_blocks.cpp
   from_file.cpp
   library.cpp

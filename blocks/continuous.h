@@ -1,10 +1,12 @@
 // Continuous blocks: states integrated by the solver between major steps.
-//   Integrator  dx/dt = u, y = x, x(0) = initial   (no direct feedthrough)
+//   Integrator  dx/dt = u, y = x, x(0) = initial   (no direct feedthrough); with limits or
+//               a reset, IntegratorWithEvents
 //   Derivative  y(t) = (u(t) - u(t_k)) / (t - t_k), t_k the last major step (Simulink's):
 //               at a major step the difference quotient of the last two; 0 at the first
 #pragma once
 
 #include "blockflow/registry.h"
+#include "discrete.h"  // Limits
 #include "state_initial.h"
 
 namespace blockflow::blocks {
@@ -12,7 +14,8 @@ namespace blockflow::blocks {
 class Integrator final : public Block {
  public:
   // <block type="Integrator" name="x" initial="0"/>
-  explicit Integrator(Eigen::VectorXd initial);
+  // state_port: a second output `state`, the same x (see IntegratorWithEvents).
+  explicit Integrator(Eigen::VectorXd initial, bool state_port = false);
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void initialize(InitialContext& c) const override;
@@ -30,6 +33,45 @@ class Integrator final : public Block {
   void general_derivatives(Context& c) const;
   InitialState initial_;
   bool scalar_ = false;  // one state: set by configure()
+};
+
+// When an integrator's reset input resets its state (Simulink's external reset).
+enum class ResetEdge { kNone, kRising, kFalling, kEither, kLevel };
+
+// The Integrator with Simulink's options: a state held between `lower` and `upper` (it stops
+// at a limit and leaves it when the input turns back) and a reset on the edges of input
+// `reset` (or while it is non-zero) to `initial` or to input `x0`. Each switch is an event:
+// located by a zero crossing, applied by reset() at the major step just past it.
+//
+// Modes, per state element: the limit it is held at (-1, 0, +1); then, per element of the
+// reset signal, what it was at the last major step (0 before the first; else 2 + its sign).
+class IntegratorWithEvents final : public Block {
+ public:
+  // <block type="Integrator" name="v" reset="falling" initial_source="external"/>
+  struct Ports {
+    bool saturation = false;  // -1/0/+1: the limit held at
+    bool state = false;       // x again, as Simulink's state port
+  };
+  IntegratorWithEvents(Eigen::VectorXd initial, Limits limits, ResetEdge edge,
+                       bool external_initial, Ports ports);
+  void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
+  void configure(Configuration& config) override;
+  void initialize(InitialContext& c) const override;
+  // The limit each element is held at, decided at major steps; the saturation output.
+  void output(Context& c) const override;
+  void derivatives(Context& c) const override;
+  void zero_crossings(Context& c, std::span<double> g) const override;
+  bool reset(ResetContext& c) const override;
+
+ private:
+  bool edge_at(double before, double now) const;  // on the reset signal
+  InitialState initial_;
+  Limits limits_;
+  ResetEdge edge_;
+  bool external_initial_;
+  bool has_saturation_port_;
+  int reset_port_ = -1, x0_port_ = -1;
+  int width_ = 0, reset_width_ = 0;  // set by configure()
 };
 
 // What it keeps of the last major step, in its discrete state (updated after every major

@@ -6,6 +6,7 @@
 #include "continuous.h"
 #include "discontinuities.h"
 #include "discrete.h"
+#include "events.h"
 #include "expression_blocks.h"
 #include "from_file.h"
 #include "linear.h"
@@ -32,6 +33,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_memory_discontinuity_blocks(registry);
   blocks::register_discrete_blocks(registry);
   blocks::register_continuous_blocks(registry);
+  blocks::register_event_blocks(registry);
   blocks::register_transport_delay_blocks(registry);
   blocks::register_pid_blocks(registry);
   blocks::register_linear_blocks(registry);

@@ -14,6 +14,7 @@ add_executable(blockflow_tests
   error_control_test.cpp
   expression_blocks_test.cpp
   errors_test.cpp
+  events_test.cpp
   from_file_test.cpp
   hostile_input_test.cpp
   logic_blocks_test.cpp

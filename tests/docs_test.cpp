@@ -126,7 +126,10 @@ std::string output_of(const std::string& command) {
 
 // The port names a `blockflow blocks TYPE` page lists under `heading` ("inputs:"), one a
 // line: a name, or "1, 2, ..." for ports numbered from 1 whose count is a parameter's.
-std::vector<std::string> page_ports(const std::string& page, const std::string& heading) {
+// The ports a type's page lists under `heading`; `with_conditional`: also those whose doc
+// begins "(CONDITION)", declared only under some parameter values.
+std::vector<std::string> page_ports(const std::string& page, const std::string& heading,
+                                    bool with_conditional = false) {
   std::istringstream lines(page);
   std::vector<std::string> ports;
   bool inside = false;
@@ -138,6 +141,9 @@ std::vector<std::string> page_ports(const std::string& page, const std::string& 
     if (!inside || line.rfind("    ", 0) != 0) continue;
     const std::string entry = line.substr(4);
     if (entry == "(none)") continue;
+    // "NAME  (CONDITION) doc": a port that only some parameter values declare.
+    const std::size_t doc = entry.find_first_not_of(' ', entry.find(' '));
+    if (doc != std::string::npos && entry[doc] == '(' && !with_conditional) continue;
     ports.push_back(entry.rfind("1, 2, ...", 0) == 0 ? "1, 2, ..."
                                                      : entry.substr(0, entry.find(' ')));
   }
@@ -232,6 +238,16 @@ TEST_CASE("every registered type has a `blockflow blocks` page with its blocks' 
   // docs/blocks.md is the reference `blockflow blocks --markdown` writes today.
   INFO("docs/blocks.md is stale: build/bin/blockflow blocks --markdown > docs/blocks.md");
   CHECK(read_source("docs/blocks.md") == output_of(blockflow + " blocks --markdown"));
+  // The Integrator's conditional ports, all declared at once.
+  const std::unique_ptr<Block> all =
+      make_builtin_block("Integrator", {{"lower", "-1"},
+                                        {"reset", "rising"},
+                                        {"initial_source", "external"},
+                                        {"saturation_port", "on"},
+                                        {"state_port", "on"}});
+  const std::string page = output_of(blockflow + " blocks Integrator");
+  CHECK(page_ports(page, "inputs:", true) == as_listed(all->inputs()));
+  CHECK(page_ports(page, "outputs:", true) == as_listed(all->outputs()));
   // A port count that follows a parameter is numbered at any count.
   const BlockType* sum = registry.find("Sum");
   REQUIRE(sum != nullptr);

@@ -1,0 +1,129 @@
+#include "events.h"
+
+#include "blockflow/error.h"
+
+namespace blockflow::blocks {
+namespace {
+
+double side(double v) {
+  return (v > 0) - (v < 0);
+}
+
+CrossingDirection crossing_direction(const std::string& text) {
+  if (text == "rising") return CrossingDirection::kRising;
+  if (text == "falling") return CrossingDirection::kFalling;
+  if (text == "either") return CrossingDirection::kEither;
+  throw BlockError("direction is rising, falling or either, not '" + text + "'");
+}
+
+}  // namespace
+
+bool crossed(CrossingDirection direction, double before, double now) {
+  const bool rising = (before < 0 && now >= 0) || (before == 0 && now > 0);
+  const bool falling = (before > 0 && now <= 0) || (before == 0 && now < 0);
+  switch (direction) {
+    case CrossingDirection::kRising:
+      return rising;
+    case CrossingDirection::kFalling:
+      return falling;
+    case CrossingDirection::kEither:
+      return rising || falling;
+  }
+  return false;
+}
+
+// --- HitCrossing -------------------------------------------------------------------------
+
+HitCrossing::HitCrossing(double offset, CrossingDirection direction)
+    : offset_(offset), direction_(direction) {
+  declare_input("u");
+  declare_output("y");
+}
+
+void HitCrossing::configure(Configuration& config) {
+  Block::configure(config);
+  const int n = config.input_width(0);
+  config.set_discrete_state_size(1 + n);
+  config.set_zero_crossing_count(n);
+  config.set_updated_at_major_steps();
+}
+
+// From the side at the last major step: the same at every call of the step (the second
+// evaluation after a reset included), and 0 at the solver's stages.
+void HitCrossing::output(Context& c) const {
+  const auto u = c.input(0);
+  const auto last = c.discrete_state();
+  auto y = c.output(0);
+  for (int i = 0; i < y.size(); ++i) {
+    y[i] = c.major_step() && last[0] != 0 && crossed(direction_, last[1 + i], side(u[i] - offset_));
+  }
+}
+
+void HitCrossing::update(Context& c) const {
+  const auto u = c.input(0);
+  auto last = c.discrete_state();
+  last[0] = 1;
+  for (int i = 0; i < u.size(); ++i) last[1 + i] = side(u[i] - offset_);
+}
+
+void HitCrossing::zero_crossings(Context& c, std::span<double> g) const {
+  const auto u = c.input(0);
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = u[static_cast<Eigen::Index>(i)] - offset_;
+}
+
+BlockType HitCrossing::type() {
+  using K = ParameterKind;
+  return {"HitCrossing",
+          "1 at the instant its input crosses `offset`, else 0 (Simulink's Hit Crossing): "
+          "the crossing is located, so a major step falls on it",
+          {{"offset", K::kScalar, "0", "the level"},
+           {"direction", K::kText, "either",
+            "rising, falling or either (through the level, or to it from one side)"}},
+          {{"u", "any width"}},
+          {{"y",
+            "1 or 0 per element: 1 in the row at the crossing, 0 elsewhere (and at the "
+            "solver's stages)"}},
+          [](const ParameterValues& p) {
+            return std::make_unique<HitCrossing>(p.scalar("offset"),
+                                                 crossing_direction(p.text("direction")));
+          },
+          "u - offset, per element"};
+}
+
+// --- Stop --------------------------------------------------------------------------------
+
+Stop::Stop() {
+  declare_input("u");
+}
+
+void Stop::configure(Configuration& config) {
+  config.set_zero_crossing_count(config.input_width(0));
+}
+
+void Stop::output(Context& c) const {
+  if ((c.input(0).array() != 0).any()) c.stop_run();
+}
+
+void Stop::zero_crossings(Context& c, std::span<double> g) const {
+  const auto u = c.input(0);
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = u[static_cast<Eigen::Index>(i)] != 0 ? 1 : -1;
+}
+
+BlockType Stop::type() {
+  return {"Stop",
+          "ends the run, successfully, at the first major step where its input is non-zero "
+          "(Simulink's Stop Simulation): that row is the CSV's last, and the summary names "
+          "the block",
+          {},
+          {{"u", "any width: any element non-zero stops"}},
+          {},
+          [](const ParameterValues&) { return std::make_unique<Stop>(); },
+          "+1 where u is non-zero, -1 where it is zero, per element"};
+}
+
+void register_event_blocks(BlockRegistry& registry) {
+  registry.add(HitCrossing::type());
+  registry.add(Stop::type());
+}
+
+}  // namespace blockflow::blocks

@@ -1,0 +1,280 @@
+// Events (docs/events.md): states reset at located crossings, limited integrators, the Zeno
+// guard, HitCrossing and Stop, each against a closed form.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "support.h"
+
+using namespace blockflow;
+using namespace blockflow::testing;
+
+namespace {
+
+constexpr double kG = 9.81, kE = 0.8, kH0 = 10;
+
+// The classic diagram: v's reset value is -e times its own state, on the falling edge of h.
+std::string ball(const std::string& extra = "") {
+  return R"(<block type="Constant" name="gravity" value="-9.81"/>
+    <block type="Integrator" name="v" reset="falling" initial_source="external"
+           state_port="on"/>
+    <block type="Integrator" name="h" initial="10"/>
+    <block type="Gain" name="bounce" gain="-0.8"/>
+    <connect from="gravity" to="v.u"/>
+    <connect from="v.y" to="h.u"/>
+    <connect from="h" to="v.reset"/>
+    <connect from="v.state" to="bounce"/>
+    <connect from="bounce" to="v.x0"/>
+    <log signal="h" name="h"/><log signal="v.y" name="v"/>)" +
+         extra;
+}
+
+// The impact times: t1 = sqrt(2 h0 / g), then flights of 2 e^n v1 / g.
+std::vector<double> impacts(int n) {
+  const double t1 = std::sqrt(2 * kH0 / kG), v1 = kG * t1;
+  std::vector<double> t{t1};
+  for (int k = 1; k < n; ++k) t.push_back(t.back() + 2 * std::pow(kE, k) * v1 / kG);
+  return t;
+}
+
+// The rows that share their time with the row before: the second row of each event.
+std::vector<std::size_t> second_rows(const Table& t) {
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 1; i < t.rows.size(); ++i) {
+    if (t.rows[i][0] == t.rows[i - 1][0]) rows.push_back(i);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("the bouncing ball's impact times follow the closed form under dopri5 and bs23",
+          "[events]") {
+  for (const char* solver : {"dopri5", "bs23"}) {
+    INFO(solver);
+    const Table t = run_text(diagram(ball(), std::string(R"(<simulation stop="12" solver=")") +
+                                                 solver + R"(" rtol="1e-10" atol="1e-12"/>)"));
+    const std::vector<std::size_t> events = second_rows(t);
+    const std::vector<double> expected = impacts(10);
+    REQUIRE(events.size() >= 10);
+    const std::vector<double> h = t.column("h"), v = t.column("v"), time = t.times();
+    for (int k = 0; k < 10; ++k) {
+      const std::size_t after = events[static_cast<std::size_t>(k)];
+      INFO("impact " << k + 1);
+      CHECK(std::abs(time[after] - expected[static_cast<std::size_t>(k)]) < 1e-9);
+      // The row before the reset shows the fall, the row after it the bounce.
+      CHECK(v[after - 1] < 0);
+      CHECK(v[after] == -kE * v[after - 1]);
+      CHECK(h[after] == h[after - 1]);
+      CHECK(std::abs(h[after]) < 1e-9);
+    }
+    CHECK(t.summary.resets == static_cast<long>(events.size()));
+  }
+}
+
+TEST_CASE("a Stop on the ball's energy ends the run at the 11th impact and the CSV is whole",
+          "[events]") {
+  // E = v^2/2 + g h drops by e^2 at each impact: below 1 J/kg after the 11th.
+  const Table t = run_text(diagram(ball(R"(
+    <block type="Fcn" name="energy" inputs="2" expression="u1^2/2 + 9.81*u2"/>
+    <block type="CompareToConstant" name="low" operator="&lt;" constant="1"/>
+    <block type="Stop" name="stop"/>
+    <connect from="v.y" to="energy.u1"/><connect from="h" to="energy.u2"/>
+    <connect from="energy" to="low"/><connect from="low" to="stop"/>
+    <log signal="energy" name="E"/>)"),
+                                   R"(<simulation stop="20" solver="dopri5" rtol="1e-10"
+                                       atol="1e-12"/>)"));
+  CHECK(t.summary.stopped_by == "stop");
+  const double t11 = impacts(11).back();
+  CHECK(std::abs(t.summary.end_time - t11) < 1e-9);
+  CHECK(t.times().back() == t.summary.end_time);
+  CHECK(t.column("E").back() < 1);
+  CHECK(t.summary.resets == 11);
+}
+
+TEST_CASE("events that recur ever faster stop the run with a Zeno error naming the block",
+          "[events]") {
+  // The ball's bounces accumulate at t = 12.85 s; 20 in a row 1e-10 s apart are too many.
+  const CompiledModel m = compile_text(diagram(ball(), R"(<simulation stop="20" solver="dopri5"
+      rtol="1e-10" atol="1e-12" max_consecutive_events="20"/>)"));
+  const SimulationError e = run_failure(m);
+  const std::string text = e.what();
+  INFO(text);
+  CHECK(text.find("Zeno") != std::string::npos);
+  CHECK(text.find("21 in a row") != std::string::npos);
+  CHECK(text.find("block 'v'") != std::string::npos);
+  CHECK(text.rfind("test.xml:" + std::to_string(block_named(m, "v").where.line) + ": error:", 0) ==
+        0);
+  const double t_limit = impacts(1)[0] + 2 * kE * kG * impacts(1)[0] / kG / (1 - kE);
+  CHECK(std::abs(e.time() - t_limit) < 1e-6);
+}
+
+TEST_CASE("a limited integrator stops at its limits and leaves them when its input turns back",
+          "[events]") {
+  // dx/dt = cos t, x(0) = 0, held in [-0.2, 0.5]: x = sin t up to 0.5 at pi/6, held while
+  // cos t > 0 (to pi/2), then sin t - 0.5 down to -0.2 at pi - asin 0.3, held to 3 pi/2,
+  // then sin t + 0.8 up to 0.5 at 2 pi - asin 0.3.
+  const double pi = 3.141592653589793;
+  const Table t = run_text(diagram(R"xml(
+    <block type="Sine" name="u" frequency="1/(2*pi)" phase="pi/2"/>
+    <block type="Integrator" name="x" lower="-0.2" upper="0.5" saturation_port="on"/>
+    <connect from="u" to="x"/>
+    <log signal="x.y" name="x"/><log signal="x.saturation" name="sat"/>)xml",
+                                   R"(<simulation stop="7" solver="dopri5" rtol="1e-10"
+                                       atol="1e-12"/>)"));
+  const std::vector<double> time = t.times(), x = t.column("x"), sat = t.column("sat");
+  std::vector<double> switches;
+  std::vector<double> to;
+  for (std::size_t i = 1; i < sat.size(); ++i) {
+    if (sat[i] != sat[i - 1]) {
+      switches.push_back(time[i]);
+      to.push_back(sat[i]);
+      CHECK(time[i] == time[i - 1]);  // at an event: two rows
+    }
+  }
+  const std::vector<double> expected{pi / 6, pi / 2, pi - std::asin(0.3), 3 * pi / 2,
+                                     2 * pi - std::asin(0.3)};
+  REQUIRE(switches.size() == expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    INFO("switch " << k);
+    CHECK(std::abs(switches[k] - expected[k]) < 1e-8);
+  }
+  CHECK(to == std::vector<double>{1, 0, -1, 0, 1});
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    CHECK(x[i] <= 0.5 + 1e-12);
+    CHECK(x[i] >= -0.2 - 1e-12);
+    if (sat[i] == 1) CHECK(x[i] == 0.5);  // on the limit itself, not near it
+    if (sat[i] == -1) CHECK(x[i] == -0.2);
+  }
+}
+
+TEST_CASE("a rising reset makes a sawtooth, and a level reset holds the state", "[events]") {
+  // dx/dt = 1, reset to 0 where -sin(2 pi t) rises through 0 (t = 0.5, 1.5): x = t, then
+  // the fraction of t - 0.5 (falling from 0 at t = 0 is no rising edge); the level reset
+  // holds its state at `initial` (3) while sin(2 pi t) > 0.5.
+  const Table t = run_text(diagram(R"(
+    <block type="Constant" name="one" value="1"/>
+    <block type="Sine" name="s" frequency="1"/>
+    <block type="Gain" name="minus" gain="-1"/>
+    <block type="Integrator" name="x" reset="rising"/>
+    <block type="Integrator" name="held" reset="level" initial="3"/>
+    <block type="CompareToConstant" name="high" operator="&gt;" constant="0.5"/>
+    <connect from="one" to="x.u"/><connect from="s" to="minus"/>
+    <connect from="minus" to="x.reset"/>
+    <connect from="one" to="held.u"/><connect from="s" to="high"/>
+    <connect from="high" to="held.reset"/>
+    <log signal="x" name="x"/><log signal="held" name="held"/><log signal="s" name="s"/>)",
+                                   R"(<simulation stop="2.5" solver="dopri5" rtol="1e-10"
+                                       atol="1e-12" max_step="0.01"/>)"));
+  const std::vector<double> time = t.times(), x = t.column("x"), held = t.column("held");
+  double worst = 0;
+  int resets = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (i > 0 && time[i] == time[i - 1] && x[i] == 0) ++resets;
+    // The row before a reset, just past t = 0.5 or 1.5, shows about 1: the one after counts.
+    if (i + 1 < time.size() && time[i + 1] == time[i]) continue;
+    const double since = time[i] - 0.5;
+    const double expected = since < 0 ? time[i] : since - std::floor(since);
+    double error = std::abs(x[i] - expected);
+    // Within rounding of the edge, either side of it (the count above says it came once).
+    if (since > 0 && std::min(expected, 1 - expected) < 1e-12) error = std::min(error, 1 - error);
+    worst = std::max(worst, error);
+  }
+  CHECK(resets == 2);
+  CHECK(worst < 1e-8);
+  // sin(2 pi t) > 0.5 on (1/12, 5/12) + k: held at 3 there (after the first row of entry).
+  for (std::size_t i = 1; i < time.size(); ++i) {
+    const double phase = time[i] - std::floor(time[i]);
+    if (phase > 1.0 / 12 + 1e-6 && phase < 5.0 / 12 - 1e-6) CHECK(held[i] == 3);
+  }
+  // Free before the first pulse: 3 + t; after it, 3 + (t - 5/12).
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (time[i] < 1.0 / 12 - 1e-6) CHECK(std::abs(held[i] - (3 + time[i])) < 1e-9);
+    if (time[i] > 5.0 / 12 + 1e-6 && time[i] < 13.0 / 12 - 1e-6) {
+      CHECK(std::abs(held[i] - (3 + time[i] - 5.0 / 12)) < 1e-8);
+    }
+  }
+}
+
+TEST_CASE("HitCrossing gives 1 in the row at each crossing in its direction, else 0", "[events]") {
+  // u = sin t (the integral of cos t: crossings are located in a model with states) crosses
+  // 0.5 rising at pi/6 and 2 pi + pi/6, falling at 5 pi/6.
+  const double pi = 3.141592653589793;
+  for (const char* direction : {"rising", "falling", "either"}) {
+    INFO(direction);
+    const Table t =
+        run_text(diagram(std::string(R"xml(<block type="Sine" name="cos" frequency="1/(2*pi)"
+      phase="pi/2"/><block type="Integrator" name="u"/><connect from="cos" to="u"/>
+      <block type="HitCrossing" name="hit" offset="0.5" direction=")xml") +
+                             direction + R"("/><connect from="u" to="hit"/>
+      <log signal="hit" name="hit"/><log signal="u" name="u"/>)",
+                         R"(<simulation stop="7" solver="dopri5" rtol="1e-10" atol="1e-12"/>)"));
+    std::vector<double> at;
+    const std::vector<double> time = t.times(), hit = t.column("hit"), u = t.column("u");
+    for (std::size_t i = 0; i < hit.size(); ++i) {
+      CHECK((hit[i] == 0 || hit[i] == 1));
+      if (hit[i] == 1) {
+        at.push_back(time[i]);
+        CHECK(std::abs(u[i] - 0.5) < 1e-9);
+      }
+    }
+    std::vector<double> expected;
+    if (std::string(direction) != "falling") expected.push_back(pi / 6);
+    if (std::string(direction) != "rising") expected.push_back(5 * pi / 6);
+    if (std::string(direction) != "falling") expected.push_back(2 * pi + pi / 6);
+    REQUIRE(at.size() == expected.size());
+    for (std::size_t k = 0; k < at.size(); ++k) CHECK(std::abs(at[k] - expected[k]) < 1e-9);
+  }
+}
+
+TEST_CASE("under a fixed step a reset happens at the first step past the edge", "[events]") {
+  const Table t = run_text(diagram(ball(), R"(<simulation stop="4" solver="rk4" step="1e-3"/>)"));
+  const std::vector<std::size_t> events = second_rows(t);
+  REQUIRE(events.size() == 2);
+  const std::vector<double> expected = impacts(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double at = t.times()[events[k]];
+    CHECK(at >= expected[k]);
+    CHECK(at < expected[k] + 1e-3 + 1e-9);
+  }
+}
+
+TEST_CASE("runs with events are byte-identical from run to run", "[events]") {
+  const CompiledModel m =
+      compile_text(diagram(ball(), R"(<simulation stop="9" solver="dopri5" rtol="1e-9"/>)"));
+  CHECK(run(m).csv == run(m).csv);
+}
+
+TEST_CASE("event settings and Integrator options are checked at their line", "[events]") {
+  auto error_of = [](const std::string& block,
+                     const std::string& simulation = R"(<simulation stop="1"/>)") {
+    return compile_error(diagram(R"(<block type="Constant" name="c"/>
+      )" + block,
+                                 simulation));
+  };
+  CHECK_THAT(error_of(R"(<block type="Integrator" name="x" reset="sometimes"/>)"),
+             Catch::Contains("test.xml:4: error:") &&
+                 Catch::Contains("reset is none, rising, falling, either or level, not "
+                                 "'sometimes'"));
+  CHECK_THAT(error_of(R"(<block type="Integrator" name="x" initial_source="external"/>)"),
+             Catch::Contains("needs a reset"));
+  CHECK_THAT(error_of(R"(<block type="Integrator" name="x" saturation_port="on"/>)"),
+             Catch::Contains("needs a limit"));
+  CHECK_THAT(error_of(R"(<block type="Integrator" name="x" lower="1" upper="0"/>)"),
+             Catch::Contains("lower is above upper"));
+  CHECK_THAT(error_of(R"(<block type="HitCrossing" name="x" direction="up"/>)"),
+             Catch::Contains("direction is rising, falling or either, not 'up'"));
+  CHECK_THAT(error_of(R"(<block type="Constant" name="w" value="[1 2 3]"/>
+      <block type="Constant" name="two" value="[1 1]"/>
+      <block type="Integrator" name="x" initial="[0 0]" reset="rising"/>
+      <connect from="two" to="x.u"/><connect from="w" to="x.reset"/>)"),
+             Catch::Contains("input 'reset' has width 3"));
+  CHECK_THAT(compile_error(diagram(R"(<block type="Constant" name="c"/>)",
+                                   R"(<simulation stop="1" max_consecutive_events="0.5"/>)")),
+             Catch::Contains("test.xml:2: error: max_consecutive_events must be a whole number"));
+  CHECK_THAT(compile_error(diagram(R"(<block type="Constant" name="c"/>)",
+                                   R"(<simulation stop="1" min_event_interval="-1"/>)")),
+             Catch::Contains("min_event_interval must be a time of at least 0"));
+}
