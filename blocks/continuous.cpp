@@ -1,7 +1,6 @@
 #include "continuous.h"
 
 #include "blockflow/error.h"
-#include "events.h"  // crossed
 
 namespace blockflow::blocks {
 
@@ -93,9 +92,10 @@ void IntegratorWithEvents::derivatives(Context& c) const {
   for (int i = 0; i < width_; ++i) {
     double slope = u[i];
     if (limits_.any() && held[i] != 0) {
-      // Located: the limit is kept for the whole step (the crossing of u ends it). Else
-      // (a fixed step) it holds only while u pushes into it.
-      if (c.hold_mode() || (held[i] > 0 ? u[i] > 0 : u[i] < 0)) slope = 0;
+      // Kept for the whole step where crossings are located (the crossing of u ends it),
+      // and at a step's first stage (the major step's mode); else (a fixed step's later
+      // stages) only while u pushes into it.
+      if (c.hold_mode() || c.major_step() || (held[i] > 0 ? u[i] > 0 : u[i] < 0)) slope = 0;
     }
     dx[i] = slope;
   }
@@ -121,24 +121,12 @@ void IntegratorWithEvents::zero_crossings(Context& c, std::span<double> g) const
   }
   if (reset_port_ >= 0) {
     const auto r = c.input(reset_port_);
-    for (int j = 0; j < reset_width_; ++j) g[k++] = r[j];
+    const auto modes = c.modes();
+    const int limit_modes = limits_.any() ? width_ : 0;
+    for (int j = 0; j < reset_width_; ++j) {
+      g[k++] = ResetMemory::watched(edge_, modes[limit_modes + j], r[j]);
+    }
   }
-}
-
-bool IntegratorWithEvents::edge_at(double before, double now) const {
-  switch (edge_) {
-    case ResetEdge::kRising:
-      return crossed(CrossingDirection::kRising, before, now);
-    case ResetEdge::kFalling:
-      return crossed(CrossingDirection::kFalling, before, now);
-    case ResetEdge::kEither:
-      return crossed(CrossingDirection::kEither, before, now);
-    case ResetEdge::kLevel:
-      return now != 0;
-    case ResetEdge::kNone:
-      break;
-  }
-  return false;
 }
 
 bool IntegratorWithEvents::reset(ResetContext& c) const {
@@ -154,19 +142,19 @@ bool IntegratorWithEvents::reset(ResetContext& c) const {
   if (reset_port_ >= 0) {
     const auto r = c.input(reset_port_);
     for (int j = 0; j < reset_width_; ++j) {
-      double& seen = modes[limit_modes + j];  // 0: no major step yet; else 2 + sign
-      const double before = seen - 2;
-      const bool edge = seen != 0 ? edge_at(before, r[j]) : edge_ == ResetEdge::kLevel && r[j] != 0;
-      seen = 2 + (r[j] > 0) - (r[j] < 0);
-      if (!edge) continue;
+      double& seen = modes[limit_modes + j];
+      // A level reset sets x where it begins and holds it there (derivatives()), so that a
+      // moving x0 does not make every major step an event.
+      const bool due = edge_ == ResetEdge::kLevel ? ResetMemory::level_begins(seen, r[j])
+                                                  : ResetMemory::due(edge_, seen, r[j]);
+      seen = ResetMemory::remember(r[j]);
+      if (!due) continue;
       for (int i = reset_width_ == 1 ? 0 : j; i < (reset_width_ == 1 ? width_ : j + 1); ++i) {
         if (external_initial_) {
           const auto x0 = c.input(x0_port_);
           set(i, x0[x0.size() == 1 ? 0 : i]);
         } else {
-          Eigen::VectorXd start(width_);
-          initial_.fill(Context::Vector(start.data(), width_));
-          set(i, start[i]);
+          set(i, initial_.value(i));
         }
       }
     }
@@ -238,15 +226,6 @@ BlockType Derivative::type() {
 
 namespace {
 
-ResetEdge reset_edge(const std::string& text) {
-  if (text == "none") return ResetEdge::kNone;
-  if (text == "rising") return ResetEdge::kRising;
-  if (text == "falling") return ResetEdge::kFalling;
-  if (text == "either") return ResetEdge::kEither;
-  if (text == "level") return ResetEdge::kLevel;
-  throw BlockError("reset is none, rising, falling, either or level, not '" + text + "'");
-}
-
 bool on_or_off(const ParameterValues& p, const char* name) {
   const std::string text = p.text(name);
   if (text != "on" && text != "off") {
@@ -257,15 +236,7 @@ bool on_or_off(const ParameterValues& p, const char* name) {
 
 std::unique_ptr<Block> make_integrator(const ParameterValues& p) {
   const ResetEdge edge = reset_edge(p.text("reset"));
-  const std::string source = p.text("initial_source");
-  if (source != "internal" && source != "external") {
-    throw BlockError("initial_source is internal or external, not '" + source + "'");
-  }
-  if (source == "external" && edge == ResetEdge::kNone) {
-    throw BlockError(
-        "initial_source=\"external\" needs a reset (rising, falling, either or "
-        "level): x0 is read when the state is reset");
-  }
+  const bool external = external_initial_source(p.text("initial_source"), edge);
   Limits limits(p.vector("lower"), p.vector("upper"));
   const IntegratorWithEvents::Ports ports{on_or_off(p, "saturation_port"),
                                           on_or_off(p, "state_port")};
@@ -276,7 +247,7 @@ std::unique_ptr<Block> make_integrator(const ParameterValues& p) {
     return std::make_unique<Integrator>(p.vector("initial"), ports.state);
   }
   return std::make_unique<IntegratorWithEvents>(p.vector("initial"), std::move(limits), edge,
-                                                source == "external", ports);
+                                                external, ports);
 }
 
 }  // namespace
@@ -294,7 +265,8 @@ void register_continuous_blocks(BlockRegistry& registry) {
         {"upper", K::kVector, "", "upper limit of the state (empty: none)"},
         {"reset", K::kText, "none",
          "none, or when input `reset` resets x: rising, falling or either (its edges, "
-         "Simulink's: through zero counts), level (while it is non-zero, x held)"},
+         "Simulink's: through zero counts), level (set where it becomes non-zero, held while it "
+         "stays so)"},
         {"initial_source", K::kText, "internal",
          "internal: x is reset to `initial`; external: to input `x0` (x(0) is still "
          "`initial`)"},

@@ -7,6 +7,7 @@
 
 #include "blockflow/registry.h"
 #include "discrete.h"  // Limits
+#include "events.h"    // ResetEdge
 #include "state_initial.h"
 
 namespace blockflow::blocks {
@@ -35,9 +36,6 @@ class Integrator final : public Block {
   bool scalar_ = false;  // one state: set by configure()
 };
 
-// When an integrator's reset input resets its state (Simulink's external reset).
-enum class ResetEdge { kNone, kRising, kFalling, kEither, kLevel };
-
 // The Integrator with Simulink's options: a state held between `lower` and `upper` (it stops
 // at a limit and leaves it when the input turns back) and a reset on the edges of input
 // `reset` (or while it is non-zero) to `initial` or to input `x0`. Each switch is an event:
@@ -64,7 +62,6 @@ class IntegratorWithEvents final : public Block {
   bool reset(ResetContext& c) const override;
 
  private:
-  bool edge_at(double before, double now) const;  // on the reset signal
   InitialState initial_;
   Limits limits_;
   ResetEdge edge_;

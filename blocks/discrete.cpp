@@ -75,13 +75,17 @@ void Limits::check(int width, const std::string& signal) const {
 
 DiscreteIntegrator::DiscreteIntegrator(SampleTime sample_time, double gain,
                                        IntegrationMethod method, Eigen::VectorXd initial,
-                                       Limits limits)
+                                       Limits limits, ResetEdge edge, bool external_initial)
     : kt_(gain * sample_time.period()),
       share_(current_share(method)),
       initial_(std::move(initial)),
-      limits_(std::move(limits)) {
-  // Forward Euler's y(k) = x(k) reads no input: it may close a loop alone.
+      limits_(std::move(limits)),
+      edge_(edge) {
+  // Forward Euler's y(k) = x(k) reads no input: it may close a loop alone. A reset's value
+  // is y's at once: `reset` and `x0` are read directly.
   declare_input("u", kInheritedWidth, share_ == 0 ? Feedthrough::kNone : Feedthrough::kDirect);
+  if (edge_ != ResetEdge::kNone) reset_port_ = declare_input("reset");
+  if (external_initial) x0_port_ = declare_input("x0");
   declare_output("y");
   declare_sample_time(sample_time);
 }
@@ -91,34 +95,56 @@ void DiscreteIntegrator::infer_output_widths(std::span<const int> in, std::span<
 }
 
 void DiscreteIntegrator::configure(Configuration& config) {
-  config.set_discrete_state_size(initial_.check(config));
-  limits_.check(config.input_width(0), "input 'u'");
+  width_ = initial_.check(config);
+  limits_.check(width_, "input 'u'");
+  for (int port : {reset_port_, x0_port_}) {
+    if (port < 0) continue;
+    const int w = config.input_width(port);
+    if (w != 1 && w != width_) {
+      throw BlockError("input '" + inputs()[static_cast<std::size_t>(port)].name + "' has width " +
+                       std::to_string(w) + "; give one value, or one per element of the state (" +
+                       std::to_string(width_) + ")");
+    }
+  }
+  reset_width_ = reset_port_ >= 0 ? config.input_width(reset_port_) : 0;
+  config.set_discrete_state_size(width_ + reset_width_);
 }
 
 void DiscreteIntegrator::initialize(InitialContext& c) const {
-  initial_.fill(c.discrete_state());
+  initial_.fill(Context::Vector(c.discrete_state().data(), width_));
+}
+
+double DiscreteIntegrator::unlimited_output(const Context& c, int i) const {
+  const auto x = c.discrete_state();
+  const int j = reset_width_ == 1 ? 0 : i;
+  if (reset_port_ < 0 || !ResetMemory::due(edge_, x[width_ + j], c.input(reset_port_)[j])) {
+    // Forward Euler's u is not read: it is not computed yet.
+    return share_ == 0 ? x[i] : x[i] + share_ * kt_ * c.input(0)[i];
+  }
+  if (x0_port_ >= 0) {
+    const auto x0 = c.input(x0_port_);
+    return x0[x0.size() == 1 ? 0 : i];
+  }
+  return initial_.value(i);
 }
 
 void DiscreteIntegrator::output(Context& c) const {
-  const auto x = c.discrete_state();
   auto y = c.output(0);
-  if (share_ == 0) {  // u is not read: it is not computed yet
-    for (int i = 0; i < y.size(); ++i) y[i] = limits_.clamp(x[i], i);
-    return;
-  }
-  const auto u = c.input(0);
-  for (int i = 0; i < y.size(); ++i) y[i] = limits_.clamp(x[i] + share_ * kt_ * u[i], i);
+  for (int i = 0; i < y.size(); ++i) y[i] = limits_.clamp(unlimited_output(c, i), i);
 }
 
 void DiscreteIntegrator::update(Context& c) const {
   const auto u = c.input(0);
   auto x = c.discrete_state();
-  for (int i = 0; i < x.size(); ++i) {
+  for (int i = 0; i < width_; ++i) {
     // Forward and backward: x(k+1) = x(k) + K T u(k); trapezoidal: y(k) + K T/2 u(k),
     // y(k) limited first. The state is limited as well.
-    const double y = limits_.clamp(x[i] + share_ * kt_ * u[i], i);
+    const double y = limits_.clamp(unlimited_output(c, i), i);
     x[i] = limits_.clamp(y + (1 - share_) * kt_ * u[i], i);
   }
+  if (reset_port_ < 0) return;
+  const auto r = c.input(reset_port_);
+  for (int j = 0; j < reset_width_; ++j) x[width_ + j] = ResetMemory::remember(r[j]);
 }
 
 // --- DiscreteDerivative ------------------------------------------------------------------
@@ -252,14 +278,26 @@ void register_discrete_blocks(BlockRegistry& registry) {
         {"initial", K::kVector, "0", "the state x(0), one value or one per element"},
         {"lower", K::kVector, "", "lower limit of y and of the state x (empty: none)"},
         {"upper", K::kVector, "", "upper limit of y and of the state x (empty: none)"},
+        {"reset", K::kText, "none",
+         "none, or when input `reset` (sampled at the hits) resets x: rising, falling or "
+         "either (its edges from one hit to the next), level (at each hit where it is "
+         "non-zero)"},
+        {"initial_source", K::kText, "internal",
+         "internal: reset to `initial`; external: to input `x0`"},
         kSampleTime},
-       {{"u", "any width (direct feedthrough unless method is forward)"}},
+       {{"u", "any width (direct feedthrough unless method is forward)"},
+        {"reset",
+         "(reset other than none) one value, or one per element (direct "
+         "feedthrough: y restarts from the reset value at the hit)"},
+        {"x0", "(initial_source external) the reset value (direct feedthrough)"}},
        {{"y", "the integral, element-wise"}},
        [](const ParameterValues& p) {
+         const ResetEdge edge = reset_edge(p.text("reset"));
+         const bool external = external_initial_source(p.text("initial_source"), edge);
          return std::make_unique<DiscreteIntegrator>(
              SampleTime::periodic(p.vector("sample_time")), p.scalar("gain"),
              integration_method(p.text("method"), "method"), p.vector("initial"),
-             Limits(p.vector("lower"), p.vector("upper")));
+             Limits(p.vector("lower"), p.vector("upper")), edge, external);
        }});
   registry.add({"DiscreteDerivative",
                 "discrete derivative y(k) = K (u(k) - u(k-1))/T (Simulink's Discrete "

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "blockflow/registry.h"
+#include "events.h"  // ResetEdge
 #include "state_initial.h"
 
 namespace blockflow::blocks {
@@ -96,11 +97,15 @@ class Limits {
   Eigen::VectorXd lower_, upper_;
 };
 
+// Discrete state: x, then what it saw of `reset` at the last hit (ResetMemory), per element
+// of the reset signal. At a hit where `reset` resets, y(k) is the reset value (`initial`, or
+// input `x0`), as in Simulink, and x(k+1) follows from that y(k) by the method.
 class DiscreteIntegrator final : public Block {
  public:
   // <block type="DiscreteIntegrator" name="x" gain="1" method="forward" sample_time="0.1"/>
   DiscreteIntegrator(SampleTime sample_time, double gain, IntegrationMethod method,
-                     Eigen::VectorXd initial, Limits limits);
+                     Eigen::VectorXd initial, Limits limits, ResetEdge edge = ResetEdge::kNone,
+                     bool external_initial = false);
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void initialize(InitialContext& c) const override;
@@ -112,6 +117,12 @@ class DiscreteIntegrator final : public Block {
   double share_;  // of K T u(k) in y(k): 0, 1 or 1/2
   InitialState initial_;
   Limits limits_;
+  ResetEdge edge_;
+  int reset_port_ = -1, x0_port_ = -1;
+  int width_ = 0, reset_width_ = 0;  // set by configure()
+  // y(k), element i, before the limits: x(k) + share K T u(k), or the reset value. `u` is
+  // read only when share is not 0.
+  double unlimited_output(const Context& c, int i) const;
 };
 
 class DiscreteDerivative final : public Block {

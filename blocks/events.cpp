@@ -32,6 +32,56 @@ bool crossed(CrossingDirection direction, double before, double now) {
   return false;
 }
 
+double watched(CrossingDirection direction, double last, double signal) {
+  if (direction == CrossingDirection::kRising && last > 0) return 1;
+  if (direction == CrossingDirection::kFalling && last < 0) return -1;
+  return signal;
+}
+
+ResetEdge reset_edge(const std::string& text) {
+  if (text == "none") return ResetEdge::kNone;
+  if (text == "rising") return ResetEdge::kRising;
+  if (text == "falling") return ResetEdge::kFalling;
+  if (text == "either") return ResetEdge::kEither;
+  if (text == "level") return ResetEdge::kLevel;
+  throw BlockError("reset is none, rising, falling, either or level, not '" + text + "'");
+}
+
+bool external_initial_source(const std::string& text, ResetEdge edge) {
+  if (text != "internal" && text != "external") {
+    throw BlockError("initial_source is internal or external, not '" + text + "'");
+  }
+  if (text == "external" && edge == ResetEdge::kNone) {
+    throw BlockError(
+        "initial_source=\"external\" needs a reset (rising, falling, either or "
+        "level): x0 is read when the state is reset");
+  }
+  return text == "external";
+}
+
+double ResetMemory::watched(ResetEdge edge, double seen, double now) {
+  const double last = seen == 0 ? 0 : seen - 2;
+  if (edge == ResetEdge::kRising) return blocks::watched(CrossingDirection::kRising, last, now);
+  if (edge == ResetEdge::kFalling) return blocks::watched(CrossingDirection::kFalling, last, now);
+  return now;
+}
+
+bool ResetMemory::due(ResetEdge edge, double seen, double now) {
+  if (edge == ResetEdge::kLevel) return now != 0;
+  if (seen == 0) return false;
+  const double before = seen - 2;
+  switch (edge) {
+    case ResetEdge::kRising:
+      return crossed(CrossingDirection::kRising, before, now);
+    case ResetEdge::kFalling:
+      return crossed(CrossingDirection::kFalling, before, now);
+    case ResetEdge::kEither:
+      return crossed(CrossingDirection::kEither, before, now);
+    default:
+      return false;
+  }
+}
+
 // --- HitCrossing -------------------------------------------------------------------------
 
 HitCrossing::HitCrossing(double offset, CrossingDirection direction)
@@ -49,7 +99,8 @@ void HitCrossing::configure(Configuration& config) {
 }
 
 // From the side at the last major step: the same at every call of the step (the second
-// evaluation after a reset included), and 0 at the solver's stages.
+// evaluation after a reset included), and 0 at the solver's stages (but the first, which
+// reuses the major step's outputs).
 void HitCrossing::output(Context& c) const {
   const auto u = c.input(0);
   const auto last = c.discrete_state();
@@ -68,7 +119,11 @@ void HitCrossing::update(Context& c) const {
 
 void HitCrossing::zero_crossings(Context& c, std::span<double> g) const {
   const auto u = c.input(0);
-  for (std::size_t i = 0; i < g.size(); ++i) g[i] = u[static_cast<Eigen::Index>(i)] - offset_;
+  const auto last = c.discrete_state();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double distance = u[static_cast<Eigen::Index>(i)] - offset_;
+    g[i] = last[0] == 0 ? distance : watched(direction_, last[1 + i], distance);
+  }
 }
 
 BlockType HitCrossing::type() {
@@ -81,8 +136,9 @@ BlockType HitCrossing::type() {
             "rising, falling or either (through the level, or to it from one side)"}},
           {{"u", "any width"}},
           {{"y",
-            "1 or 0 per element: 1 in the row at the crossing, 0 elsewhere (and at the "
-            "solver's stages)"}},
+            "1 or 0 per element: 1 in the row(s) at the crossing, 0 elsewhere; the solver's "
+            "first stage after the crossing sees the 1 too: feed it to logic, not to an "
+            "Integrator (docs/events.md)"}},
           [](const ParameterValues& p) {
             return std::make_unique<HitCrossing>(p.scalar("offset"),
                                                  crossing_direction(p.text("direction")));

@@ -18,6 +18,8 @@ class InitialState {
   // Checks the widths (BlockError) and returns the state's size.
   int check(const Configuration& config) const;
   void fill(Context::Vector state) const;
+  // Element i's initial value.
+  double value(int i) const { return initial_[initial_.size() == 1 ? 0 : i]; }
 
  private:
   Eigen::VectorXd initial_;

@@ -1,4 +1,5 @@
 // blockflow blocks [TYPE]: the block types, from their own declarations.
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <string>
@@ -23,18 +24,23 @@ const char* kind_name(ParameterKind kind) {
 }
 
 void print_type(const BlockType& t) {
+  // The names' column as wide as the longest name (initial_source), at least 12.
+  int w = 12;
+  for (const PortDoc& p : t.inputs) w = std::max(w, static_cast<int>(p.name.size()));
+  for (const PortDoc& p : t.outputs) w = std::max(w, static_cast<int>(p.name.size()));
+  for (const ParameterSpec& p : t.parameters) w = std::max(w, static_cast<int>(p.name.size()));
   std::printf("%s — %s  [%s]\n", t.name.c_str(), t.summary.c_str(), t.origin.to_string().c_str());
   std::printf("  inputs:\n");
   if (t.inputs.empty()) std::printf("    (none)\n");
-  for (const PortDoc& p : t.inputs) std::printf("    %-12s %s\n", p.name.c_str(), p.doc.c_str());
+  for (const PortDoc& p : t.inputs) std::printf("    %-*s %s\n", w, p.name.c_str(), p.doc.c_str());
   std::printf("  outputs:\n");
   if (t.outputs.empty()) std::printf("    (none)\n");
-  for (const PortDoc& p : t.outputs) std::printf("    %-12s %s\n", p.name.c_str(), p.doc.c_str());
+  for (const PortDoc& p : t.outputs) std::printf("    %-*s %s\n", w, p.name.c_str(), p.doc.c_str());
   std::printf("  parameters:\n");
   if (t.parameters.empty()) std::printf("    (none)\n");
   for (const ParameterSpec& p : t.parameters) {
     const std::string value = p.default_value ? "= " + *p.default_value : "required";
-    std::printf("    %-12s %-7s %-12s %s\n", p.name.c_str(), kind_name(p.kind), value.c_str(),
+    std::printf("    %-*s %-7s %-12s %s\n", w, p.name.c_str(), kind_name(p.kind), value.c_str(),
                 p.doc.c_str());
   }
   if (!t.zero_crossings.empty()) std::printf("  zero crossings: %s\n", t.zero_crossings.c_str());

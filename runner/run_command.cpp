@@ -307,7 +307,7 @@ int run_run(const RunOptions& options) {
       }
       solver += ", " + std::to_string(summary.zero_crossings) + " zero crossings";
     }
-    if (summary.resets > 0) solver += ", " + std::to_string(summary.resets) + " state resets";
+    if (summary.events > 0) solver += ", " + std::to_string(summary.events) + " events";
     if (!model.algebraic_loops.empty()) {
       solver += "; algebraic loops: " + std::to_string(summary.algebraic_solves) + " solves, " +
                 std::to_string(summary.newton_iterations) + " Newton iterations";

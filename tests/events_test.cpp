@@ -70,7 +70,7 @@ TEST_CASE("the bouncing ball's impact times follow the closed form under dopri5 
       CHECK(h[after] == h[after - 1]);
       CHECK(std::abs(h[after]) < 1e-9);
     }
-    CHECK(t.summary.resets == static_cast<long>(events.size()));
+    CHECK(t.summary.events == static_cast<long>(events.size()));
   }
 }
 
@@ -91,7 +91,7 @@ TEST_CASE("a Stop on the ball's energy ends the run at the 11th impact and the C
   CHECK(std::abs(t.summary.end_time - t11) < 1e-9);
   CHECK(t.times().back() == t.summary.end_time);
   CHECK(t.column("E").back() < 1);
-  CHECK(t.summary.resets == 11);
+  CHECK(t.summary.events == 11);
 }
 
 TEST_CASE("events that recur ever faster stop the run with a Zeno error naming the block",
@@ -271,10 +271,141 @@ TEST_CASE("event settings and Integrator options are checked at their line", "[e
       <block type="Integrator" name="x" initial="[0 0]" reset="rising"/>
       <connect from="two" to="x.u"/><connect from="w" to="x.reset"/>)"),
              Catch::Contains("input 'reset' has width 3"));
+  // A port that only some parameter values declare: the message says which.
+  CHECK_THAT(error_of(R"(<block type="Integrator" name="x"/><block type="Gain" name="k"/>
+      <connect from="c" to="x"/><connect from="x.state" to="k"/>)"),
+             Catch::Contains("block 'x' (Integrator) has no output 'state'; its outputs: y; "
+                             "output 'state' exists only with state_port on"));
+  CHECK_THAT(error_of(R"(<block type="Integrator" name="x"/>
+      <connect from="c" to="x.u"/><connect from="c" to="x.reset"/>)"),
+             Catch::Contains("input 'reset' exists only with reset other than none"));
   CHECK_THAT(compile_error(diagram(R"(<block type="Constant" name="c"/>)",
                                    R"(<simulation stop="1" max_consecutive_events="0.5"/>)")),
              Catch::Contains("test.xml:2: error: max_consecutive_events must be a whole number"));
   CHECK_THAT(compile_error(diagram(R"(<block type="Constant" name="c"/>)",
                                    R"(<simulation stop="1" min_event_interval="-1"/>)")),
              Catch::Contains("min_event_interval must be a time of at least 0"));
+}
+
+TEST_CASE("DiscreteIntegrator restarts from the reset value at the hit of an edge", "[events]") {
+  // u = 1, K T = 0.1; `reset` steps to 1 at 0.55, seen at the hit 0.6. Forward Euler with
+  // x0 = 5: y = 0.1 k up to 0.5, then 5 at 0.6, 5.1 at 0.7. Backward Euler, level reset to
+  // 2: y(k) = x(k) + 0.1 before it, exactly 2 at every hit while reset is 1.
+  const Table t = run_text(diagram(R"(
+    <block type="Constant" name="one" value="1"/>
+    <block type="Step" name="r" time="0.55"/>
+    <block type="Constant" name="five" value="5"/>
+    <block type="DiscreteIntegrator" name="x" sample_time="0.1" reset="rising"
+           initial_source="external"/>
+    <block type="DiscreteIntegrator" name="z" sample_time="0.1" method="backward"
+           reset="level" initial="2"/>
+    <connect from="one" to="x.u"/><connect from="r" to="x.reset"/>
+    <connect from="five" to="x.x0"/>
+    <connect from="one" to="z.u"/><connect from="r" to="z.reset"/>
+    <log signal="x" name="x" every="0.1"/><log signal="z" name="z" every="0.1"/>)",
+                                   R"(<simulation stop="1" solver="rk4" step="0.05"/>)"));
+  const std::vector<double> x = t.column("x"), z = t.column("z");
+  REQUIRE(x.size() == 11);
+  for (int k = 0; k <= 5; ++k) {
+    CHECK(x[k] == Approx(0.1 * k).margin(1e-12));
+    CHECK(z[k] == Approx(2.1 + 0.1 * k).margin(1e-12));
+  }
+  for (int k = 6; k <= 10; ++k) {
+    CHECK(x[k] == Approx(5 + 0.1 * (k - 6)).margin(1e-12));
+    CHECK(z[k] == 2);
+  }
+}
+
+TEST_CASE("a reset at a sample hit: the discrete blocks and the metrics see the value after it",
+          "[events]") {
+  // x' = 1, reset on the pulse's rising edges at 0.5 and 1.5, which are ZeroOrderHold hits
+  // too: the hold samples x after the reset (0), so it holds 0, 0, 0.5, 0 over the four
+  // half-seconds and its mean is 0.125; min sees the 0 of each reset's second row, max the
+  // 1 just before the second.
+  const Table t = run_text(diagram(R"(
+    <block type="Constant" name="one" value="1"/>
+    <block type="PulseGenerator" name="p" period="1" duty="50" delay="0.5"/>
+    <block type="Integrator" name="x" reset="rising"/>
+    <block type="ZeroOrderHold" name="zoh" sample_time="0.5"/>
+    <connect from="one" to="x.u"/><connect from="p" to="x.reset"/>
+    <connect from="x" to="zoh"/>
+    <log signal="x" name="x"/><log signal="zoh" name="zoh"/>
+    <metric name="zoh_mean" signal="zoh" reduce="mean"/>
+    <metric name="x_min" signal="x" reduce="min" from="0.1"/>
+    <metric name="x_max" signal="x" reduce="max"/>
+    <metric name="x_final" signal="x" reduce="final"/>)",
+                                   R"(<simulation stop="2" solver="dopri5" rtol="1e-10"
+                                       atol="1e-12"/>)"));
+  auto metric = [&](const std::string& name) {
+    for (const MetricValue& m : t.summary.metrics) {
+      if (m.name == name) return m.value;
+    }
+    FAIL("no metric " << name);
+    return 0.0;
+  };
+  CHECK(metric("zoh_mean") == Approx(0.125).margin(1e-12));
+  CHECK(metric("x_min") == 0);
+  CHECK(metric("x_max") == Approx(1).margin(1e-12));
+  CHECK(metric("x_final") == Approx(0.5).margin(1e-12));
+  CHECK(t.summary.events == 2);
+  const std::vector<double> time = t.times(), zoh = t.column("zoh");
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (time[i] > 0.5 && time[i] < 1) CHECK(zoh[i] == 0);
+    if (time[i] > 1 && time[i] < 1.5) CHECK(zoh[i] == Approx(0.5).margin(1e-12));
+  }
+}
+
+TEST_CASE("a vector reset resets each element on its own edges", "[events]") {
+  // -cos(2 pi t) rises through 0 at 0.25 and 1.25, cos(2 pi t) at 0.75 and 1.75.
+  const Table t = run_text(diagram(R"(
+    <block type="Constant" name="one" value="[1 1]"/>
+    <block type="Sine" name="r" frequency="1" phase="[-pi/2, pi/2]"/>
+    <block type="Integrator" name="x" initial="[0 0]" reset="rising"/>
+    <connect from="one" to="x.u"/><connect from="r" to="x.reset"/>
+    <log signal="x" name="x"/>)",
+                                   R"(<simulation stop="2" solver="dopri5" rtol="1e-10"
+                                       atol="1e-12" max_step="0.05"/>)"));
+  const std::vector<double> time = t.times(), a = t.column("x[0]"), b = t.column("x[1]");
+  auto since_edge = [](double time, double first) {
+    if (time < first) return time;
+    const double since = time - first;
+    return since - std::floor(since);
+  };
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (i + 1 < time.size() && time[i + 1] == time[i]) continue;  // a reset's first row
+    for (auto [x, first] : {std::pair{a[i], 0.25}, std::pair{b[i], 0.75}}) {
+      const double expected = since_edge(time[i], first);
+      if (std::min(expected, 1 - expected) < 1e-9) continue;  // within rounding of an edge
+      CHECK(std::abs(x - expected) < 1e-9);
+    }
+  }
+  CHECK(t.summary.events == 4);
+}
+
+TEST_CASE("a Stop under a fixed step ends the run at the first step past the condition",
+          "[events]") {
+  const Table t = run_text(diagram(ball(R"(
+    <block type="Fcn" name="energy" inputs="2" expression="u1^2/2 + 9.81*u2"/>
+    <block type="CompareToConstant" name="low" operator="&lt;" constant="1"/>
+    <block type="Stop" name="stop"/>
+    <connect from="v.y" to="energy.u1"/><connect from="h" to="energy.u2"/>
+    <connect from="energy" to="low"/><connect from="low" to="stop"/>)"),
+                                   R"(<simulation stop="20" solver="rk4" step="1e-3"/>)"));
+  CHECK(t.summary.stopped_by == "stop");
+  CHECK(t.times().back() == t.summary.end_time);
+  // The 11th impact, within a few steps: each impact is seen at the first step past it,
+  // and the flight after it starts from a little below the floor.
+  const double t11 = impacts(11).back();
+  CHECK(std::abs(t.summary.end_time - t11) < 5e-3);
+  CHECK(t.summary.events == 11);
+}
+
+TEST_CASE("rosenbrock23 locates the ball's impacts too", "[events]") {
+  // Its dense output is second order: at rtol 1e-10 the impacts are off by up to 1.1e-8 s.
+  const Table t = run_text(diagram(
+      ball(), R"(<simulation stop="12" solver="rosenbrock23" rtol="1e-10" atol="1e-12"/>)"));
+  const std::vector<std::size_t> events = second_rows(t);
+  const std::vector<double> expected = impacts(11);
+  REQUIRE(events.size() >= 11);
+  for (std::size_t k = 0; k < 11; ++k) CHECK(std::abs(t.times()[events[k]] - expected[k]) < 5e-8);
 }

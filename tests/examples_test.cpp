@@ -327,10 +327,41 @@ Example measured_voltage() {
           {"tau", "0.88"}};  // the time constant 10 % off
 }
 
+// --- bouncing_ball ------------------------------------------------------------------------
+// Impacts at t1 = sqrt(2 h0/g), then t_(n+1) = t_n + 2 e^n v1/g (v1 = g t1); the energy
+// v^2/2 + g h is g h0 e^(2n) after the n-th, so below E_stop after the first n with
+// g h0 e^(2n) < E_stop, where the Stop ends the run.
+Example bouncing_ball() {
+  const double g = 9.81, e = 0.8, h0 = 10, E_stop = 1;
+  const double t1 = std::sqrt(2 * h0 / g), v1 = g * t1;
+  double t_end = t1;
+  int impacts = 1;
+  for (; g * h0 * std::pow(e, 2 * impacts) >= E_stop; ++impacts) {
+    t_end += 2 * std::pow(e, impacts) * v1 / g;
+  }
+  const std::string timing =
+      "each impact is a located crossing (a few ulps of time) of a parabola dopri5 integrates "
+      "exactly: what is left is rounding, summed over 11 flights and 1 200 steps: 1e-11 s";
+  return {
+      "bouncing_ball.xml",
+      {{"end of the run, at the last impact [s]", metric("t_end"), t_end, 1e-11, timing},
+       {"impacts (two rows at one time each)",
+        [](const Table& t) {
+          int pairs = 0;
+          for (std::size_t i = 1; i < t.rows.size(); ++i) pairs += t.rows[i][0] == t.rows[i - 1][0];
+          return static_cast<double>(pairs);
+        },
+        static_cast<double>(impacts), 0, "a count"},
+       {"highest point after the first impact [m]", metric("h_max_after_first"), e * e * h0, 1e-9,
+        "the apex of an exact parabola, sampled at 10 ms: v = 0 there, so "
+        "h is off by g (5 ms)^2 / 2 at most, but a step end falls within rounding of it"}},
+      {"e", "0.75"}};  // a ball that keeps less of its speed
+}
+
 const std::vector<Example>& examples() {
   static const std::vector<Example> all = {
-      dc_motor_pid(),      thermostat(),      lookup_actuator(),
-      noisy_measurement(), fopdt_p_control(), measured_voltage(),
+      dc_motor_pid(),    thermostat(),       lookup_actuator(), noisy_measurement(),
+      fopdt_p_control(), measured_voltage(), bouncing_ball(),
   };
   return all;
 }

@@ -325,7 +325,22 @@ class Compiler {
       return describe(block) + " has no " + kind + " " + port_name + "; its " + kind + "s are 1.." +
              std::to_string(ports.size()) + " (" + list + ")";
     }
-    return describe(block) + " has no " + kind + " '" + port_name + "'; its " + kind + "s: " + list;
+    return describe(block) + " has no " + kind + " '" + port_name + "'; its " + kind +
+           "s: " + list + declared_only_if(block, port_name, output);
+  }
+
+  // "; output 'NAME' exists only with CONDITION" where the type's spec sheet documents a port
+  // of that name as "(CONDITION) …": one that some parameter values declare.
+  std::string declared_only_if(int block, const std::string& port_name, bool output) const {
+    const BlockType* type = registry_.find(model_.blocks[block].type);
+    if (type == nullptr) return "";
+    for (const PortDoc& p : output ? type->outputs : type->inputs) {
+      const std::size_t close = p.doc.find(')');
+      if (p.name != port_name || p.doc.rfind("(", 0) != 0 || close == std::string::npos) continue;
+      return std::string("; ") + (output ? "output" : "input") + " '" + port_name +
+             "' exists only with " + p.doc.substr(1, close - 1);
+    }
+    return "";
   }
 
   // A connection to a block that could not be built is left out: that block's fault is

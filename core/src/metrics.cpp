@@ -235,7 +235,16 @@ void MetricAccumulator::point(double t, double v) {
 
 void MetricAccumulator::add(double t, double v) {
   if (t < spec_.from || t > spec_.to) return;
-  if (samples_ > 0 && t <= last_t_) return;  // the same instant again: already counted
+  if (samples_ > 0 && t <= last_t_) {
+    // The same instant again: already counted, unless an event changed the value there
+    // (its second row, docs/events.md): what follows starts from the value after it, and
+    // the extremes see both sides (an integral spans no time between them).
+    if (t == last_t_ && v != last_v_) {
+      point(t, v);
+      last_v_ = v;
+    }
+    return;
+  }
   if (samples_ == 0) {
     first_t_ = t;
     first_v_ = v;

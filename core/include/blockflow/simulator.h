@@ -46,9 +46,11 @@ struct RunSummary {
   double end_time = 0;
   long major_steps = 0;
   long rows = 0;
-  SolverStats solver;                // steps, evaluations, Jacobians, factorisations
-  long zero_crossings = 0;           // located and stepped to
-  long resets = 0;                   // major steps at which a block reset its state
+  SolverStats solver;       // steps, evaluations, Jacobians, factorisations
+  long zero_crossings = 0;  // located and stepped to
+  // Major steps at which a block's reset() changed its state or what its outputs show (an
+  // integrator reset, or put on or taken off its limit): each wrote two rows.
+  long events = 0;
   std::string stopped_by;            // the block whose stop_run() ended the run, or empty
   long algebraic_solves = 0;         // of the model's algebraic loops, all together
   long newton_iterations = 0;        // theirs

@@ -300,7 +300,7 @@ bool Executor::reset_states(double t) {
     if (reset && first == nullptr) first = c.block;
   }
   if (first == nullptr) return false;
-  ++resets_;
+  ++events_;
   note_event(t, first);
   // The signal buffer's copy of the state is the old one; the outputs of the instant's
   // second evaluation, and the updates after it, see a jump; the solver starts afresh.
@@ -312,7 +312,12 @@ bool Executor::reset_states(double t) {
 
 void Executor::note_event(double t, const Block* block) {
   if (t == last_event_) return;  // a crossing and the reset it causes: one event
-  events_in_a_row_ = t - last_event_ < model_.min_event_interval ? events_in_a_row_ + 1 : 0;
+  // Closer than the interval, or than the location can tell events apart (16 ulps of t: at
+  // a large t, more than the interval).
+  const double close =
+      std::max(model_.min_event_interval,
+               16 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t)));
+  events_in_a_row_ = t - last_event_ < close ? events_in_a_row_ + 1 : 0;
   last_event_ = t;
   if (events_in_a_row_ <= model_.max_consecutive_events) return;
   const CompiledBlock* cb = nullptr;
@@ -363,7 +368,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   stop_request_ = nullptr;
   last_event_ = -std::numeric_limits<double>::infinity();
   events_in_a_row_ = 0;
-  resets_ = 0;
+  events_ = 0;
 
   const double start = model_.start_time;
   const double stop = model_.stop_time;
@@ -471,6 +476,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
         // inside of the step too.
         if (!steps_measured_.empty()) measure_inside_step(t, t_next - t, t_next);
         t = t_next;
+        after_crossing_ = false;
       }
       if (t >= until || same_time(until, t)) break;  // as the hit test above
       major_step_between_hits(t, log, false);
@@ -484,7 +490,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   if (stop_request_ != nullptr) summary.stopped_by = block_of(stop_request_).name;
   summary.end_time = t;
   summary.rows = rows_;
-  summary.resets = resets_;
+  summary.events = events_;
   for (std::size_t i = 0; i < metrics_.size(); ++i) {
     metrics_[i].add(t, signals_[model_.metrics[i].offset]);  // a held signal's last stretch
     summary.metrics.push_back({model_.metrics[i].name, metrics_[i].value()});

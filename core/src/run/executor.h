@@ -199,7 +199,7 @@ class Executor {
   const void* stop_request_ = nullptr;  // the ports of the block that called stop_run()
   double last_event_ = -std::numeric_limits<double>::infinity();
   long events_in_a_row_ = 0;  // each within min_event_interval of the one before
-  long resets_ = 0;           // major steps at which a block reset its state
+  long events_ = 0;           // major steps at which a reset() changed something
   // The signal buffer's copy of the state is continuous_state_, left there by the step just
   // taken (Solver::leaves_state_in_stage), until the next place_state.
   bool state_placed_ = false;
