@@ -56,15 +56,7 @@ void IntegratorWithEvents::infer_output_widths(std::span<const int> in, std::spa
 void IntegratorWithEvents::configure(Configuration& config) {
   width_ = initial_.check(config);
   limits_.check(width_, "input 'u'");
-  for (int port : {reset_port_, x0_port_}) {
-    if (port < 0) continue;
-    const int w = config.input_width(port);
-    if (w != 1 && w != width_) {
-      throw BlockError("input '" + inputs()[static_cast<std::size_t>(port)].name + "' has width " +
-                       std::to_string(w) + "; give one value, or one per " +
-                       "element of the state (" + std::to_string(width_) + ")");
-    }
-  }
+  check_reset_widths(*this, config, reset_port_, x0_port_, width_);
   reset_width_ = reset_port_ >= 0 ? config.input_width(reset_port_) : 0;
   const int limit_modes = limits_.any() ? width_ : 0;
   config.set_continuous_state_size(width_);
@@ -119,13 +111,11 @@ void IntegratorWithEvents::zero_crossings(Context& c, std::span<double> g) const
       if (limits_.has_lower()) g[k++] = held[i] < 0 ? u[i] : x[i] - limits_.lower(i);
     }
   }
+  // The reset signal both ways, whatever the edge: a ball's height rising back through 0
+  // after a bounce must end a step (and show at a major step) before it can fall again.
   if (reset_port_ >= 0) {
     const auto r = c.input(reset_port_);
-    const auto modes = c.modes();
-    const int limit_modes = limits_.any() ? width_ : 0;
-    for (int j = 0; j < reset_width_; ++j) {
-      g[k++] = ResetMemory::watched(edge_, modes[limit_modes + j], r[j]);
-    }
+    for (int j = 0; j < reset_width_; ++j) g[k++] = r[j];
   }
 }
 

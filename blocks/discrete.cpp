@@ -97,15 +97,7 @@ void DiscreteIntegrator::infer_output_widths(std::span<const int> in, std::span<
 void DiscreteIntegrator::configure(Configuration& config) {
   width_ = initial_.check(config);
   limits_.check(width_, "input 'u'");
-  for (int port : {reset_port_, x0_port_}) {
-    if (port < 0) continue;
-    const int w = config.input_width(port);
-    if (w != 1 && w != width_) {
-      throw BlockError("input '" + inputs()[static_cast<std::size_t>(port)].name + "' has width " +
-                       std::to_string(w) + "; give one value, or one per element of the state (" +
-                       std::to_string(width_) + ")");
-    }
-  }
+  check_reset_widths(*this, config, reset_port_, x0_port_, width_);
   reset_width_ = reset_port_ >= 0 ? config.input_width(reset_port_) : 0;
   config.set_discrete_state_size(width_ + reset_width_);
 }

@@ -32,12 +32,6 @@ bool crossed(CrossingDirection direction, double before, double now) {
   return false;
 }
 
-double watched(CrossingDirection direction, double last, double signal) {
-  if (direction == CrossingDirection::kRising && last > 0) return 1;
-  if (direction == CrossingDirection::kFalling && last < 0) return -1;
-  return signal;
-}
-
 ResetEdge reset_edge(const std::string& text) {
   if (text == "none") return ResetEdge::kNone;
   if (text == "rising") return ResetEdge::kRising;
@@ -59,11 +53,18 @@ bool external_initial_source(const std::string& text, ResetEdge edge) {
   return text == "external";
 }
 
-double ResetMemory::watched(ResetEdge edge, double seen, double now) {
-  const double last = seen == 0 ? 0 : seen - 2;
-  if (edge == ResetEdge::kRising) return blocks::watched(CrossingDirection::kRising, last, now);
-  if (edge == ResetEdge::kFalling) return blocks::watched(CrossingDirection::kFalling, last, now);
-  return now;
+void check_reset_widths(const Block& block, const Configuration& config, int reset_port,
+                        int x0_port, int width) {
+  for (int port : {reset_port, x0_port}) {
+    if (port < 0) continue;
+    const int w = config.input_width(port);
+    if (w != 1 && w != width) {
+      throw BlockError("input '" + block.inputs()[static_cast<std::size_t>(port)].name +
+                       "' has width " + std::to_string(w) +
+                       "; give one value, or one per element of the state (" +
+                       std::to_string(width) + ")");
+    }
+  }
 }
 
 bool ResetMemory::due(ResetEdge edge, double seen, double now) {
@@ -117,13 +118,11 @@ void HitCrossing::update(Context& c) const {
   for (int i = 0; i < u.size(); ++i) last[1 + i] = side(u[i] - offset_);
 }
 
+// Both ways, whatever the direction: a dip below the level and back inside one step shows
+// only at a stage, as a sign change against the step's start.
 void HitCrossing::zero_crossings(Context& c, std::span<double> g) const {
   const auto u = c.input(0);
-  const auto last = c.discrete_state();
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const double distance = u[static_cast<Eigen::Index>(i)] - offset_;
-    g[i] = last[0] == 0 ? distance : watched(direction_, last[1 + i], distance);
-  }
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = u[static_cast<Eigen::Index>(i)] - offset_;
 }
 
 BlockType HitCrossing::type() {

@@ -15,13 +15,6 @@ enum class CrossingDirection { kRising, kFalling, kEither };
 // Whether the side of a level moved from `before` to `now` (each -1, 0, +1) in `direction`.
 bool crossed(CrossingDirection direction, double before, double now);
 
-// The crossing function to locate edges in `direction` of `signal` (its distance to the
-// level), whose side was `last` (-1, 0, +1) at the last major step: the signal itself, or,
-// while no edge of that direction can come (rising: it is above), a constant of its side,
-// so that the way back is not located for nothing (a ball's height rising back through 0
-// a few ulps after its bounce).
-double watched(CrossingDirection direction, double last, double signal);
-
 // When an integrator's `reset` input resets its state (Simulink's external reset): on its
 // rising, falling or either edges through 0, or while it is non-zero (level).
 enum class ResetEdge { kNone, kRising, kFalling, kEither, kLevel };
@@ -31,6 +24,11 @@ ResetEdge reset_edge(const std::string& text);
 // initial_source: "internal" (false) or "external" (true: needs a reset); else BlockError.
 bool external_initial_source(const std::string& text, ResetEdge edge);
 
+// Checks that inputs `reset` and `x0` of `block` (ports, or -1 where it has none) are one
+// value or one per element of a state `width` wide; BlockError naming the port.
+void check_reset_widths(const Block& block, const Configuration& config, int reset_port,
+                        int x0_port, int width);
+
 // What a block remembers of its reset signal from one major step (or hit) to the next, in
 // one double of its modes or discrete state: 0 before the first, else 2 + its sign.
 struct ResetMemory {
@@ -39,8 +37,6 @@ struct ResetMemory {
   // Whether `now` starts a level reset: non-zero after zero (or at the first).
   static bool level_begins(double seen, double now) { return now != 0 && (seen == 0 || seen == 2); }
   static double remember(double now) { return 2 + (now > 0) - (now < 0); }
-  // The crossing function that locates the reset's edges (see watched()).
-  static double watched(ResetEdge edge, double seen, double now);
 };
 
 // Remembers, in its discrete state (updated after every major step), the side of `offset`

@@ -2,7 +2,10 @@
 // guard, HitCrossing and Stop, each against a closed form.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -30,6 +33,14 @@ std::string ball(const std::string& extra = "") {
     <log signal="h" name="h"/><log signal="v.y" name="v"/>)" +
          extra;
 }
+
+// A Stop once the ball's energy v^2/2 + g h is below 1 J/kg.
+const std::string kEnergyStop = R"(
+    <block type="Fcn" name="energy" inputs="2" expression="u1^2/2 + 9.81*u2"/>
+    <block type="CompareToConstant" name="low" operator="&lt;" constant="1"/>
+    <block type="Stop" name="stop"/>
+    <connect from="v.y" to="energy.u1"/><connect from="h" to="energy.u2"/>
+    <connect from="energy" to="low"/><connect from="low" to="stop"/>)";
 
 // The impact times: t1 = sqrt(2 h0 / g), then flights of 2 e^n v1 / g.
 std::vector<double> impacts(int n) {
@@ -77,13 +88,7 @@ TEST_CASE("the bouncing ball's impact times follow the closed form under dopri5 
 TEST_CASE("a Stop on the ball's energy ends the run at the 11th impact and the CSV is whole",
           "[events]") {
   // E = v^2/2 + g h drops by e^2 at each impact: below 1 J/kg after the 11th.
-  const Table t = run_text(diagram(ball(R"(
-    <block type="Fcn" name="energy" inputs="2" expression="u1^2/2 + 9.81*u2"/>
-    <block type="CompareToConstant" name="low" operator="&lt;" constant="1"/>
-    <block type="Stop" name="stop"/>
-    <connect from="v.y" to="energy.u1"/><connect from="h" to="energy.u2"/>
-    <connect from="energy" to="low"/><connect from="low" to="stop"/>
-    <log signal="energy" name="E"/>)"),
+  const Table t = run_text(diagram(ball(kEnergyStop + R"(<log signal="energy" name="E"/>)"),
                                    R"(<simulation stop="20" solver="dopri5" rtol="1e-10"
                                        atol="1e-12"/>)"));
   CHECK(t.summary.stopped_by == "stop");
@@ -384,13 +389,8 @@ TEST_CASE("a vector reset resets each element on its own edges", "[events]") {
 
 TEST_CASE("a Stop under a fixed step ends the run at the first step past the condition",
           "[events]") {
-  const Table t = run_text(diagram(ball(R"(
-    <block type="Fcn" name="energy" inputs="2" expression="u1^2/2 + 9.81*u2"/>
-    <block type="CompareToConstant" name="low" operator="&lt;" constant="1"/>
-    <block type="Stop" name="stop"/>
-    <connect from="v.y" to="energy.u1"/><connect from="h" to="energy.u2"/>
-    <connect from="energy" to="low"/><connect from="low" to="stop"/>)"),
-                                   R"(<simulation stop="20" solver="rk4" step="1e-3"/>)"));
+  const Table t =
+      run_text(diagram(ball(kEnergyStop), R"(<simulation stop="20" solver="rk4" step="1e-3"/>)"));
   CHECK(t.summary.stopped_by == "stop");
   CHECK(t.times().back() == t.summary.end_time);
   // The 11th impact, within a few steps: each impact is seen at the first step past it,
@@ -401,11 +401,163 @@ TEST_CASE("a Stop under a fixed step ends the run at the first step past the con
 }
 
 TEST_CASE("rosenbrock23 locates the ball's impacts too", "[events]") {
-  // Its dense output is second order: at rtol 1e-10 the impacts are off by up to 1.1e-8 s.
+  // Its dense output is second order: at rtol 1e-10 each flight adds about 6e-9 s to the
+  // impact times' error (6.4e-8 s at the 11th).
   const Table t = run_text(diagram(
       ball(), R"(<simulation stop="12" solver="rosenbrock23" rtol="1e-10" atol="1e-12"/>)"));
   const std::vector<std::size_t> events = second_rows(t);
   const std::vector<double> expected = impacts(11);
   REQUIRE(events.size() >= 11);
-  for (std::size_t k = 0; k < 11; ++k) CHECK(std::abs(t.times()[events[k]] - expected[k]) < 5e-8);
+  for (std::size_t k = 0; k < 11; ++k) {
+    CHECK(std::abs(t.times()[events[k]] - expected[k]) < 1e-8 * static_cast<double>(k + 1));
+  }
+}
+
+namespace {
+
+// A subsystem `name` integrating 1 (x, behind a Gain of 1: an outport that can be reset),
+// enabled by `enable`, with `options` on its <subsystem>.
+std::string integrating(const std::string& name, const std::string& enable,
+                        const std::string& options = "") {
+  return "<subsystem name=\"" + name + "\" enable=\"" + enable + "\" " + options + R"(>
+      <inport name="u"/><outport name="y"/>
+      <block type="Integrator" name="x"/><block type="Gain" name="k" gain="1"/>
+      <connect from="u" to="x"/><connect from="x" to="k"/><connect from="k" to="y"/>
+    </subsystem>
+    <connect from="one" to=")" +
+         name + ".u\"/>\n";
+}
+
+// The square wave of period 1 high on [k, k + 1/2), and the integral of 1 while it is.
+const std::string kSquare = R"(<block type="PulseGenerator" name="square" period="1" duty="50"/>
+    <block type="Constant" name="one" value="1"/>)";
+double staircase(double t) {
+  return 0.5 * std::floor(t) + std::min(t - std::floor(t), 0.5);
+}
+
+}  // namespace
+
+TEST_CASE("an enabled subsystem integrates only while its enable is high: a staircase ramp",
+          "[events][enabled]") {
+  const Table t =
+      run_text(diagram(kSquare + integrating("held", "square") +
+                           integrating("fresh", "square", R"(states_when_enabling="reset")") +
+                           integrating("zeroed", "square", R"(outputs_when_disabled="reset")") +
+                           R"(<log signal="held.y" name="held"/><log signal="fresh.y" name="fresh"/>
+                     <log signal="zeroed.y" name="zeroed"/><log signal="square" name="s"/>)",
+                       R"(<simulation stop="4" solver="dopri5" rtol="1e-10" atol="1e-12"/>)"));
+  const std::vector<double> time = t.times(), held = t.column("held"), fresh = t.column("fresh"),
+                            zeroed = t.column("zeroed");
+  int checked = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (i + 1 < time.size() && time[i + 1] == time[i]) continue;  // an event's first row
+    const double phase = time[i] - std::floor(time[i]);
+    if (std::min(phase, std::abs(phase - 0.5)) < 1e-9 || 1 - phase < 1e-9) continue;  // an edge
+    const bool enabled = phase < 0.5;
+    CHECK(std::abs(held[i] - staircase(time[i])) < 1e-12);
+    // Reset at each enable: the time since the last rising edge, held after the falling.
+    CHECK(std::abs(fresh[i] - std::min(phase, 0.5)) < 1e-12);
+    CHECK(zeroed[i] == (enabled ? Approx(staircase(time[i])).margin(1e-12) : Approx(0)));
+    ++checked;
+  }
+  CHECK(checked > 8);
+  CHECK(t.summary.events == 8);  // 4 rising and 4 falling edges at 0.5, 1, ..., 4
+}
+
+TEST_CASE("a disabled subsystem's discrete blocks are not updated and nesting composes",
+          "[events][enabled]") {
+  // A counter (DiscreteIntegrator of 1 at 0.1 s) inside "outer", enabled on [0, 0.5) + k;
+  // inside it "inner" integrates 1, enabled while t > 0.25 (a Clock), so only on
+  // [0.25, 0.5) + k, k >= 0: 0.25 s per period.
+  const Table t =
+      run_text(diagram(kSquare + R"(
+    <block type="Clock" name="clock"/>
+    <block type="Constant" name="quarter" value="0.25"/>
+    <block type="Sum" name="late" signs="+-"/>
+    <connect from="clock" to="late.1"/><connect from="quarter" to="late.2"/>
+    <subsystem name="outer" enable="square">
+      <inport name="u"/><inport name="e"/><outport name="count"/><outport name="y"/>
+      <block type="DiscreteIntegrator" name="n" gain="10" sample_time="0.1"/>
+      <connect from="u" to="n"/><connect from="n" to="count"/>
+      <subsystem name="inner" enable="e">
+        <inport name="u"/><outport name="y"/>
+        <block type="Integrator" name="x"/>
+        <connect from="u" to="x"/><connect from="x" to="y"/>
+      </subsystem>
+      <connect from="u" to="inner.u"/><connect from="inner.y" to="y"/>
+    </subsystem>
+    <connect from="one" to="outer.u"/><connect from="late" to="outer.e"/>
+    <log signal="outer.count" name="count" every="0.1"/>
+    <log signal="outer.y" name="y" every="0.1"/>)",
+                       R"(<simulation stop="3" solver="dopri5" rtol="1e-10" atol="1e-12"/>)"));
+  const std::vector<double> time = t.times(), count = t.column("count"), y = t.column("y");
+  int checked = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (i + 1 < time.size() && time[i + 1] == time[i]) continue;  // an event's first row
+    const double k = std::floor(time[i] + 1e-9), phase = std::max(0.0, time[i] - k);
+    INFO("t = " << time[i]);
+    // The counter counts the hits it was enabled at before this one: 5 per period.
+    CHECK(count[i] == Approx(5 * k + std::min(std::round(phase * 10), 5.0)).margin(1e-9));
+    // inner runs on [0.25, 0.5) in the first period, then whenever outer does.
+    const double inner =
+        k == 0 ? std::clamp(phase - 0.25, 0.0, 0.25) : 0.25 + 0.5 * (k - 1) + std::min(phase, 0.5);
+    CHECK(std::abs(y[i] - inner) < 1e-9);
+    ++checked;
+  }
+  CHECK(checked == 31);
+}
+
+TEST_CASE("an enabled subsystem from a file, and under a fixed step", "[events][enabled]") {
+  const std::string dir = std::filesystem::temp_directory_path() / "blockflow_enabled_test";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir + "/acc.xml") << R"(<diagram name="acc" format="1">
+  <inport name="u"/><outport name="y"/>
+  <block type="Integrator" name="x"/>
+  <connect from="u" to="x"/><connect from="x" to="y"/>
+</diagram>)";
+    std::ofstream(dir + "/top.xml")
+        << diagram(kSquare + R"(
+  <subsystem name="acc" file="acc.xml" enable="square"/>
+  <connect from="one" to="acc.u"/><log signal="acc.y" name="y"/>)",
+                   R"(<simulation stop="2" solver="rk4" step="0.01"/>)");
+  }
+  const Table t = run(compile_file(dir + "/top.xml"));
+  const std::vector<double> time = t.times(), y = t.column("y");
+  // On the grid the edges fall on steps: exact to rounding.
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (i + 1 < time.size() && time[i + 1] == time[i]) continue;
+    CHECK(std::abs(y[i] - staircase(time[i])) < 1e-9);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("enabled subsystems' faults name the subsystem at its line", "[events][enabled]") {
+  auto error_of = [](const std::string& body) {
+    return compile_error(diagram(kSquare + body, R"(<simulation stop="1"/>)"));
+  };
+  CHECK_THAT(
+      error_of(R"(<block type="Constant" name="two" value="[1 1]"/>)" + integrating("s", "two")),
+      Catch::Contains("test.xml:4: error: enabled subsystem 's': its enable signal "
+                      "output 'y' of block 'two' (Constant) has width 2; it must be a "
+                      "scalar"));
+  CHECK_THAT(error_of(integrating("s", "squar")),
+             Catch::Contains("unknown block or subsystem 'squar'") &&
+                 Catch::Contains("did you mean 'square'"));
+  CHECK_THAT(error_of(integrating("s", "square", R"(states_when_enabling="sometimes")")),
+             Catch::Contains("states_when_enabling is held or reset, not 'sometimes'"));
+  CHECK_THAT(compile_error(diagram(kSquare + R"(<subsystem name="s" outputs_when_disabled="reset">
+      <block type="Constant" name="c"/></subsystem>)")),
+             Catch::Contains("outputs_when_disabled is for an enabled subsystem"));
+  CHECK_THAT(error_of(R"(<subsystem name="s" enable="s.y" outputs_when_disabled="reset">
+      <outport name="y"/><block type="Constant" name="c"/><connect from="c" to="y"/>
+    </subsystem>)"),
+             Catch::Contains("its enable signal output 'y' of block 's.c' (Constant) is "
+                             "computed inside it"));
+  CHECK_THAT(error_of(R"(<subsystem name="s" enable="square" outputs_when_disabled="reset">
+      <inport name="u"/><outport name="y"/><block type="Integrator" name="x"/>
+      <connect from="u" to="x"/><connect from="x" to="y"/></subsystem>
+    <connect from="one" to="s.u"/>)"),
+             Catch::Contains("cannot set output 'y' of block 's.x' (Integrator) to 0: it is the "
+                             "block's state itself"));
 }

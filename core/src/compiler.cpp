@@ -102,6 +102,7 @@ class Compiler {
     if (diagnostics_.size() > found) return;  // a missing plugin explains unknown block types
     build_blocks();
     resolve_connections();
+    resolve_enable_signals();
     if (!sound()) return;
     sort_blocks();
     if (!sound()) return;
@@ -111,6 +112,8 @@ class Compiler {
     if (!sound()) return;
     propagate_sample_times();
     lay_out_signals();
+    if (!sound()) return;
+    check_enabled_subsystems();
     if (!sound()) return;
     resolve_logs();
     settings_.read_model_dependent(model_);
@@ -181,6 +184,7 @@ class Compiler {
       b.type = std::move(def.type);
       b.parameters = std::move(def.parameters);
       b.where = std::move(def.where);
+      b.enabled_subsystem = flat.group;
       model_.blocks.push_back(std::move(b));
     }
     first_input_.reserve(model_.blocks.size() + 1);
@@ -388,6 +392,78 @@ class Compiler {
         }
       }
     }
+  }
+
+  void resolve_enable_signals() {
+    for (const detail::FlatGroup& g : flat_.groups) {
+      EnabledSubsystem e;
+      e.path = g.path;
+      e.where = g.where;
+      e.parent = g.parent;
+      e.reset_states = g.reset_states;
+      e.reset_outputs = g.reset_outputs;
+      const bool built = g.signal.block >= 0 && model_.blocks[g.signal.block].block != nullptr;
+      if (const std::optional<PortRef> signal =
+              built ? resolve_port(g.signal, true, g.where) : std::nullopt) {
+        e.signal = *signal;
+      }
+      for (const detail::FlatPort& port : g.outports) {
+        const bool there = port.block >= 0 && model_.blocks[port.block].block != nullptr;
+        if (const std::optional<PortRef> p =
+                there ? resolve_port(port, true, g.where) : std::nullopt) {
+          e.outports.push_back(*p);
+        }
+      }
+      model_.enabled_subsystems.push_back(std::move(e));
+    }
+  }
+
+  // Whether block b is inside enabled subsystem g (or one inside it).
+  bool inside(int b, int g) const {
+    for (int s = model_.blocks[b].enabled_subsystem; s >= 0;
+         s = model_.enabled_subsystems[s].parent) {
+      if (s == g) return true;
+    }
+    return false;
+  }
+
+  // Each enabled subsystem's signal (a scalar from outside it), its blocks, and its outports'
+  // slices; then one crossing function each, after the blocks'.
+  void check_enabled_subsystems() {
+    const int count = static_cast<int>(model_.enabled_subsystems.size());
+    for (int g = 0; g < count; ++g) {
+      EnabledSubsystem& e = model_.enabled_subsystems[g];
+      const std::string title = "enabled subsystem '" + e.path + "'";
+      const PortRef s = e.signal;
+      if (s.block < 0) continue;  // its fault is reported
+      if (inside(s.block, g)) {
+        diagnostics_.add(e.where, title + ": its enable signal " + output_name(s.block, s.port) +
+                                      " is computed inside it; enable it from outside");
+        continue;
+      }
+      if (widths(s.block)[s.port] != 1) {
+        diagnostics_.add(e.where, title + ": its enable signal " + output_name(s.block, s.port) +
+                                      " has width " + std::to_string(widths(s.block)[s.port]) +
+                                      "; it must be a scalar");
+        continue;
+      }
+      e.signal_offset = model_.blocks[s.block].outputs[s.port].offset;
+      for (int b = 0; b < static_cast<int>(model_.blocks.size()); ++b) {
+        if (inside(b, g)) e.blocks.push_back(b);
+      }
+      for (const PortRef& d : e.outports) {
+        if (e.reset_outputs && model_.blocks[d.block].block->outputs()[d.port].state != kNotState) {
+          diagnostics_.add(e.where, title + ": outputs_when_disabled=\"reset\" cannot set " +
+                                        output_name(d.block, d.port) +
+                                        " to 0: it is the block's state itself; put a Gain "
+                                        "of 1 after it, inside the subsystem");
+          continue;
+        }
+        e.outport_slices.push_back(model_.blocks[d.block].outputs[d.port]);
+      }
+    }
+    model_.enable_crossing_offset = model_.zero_crossing_size;
+    model_.zero_crossing_size += count;
   }
 
   // What each output depends on at the same instant (its declaration resolved against the
@@ -1068,6 +1144,18 @@ class Compiler {
                                          " runs at two rates (" + describe(members.front()) +
                                          " and " + describe(*other_rate) +
                                          "); a loop is solved at one rate");
+        continue;
+      }
+      const auto enabled = std::find_if(members.begin(), members.end(), [&](int b) {
+        return model_.blocks[b].enabled_subsystem >= 0;
+      });
+      if (enabled != members.end()) {
+        report_at_block(
+            *enabled,
+            "algebraic loop " + cycle_text(members) + " runs through enabled subsystem '" +
+                model_.enabled_subsystems[model_.blocks[*enabled].enabled_subsystem].path +
+                "', which cannot yet be solved; break it with a block "
+                "whose output depends on its state only");
         continue;
       }
       for (int b : members) model_.loop_of_block[b] = index;

@@ -42,6 +42,7 @@ struct Instance {
   // A connection names an inport it lacks: its inports, if undriven, are not reported (the
   // connection was probably meant for one of them).
   bool misnamed = false;
+  int group = -1;  // the innermost enabled subsystem its blocks are in (FlatGroup), or -1
 
   std::string prefixed(const std::string& name) const {
     return path.empty() ? name : path + "." + name;
@@ -331,11 +332,12 @@ class Flattener {
         continue;
       }
       claim(b.name, b.where, "block", index);
-      FlatBlock flat{b, instances_[i].scope};
+      FlatBlock flat{b, instances_[i].scope, instances_[i].group};
       flat.definition.name = instances_[i].prefixed(b.name);
       out_.blocks.push_back(std::move(flat));
     }
     if (own != nullptr) own->blocks = std::vector<BlockDefinition>();  // = {} keeps the memory
+    std::vector<std::pair<int, const SubsystemDefinition*>> enabled_here;
     for (const SubsystemDefinition& s : d.subsystems) {
       claim(s.name, s.where, "subsystem");
       std::shared_ptr<const DiagramDefinition> body = s.file.empty() ? s.body : read(s, files);
@@ -345,11 +347,32 @@ class Flattener {
       child.where = s.where;
       const int c = static_cast<int>(instances_.size());
       instances_[i].children[s.name] = c;
+      child.group = instances_[i].group;
+      if (s.enable) {
+        child.group = static_cast<int>(out_.groups.size());
+        out_.groups.push_back({child.path,
+                               {},
+                               s.reset_states_when_enabling,
+                               s.reset_outputs_when_disabled,
+                               {},
+                               instances_[i].group,
+                               s.where});
+        group_instances_.push_back(c);
+        enabled_here.push_back({child.group, &s});
+      }
       instances_.push_back(std::move(child));
       instances_[c].scope = define_scope(c, instances_[i].scope, s.sets);
       std::vector<std::string> child_files = files;
       if (!s.file.empty()) child_files.push_back(canonical(body->where.file));
       expand(c, child_files, depth + 1);
+    }
+    // Each enable signal is the enclosing diagram's (any of its subsystems' outports among
+    // them), found once every port there is driven.
+    for (const auto& [group, s] : enabled_here) {
+      Endpoint source;
+      source.kind = Endpoint::Kind::kFault;
+      diagnostics_.collect([&] { source = signal(i, *s->enable, s->where, false); });
+      pending_groups_.push_back({group, source});
     }
     if (i == 0) out_.connections.reserve(out_.connections.size() + d.connections.size());
     for (const ConnectionDefinition& c : d.connections) connect(i, c);
@@ -503,11 +526,22 @@ class Flattener {
       FlatConnection& c = out_.connections[p.connection];
       diagnostics_.collect([&] { c.from = resolve(p.from, c.where); });
     }
+    for (const auto& [group, source] : pending_groups_) {
+      FlatGroup& g = out_.groups[static_cast<std::size_t>(group)];
+      diagnostics_.collect([&] { g.signal = resolve(source, g.where); });
+      const Instance& in = instances_[group_instances_[static_cast<std::size_t>(group)]];
+      for (const auto& [name, driver] : in.outport_drivers) {
+        FlatPort& port = g.outports.emplace_back();
+        diagnostics_.collect([&] { port = resolve(driver, g.where); });
+      }
+    }
   }
 
   std::map<std::string, std::map<std::string, Override>> overrides_;  // path -> name -> value
   std::vector<Instance> instances_;
   std::vector<Pending> pending_;
+  std::vector<std::pair<int, Endpoint>> pending_groups_;  // each enable signal's source
+  std::vector<int> group_instances_;                      // each FlatGroup's instance
   FlatDiagram out_;
   DiagramDefinition* consumed_ = nullptr;
   Diagnostics& diagnostics_;

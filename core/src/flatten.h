@@ -20,6 +20,7 @@ namespace blockflow::detail {
 struct FlatBlock {
   BlockDefinition definition;  // named by its path
   const ExpressionScope* scope;
+  int group = -1;  // the innermost enabled subsystem it is in (FlatDiagram::groups), or -1
 };
 
 // A block's port as a connection names it: the block, by its index in FlatDiagram::blocks,
@@ -35,6 +36,17 @@ struct FlatConnection {
   SourceLocation where;
 };
 
+// An enabled subsystem: its blocks run while `signal` is positive (docs/events.md).
+struct FlatGroup {
+  std::string path;  // the subsystem's
+  FlatPort signal;   // an output of the enclosing diagram's blocks; block -1: at fault (reported)
+  bool reset_states = false;       // states_when_enabling="reset"
+  bool reset_outputs = false;      // outputs_when_disabled="reset"
+  std::vector<FlatPort> outports;  // what drives each of its outports (block -1: at fault)
+  int parent = -1;                 // the enabled subsystem it is in, or -1
+  SourceLocation where;            // the <subsystem>
+};
+
 struct FlatLog {
   LogDefinition definition;  // signal: a block's output by path; name: the CSV column
   const ExpressionScope* scope;
@@ -46,6 +58,7 @@ struct FlatDiagram {
   // freed as it goes (a 300 000-block diagram's are 40 MB).
   std::deque<FlatBlock> blocks;
   std::vector<FlatConnection> connections;  // between blocks
+  std::vector<FlatGroup> groups;            // enclosing ones before those inside them
   std::vector<FlatLog> logs;
   // Per metric of the top-level diagram: its signal as a block's output by path, found
   // as a log's is (a subsystem's outport, or a block inside one); none if it is at fault

@@ -386,7 +386,8 @@ class Loader {
 
   // <subsystem>: its <set>s, and an inline one's contents, are its children.
   void subsystem(const Element& e) {
-    check_attributes(e, {"name", "file"});
+    check_attributes(e,
+                     {"name", "file", "enable", "states_when_enabling", "outputs_when_disabled"});
     SubsystemDefinition s;
     s.name = required(e, "name");
     s.where = where(e);
@@ -394,6 +395,24 @@ class Loader {
       if (file->empty()) fail(e, "attribute 'file' of <subsystem> is empty");
       s.file = *file;
     }
+    if (auto enable = optional(e, "enable")) {
+      if (enable->empty()) fail(e, "attribute 'enable' of <subsystem> is empty");
+      s.enable = *enable;
+    }
+    // held or reset; only with an enable signal.
+    auto choice = [&](const char* name, bool& reset) {
+      const std::optional<std::string> value = optional(e, name);
+      if (!value) return;
+      if (!s.enable) {
+        fail(e, std::string(name) + " is for an enabled subsystem: give it enable=\"SIGNAL\"");
+      }
+      if (*value != "held" && *value != "reset") {
+        fail(e, std::string(name) + " is held or reset, not '" + *value + "'");
+      }
+      reset = *value == "reset";
+    };
+    choice("states_when_enabling", s.reset_states_when_enabling);
+    choice("outputs_when_disabled", s.reset_outputs_when_disabled);
     if (!s.file.empty()) {
       push(e, Frame::Kind::kFileSubsystem);
     } else {

@@ -41,7 +41,9 @@ class StepControl {
   bool judge(double t, double& h, double h_max, const Eigen::VectorXd& err,
              std::span<const double> x0, const Eigen::VectorXd& x1);
 
-  // Forgets the proposal and the error history (Solver::restart).
+  // Forgets the proposal and the error history (Solver::restart). Not keeping the proposal
+  // matters: a step as long as the ball's last fall would pass over its next, shorter,
+  // flight with no sign change at its ends or stages, and the ball through the floor.
   void restart() {
     proposal_ = 0;
     previous_error_ = 1e-4;

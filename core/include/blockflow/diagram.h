@@ -101,7 +101,7 @@ struct SimulationDefinition {
   std::optional<std::string> algebraic_loops;  // "solve" (default) or "error"
   std::optional<std::string> algebraic_tolerance;
   std::optional<std::string> algebraic_iterations;
-  std::optional<std::string> min_event_interval;      // Zeno guard: see docs/events.md
+  std::optional<std::string> min_event_interval;  // Zeno guard: see docs/events.md
   std::optional<std::string> max_consecutive_events;
   SourceLocation where;
 };
@@ -127,6 +127,11 @@ struct SubsystemDefinition {
   std::string file;                               // empty for an inline subsystem
   std::vector<ParameterDefinition> sets;          // <set name value>: evaluated outside
   std::shared_ptr<const DiagramDefinition> body;  // inline: the contents
+  // An enabled subsystem (docs/events.md): it runs while this signal of the enclosing
+  // diagram is positive; its states and outputs are held while it is not, unless reset.
+  std::optional<std::string> enable;
+  bool reset_states_when_enabling = false;   // states_when_enabling="reset"
+  bool reset_outputs_when_disabled = false;  // outputs_when_disabled="reset": 0
   SourceLocation where;
 };
 

@@ -57,6 +57,7 @@ struct CompiledBlock {
   bool computes_outputs = true;         // false: its outputs are all state outputs; never called
   bool updated_at_major_steps = false;  // see Configuration::set_updated_at_major_steps
   bool resets_state = false;            // see Configuration::set_resets_state
+  int enabled_subsystem = -1;  // the innermost one it is in (CompiledModel::enabled_subsystems)
 };
 
 struct LogColumn {
@@ -84,6 +85,22 @@ struct AlgebraicLoop {
   int elements = 0;           // signal elements guessed: the unknowns
   std::string names;          // "'sum', 'gain'", for messages
   SourceLocation where;       // its first block's
+};
+
+// An enabled subsystem (docs/events.md): its blocks run while its enable signal is positive;
+// while it is not, their continuous states are frozen, their discrete states not updated,
+// their outputs held (or 0).
+struct EnabledSubsystem {
+  std::string path;
+  SourceLocation where;           // the <subsystem>
+  PortRef signal;                 // the enable signal: a scalar output outside it
+  int signal_offset = 0;          // in the signal buffer
+  int parent = -1;                // the enabled subsystem it is in, or -1
+  bool reset_states = false;      // states_when_enabling="reset": initialised at each enable
+  bool reset_outputs = false;     // outputs_when_disabled="reset": 0 while disabled
+  std::vector<int> blocks;        // its own and those of the enabled subsystems inside it
+  std::vector<PortRef> outports;  // the outputs behind its outports
+  std::vector<SignalSlice> outport_slices;  // theirs, in the signal buffer
 };
 
 // A warning of the compiler's, printed by the runner even under --quiet.
@@ -125,6 +142,10 @@ struct CompiledModel {
   SolverSettings solver_settings;    // error-controlled solvers
   bool zero_crossings = true;        // located by error-controlled solvers
   bool has_continuous_part = false;  // any continuous block: the solver's grid is used
+
+  std::vector<EnabledSubsystem> enabled_subsystems;  // enclosing ones first
+  // Each enabled subsystem's enable signal is a crossing function, after the blocks' own.
+  int enable_crossing_offset = 0;
 
   std::vector<AlgebraicLoop> algebraic_loops;
   std::vector<int> loop_of_block;      // per block: its loop in algebraic_loops, or -1

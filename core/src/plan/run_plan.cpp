@@ -102,6 +102,10 @@ BlockLists block_lists(const CompiledModel& model) {
   for (int b : lists.continuous) {
     if (has_dynamics(b)) roots.push_back(b);
   }
+  // An enable signal is a crossing function too (the executor's).
+  for (const EnabledSubsystem& e : model.enabled_subsystems) {
+    if (e.signal.block >= 0) roots.push_back(e.signal.block);
+  }
   lists.minor = continuous_closure(model, reads, lists.continuous, roots, has_dynamics);
   // A major step without a hit computes what the stages need, what is logged or measured at
   // every step, blocks with modes or without outputs (they run for their effect), and

@@ -8,6 +8,7 @@
 #include "algebraic_loop_solver.h"
 #include "blockflow/detail/context_layout.h"
 #include "blockflow/error.h"
+#include "run/enabled_member.h"
 
 namespace blockflow::detail {
 namespace {
@@ -119,6 +120,7 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
     calls_.push_back({model.blocks[i].block.get(),
                       ContextAccess::context(ports_.data(), placed[i], &evaluation_)});
   }
+  gate_enabled_subsystems();
   for (const AlgebraicLoop& loop : model.algebraic_loops) {
     std::vector<AlgebraicLoopSolver::Member> members;
     for (int b : loop.blocks) members.push_back({calls_[b].block, calls_[b].context});
@@ -138,6 +140,7 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
   measured_calls_ = schedule(plan_.measured);
   stage_calls_ = schedule(plan_.stage);
   reset_calls_ = schedule(plan_.resets);
+  events_possible_ = !reset_calls_.empty() || !model.enabled_subsystems.empty();
   for (const LogColumn& column : model.logs) logs_every_step_ |= column.rate == kContinuousRate;
   for (const CompiledMetric& m : model.metrics) metrics_every_step_ |= !m.spec.held;
   const std::size_t crossings = static_cast<std::size_t>(model.zero_crossing_size);
@@ -253,7 +256,7 @@ void Executor::major_step_at_hit(double t, LogSink* log, bool first) {
   check_finite(t, true);
   if (log != nullptr) write_row(*log, t);
   add_metrics(t, first);
-  if (!reset_calls_.empty() && reset_states(t)) {  // the instant's second row
+  if (events_possible_ && reset_states(t)) {  // the instant's second row
     compute_outputs(t);
     check_finite(t, true);
     if (log != nullptr) write_row(*log, t);
@@ -276,7 +279,7 @@ void Executor::major_step_between_hits(double t, LogSink* log, bool first) {
   check_finite(t, false);
   if (log != nullptr && logs_every_step_) write_row(*log, t);
   if (metrics_every_step_ || first) add_metrics(t, first);
-  if (!reset_calls_.empty() && reset_states(t)) {  // the instant's second row
+  if (events_possible_ && reset_states(t)) {  // the instant's second row
     outputs_between_hits(t);
     check_finite(t, false);
     if (log != nullptr && logs_every_step_) write_row(*log, t);
@@ -287,21 +290,24 @@ void Executor::major_step_between_hits(double t, LogSink* log, bool first) {
 
 bool Executor::reset_states(double t) {
   begin_evaluation(t, continuous_state_.data(), nullptr, true);
-  const Block* first = nullptr;
-  for (BlockCall& c : reset_calls_) {
+  bool any = !model_.enabled_subsystems.empty() && decide_enables(false);
+  int first = kNobody;
+  for (std::size_t i = 0; i < reset_calls_.size(); ++i) {
+    BlockCall& c = reset_calls_[i];
     ResetContext context = ContextAccess::reset(c.context);
     bool reset = false;
     try {
       reset = c.block->reset(context);
     } catch (...) {
-      calling_block_ = c.block;  // as call() records it
+      if (calling_block_ == nullptr) calling_block_ = c.block;  // as call() records it
       throw;
     }
-    if (reset && first == nullptr) first = c.block;
+    if (reset && first == kNobody) first = plan_.resets[i].block;
   }
-  if (first == nullptr) return false;
+  if (first != kNobody) note_event(t, first);
+  any |= first != kNobody;
+  if (!any) return false;
   ++events_;
-  note_event(t, first);
   // The signal buffer's copy of the state is the old one; the outputs of the instant's
   // second evaluation, and the updates after it, see a jump; the solver starts afresh.
   state_placed_ = false;
@@ -310,7 +316,7 @@ bool Executor::reset_states(double t) {
   return true;
 }
 
-void Executor::note_event(double t, const Block* block) {
+void Executor::note_event(double t, int who) {
   if (t == last_event_) return;  // a crossing and the reset it causes: one event
   // Closer than the interval, or than the location can tell events apart (16 ulps of t: at
   // a large t, more than the interval).
@@ -320,16 +326,22 @@ void Executor::note_event(double t, const Block* block) {
   events_in_a_row_ = t - last_event_ < close ? events_in_a_row_ + 1 : 0;
   last_event_ = t;
   if (events_in_a_row_ <= model_.max_consecutive_events) return;
-  const CompiledBlock* cb = nullptr;
-  for (const BlockCall& c : calls_) {
-    if (c.block == block) cb = &model_.blocks[static_cast<std::size_t>(&c - calls_.data())];
+  SourceLocation where{model_.file, 0};
+  std::string whose = "the last";
+  if (who >= 0) {
+    const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(who)];
+    where = cb.where;
+    whose += " at block '" + cb.name + "'";
+  } else if (who != kNobody) {
+    const EnabledSubsystem& e = model_.enabled_subsystems[static_cast<std::size_t>(-1 - who)];
+    where = e.where;
+    whose += " at enabled subsystem '" + e.path + "'";
   }
   throw SimulationError(
-      cb != nullptr ? cb->where : SourceLocation{model_.file, 0},
+      where,
       "events recur faster than the run can go on (Zeno behaviour): " +
           std::to_string(events_in_a_row_) + " in a row less than min_event_interval = " +
-          time_text(model_.min_event_interval) + " s apart, the last at block '" +
-          (cb != nullptr ? cb->name : std::string("?")) + "' at t = " + time_text(t) +
+          time_text(model_.min_event_interval) + " s apart, " + whose + " at t = " + time_text(t) +
           " (raise max_consecutive_events, or end the run with a Stop block)",
       t);
 }
@@ -347,7 +359,7 @@ void Executor::initialize_blocks() {
     try {
       c.block->initialize(initial);
     } catch (...) {
-      calling_block_ = c.block;  // as call() records it
+      if (calling_block_ == nullptr) calling_block_ = c.block;  // as call() records it
       throw;
     }
   }
@@ -421,6 +433,16 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   double next_event = earliest_hit();
   // hit_ is set only while a step's hits are handled, and all 0 between them.
   std::fill(hit_.begin(), hit_.end(), 0);
+  if (!model_.enabled_subsystems.empty()) {
+    // Each enable as its signal starts: from every output at the start (the rates hit
+    // there included), computed once before the first row.
+    std::fill(enabled_.begin(), enabled_.end(), 1);
+    for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
+    compute_outputs(t);
+    begin_evaluation(t, x, nullptr, true);
+    decide_enables(true);
+    std::fill(hit_.begin(), hit_.end(), 0);
+  }
   for (;;) {
     const bool any_hit = same_time(next_event, t);
     if (any_hit) {

@@ -5,6 +5,7 @@
 //   inside_step.cpp  inside an error-controlled step: zero crossings located, rows logged
 //                    and metrics measured from the dense output
 //   faults.cpp       run-time fault reports, naming the block
+//   enabled.cpp      enabled subsystems: their blocks' calls gated, their enables decided
 #pragma once
 
 #include <algorithm>
@@ -122,11 +123,23 @@ class Executor {
   // returns whether any block set its state: an event, after which the caller computes the
   // outputs again and writes the instant's second row. Restarts the solver.
   bool reset_states(double t);
-  // Counts an event (a located crossing or a reset) at t of `block`'s, and stops a run
-  // whose events recur closer than min_event_interval too many times in a row (Zeno).
-  void note_event(double t, const Block* block);
+  // Counts an event (a located crossing or a reset) at t of `who`'s (a block's index, or
+  // -1 - the index of an enabled subsystem), and stops a run whose events recur closer than
+  // min_event_interval too many times in a row (Zeno).
+  void note_event(double t, int who);
   // The block whose call list entry has this Context's ports.
   const CompiledBlock& block_of(const void* ports) const;
+
+  // enabled.cpp
+  class EnabledMember;
+  // Puts each enabled subsystem's blocks behind a gate, in calls_ (before the schedules).
+  void gate_enabled_subsystems();
+  // Each enabled subsystem's enable from its signal now (a major step's outputs computed):
+  // returns whether one changed (an event), its states or outputs reset as it asks. At the
+  // start, only sets them (outputs 0 where disabled).
+  bool decide_enables(bool at_start);
+  void zero_leaving(const EnabledSubsystem& e);
+  void initialize_members(const EnabledSubsystem& e);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
   // `all`, every one (at the ends of the run).
   void add_metrics(double t, bool all);
@@ -141,8 +154,10 @@ class Executor {
 
   // inside_step.cpp
   void evaluate_crossings(double t, double* x, std::vector<double>& g);
-  // The block of the crossing function that changed sign between crossings_start_ and g.
-  const Block* crossing_block(const std::vector<double>& g) const;
+  // Whose crossing function changed sign between crossings_start_ and g (as note_event's
+  // `who`), or kNobody.
+  int crossing_source(const std::vector<double>& g) const;
+  static constexpr int kNobody = std::numeric_limits<int>::min();
   // Error-controlled integration from t to at most t_limit; returns the time reached, and
   // sets after_crossing_ when it ends just past a located crossing.
   double integrate_adaptive(double t, double t_limit, LogSink* log, RunSummary& summary);
@@ -185,6 +200,9 @@ class Executor {
   std::vector<BlockCall> calls_;  // per block, in model order
   // One per algebraic loop: in the schedules, its call stands for the loop's blocks.
   std::vector<std::unique_ptr<AlgebraicLoopSolver>> loop_solvers_;
+  // Per enabled subsystem: whether it runs now (its gates read it); its blocks' gates.
+  std::vector<char> enabled_;
+  std::vector<std::unique_ptr<EnabledMember>> gates_;
   std::vector<BlockCall> loop_calls_;
   // The plan's call lists, as calls.
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
@@ -196,6 +214,7 @@ class Executor {
   bool hold_mode_ = false;  // at stages: locating zero crossings
   // The step just taken ended at a located crossing, or a block reset its state at its end.
   bool after_crossing_ = false;
+  bool events_possible_ = false;        // blocks that reset, or enabled subsystems: reset_states()
   const void* stop_request_ = nullptr;  // the ports of the block that called stop_run()
   double last_event_ = -std::numeric_limits<double>::infinity();
   long events_in_a_row_ = 0;  // each within min_event_interval of the one before

@@ -18,6 +18,11 @@ void Executor::evaluate_crossings(double t, double* x, std::vector<double>& g) {
          std::span<double>(g.data() + cb.zero_crossing_offset,
                            static_cast<std::size_t>(cb.zero_crossing_count)));
   }
+  // An enable signal, as the stage computed it, changes sign where its subsystem switches.
+  for (std::size_t e = 0; e < model_.enabled_subsystems.size(); ++e) {
+    g[static_cast<std::size_t>(model_.enable_crossing_offset) + e] =
+        signals_[static_cast<std::size_t>(model_.enabled_subsystems[e].signal_offset)];
+  }
 }
 
 // A crossing function that changes sign at a stage and back before the step ends leaves no
@@ -33,15 +38,19 @@ void Executor::watch_stage(double t, double* x) {
   }
 }
 
-const Block* Executor::crossing_block(const std::vector<double>& g) const {
+int Executor::crossing_source(const std::vector<double>& g) const {
   for (const PlannedCall& c : plan_.crossings) {
     const CompiledBlock& cb = model_.blocks[static_cast<std::size_t>(c.block)];
     for (int i = cb.zero_crossing_offset; i < cb.zero_crossing_offset + cb.zero_crossing_count;
          ++i) {
-      if (sign_changed(crossings_start_[i], g[i])) return cb.block.get();
+      if (sign_changed(crossings_start_[i], g[i])) return c.block;
     }
   }
-  return nullptr;
+  for (std::size_t e = 0; e < model_.enabled_subsystems.size(); ++e) {
+    const std::size_t i = static_cast<std::size_t>(model_.enable_crossing_offset) + e;
+    if (sign_changed(crossings_start_[i], g[i])) return -1 - static_cast<int>(e);
+  }
+  return kNobody;
 }
 
 bool Executor::sign_changed(double a, double b) {
@@ -175,7 +184,14 @@ double Executor::integrate_adaptive(double t, double t_limit, LogSink* log, RunS
         solver_->interpolate(theta, continuous_state_);
         t1 = t + theta * h;
         at_crossing = true;
-        note_event(t1, crossing_block(crossings_hi_));
+        // A block that resets counts its resets (reset_states), not its crossings: the
+        // ball's height rising back through 0 just after a bounce is not a second event.
+        const int source = crossing_source(crossings_hi_);
+        // So does an enabled subsystem (decide_enables).
+        if (source == kNobody ||
+            (source >= 0 && !model_.blocks[static_cast<std::size_t>(source)].resets_state)) {
+          note_event(t1, source);
+        }
       }
       ++summary.zero_crossings;
     }
