@@ -2,6 +2,7 @@
 // guard, HitCrossing and Stop, each against a closed form.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -508,7 +509,8 @@ TEST_CASE("a disabled subsystem's discrete blocks are not updated and nesting co
 }
 
 TEST_CASE("an enabled subsystem from a file, and under a fixed step", "[events][enabled]") {
-  const std::string dir = std::filesystem::temp_directory_path() / "blockflow_enabled_test";
+  const std::string dir = std::filesystem::temp_directory_path() /
+                          ("blockflow_enabled_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   {
     std::ofstream(dir + "/acc.xml") << R"(<diagram name="acc" format="1">
@@ -524,6 +526,7 @@ TEST_CASE("an enabled subsystem from a file, and under a fixed step", "[events][
   }
   const Table t = run(compile_file(dir + "/top.xml"));
   const std::vector<double> time = t.times(), y = t.column("y");
+  REQUIRE(time.size() > 200);
   // On the grid the edges fall on steps: exact to rounding.
   for (std::size_t i = 0; i < time.size(); ++i) {
     if (i + 1 < time.size() && time[i + 1] == time[i]) continue;
@@ -560,4 +563,93 @@ TEST_CASE("enabled subsystems' faults name the subsystem at its line", "[events]
     <connect from="one" to="s.u"/>)"),
              Catch::Contains("cannot set output 'y' of block 's.x' (Integrator) to 0: it is the "
                              "block's state itself"));
+}
+
+TEST_CASE("an outport reset to 0 while disabled reads its discrete block's held output again",
+          "[events][enabled]") {
+  // A counter at 0.1 s (offset 0.05) inside, enabled on [0, 0.5) + k, gives 0, 1, .. 4 at
+  // its hits 0.05 .. 0.45; outputs_when_disabled="reset": 0 on [0.5, 1), and from the
+  // enable at 1 (no hit) the 4 it held, until its next hit at 1.05 gives 5.
+  const Table t =
+      run_text(diagram(kSquare + R"(
+    <subsystem name="c" enable="square" outputs_when_disabled="reset">
+      <inport name="u"/><outport name="n"/>
+      <block type="DiscreteIntegrator" name="count" gain="10" sample_time="0.1, 0.05"/>
+      <connect from="u" to="count"/><connect from="count" to="n"/>
+    </subsystem>
+    <connect from="one" to="c.u"/><log signal="c.n" name="n"/>)",
+                       R"(<simulation stop="1.5" solver="dopri5" rtol="1e-10" atol="1e-12"/>)"));
+  const std::vector<double> time = t.times(), n = t.column("n");
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    if (i + 1 < time.size() && time[i + 1] == time[i]) continue;  // an event's first row
+    INFO("t = " << time[i]);
+    if (time[i] > 0.5 + 1e-9 && time[i] < 1 - 1e-9) CHECK(n[i] == 0);
+    if (time[i] > 0.45 + 1e-9 && time[i] < 0.5 - 1e-9) CHECK(n[i] == Approx(4).margin(1e-12));
+    if (time[i] > 1 - 1e-9 && time[i] < 1.05 - 1e-9) CHECK(n[i] == Approx(4).margin(1e-12));
+    if (time[i] > 1.05 + 1e-9 && time[i] < 1.15 - 1e-9) CHECK(n[i] == Approx(5).margin(1e-12));
+  }
+}
+
+TEST_CASE("a subsystem that starts disabled runs nothing until enabled", "[events][enabled]") {
+  // Enabled from t = 0.5 (a Step): its Constant's outport reads 0 before and 2 after, and
+  // the Stop inside, fed by a Constant 1, ends the run at 0.5, not at the start. Run twice:
+  // the second run starts as the first did.
+  const CompiledModel m =
+      compile_text(diagram(R"(
+    <block type="Step" name="on" time="0.5"/>
+    <subsystem name="s" enable="on">
+      <outport name="y"/>
+      <block type="Constant" name="two" value="2"/><block type="Constant" name="yes" value="1"/>
+      <block type="Stop" name="stop"/>
+      <connect from="two" to="y"/><connect from="yes" to="stop"/>
+    </subsystem>
+    <log signal="s.y" name="y"/>)",
+                           R"(<simulation stop="2" solver="rk4" step="0.1"/>)"));
+  for (int run_number = 0; run_number < 2; ++run_number) {
+    const Table t = run(m);
+    INFO("run " << run_number);
+    CHECK(t.summary.stopped_by == "s.stop");
+    CHECK(t.summary.end_time == Approx(0.5).margin(1e-12));
+    const std::vector<double> time = t.times(), y = t.column("y");
+    REQUIRE(time.size() >= 2);
+    for (std::size_t i = 0; i + 1 < time.size(); ++i) CHECK(y[i] == 0);
+    CHECK(y.back() == 2);
+  }
+}
+
+TEST_CASE("a nested enable is decided from its parent's outputs of the same instant",
+          "[events][enabled]") {
+  // P runs on [0, 0.5) + k; inside it C runs while 0.75 - t > 0, as P computes it: C
+  // integrates 1 on [0, 0.5) only, 0.5 in all. At t = 1, P enabled again, C must see
+  // 0.75 - 1 < 0 at once, not the 0.25 P held since 0.5.
+  const Table t = run_text(diagram(kSquare + R"(
+    <block type="Clock" name="clock"/><block type="Constant" name="c" value="0.75"/>
+    <block type="Sum" name="e" signs="+-"/>
+    <connect from="c" to="e.1"/><connect from="clock" to="e.2"/>
+    <subsystem name="P" enable="square">
+      <inport name="e"/><inport name="u"/><outport name="y"/>
+      <block type="Gain" name="g" gain="1"/><connect from="e" to="g"/>
+      <subsystem name="C" enable="g">
+        <inport name="u"/><outport name="y"/>
+        <block type="Integrator" name="x"/><block type="Gain" name="k" gain="1"/>
+        <connect from="u" to="x"/><connect from="x" to="k"/><connect from="k" to="y"/>
+      </subsystem>
+      <connect from="u" to="C.u"/><connect from="C.y" to="y"/>
+    </subsystem>
+    <connect from="e" to="P.e"/><connect from="one" to="P.u"/>
+    <log signal="P.y" name="y"/>)",
+                                   R"(<simulation stop="2" solver="rk4" step="0.01"/>)"));
+  CHECK(t.column("y").back() == Approx(0.5).margin(1e-9));
+}
+
+TEST_CASE("an outport wired straight from an inport of an enabled subsystem is refused",
+          "[events][enabled]") {
+  CHECK_THAT(compile_error(diagram(kSquare + R"(
+    <subsystem name="s" enable="square">
+      <inport name="u"/><outport name="y"/><connect from="u" to="y"/>
+    </subsystem>
+    <connect from="one" to="s.u"/><block type="Gain" name="g"/><connect from="s.y" to="g"/>)")),
+             Catch::Contains("test.xml:5: error: enabled subsystem 's': an outport passes "
+                             "output 'y' of block 'one' (Constant) from outside straight "
+                             "through"));
 }

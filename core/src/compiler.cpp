@@ -452,7 +452,16 @@ class Compiler {
         if (inside(b, g)) e.blocks.push_back(b);
       }
       for (const PortRef& d : e.outports) {
-        if (e.reset_outputs && model_.blocks[d.block].block->outputs()[d.port].state != kNotState) {
+        if (!inside(d.block, g)) {
+          diagnostics_.add(e.where, title + ": an outport passes " + output_name(d.block, d.port) +
+                                        " from outside straight through, and nothing inside "
+                                        "holds it while it is disabled; put a Gain of 1 "
+                                        "between, inside the subsystem");
+          continue;
+        }
+        const bool state = model_.blocks[d.block].block->outputs()[d.port].state != kNotState;
+        if (state && !e.reset_outputs) continue;  // the state itself, held as it is frozen
+        if (state) {
           diagnostics_.add(e.where, title + ": outputs_when_disabled=\"reset\" cannot set " +
                                         output_name(d.block, d.port) +
                                         " to 0: it is the block's state itself; put a Gain "
@@ -905,6 +914,14 @@ class Compiler {
       CompiledBlock& cb = model_.blocks[b];
       if (inherited[b] && cb.updated_at_major_steps && cb.discrete_size > 0 &&
           cb.sample_time.kind() == SampleTime::Kind::kConstant) {
+        cb.sample_time = SampleTime::continuous();
+        promoted = true;
+      }
+    }
+    // Nothing in an enabled subsystem is constant: its outputs change as it switches, and a
+    // constant block runs once, before the first enable is known.
+    for (CompiledBlock& cb : model_.blocks) {
+      if (cb.enabled_subsystem >= 0 && cb.sample_time.kind() == SampleTime::Kind::kConstant) {
         cb.sample_time = SampleTime::continuous();
         promoted = true;
       }

@@ -256,7 +256,7 @@ void Executor::major_step_at_hit(double t, LogSink* log, bool first) {
   check_finite(t, true);
   if (log != nullptr) write_row(*log, t);
   add_metrics(t, first);
-  if (events_possible_ && reset_states(t)) {  // the instant's second row
+  if (events_possible_ && reset_states(t, true)) {  // the instant's second row
     compute_outputs(t);
     check_finite(t, true);
     if (log != nullptr) write_row(*log, t);
@@ -279,7 +279,7 @@ void Executor::major_step_between_hits(double t, LogSink* log, bool first) {
   check_finite(t, false);
   if (log != nullptr && logs_every_step_) write_row(*log, t);
   if (metrics_every_step_ || first) add_metrics(t, first);
-  if (events_possible_ && reset_states(t)) {  // the instant's second row
+  if (events_possible_ && reset_states(t, false)) {  // the instant's second row
     outputs_between_hits(t);
     check_finite(t, false);
     if (log != nullptr && logs_every_step_) write_row(*log, t);
@@ -288,9 +288,21 @@ void Executor::major_step_between_hits(double t, LogSink* log, bool first) {
   call_each(step_update_calls_, &Block::update);
 }
 
-bool Executor::reset_states(double t) {
+bool Executor::reset_states(double t, bool at_hit) {
   begin_evaluation(t, continuous_state_.data(), nullptr, true);
-  bool any = !model_.enabled_subsystems.empty() && decide_enables(false);
+  bool any = false;
+  // An enable may follow from another's outputs (a nested subsystem's from its parent's):
+  // decided again from the outputs after each change, a pass per level at most.
+  for (std::size_t pass = 0; pass <= enabled_.size() && decide_enables(false); ++pass) {
+    any = true;
+    state_placed_ = false;  // states_when_enabling="reset" may have set the state
+    if (at_hit) {
+      compute_outputs(t);
+    } else {
+      outputs_between_hits(t);
+    }
+    begin_evaluation(t, continuous_state_.data(), nullptr, true);
+  }
   int first = kNobody;
   for (std::size_t i = 0; i < reset_calls_.size(); ++i) {
     BlockCall& c = reset_calls_[i];
@@ -434,13 +446,10 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   // hit_ is set only while a step's hits are handled, and all 0 between them.
   std::fill(hit_.begin(), hit_.end(), 0);
   if (!model_.enabled_subsystems.empty()) {
-    // Each enable as its signal starts: from every output at the start (the rates hit
-    // there included), computed once before the first row.
-    std::fill(enabled_.begin(), enabled_.end(), 1);
+    // Each enable as its signal starts (the rates hit there computed too), before the first
+    // row.
     for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
-    compute_outputs(t);
-    begin_evaluation(t, x, nullptr, true);
-    decide_enables(true);
+    start_enables(t);
     std::fill(hit_.begin(), hit_.end(), 0);
   }
   for (;;) {

@@ -119,10 +119,11 @@ class Executor {
   void major_step_between_hits(double t, LogSink* log, bool first);
   // The outputs of a major step without a hit: those that change between hits.
   void outputs_between_hits(double t);
-  // The resets due at the major step t (Block::reset), from the outputs computed there;
-  // returns whether any block set its state: an event, after which the caller computes the
-  // outputs again and writes the instant's second row. Restarts the solver.
-  bool reset_states(double t);
+  // The enables and resets due at the major step t (Block::reset), from the outputs computed
+  // there (`at_hit`: by compute_outputs); returns whether any changed: an event, after which
+  // the caller computes the outputs again and writes the instant's second row. Restarts the
+  // solver.
+  bool reset_states(double t, bool at_hit);
   // Counts an event (a located crossing or a reset) at t of `who`'s (a block's index, or
   // -1 - the index of an enabled subsystem), and stops a run whose events recur closer than
   // min_event_interval too many times in a row (Zeno).
@@ -134,11 +135,15 @@ class Executor {
   class EnabledMember;
   // Puts each enabled subsystem's blocks behind a gate, in calls_ (before the schedules).
   void gate_enabled_subsystems();
+  // Each enabled subsystem's enable at the start of a run, and the outputs there.
+  void start_enables(double t);
   // Each enabled subsystem's enable from its signal now (a major step's outputs computed):
-  // returns whether one changed (an event), its states or outputs reset as it asks. At the
-  // start, only sets them (outputs 0 where disabled).
+  // returns whether one changed (an event, but at the start), its states or outputs reset
+  // as it asks.
   bool decide_enables(bool at_start);
-  void zero_leaving(const EnabledSubsystem& e);
+  // Sets enabled subsystem g's outports to 0, keeping what its blocks had there; and back.
+  void zero_outports(std::size_t g);
+  void restore_outports(std::size_t g);
   void initialize_members(const EnabledSubsystem& e);
   // Adds the metrics due at t: those of continuous signals, and held ones at their hits;
   // `all`, every one (at the ends of the run).
@@ -203,6 +208,8 @@ class Executor {
   // Per enabled subsystem: whether it runs now (its gates read it); its blocks' gates.
   std::vector<char> enabled_;
   std::vector<std::unique_ptr<EnabledMember>> gates_;
+  std::vector<char> outports_zeroed_;               // per enabled subsystem
+  std::vector<std::vector<double>> held_outports_;  // what was there before
   std::vector<BlockCall> loop_calls_;
   // The plan's call lists, as calls.
   Schedule constant_calls_, major_calls_, continuous_calls_, every_step_calls_, minor_calls_,
