@@ -6,8 +6,10 @@
 //                                                             but for those read only at hits)
 //     check every signal is finite                           (else SimulationError)
 //     log the columns due at t
+//     enabled subsystems' enables and blocks' resets at t; if any changed (an event):
+//       the outputs again, a second row at t, the solver restarted (docs/events.md)
 //     discrete updates of the blocks hit at t
-//     if t == stop: done
+//     if t == stop or a block asked to stop: done
 //     fixed-step solver:
 //       t_next = min(next hit of any rate, next solver grid point, stop)
 //       integrate the continuous states from t to t_next    (minor steps: continuous
