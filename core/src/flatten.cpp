@@ -368,11 +368,12 @@ class Flattener {
     }
     // Each enable signal is the enclosing diagram's (any of its subsystems' outports among
     // them), found once every port there is driven.
-    for (const auto& [group, s] : enabled_here) {
+    for (const auto& enabled : enabled_here) {
+      const SubsystemDefinition& s = *enabled.second;
       Endpoint source;
       source.kind = Endpoint::Kind::kFault;
-      diagnostics_.collect([&] { source = signal(i, *s->enable, s->where, false); });
-      pending_groups_.push_back({group, source});
+      diagnostics_.collect([&] { source = signal(i, *s.enable, s.where, false); });
+      pending_groups_.push_back({enabled.first, source});
     }
     if (i == 0) out_.connections.reserve(out_.connections.size() + d.connections.size());
     for (const ConnectionDefinition& c : d.connections) connect(i, c);
@@ -526,13 +527,15 @@ class Flattener {
       FlatConnection& c = out_.connections[p.connection];
       diagnostics_.collect([&] { c.from = resolve(p.from, c.where); });
     }
-    for (const auto& [group, source] : pending_groups_) {
-      FlatGroup& g = out_.groups[static_cast<std::size_t>(group)];
-      diagnostics_.collect([&] { g.signal = resolve(source, g.where); });
-      const Instance& in = instances_[group_instances_[static_cast<std::size_t>(group)]];
-      for (const auto& [name, driver] : in.outport_drivers) {
+    // (No structured bindings: clang 14 cannot capture them in the lambdas.)
+    for (const std::pair<int, Endpoint>& pending : pending_groups_) {
+      const std::size_t group = static_cast<std::size_t>(pending.first);
+      FlatGroup& g = out_.groups[group];
+      diagnostics_.collect([&] { g.signal = resolve(pending.second, g.where); });
+      const Instance& in = instances_[group_instances_[group]];
+      for (const auto& outport : in.outport_drivers) {
         FlatPort& port = g.outports.emplace_back();
-        diagnostics_.collect([&] { port = resolve(driver, g.where); });
+        diagnostics_.collect([&] { port = resolve(outport.second, g.where); });
       }
     }
   }
