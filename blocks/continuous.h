@@ -38,14 +38,16 @@ class Integrator final : public Block {
 
 // The Integrator with Simulink's options: a state held between `lower` and `upper` (it stops
 // at a limit and leaves it when the input turns back) and a reset on the edges of input
-// `reset` (or while it is non-zero) to `initial` or to input `x0`. Each switch is an event:
-// located by a zero crossing, applied by reset() at the major step just past it.
+// `reset` (or, level, where it becomes non-zero, held while it stays so) to `initial` or to
+// input `x0`. Each switch is an event: located by a zero crossing, applied by reset() at the
+// major step just past it.
 //
 // Modes, per state element: the limit it is held at (-1, 0, +1); then, per element of the
 // reset signal, what it was at the last major step (0 before the first; else 2 + its sign).
 class IntegratorWithEvents final : public Block {
  public:
-  // <block type="Integrator" name="v" reset="falling" initial_source="external"/>
+  // <block type="Integrator" name="v" reset="falling" initial_source="external"
+  //        state_port="on"/>
   struct Ports {
     bool saturation = false;  // -1/0/+1: the limit held at
     bool state = false;       // x again, as Simulink's state port
@@ -55,10 +57,11 @@ class IntegratorWithEvents final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void initialize(InitialContext& c) const override;
-  // The limit each element is held at, decided at major steps; the saturation output.
+  // The saturation output: the limit each element is held at (as reset() decided it).
   void output(Context& c) const override;
   void derivatives(Context& c) const override;
   void zero_crossings(Context& c, std::span<double> g) const override;
+  // At every major step: the resets due, then the limits held (the state put on one).
   bool reset(ResetContext& c) const override;
 
  private:
