@@ -36,13 +36,12 @@ IntegratorWithEvents::IntegratorWithEvents(Eigen::VectorXd initial, Limits limit
     : initial_(std::move(initial)),
       limits_(std::move(limits)),
       edge_(edge),
-      external_initial_(external_initial),
       has_saturation_port_(ports.saturation) {
   // reset() reads `reset`, `x0` and u after every output of the instant: no feedthrough.
   declare_input("u", kInheritedWidth, Feedthrough::kNone);
   if (edge_ != ResetEdge::kNone)
     reset_port_ = declare_input("reset", kInheritedWidth, Feedthrough::kNone);
-  if (external_initial_) x0_port_ = declare_input("x0", kInheritedWidth, Feedthrough::kNone);
+  if (external_initial) x0_port_ = declare_input("x0", kInheritedWidth, Feedthrough::kNone);
   declare_state_output("y", 0);
   if (ports.saturation) declare_output("saturation", kInheritedWidth, DependsOn::nothing());
   if (ports.state) declare_state_output("state", 0);
@@ -140,7 +139,7 @@ bool IntegratorWithEvents::reset(ResetContext& c) const {
       seen = ResetMemory::remember(r[j]);
       if (!due) continue;
       for (int i = reset_width_ == 1 ? 0 : j; i < (reset_width_ == 1 ? width_ : j + 1); ++i) {
-        if (external_initial_) {
+        if (x0_port_ >= 0) {
           const auto x0 = c.input(x0_port_);
           set(i, x0[x0.size() == 1 ? 0 : i]);
         } else {

@@ -68,7 +68,6 @@ class IntegratorWithEvents final : public Block {
   InitialState initial_;
   Limits limits_;
   ResetEdge edge_;
-  bool external_initial_;
   bool has_saturation_port_;
   int reset_port_ = -1, x0_port_ = -1;
   int width_ = 0, reset_width_ = 0;  // set by configure()
