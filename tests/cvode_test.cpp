@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -202,4 +204,73 @@ TEST_CASE("a state that blows up ends a cvode run with a failure at its block, n
                                             "'x' (ODE)"));
     CHECK(std::count(o.csv.begin(), o.csv.end(), '\n') < 5000);
   }
+}
+
+namespace {
+
+// The values of `t`'s row at each time (a time written twice, before and after an event:
+// its last row).
+std::map<double, std::vector<double>> rows_by_time(const Table& t) {
+  std::map<double, std::vector<double>> rows;
+  for (const std::vector<double>& row : t.rows) rows[row.front()] = row;
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("every shipped diagram runs under cvode as under dopri5", "[solver][cvode]") {
+  // Both at rtol 1e-10 and atol 1e-12, each run's rows compared at the times both wrote (the
+  // sample hits, the stop) and at their last rows (a Stop block's event, located by each to
+  // its own accuracy), each column against max(1, its largest |value|). Local errors of 1e-10
+  // add up over 10^4 steps, and the PID's derivative in the LuGre diagrams amplifies them:
+  // 1e-6 is the bound (measured: 4e-7 at most, in rbf_pid_lugre's u).
+  const double tolerance = 1e-6;
+  int diagrams = 0;
+  for (const char* folder : {"diagrams", "diagrams/examples", "examples/models"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(source_path(folder))) {
+      if (entry.path().extension() != ".xml") continue;
+      const std::string file = entry.path().string();
+      if (!load_diagram_file(file).inports.empty()) continue;  // a subsystem, run by others
+      DYNAMIC_SECTION(std::string(folder) + "/" + entry.path().filename().string()) {
+        CompileOptions options;
+        options.rtol = "1e-10";
+        options.atol = "1e-12";
+        options.solver = "dopri5";
+        const Table reference = run(compile_file(file, options));
+        options.solver = "cvode";
+        const Table measured = run(compile_file(file, options));
+        REQUIRE(measured.header == reference.header);
+        std::vector<double> scale(reference.header.size(), 1.0);
+        for (const std::vector<double>& row : reference.rows) {
+          for (std::size_t j = 1; j < row.size(); ++j) {
+            if (std::isfinite(row[j])) scale[j] = std::max(scale[j], std::abs(row[j]));
+          }
+        }
+        const auto worst_difference = [&](const std::vector<double>& a,
+                                          const std::vector<double>& b) {
+          double worst = 0;
+          for (std::size_t j = 1; j < a.size(); ++j) {
+            if (std::isnan(a[j]) != std::isnan(b[j])) return HUGE_VAL;
+            if (std::isnan(a[j])) continue;  // a column neither has written yet
+            worst = std::max(worst, std::abs(a[j] - b[j]) / scale[j]);
+          }
+          return worst;
+        };
+        const std::map<double, std::vector<double>> cvode_rows = rows_by_time(measured);
+        double worst = worst_difference(reference.rows.back(), measured.rows.back());
+        int common = 0;
+        for (const auto& [time, row] : rows_by_time(reference)) {
+          const auto other = cvode_rows.find(time);
+          if (other == cvode_rows.end()) continue;
+          ++common;
+          worst = std::max(worst, worst_difference(row, other->second));
+        }
+        INFO(common << " common times; largest scaled difference " << worst);
+        CHECK(common >= 1);
+        CHECK(worst <= tolerance);
+        ++diagrams;
+      }
+    }
+  }
+  CHECK(diagrams > 0);
 }
