@@ -91,7 +91,8 @@ Table run(const CompiledModel& model, const SimulationOptions& options) {
     for (std::size_t i = 0; i <= line.size(); ++i) {
       if (i == line.size() || line[i] == ',') {
         const std::string cell = line.substr(begin, i - begin);
-        row.push_back(cell.empty() ? std::nan("") : std::stod(cell));
+        // strtod, not stod: a subnormal value (1e-316) is a value, not an error.
+        row.push_back(cell.empty() ? std::nan("") : std::strtod(cell.c_str(), nullptr));
         begin = i + 1;
       }
     }
