@@ -55,10 +55,15 @@ if(BLOCKFLOW_SUNDIALS_VERSION VERSION_LESS 6.4 OR NOT BLOCKFLOW_SUNDIALS_VERSION
 endif()
 set(BLOCKFLOW_SUNDIALS_LIBRARIES)
 foreach(_library sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense
-                 sundials_sunnonlinsolfixedpoint)
+                 sundials_sunmatrixsparse sundials_sunlinsolklu sundials_sunnonlinsolfixedpoint)
   find_library(_path_${_library} ${_library} REQUIRED)
   list(APPEND BLOCKFLOW_SUNDIALS_LIBRARIES ${_path_${_library}})
 endforeach()
+# KLU (SuiteSparse's sparse LU, libsuitesparse-dev), behind SUNDIALS' sunlinsol_klu.
+find_path(BLOCKFLOW_KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse)
+if(NOT BLOCKFLOW_KLU_INCLUDE_DIR)
+  message(FATAL_ERROR "KLU not found: run scripts/setup (it installs libsuitesparse-dev)")
+endif()
 message(STATUS "SUNDIALS ${BLOCKFLOW_SUNDIALS_VERSION}: ${BLOCKFLOW_SUNDIALS_INCLUDE_DIR}")
 
 add_subdirectory(core)

@@ -12,6 +12,7 @@ add_library(blockflow_core SHARED
   src/algebraic_loops.cpp
   src/dependence.cpp
   src/execution_order.cpp
+  src/jacobian_sparsity.cpp
   src/expression.cpp
   src/flatten.cpp
   src/loader.cpp
@@ -46,7 +47,8 @@ target_link_libraries(blockflow_core
   PUBLIC Eigen3::Eigen
   PRIVATE Boost::graph EXPAT::EXPAT muparser::muparser Threads::Threads ${CMAKE_DL_LIBS}
           ${BLOCKFLOW_SUNDIALS_LIBRARIES})
-target_include_directories(blockflow_core SYSTEM PRIVATE ${BLOCKFLOW_SUNDIALS_INCLUDE_DIR})
+target_include_directories(blockflow_core SYSTEM PRIVATE ${BLOCKFLOW_SUNDIALS_INCLUDE_DIR}
+                                                        ${BLOCKFLOW_KLU_INCLUDE_DIR})
 set_target_properties(blockflow_core PROPERTIES
   OUTPUT_NAME blockflow
   EXPORT_NAME core

@@ -17,6 +17,7 @@ add_executable(blockflow_tests
   events_test.cpp
   from_file_test.cpp
   hostile_input_test.cpp
+  jacobian_sparsity_test.cpp
   logic_blocks_test.cpp
   lookup_blocks_test.cpp
   hierarchy_test.cpp

@@ -1,7 +1,10 @@
 // cvode and cvode_adams: SUNDIALS' CVODE behind the Solver interface (docs/solvers.md).
-// BDF of variable order 1-5 with a Newton iteration on a dense LU (CVODE's own
-// difference-quotient Jacobian), or Adams-Moulton of order 1-12 with a fixed-point
-// iteration for non-stiff plants. One call of step() is one CVODE step (CV_ONE_STEP), never
+// BDF of variable order 1-5 with a Newton iteration, or Adams-Moulton of order 1-12 with a
+// fixed-point iteration for non-stiff plants. BDF's Jacobian is formed by difference
+// quotients: CVODE's own, one evaluation per state, where every derivative may read every
+// state; else ours, one evaluation per group of states no derivative reads two of (from the
+// diagram's sparsity, see jacobian_sparsity.h), into a dense LU or, for a large and sparse
+// system, KLU's sparse LU. One call of step() is one CVODE step (CV_ONE_STEP), never
 // past the engine's limit (CVodeSetStopTime); interpolate() is CVODE's dense output over
 // that step (CVodeGetDky), from which the engine locates zero crossings and logs rows.
 #include "cvode_solver.h"
@@ -10,7 +13,9 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
@@ -22,8 +27,14 @@
 #include <utility>
 #include <vector>
 
+#include "jacobian_sparsity.h"
+
 namespace blockflow::detail {
 namespace {
+
+// From this many states, a Jacobian with at most a quarter of its entries nonzero is
+// factorised sparse (KLU): below it a dense LU costs little, and KLU's ordering more.
+constexpr int kSparseStates = 50;
 
 class CvodeSolver final : public Solver {
  public:
@@ -155,9 +166,7 @@ class CvodeSolver final : public Solver {
       check(CVodeSVtolerances(memory_, settings_.rtol, absolute_), "CVodeSVtolerances");
     }
     if (stiff_) {
-      matrix_ = SUNDenseMatrix(n_, n_, context_);
-      linear_ = SUNLinSol_Dense(y_, matrix_, context_);
-      check(CVodeSetLinearSolver(memory_, linear_, matrix_), "CVodeSetLinearSolver");
+      configure_linear_solver();
     } else {
       nonlinear_ = SUNNonlinSol_FixedPoint(y_, 0, context_);
       check(CVodeSetNonlinearSolver(memory_, nonlinear_), "CVodeSetNonlinearSolver");
@@ -173,6 +182,86 @@ class CvodeSolver final : public Solver {
       check(CVodeSetMaxOrd(memory_, std::min(settings_.max_order, highest)), "CVodeSetMaxOrd");
     }
     check(CVodeSetMaxErrTestFails(memory_, settings_.max_rejections), "CVodeSetMaxErrTestFails");
+  }
+
+  // The Newton iteration's linear solver, and the Jacobian's difference quotients where the
+  // system's sparsity groups its states.
+  void configure_linear_solver() {
+    sparsity_ = n_ > 1 ? system_->jacobian_sparsity() : nullptr;
+    if (sparsity_ != nullptr) groups_ = independent_columns(*sparsity_);
+    if (groups_.size() >= static_cast<std::size_t>(n_)) sparsity_ = nullptr;  // nothing saved
+    const long nonzeros = sparsity_ == nullptr ? 0 : static_cast<long>(sparsity_->rows.size());
+    sparse_ = sparsity_ != nullptr && n_ >= kSparseStates &&
+              4 * nonzeros <= static_cast<long>(n_) * n_;
+    if (sparse_) {
+      matrix_ = SUNSparseMatrix(n_, n_, nonzeros, CSC_MAT, context_);
+      linear_ = SUNLinSol_KLU(y_, matrix_, context_);
+    } else {
+      matrix_ = SUNDenseMatrix(n_, n_, context_);
+      linear_ = SUNLinSol_Dense(y_, matrix_, context_);
+    }
+    if (matrix_ == nullptr || linear_ == nullptr) throw std::bad_alloc();
+    check(CVodeSetLinearSolver(memory_, linear_, matrix_), "CVodeSetLinearSolver");
+    if (sparsity_ != nullptr) {
+      increments_.resize(static_cast<std::size_t>(n_));
+      check(CVodeSetJacFn(memory_, &CvodeSolver::jacobian), "CVodeSetJacFn");
+    }
+  }
+
+  static int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* self, N_Vector tmp1,
+                      N_Vector tmp2, N_Vector tmp3) {
+    return static_cast<CvodeSolver*>(self)->difference_quotients(t, y, fy, J, tmp1, tmp2, tmp3);
+  }
+
+  // df/dx by forward differences, a group of columns per evaluation, with CVODE's own
+  // increments (cvLsDenseDQJac): sqrt(unit roundoff) relative to |x_j|, at least a size
+  // the error weights and the step make significant.
+  int difference_quotients(double t, N_Vector y_vector, N_Vector f_vector, SUNMatrix J,
+                           N_Vector weights, N_Vector perturbed_vector, N_Vector f_perturbed) {
+    check(CVodeGetErrWeights(memory_, weights), "CVodeGetErrWeights");
+    double h = 0;
+    CVodeGetCurrentStep(memory_, &h);
+    const double roundoff = std::numeric_limits<double>::epsilon();
+    const double f_norm = N_VWrmsNorm(f_vector, weights);
+    const double smallest = f_norm != 0 ? 1000 * std::abs(h) * roundoff * n_ * f_norm : 1;
+    const double* y = N_VGetArrayPointer(y_vector);
+    const double* f = N_VGetArrayPointer(f_vector);
+    const double* w = N_VGetArrayPointer(weights);
+    double* perturbed = N_VGetArrayPointer(perturbed_vector);
+    const double* fp = N_VGetArrayPointer(f_perturbed);
+    std::copy(y, y + n_, perturbed);
+    const std::vector<int>& starts = sparsity_->column_starts;
+    const std::vector<int>& rows = sparsity_->rows;
+    double* values = sparse_ ? SUNSparseMatrix_Data(J) : nullptr;
+    for (const std::vector<int>& group : groups_) {
+      for (int j : group) {
+        const double step = std::max(std::sqrt(roundoff) * std::abs(y[j]), smallest / w[j]);
+        perturbed[j] = y[j] + step;
+        increments_[static_cast<std::size_t>(j)] = perturbed[j] - y[j];  // exactly as taken
+      }
+      if (right_hand_side(t, perturbed_vector, f_perturbed, this) != 0) return -1;
+      ++stats_.evaluations;
+      for (int j : group) {
+        const double inverse = 1 / increments_[static_cast<std::size_t>(j)];
+        double* column = sparse_ ? nullptr : SUNDenseMatrix_Column(J, j);
+        for (int k = starts[static_cast<std::size_t>(j)]; k < starts[static_cast<std::size_t>(j) + 1];
+             ++k) {
+          const int i = rows[static_cast<std::size_t>(k)];
+          const double quotient = (fp[i] - f[i]) * inverse;
+          if (sparse_) {
+            values[k] = quotient;
+          } else {
+            column[i] = quotient;
+          }
+        }
+        perturbed[j] = y[j];
+      }
+    }
+    if (sparse_) {  // CVODE zeroes the matrix, pattern and all, before asking for it
+      std::copy(starts.begin(), starts.end(), SUNSparseMatrix_IndexPointers(J));
+      std::copy(rows.begin(), rows.end(), SUNSparseMatrix_IndexValues(J));
+    }
+    return 0;
   }
 
   // The state whose local error estimate, weighted as the test weighs it, is the largest.
@@ -286,6 +375,11 @@ class CvodeSolver final : public Solver {
   SUNLinearSolver linear_ = nullptr;
   SUNNonlinearSolver nonlinear_ = nullptr;
   OdeSystem* system_ = nullptr;
+  // BDF's Jacobian by groups of columns (when sparsity_ is set), into a sparse matrix or not.
+  const JacobianSparsity* sparsity_ = nullptr;
+  std::vector<std::vector<int>> groups_;
+  std::vector<double> increments_;
+  bool sparse_ = false;
   std::exception_ptr failure_;
   std::string message_;
   bool initialized_ = false, started_ = false, restart_ = false;

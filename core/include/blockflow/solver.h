@@ -24,6 +24,15 @@ struct StateRange {
 
 class OdeSystemParts;
 
+// Where the Jacobian df/dx of a system may be nonzero, by column: the derivatives x_i' that
+// may change with state j are rows[column_starts[j]] ... rows[column_starts[j + 1] - 1],
+// sorted; every other entry of column j is zero.
+struct JacobianSparsity {
+  int size = 0;
+  std::vector<int> column_starts;  // size + 1
+  std::vector<int> rows;
+};
+
 // The continuous part of a model as the solver sees it: dx/dt = f(t, x).
 class OdeSystem {
  public:
@@ -39,6 +48,10 @@ class OdeSystem {
   // A fixed-step method also leaves there the state its step reached (see
   // Solver::leaves_state_in_stage).
   virtual double* stage_state() { return nullptr; }
+
+  // Where df/dx may be nonzero, or nullptr: anywhere. Computed at the first call, kept
+  // for the system's life.
+  virtual const JacobianSparsity* jacobian_sparsity() { return nullptr; }
 
   // The system in parts (see OdeSystemParts), or nullptr: whole. Not virtual: a solver
   // that can use parts asks at every step.

@@ -8,6 +8,7 @@
 #include "algebraic_loop_solver.h"
 #include "blockflow/detail/context_layout.h"
 #include "blockflow/error.h"
+#include "jacobian_sparsity.h"
 #include "run/gated_member.h"
 
 namespace blockflow::detail {
@@ -38,6 +39,10 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts {
   int size() const override { return e_.model_.continuous_state_size; }
   // The signal buffer's copy of the state: a stage built there needs no copy.
   double* stage_state() override { return e_.signals_.data(); }
+  const JacobianSparsity* jacobian_sparsity() override {
+    if (!sparsity_) sparsity_ = derivative_sparsity(e_.model_);
+    return &*sparsity_;
+  }
   void derivatives(double t, const double* x, double* dx, bool outputs_current) override {
     // Blocks read the state through the view initialize() writes through; at a stage they
     // can only read it (Context::continuous_state is const).
@@ -79,6 +84,7 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts {
   }
 
   Executor& e_;
+  std::optional<JacobianSparsity> sparsity_;
 };
 
 Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
