@@ -13,3 +13,6 @@ add_executable(engine_bench engine_bench.cpp)
 find_package(fmt 9 REQUIRED)
 target_link_libraries(engine_bench PRIVATE blockflow::core blockflow::blocks blockflow_twins fmt::fmt)
 target_compile_definitions(engine_bench PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(ivp_bench ivp_bench.cpp)
+target_link_libraries(ivp_bench PRIVATE blockflow::core blockflow::blocks)

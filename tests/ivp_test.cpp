@@ -6,7 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blockflow/text.h"
@@ -18,36 +24,55 @@ using namespace blockflow::testing;
 namespace {
 
 struct Problem {
-  const char* file;
-  std::vector<double> reference;  // at the diagram's stop time, from the Test Set
-  double atol_per_rtol;           // atol = rtol * this: the size of the small components
-  double floor;                   // digits of components below it count against it
+  std::string file;
+  std::string kind;               // stiff, robustness or nonstiff
+  double atol_per_rtol = 1;       // atol = rtol * this: the size of the small components
+  double floor = 0;               // digits of components below it count against it
+  std::vector<double> reference;  // at the diagram's stop time
 };
 
-const std::vector<Problem>& problems() {
-  static const std::vector<Problem> all = {
-      {"hires.xml",
-       {0.7371312573325668e-3, 0.1442485726316185e-3, 0.5888729740967575e-4, 0.1175651343283149e-2,
-        0.2386356198831331e-2, 0.6238968252742796e-2, 0.2849998395185769e-2, 0.2850001604814231e-2},
-       1e-4,
-       0},
-      {"rober.xml",
-       {0.2083340149701255e-07, 0.8333360770334713e-13, 0.9999999791665050},
-       1e-8,
-       1e-12},
-      {"orego.xml", {0.1000814870318523e1, 0.1228178521549917e4, 0.1320554942846706e3}, 1, 0},
-      {"vdpol.xml", {1.706167732170483, -0.8928097010247975e-3}, 1, 0},
-      {"pollu.xml",
-       {0.5646255480022769e-1, 0.1342484130422339, 0.4139734331099427e-8, 0.5523140207484359e-2,
-        0.2018977262302196e-6, 0.1464541863493966e-6, 0.7784249118997964e-1, 0.3245075353396018,
-        0.7494013383880406e-2, 0.1622293157301561e-7, 0.1135863833257075e-7, 0.2230505975721359e-2,
-        0.2087162882798630e-3, 0.1396921016840158e-4, 0.8964884856898295e-2, 0.4352846369330103e-17,
-        0.6899219696263405e-2, 0.1007803037365946e-3, 0.1772146513969984e-5,
-        0.5682943292316392e-4},
-       1e-4,
-       0},
-  };
+// tests/ivp/problems.csv, which scripts/bench reads too.
+const std::vector<Problem>& all_problems() {
+  static const std::vector<Problem> all = [] {
+    std::vector<Problem> problems;
+    std::ifstream in(source_path("tests/ivp/problems.csv"));
+    std::string line;
+    bool header = true;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (std::exchange(header, false)) continue;
+      std::istringstream fields(line);
+      Problem p;
+      std::string atol, floor, reference;
+      std::getline(fields, p.file, ',');
+      std::getline(fields, p.kind, ',');
+      std::getline(fields, atol, ',');
+      std::getline(fields, floor, ',');
+      std::getline(fields, reference);
+      p.atol_per_rtol = std::strtod(atol.c_str(), nullptr);
+      p.floor = std::strtod(floor.c_str(), nullptr);
+      std::istringstream values(reference);
+      for (std::string v; values >> v;) p.reference.push_back(std::strtod(v.c_str(), nullptr));
+      problems.push_back(p);
+    }
+    return problems;
+  }();
   return all;
+}
+
+const Problem& problem(const std::string& file) {
+  for (const Problem& p : all_problems()) {
+    if (p.file == file) return p;
+  }
+  throw std::invalid_argument(file + " is not in tests/ivp/problems.csv");
+}
+
+std::vector<Problem> problems_of_kind(const std::string& kind) {
+  std::vector<Problem> chosen;
+  for (const Problem& p : all_problems()) {
+    if (p.kind == kind) chosen.push_back(p);
+  }
+  return chosen;
 }
 
 // -log10 of the largest relative error of the end values (relative to `floor` at least).
@@ -72,7 +97,9 @@ TEST_CASE(
     "the Test Set's stiff problems: digits follow the tolerance under cvode and "
     "rosenbrock23",
     "[solver][cvode][ivp]") {
-  for (const Problem& p : problems()) {
+  const std::vector<Problem> stiff = problems_of_kind("stiff");
+  REQUIRE(stiff.size() == 5);
+  for (const Problem& p : stiff) {
     for (const char* solver : {"cvode", "rosenbrock23"}) {
       for (double rtol : {1e-4, 1e-6, 1e-8}) {
         INFO(p.file << " " << solver << " rtol " << rtol);
@@ -86,7 +113,7 @@ TEST_CASE(
 
 TEST_CASE("cvode at rtol 1e-10 gives at least 6 digits on every stiff problem of the set",
           "[solver][cvode][ivp]") {
-  for (const Problem& p : problems()) {
+  for (const Problem& p : problems_of_kind("stiff")) {
     INFO(p.file);
     CHECK(digits(p, "cvode", 1e-10) >= 6);  // measured 7.1 (vdpol) to 9.1 (pollu)
   }
@@ -95,7 +122,7 @@ TEST_CASE("cvode at rtol 1e-10 gives at least 6 digits on every stiff problem of
 TEST_CASE("the Arenstorf orbit comes back to its start under dopri5 and cvode_adams",
           "[solver][cvode][ivp]") {
   // Periodic: the reference at T is the initial state (digits against 1 at least).
-  const Problem orbit{"arenstorf.xml", {0.994, 0, 0, -2.00158510637908252240537862224}, 1e-2, 1};
+  const Problem& orbit = problem("arenstorf.xml");
   for (const char* solver : {"dopri5", "cvode_adams"}) {
     INFO(solver);
     const double loose = digits(orbit, solver, 1e-6), tight = digits(orbit, solver, 1e-10);
@@ -109,12 +136,9 @@ TEST_CASE("the Arenstorf orbit comes back to its start under dopri5 and cvode_ad
 TEST_CASE("E5 runs its 13 decades under cvode and rosenbrock23, to a few digits",
           "[solver][cvode][ivp]") {
   // A robustness test: the concentrations end near 1e-22 (x4 at 0, x1 at 1e-290), each
-  // error counted against 1e-22 at least; atol is rtol * 1e-20. At rtol 1e-4 the answer is
+  // error counted against 1e-22 at least; atol is rtol * 1e-20 (tests/ivp/problems.csv). At rtol 1e-4 the answer is
   // not expected to be right (measured -4.6 and -0.7 digits) but the run must end.
-  const Problem e5{"e5.xml",
-                   {0.1152903278711829e-290, 0.8867655517642120e-22, 0.8854814626268838e-22, 0},
-                   1e-20,
-                   1e-22};
+  const Problem& e5 = problem("e5.xml");
   for (const char* solver : {"cvode", "rosenbrock23"}) {
     INFO(solver);
     CHECK_NOTHROW(digits(e5, solver, 1e-4));
@@ -127,17 +151,7 @@ TEST_CASE("E5 runs its 13 decades under cvode and rosenbrock23, to a few digits"
 
 TEST_CASE("the Pleiades under dopri5 and cvode_adams: digits follow the tolerance",
           "[solver][cvode][ivp]") {
-  const Problem plei{
-      "plei.xml",
-      {0.3706139143970502,   0.3237284092057233e1,  -0.3222559032418324e1, 0.6597091455775310,
-       0.3425581707156584,   0.1562172101400631e1,  -0.7003092922212495,   -0.3943437585517392e1,
-       -0.3271380973972550e1, 0.5225081843456543e1,  -0.2590612434977470e1, 0.1198213693392275e1,
-       -0.2429682344935824,  0.1091449240428980e1,  0.3417003806314313e1,  0.1354584501625501e1,
-       -0.2590065597810775e1, 0.2025053734714242e1,  -0.1155815100160448e1, -0.8072988170223021,
-       0.5952396354208710,   -0.3741244961234010e1, 0.3773459685750630,    0.9386858869551073,
-       0.3667922227200571,   -0.3474046353808490,   0.2344915448180937e1,  -0.1947020434263292e1},
-      1,
-      1};
+  const Problem& plei = problem("plei.xml");
   for (const char* solver : {"dopri5", "cvode_adams"}) {
     double previous = -HUGE_VAL;
     for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
@@ -149,5 +163,15 @@ TEST_CASE("the Pleiades under dopri5 and cvode_adams: digits follow the toleranc
       previous = measured;
     }
     CHECK(previous >= 5);
+  }
+}
+
+TEST_CASE("every diagram of tests/ivp is in problems.csv, with its reference", "[ivp]") {
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("tests/ivp"))) {
+    if (entry.path().extension() != ".xml") continue;
+    INFO(entry.path().filename().string());
+    const Problem& p = problem(entry.path().filename().string());
+    const CompiledModel model = compile_file(entry.path().string());
+    CHECK(p.reference.size() == static_cast<std::size_t>(model.continuous_state_size));
   }
 }
