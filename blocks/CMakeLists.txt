@@ -1,6 +1,7 @@
 # The built-in block library: one header/source pair per family.
 add_library(blockflow_blocks
   adaptive.cpp
+  algebraic.cpp
   choice.cpp
   arithmetic.cpp
   continuous.cpp

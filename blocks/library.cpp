@@ -1,6 +1,7 @@
 #include "library.h"
 
 #include "adaptive.h"
+#include "algebraic.h"
 #include "arithmetic.h"
 #include "blockflow/plugin_loader.h"
 #include "continuous.h"
@@ -29,6 +30,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_from_file_blocks(registry);
   blocks::register_noise_blocks(registry);
   blocks::register_arithmetic_blocks(registry);
+  blocks::register_algebraic_blocks(registry);
   blocks::register_discontinuity_blocks(registry);
   blocks::register_memory_discontinuity_blocks(registry);
   blocks::register_discrete_blocks(registry);

@@ -3,6 +3,7 @@ include(Catch)
 add_executable(blockflow_tests
   ${PROJECT_SOURCE_DIR}/examples/blocks/first_order_lag.cpp
   adaptive_test.cpp
+  algebraic_constraint_test.cpp
   algebraic_loop_test.cpp
   blocks_test.cpp
   continuous_blocks_test.cpp

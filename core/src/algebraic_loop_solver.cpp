@@ -20,8 +20,12 @@ AlgebraicLoopSolver::AlgebraicLoopSolver(const CompiledModel& model, const Algeb
       faulty_(faulty) {
   for (int b : loop.blocks) {
     const int first = static_cast<int>(cuts_.size());
-    for (const PortRef& cut : loop.cuts) {
-      if (cut.block == b) cuts_.push_back(model.blocks[b].outputs[cut.port]);
+    for (std::size_t c = 0; c < loop.cuts.size(); ++c) {
+      const PortRef& cut = loop.cuts[c];
+      if (cut.block != b) continue;
+      cuts_.push_back(model.blocks[b].outputs[cut.port]);
+      const int residual = loop.residual_inputs[c];
+      residuals_.push_back(residual < 0 ? SignalSlice{} : model.blocks[b].inputs[residual]);
     }
     writes_.emplace_back(first, static_cast<int>(cuts_.size()));
   }
@@ -50,8 +54,9 @@ void AlgebraicLoopSolver::pass(const Eigen::VectorXd& z, Eigen::VectorXd& residu
     }
     for (int c = writes_[m].first; c < writes_[m].second; ++c) {
       const SignalSlice& cut = cuts_[static_cast<std::size_t>(c)];
+      const SignalSlice& zeroed = residuals_[static_cast<std::size_t>(c)];
       for (int i = 0; i < cut.width; ++i, ++e) {
-        residual[e] = signals_[cut.offset + i] - z[e];
+        residual[e] = zeroed.width > 0 ? signals_[zeroed.offset + i] : signals_[cut.offset + i] - z[e];
         signals_[cut.offset + i] = z[e];
       }
     }

@@ -37,7 +37,8 @@ class AlgebraicLoopSolver final : public Block {
 
  private:
   // One pass at the guess z: every block in order, each cut output put back to its guess
-  // once written (later blocks read the guess); residual = what the pass computed - z.
+  // once written (later blocks read the guess); residual = what the pass computed - z, or
+  // for an algebraic output the input it drives to zero.
   void pass(const Eigen::VectorXd& z, Eigen::VectorXd& residual) const;
   // The Jacobian of the residual at z (residual: its value there), by forward differences.
   void factor_jacobian(const Eigen::VectorXd& z, const Eigen::VectorXd& residual) const;
@@ -50,6 +51,8 @@ class AlgebraicLoopSolver final : public Block {
   // Per member: the cut outputs it writes, as [first, end) in cuts_.
   std::vector<std::pair<int, int>> writes_;
   std::vector<SignalSlice> cuts_;  // in members' order
+  // Per cut: an algebraic output's residual input; width 0 for a guessed output.
+  std::vector<SignalSlice> residuals_;
   double* signals_;
   double tolerance_;
   int max_iterations_;

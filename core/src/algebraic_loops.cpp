@@ -89,18 +89,37 @@ std::vector<FeedthroughEdge> cycle_of(const std::vector<int>& members,
   return {};
 }
 
+bool breaks_loop(const std::vector<int>& members, const std::vector<FeedthroughEdge>& edges,
+                 const std::vector<OutputRef>& outputs) {
+  const LocalGraph g(members, edges);
+  std::vector<char> cut(g.edges.size(), 0);
+  for (std::size_t i = 0; i < g.edges.size(); ++i) {
+    const OutputRef from{g.edges[i].from, g.edges[i].from_port};
+    cut[i] = std::find(outputs.begin(), outputs.end(), from) != outputs.end();
+  }
+  return !order_without(g, cut).empty();
+}
+
 LoopCut cut_loop(const std::vector<int>& members, const std::vector<FeedthroughEdge>& edges,
-                 const std::function<int(int block, int port)>& width) {
+                 const std::function<int(int block, int port)>& width,
+                 const std::vector<OutputRef>& forced) {
   const LocalGraph g(members, edges);
   // The outputs read inside the loop: the candidates, each with the edges it would cut.
-  std::map<std::pair<int, int>, std::vector<std::size_t>> read;
+  std::map<OutputRef, std::vector<std::size_t>> read;
   for (std::size_t i = 0; i < g.edges.size(); ++i) {
     read[{g.edges[i].from, g.edges[i].from_port}].push_back(i);
   }
-  const std::vector<std::pair<std::pair<int, int>, std::vector<std::size_t>>> candidates(
-      read.begin(), read.end());
+  for (const OutputRef& output : forced) read.erase(output);  // guessed whatever the rest
+  std::vector<std::size_t> edges_of_forced;
+  for (std::size_t i = 0; i < g.edges.size(); ++i) {
+    const OutputRef from{g.edges[i].from, g.edges[i].from_port};
+    if (std::find(forced.begin(), forced.end(), from) != forced.end()) edges_of_forced.push_back(i);
+  }
+  const std::vector<std::pair<OutputRef, std::vector<std::size_t>>> candidates(read.begin(),
+                                                                               read.end());
   auto cut_by = [&](const std::vector<std::size_t>& chosen) {
     std::vector<char> cut(g.edges.size(), 0);
+    for (std::size_t e : edges_of_forced) cut[e] = 1;
     for (std::size_t c : chosen) {
       for (std::size_t e : candidates[c].second) cut[e] = 1;
     }
@@ -115,7 +134,9 @@ LoopCut cut_loop(const std::vector<int>& members, const std::vector<FeedthroughE
 
   std::vector<std::size_t> best;
   constexpr std::size_t kExhaustive = 16;  // 65 536 sets at most, each checked in O(edges)
-  if (candidates.size() <= kExhaustive) {
+  if (!forced.empty() && !order_without(g, cut_by({})).empty()) {
+    // the forced outputs alone break it
+  } else if (candidates.size() <= kExhaustive) {
     std::int64_t best_elements = -1;
     int best_count = 0;
     const std::uint32_t sets = std::uint32_t{1} << candidates.size();
@@ -157,7 +178,9 @@ LoopCut cut_loop(const std::vector<int>& members, const std::vector<FeedthroughE
     std::sort(best.begin(), best.end());
   }
   LoopCut cut;
+  cut.outputs = forced;
   for (std::size_t c : best) cut.outputs.push_back(candidates[c].first);
+  std::sort(cut.outputs.begin(), cut.outputs.end());
   cut.order = order_without(g, cut_by(best));
   return cut;
 }

@@ -23,14 +23,22 @@ struct FeedthroughEdge {
 std::vector<FeedthroughEdge> cycle_of(const std::vector<int>& members,
                                       const std::vector<FeedthroughEdge>& edges);
 
-// The outputs (block, port) whose values a loop's solver guesses, chosen so that the fewest
-// signal elements are guessed (ties: fewer outputs, then the earlier ones), and the order in
-// which one pass over the loop's blocks then evaluates them.
+using OutputRef = std::pair<int, int>;  // (block, output port)
+
+// The outputs whose values a loop's solver guesses, `forced` among them (algebraic
+// outputs, sorted), the others chosen so that the fewest signal elements are guessed (ties:
+// fewer outputs, then the earlier ones), sorted; and the order in which one pass over the
+// loop's blocks then evaluates them.
 struct LoopCut {
-  std::vector<std::pair<int, int>> outputs;
+  std::vector<OutputRef> outputs;
   std::vector<int> order;
 };
 LoopCut cut_loop(const std::vector<int>& members, const std::vector<FeedthroughEdge>& edges,
-                 const std::function<int(int block, int port)>& width);
+                 const std::function<int(int block, int port)>& width,
+                 const std::vector<OutputRef>& forced = {});
+
+// Whether guessing `outputs` leaves no cycle among the members.
+bool breaks_loop(const std::vector<int>& members, const std::vector<FeedthroughEdge>& edges,
+                 const std::vector<OutputRef>& outputs);
 
 }  // namespace blockflow::detail

@@ -67,6 +67,16 @@ int Block::declare_state_output(std::string name, int first_state, int width) {
   return port;
 }
 
+int Block::declare_algebraic_output(std::string name, int residual, int width) {
+  if (residual < 0 || residual >= kMaxPorts) {
+    throw BlockError("algebraic output '" + name + "' drives input " + std::to_string(residual) +
+                     " to zero, which cannot exist");
+  }
+  const int port = declare_output(std::move(name), width, DependsOn::inputs({residual}));
+  declarations_->outputs[port].algebraic_residual = residual;
+  return port;
+}
+
 void Block::infer_output_widths(std::span<const int> inputs, std::span<int> outputs) const {
   int widest = inputs.empty() ? 1 : kInheritedWidth;
   for (int w : inputs) widest = std::max(widest, w);

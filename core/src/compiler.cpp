@@ -108,6 +108,8 @@ class Compiler {
     if (!sound()) return;
     propagate_widths();
     if (!sound()) return;
+    check_algebraic_outputs();
+    if (!sound()) return;
     configure_blocks();
     if (!sound()) return;
     propagate_sample_times();
@@ -656,11 +658,61 @@ class Compiler {
     reads_ = std::vector<char>();
     if (!settings_.refuse_loops()) return;
     for (const std::vector<int>& loop : loops_) {
+      // A loop that algebraic outputs break is the model's own constraint, meant to be solved.
+      const std::vector<detail::OutputRef> algebraic = algebraic_outputs(loop);
+      if (!algebraic.empty() && detail::breaks_loop(loop, edges_, algebraic)) continue;
       report_at_block(loop.front(),
                       "algebraic loop " + cycle_text(loop) +
                           ": each output depends directly on the input before it; break it with "
                           "a block whose output depends on its state only (a delay, an "
                           "integrator), or let it be solved (algebraic_loops=\"solve\")");
+    }
+  }
+
+  // The algebraic outputs of the blocks `members`, sorted.
+  std::vector<detail::OutputRef> algebraic_outputs(const std::vector<int>& members) const {
+    std::vector<detail::OutputRef> found;
+    for (int b : members) {
+      const auto& outputs = model_.blocks[b].block->outputs();
+      for (std::size_t o = 0; o < outputs.size(); ++o) {
+        if (outputs[o].algebraic_residual != kNotAlgebraic) found.emplace_back(b, static_cast<int>(o));
+      }
+    }
+    std::sort(found.begin(), found.end());
+    return found;
+  }
+
+  // Each algebraic output is as wide as the input it drives to zero, and reaches that input
+  // through direct feedthrough: on a loop of its own (else no value of it moves the input).
+  void check_algebraic_outputs() {
+    std::vector<char> in_loop(model_.blocks.size(), 0);
+    for (const std::vector<int>& loop : loops_) {
+      for (int b : loop) in_loop[static_cast<std::size_t>(b)] = 1;
+    }
+    std::vector<int> in;
+    for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+      const Block& block = *model_.blocks[b].block;
+      for (std::size_t o = 0; o < block.outputs().size(); ++o) {
+        const int residual = block.outputs()[o].algebraic_residual;
+        if (residual == kNotAlgebraic) continue;
+        const int index = static_cast<int>(b);
+        const std::string z = "'" + block.outputs()[o].name + "'";
+        const std::string f = "'" + block.inputs()[static_cast<std::size_t>(residual)].name + "'";
+        input_widths(index, in);
+        const int z_width = widths(b)[o], f_width = in[static_cast<std::size_t>(residual)];
+        if (z_width != f_width) {
+          report_at_block(index, describe(index) + ": its output " + z + " is " +
+                                     std::to_string(z_width) + " wide and its input " + f +
+                                     ", which it drives to zero, " + std::to_string(f_width) +
+                                     ": they must be as wide");
+        } else if (!in_loop[b]) {
+          report_at_block(index, describe(index) + ": its input " + f +
+                                     " does not depend on its output " + z +
+                                     " through direct feedthrough, so no value of " + z +
+                                     " can drive it to zero (through a state it would be a DAE "
+                                     "of index 2 or more, which blockflow does not solve)");
+        }
+      }
     }
   }
 
@@ -1220,11 +1272,13 @@ class Compiler {
       }
       for (int b : members) model_.loop_of_block[b] = index;
       loop.names = join(quoted, ", ");
-      const detail::LoopCut cut =
-          detail::cut_loop(members, edges_, [&](int b, int port) { return widths(b)[port]; });
+      const std::vector<detail::OutputRef> algebraic = algebraic_outputs(members);
+      const detail::LoopCut cut = detail::cut_loop(
+          members, edges_, [&](int b, int port) { return widths(b)[port]; }, algebraic);
       loop.blocks = cut.order;
       for (const auto& [b, port] : cut.outputs) {
         loop.cuts.push_back({b, port});
+        loop.residual_inputs.push_back(model_.blocks[b].block->outputs()[port].algebraic_residual);
         loop.elements += widths(b)[port];
       }
       // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.
@@ -1243,10 +1297,14 @@ class Compiler {
       for (int b : members) first = std::min(first, position[static_cast<std::size_t>(b)]);
       std::copy(loop.blocks.begin(), loop.blocks.end(),
                 model_.execution_order.begin() + static_cast<std::ptrdiff_t>(first));
-      model_.warnings.push_back({loop.where, "algebraic loop through " + loop.names + " (" +
-                                                 std::to_string(loop.elements) + " signal element" +
-                                                 (loop.elements == 1 ? "" : "s") +
-                                                 ") solved by Newton's method"});
+      // No warning for the model's own constraints: the loop their algebraic outputs break.
+      if (cut.outputs != algebraic) {
+        model_.warnings.push_back({loop.where, "algebraic loop through " + loop.names + " (" +
+                                                   std::to_string(loop.elements) +
+                                                   " signal element" +
+                                                   (loop.elements == 1 ? "" : "s") +
+                                                   ") solved by Newton's method"});
+      }
       model_.algebraic_loops.push_back(std::move(loop));
     }
   }

@@ -46,6 +46,7 @@ enum class Feedthrough {
 };
 
 inline constexpr int kNotState = -1;
+inline constexpr int kNotAlgebraic = -1;
 
 // Which of its block's inputs an output's value at an instant depends on (its direct
 // feedthrough), as Drake and Simulink resolve it per output port: the engine orders the
@@ -79,6 +80,9 @@ struct PortDeclaration {
   int state = kNotState;
   // Outputs only: what it depends on (a state output: nothing).
   DependsOn depends_on = DependsOn::direct_inputs();
+  // Outputs only: for an algebraic output (see Block::declare_algebraic_output), the input
+  // the engine drives to zero by choosing this output's value; else kNotAlgebraic.
+  int algebraic_residual = kNotAlgebraic;
 };
 
 // Where a port's values live in the run's signal buffer.
@@ -324,6 +328,12 @@ class Block : public detail::ArenaAllocated {
   // the engine keeps it, so output() does not write it and a solver stage copies nothing
   // (Drake's state output port). The compiler checks that the state is that large.
   int declare_state_output(std::string name, int first_state, int width = kInheritedWidth);
+  // An algebraic output z (Simulink's Algebraic Constraint): its value is not computed by
+  // output() but chosen by the engine, at every evaluation, so that input `residual` (as
+  // wide) is zero, by Newton's method on the algebraic loop that input and z must form
+  // through direct feedthrough. output() does not write it; initialize() may, a first guess
+  // (else 0); each solve starts from the last one's value.
+  int declare_algebraic_output(std::string name, int residual, int width = kInheritedWidth);
   void declare_sample_time(SampleTime sample_time) { declarations_->sample_time = sample_time; }
 
  private:

@@ -80,10 +80,14 @@ struct CompiledMetric {
 
 // A cycle of direct feedthrough (an algebraic loop), solved at each evaluation by Newton's
 // method: the values of the cut outputs are the unknowns; one pass over the blocks, in
-// order, computes them again from a guess, and the solution is where they agree.
+// order, computes them again from a guess, and the solution is where they agree. An
+// algebraic output (Block::declare_algebraic_output) is always cut, and its residual is
+// not what the pass computes for it but the input it drives to zero.
 struct AlgebraicLoop {
   std::vector<int> blocks;    // in the order one pass evaluates them
   std::vector<PortRef> cuts;  // the outputs whose values are guessed
+  // Per cut: for an algebraic output, the input of its block it drives to zero; else -1.
+  std::vector<int> residual_inputs;
   int elements = 0;           // signal elements guessed: the unknowns
   std::string names;          // "'sum', 'gain'", for messages
   SourceLocation where;       // its first block's
