@@ -54,7 +54,7 @@ if(BLOCKFLOW_SUNDIALS_VERSION VERSION_LESS 6.4 OR NOT BLOCKFLOW_SUNDIALS_VERSION
   message(FATAL_ERROR "SUNDIALS ${BLOCKFLOW_SUNDIALS_VERSION} found; blockflow needs 6.4 to 6.x")
 endif()
 set(BLOCKFLOW_SUNDIALS_LIBRARIES)
-foreach(_library sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense
+foreach(_library sundials_cvode sundials_ida sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense
                  sundials_sunmatrixsparse sundials_sunlinsolklu sundials_sunnonlinsolfixedpoint)
   find_library(_path_${_library} ${_library} REQUIRED)
   list(APPEND BLOCKFLOW_SUNDIALS_LIBRARIES ${_path_${_library}})

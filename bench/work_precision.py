@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The work-precision table of docs/solvers.md: each problem of tests/ivp/ (problems.csv)
 under blockflow's solvers (bench/ivp_bench, in its own process) and SciPy's solve_ivp
-(BDF, Radau, LSODA; DOP853 too on the non-stiff ones), measured in the same run: the end
+(BDF, Radau, LSODA; DOP853 too on the non-stiff ones; not the DAE), measured in the same run: the end
 values' significant correct digits, steps, evaluations, Jacobians and wall time, at rtol
 1e-4, 1e-6, 1e-8 and 1e-10. Then the issue's goals (#23): on each stiff problem, the fastest
 run with at least 6 digits of cvode against SciPy's fastest; cvode against rosenbrock23 at
@@ -27,10 +27,12 @@ from scipy.integrate import solve_ivp
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 IVP = os.path.join(ROOT, "tests", "ivp")
 TOLERANCES = [1e-4, 1e-6, 1e-8, 1e-10]
-BLOCKFLOW_SOLVERS = {"stiff": ["cvode", "rosenbrock23"], "robustness": ["cvode", "rosenbrock23"],
+BLOCKFLOW_SOLVERS = {"stiff": ["cvode", "ida", "rosenbrock23"],
+                     "robustness": ["cvode", "rosenbrock23"], "dae": ["ida", "cvode"],
                      "nonstiff": ["dopri5", "cvode_adams"]}
+# SciPy integrates ODEs only: the DAE is left to blockflow.
 SCIPY_METHODS = {"stiff": ["BDF", "Radau", "LSODA"], "robustness": ["BDF", "Radau", "LSODA"],
-                 "nonstiff": ["DOP853", "LSODA"]}
+                 "dae": [], "nonstiff": ["DOP853", "LSODA"]}
 
 
 def problems():
@@ -133,7 +135,7 @@ def main():
     for p in problems():
         path = os.path.join(IVP, p["file"])
         name = p["file"][:-4]
-        f, x0, stop = scipy_problem(path)
+        f, x0, stop = scipy_problem(path) if SCIPY_METHODS[p["kind"]] else (None, None, None)
         runs = [("blockflow " + s, lambda r, a, s=s: blockflow_run(bin_dir, path, s, r, a))
                 for s in BLOCKFLOW_SOLVERS[p["kind"]]]
         runs += [("scipy " + m, lambda r, a, m=m: scipy_run(f, x0, stop, m, r, a))

@@ -12,6 +12,7 @@ add_library(blockflow_core SHARED
   src/algebraic_loops.cpp
   src/dependence.cpp
   src/execution_order.cpp
+  src/ida_solver.cpp
   src/jacobian_sparsity.cpp
   src/expression.cpp
   src/flatten.cpp

@@ -33,14 +33,14 @@ void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simula
     command.add_option("--stop", options.stop, "stop time [s] (expression)");
     command.add_option("--solver", options.solver,
                        "euler, heun, rk4 (fixed step); bs23, dopri5, rosenbrock23, cvode, "
-                       "cvode_adams (error control)");
+                       "cvode_adams, ida (error control)");
     command.add_option("--step", options.step, "the fixed-step solvers' step [s] (expression)");
     command.add_option("--rtol", options.rtol, "relative tolerance of error-controlled solvers");
     command.add_option("--atol", options.atol, "absolute tolerance (one, or one per state)");
     command.add_option("--max-step", options.max_step,
                        "the longest step of error-controlled solvers [s] (expression)");
     command.add_option("--max-order", options.max_order,
-                       "the highest order of cvode (1 to 5) and cvode_adams (1 to 12)");
+                       "the highest order of cvode and ida (1 to 5) and cvode_adams (1 to 12)");
     command.add_flag("--force", options.force, "run even when it would take over 1e9 steps");
   }
 }
@@ -74,8 +74,9 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
 }
 
 void warn_unused_solver_options(const DiagramOptions& options, const CompiledModel& model) {
-  if (!options.max_order.empty() && model.solver != "cvode" && model.solver != "cvode_adams") {
-    std::fprintf(stderr, "blockflow: warning: --max-order is for cvode and cvode_adams, not %s\n",
+  if (!options.max_order.empty() && model.solver != "cvode" && model.solver != "cvode_adams" &&
+      model.solver != "ida") {
+    std::fprintf(stderr, "blockflow: warning: --max-order is for cvode, cvode_adams and ida, not %s\n",
                  model.solver.c_str());
   }
   if (is_error_controlled(model.solver)) {

@@ -41,6 +41,7 @@ TEST_CASE("x' = -z with 0 = z - x^2 follows x = 1/(1 + t) under every kind of so
            Case{R"(<simulation stop="2" solver="cvode" rtol="1e-8" atol="1e-10"/>)", 1e-6},
            Case{R"(<simulation stop="2" solver="rosenbrock23" rtol="1e-8" atol="1e-10"/>)", 1e-6},
            Case{R"(<simulation stop="2" solver="rk4" step="0.01"/>)", 1e-8},
+           Case{R"(<simulation stop="2" solver="ida" rtol="1e-8" atol="1e-10"/>)", 1e-7},
        }) {
     INFO(c.simulation);
     const CompiledModel model = compile_text(diagram(kDae, c.simulation));
@@ -54,6 +55,41 @@ TEST_CASE("x' = -z with 0 = z - x^2 follows x = 1/(1 + t) under every kind of so
     }
     CHECK(t.summary.algebraic_solves > 0);
   }
+}
+
+TEST_CASE("under ida the constraint's z is the DAE's algebraic variable, not solved inside steps",
+          "[algebraic][ida]") {
+  const auto solves_per_row = [](const char* solver) {
+    const Table t = run_text(diagram(
+        kDae, std::string(R"(<simulation stop="2" rtol="1e-8" atol="1e-10" solver=")") + solver +
+                  R"("/>)"));
+    return static_cast<double>(t.summary.algebraic_solves) / static_cast<double>(t.rows.size());
+  };
+  // ida: one Newton solve per major step (the row's outputs), none in its own evaluations;
+  // cvode: one in every evaluation as well.
+  CHECK(solves_per_row("ida") <= 1.01);  // measured 1.00
+  CHECK(solves_per_row("cvode") > 2);    // measured 2.2
+}
+
+TEST_CASE("ida refuses a loop that its constraints' outputs do not break alone", "[algebraic][ida]") {
+  // z's loop also holds a loop of its own, s = u + s/2, which no constraint breaks.
+  const std::string xml = diagram(R"(
+    <block type="AlgebraicConstraint" name="z"/>
+    <block type="Sum" name="s" signs="++"/>
+    <block type="Gain" name="half" gain="0.5"/>
+    <block type="Fcn" name="f" expression="u - 1"/>
+    <connect from="z" to="s.1"/><connect from="s" to="half"/><connect from="half" to="s.2"/>
+    <connect from="s" to="f"/><connect from="f" to="z"/>
+    <log signal="z"/>)",
+                                  R"(<simulation stop="1" solver="ida"/>)");
+  CHECK_THAT(compile_error(xml), Catch::StartsWith("test.xml:4: error: algebraic loop ") &&
+                                     Catch::Contains("is not broken by its algebraic outputs "
+                                                     "alone: ida takes their values as its "
+                                                     "algebraic variables"));
+  // Under another solver both are solved by Newton's method: s = 1, so z = 0.5.
+  CompileOptions dopri5;
+  dopri5.solver = "dopri5";
+  CHECK(run(compile_text(xml, dopri5)).column("z").back() == Approx(0.5).margin(1e-12));
 }
 
 TEST_CASE("a vector constraint solves A z = b, and a nonlinear one finds the root its guess "

@@ -60,11 +60,11 @@ class ThrowsFromHalf final : public Block {
 
 }  // namespace
 
-TEST_CASE("a block that throws inside a cvode step is reported at the time it threw",
+TEST_CASE("a block that throws inside a cvode or ida step is reported at the time it threw",
           "[solver][cvode]") {
   // Adams' fixed-point iteration would take the failure for one it can recover from by a
   // smaller step: the time must stay that of the throw.
-  for (const char* solver : {"cvode", "cvode_adams"}) {
+  for (const char* solver : {"cvode", "cvode_adams", "ida"}) {
     INFO(solver);
     BlockRegistry registry = builtin_registry();
     add_test_block<ThrowsFromHalf>(registry, "ThrowsFromHalf");
@@ -178,7 +178,7 @@ TEST_CASE("cvode's faults and settings are reported as the other solvers' are", 
                                       "atol ask for more accuracy than the arithmetic has"));
   CHECK(o.error.find('\n') == std::string::npos);
   CHECK_THAT(compile_error(diagram(kStiff, simulation("cvode", "1", R"(max_order="2.5")"))),
-             Catch::Contains("max_order is a whole number from 1 to 12 (cvode goes to 5 at most)"));
+             Catch::Contains("max_order is a whole number from 1 to 12 (cvode and ida go to 5 at most)"));
   // Kept for the cvode solvers, and no fault under another: --solver may change the method.
   CHECK(compile_error(diagram(kStiff, simulation("dopri5", "1", R"(max_order="2")"))).empty());
   CHECK(run_text(diagram(kStiff, simulation("cvode", "1", R"(max_order="12")"))).rows.size() > 1);
@@ -189,11 +189,11 @@ TEST_CASE("cvode's faults and settings are reported as the other solvers' are", 
   CHECK(order2.summary.solver.accepted > order5.summary.solver.accepted);
 }
 
-TEST_CASE("a state that blows up ends a cvode run with a failure at its block, never a hang",
+TEST_CASE("a state that blows up ends a cvode or ida run with a failure at its block, never a hang",
           "[solver][cvode]") {
   // x' = x^2 from 1 has its pole at t = 1: steps shrink to the engine's minimum (16 ulps of
   // t), where CVODE gives up; below it, Adams crept on at one instant, writing rows forever.
-  for (const char* solver : {"cvode", "cvode_adams"}) {
+  for (const char* solver : {"cvode", "cvode_adams", "ida"}) {
     INFO(solver);
     const Outcome o = run_outcome(compile_text(diagram(R"(
       <block type="ODE" name="x" states="1" initial="1" derivatives="x1^2"/><log signal="x"/>)",
@@ -218,12 +218,12 @@ std::map<double, std::vector<double>> rows_by_time(const Table& t) {
 
 }  // namespace
 
-TEST_CASE("every shipped diagram runs under cvode as under dopri5", "[solver][cvode]") {
+TEST_CASE("every shipped diagram runs under cvode and ida as under dopri5", "[solver][cvode]") {
   // Both at rtol 1e-10 and atol 1e-12, each run's rows compared at the times both wrote (the
   // sample hits, the stop) and at their last rows (a Stop block's event, located by each to
   // its own accuracy), each column against max(1, its largest |value|). Local errors of 1e-10
   // add up over 10^4 steps, and the PID's derivative in the LuGre diagrams amplifies them:
-  // 1e-6 is the bound (measured: 4e-7 at most, in rbf_pid_lugre's u).
+  // 1e-6 is the bound (measured in rbf_pid_lugre's u: 4e-7 under cvode, 8e-7 under ida).
   const double tolerance = 1e-6;
   int diagrams = 0;
   for (const char* folder : {"diagrams", "diagrams/examples", "examples/models"}) {
@@ -231,13 +231,14 @@ TEST_CASE("every shipped diagram runs under cvode as under dopri5", "[solver][cv
       if (entry.path().extension() != ".xml") continue;
       const std::string file = entry.path().string();
       if (!load_diagram_file(file).inports.empty()) continue;  // a subsystem, run by others
-      DYNAMIC_SECTION(std::string(folder) + "/" + entry.path().filename().string()) {
+      for (const char* solver : {"cvode", "ida"}) {
+      DYNAMIC_SECTION(std::string(folder) + "/" + entry.path().filename().string() + " " + solver) {
         CompileOptions options;
         options.rtol = "1e-10";
         options.atol = "1e-12";
         options.solver = "dopri5";
         const Table reference = run(compile_file(file, options));
-        options.solver = "cvode";
+        options.solver = solver;
         const Table measured = run(compile_file(file, options));
         REQUIRE(measured.header == reference.header);
         std::vector<double> scale(reference.header.size(), 1.0);
@@ -269,6 +270,7 @@ TEST_CASE("every shipped diagram runs under cvode as under dopri5", "[solver][cv
         CHECK(common >= 1);
         CHECK(worst <= tolerance);
         ++diagrams;
+      }
       }
     }
   }

@@ -250,7 +250,7 @@ TEST_CASE("every independent fault is listed, in file order, one line each", "[e
   CHECK(compile_error(diagram(kSource, R"(<simulation stop="-1" rtol="2" zero_crossings="no"/>)"),
                       dopri) ==
         "blockflow: error: unknown solver 'dopri'; did you mean 'dopri5'? (known: euler, heun, "
-        "rk4, bs23, dopri5, rosenbrock23, cvode, cvode_adams)\n"
+        "rk4, bs23, dopri5, rosenbrock23, cvode, cvode_adams, ida)\n"
         "test.xml:2: error: negative stop time -1\n"
         "test.xml:2: error: rtol must be in (0, 1)\n"
         "test.xml:2: error: zero_crossings is 'on' or 'off', not 'no'");
@@ -355,7 +355,7 @@ TEST_CASE("non-positive sample time or step, negative stop, unknown solver", "[e
         "test.xml:2: error: negative stop time -1");
   CHECK(compile_error(diagram(kSource, R"(<simulation solver="rk5"/>)")) ==
         "test.xml:2: error: unknown solver 'rk5'; did you mean 'rk4'? (known: euler, heun, rk4, "
-        "bs23, dopri5, rosenbrock23, cvode, cvode_adams)");
+        "bs23, dopri5, rosenbrock23, cvode, cvode_adams, ida)");
   CHECK(compile_error(diagram(kSource, R"(<simulation stop="abc"/>)")) ==
         "test.xml:2: error: simulation stop: unknown parameter 'abc' in 'abc'");
 }

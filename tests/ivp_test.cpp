@@ -25,7 +25,7 @@ namespace {
 
 struct Problem {
   std::string file;
-  std::string kind;               // stiff, robustness or nonstiff
+  std::string kind;               // stiff, robustness, dae or nonstiff
   double atol_per_rtol = 1;       // atol = rtol * this: the size of the small components
   double floor = 0;               // digits of components below it count against it
   std::vector<double> reference;  // at the diagram's stop time
@@ -94,13 +94,13 @@ double digits(const Problem& p, const std::string& solver, double rtol) {
 }  // namespace
 
 TEST_CASE(
-    "the Test Set's stiff problems: digits follow the tolerance under cvode and "
+    "the Test Set's stiff problems: digits follow the tolerance under cvode, ida and "
     "rosenbrock23",
     "[solver][cvode][ivp]") {
   const std::vector<Problem> stiff = problems_of_kind("stiff");
   REQUIRE(stiff.size() == 5);
   for (const Problem& p : stiff) {
-    for (const char* solver : {"cvode", "rosenbrock23"}) {
+    for (const char* solver : {"cvode", "ida", "rosenbrock23"}) {
       for (double rtol : {1e-4, 1e-6, 1e-8}) {
         INFO(p.file << " " << solver << " rtol " << rtol);
         // Measured 1.9 to 7.1 digits; within 3.5 of the tolerance's on every one (POLLU's
@@ -172,6 +172,22 @@ TEST_CASE("every diagram of tests/ivp is in problems.csv, with its reference", "
     INFO(entry.path().filename().string());
     const Problem& p = problem(entry.path().filename().string());
     const CompiledModel model = compile_file(entry.path().string());
-    CHECK(p.reference.size() == static_cast<std::size_t>(model.continuous_state_size));
+    const auto logged = std::count_if(model.logs.begin(), model.logs.end(), [](const LogColumn& c) {
+      return c.name.rfind("y[", 0) == 0;
+    });
+    CHECK(p.reference.size() == static_cast<std::size_t>(logged));
+  }
+}
+
+TEST_CASE("ROBER as a DAE: ida integrates its algebraic variable, cvode solves it, both to "
+          "the ODE's digits",
+          "[solver][ida][ivp]") {
+  const Problem& p = problem("rober_dae.xml");
+  for (const char* solver : {"ida", "cvode"}) {
+    for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+      INFO(solver << " rtol " << rtol);
+      // Measured: ida 4.7, 5.4, 7.1, 8.5; cvode 3.0, 5.2, 6.9, 8.5.
+      CHECK(digits(p, solver, rtol) > -std::log10(rtol) - 3.5);
+    }
   }
 }

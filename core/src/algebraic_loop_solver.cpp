@@ -11,13 +11,14 @@ namespace blockflow::detail {
 
 AlgebraicLoopSolver::AlgebraicLoopSolver(const CompiledModel& model, const AlgebraicLoop& loop,
                                          std::vector<Member> members, double* signals,
-                                         const Block** faulty)
+                                         const Block** faulty, const GivenAlgebraic* given)
     : loop_(loop),
       members_(std::move(members)),
       signals_(signals),
       tolerance_(model.algebraic_tolerance),
       max_iterations_(model.algebraic_iterations),
-      faulty_(faulty) {
+      faulty_(faulty),
+      given_(given) {
   for (int b : loop.blocks) {
     const int first = static_cast<int>(cuts_.size());
     for (std::size_t c = 0; c < loop.cuts.size(); ++c) {
@@ -90,7 +91,20 @@ void AlgebraicLoopSolver::factor_jacobian(const Eigen::VectorXd& z,
   have_jacobian_ = true;
 }
 
+void AlgebraicLoopSolver::algebraic_values(double* z) const {
+  double* at = z + loop_.algebraic_offset;
+  for (const SignalSlice& cut : cuts_) at = std::copy_n(signals_ + cut.offset, cut.width, at);
+}
+
 void AlgebraicLoopSolver::output(Context& context) const {
+  if (given_->z != nullptr && loop_.algebraic_offset >= 0) {
+    // A DAE solver's evaluation: one pass at its z, the residuals its g.
+    const Eigen::Index n = z_.size();
+    z_ = Eigen::Map<const Eigen::VectorXd>(given_->z + loop_.algebraic_offset, n);
+    pass(z_, residual_);
+    std::copy_n(residual_.data(), n, given_->g + loop_.algebraic_offset);
+    return;
+  }
   ++solves_;
   Eigen::Index e = 0;
   for (const SignalSlice& cut : cuts_) {

@@ -12,6 +12,14 @@
 
 namespace blockflow::detail {
 
+// The model's algebraic variables when a DAE solver gives them (DaeSystem::residuals): z to
+// take, not solve for, and where each loop cut at algebraic outputs only leaves their
+// residuals g. Both null otherwise.
+struct GivenAlgebraic {
+  const double* z = nullptr;
+  double* g = nullptr;
+};
+
 class AlgebraicLoopSolver final : public Block {
  public:
   struct Member {
@@ -19,9 +27,11 @@ class AlgebraicLoopSolver final : public Block {
     Context context;
   };
   // `members`: the loop's blocks, in its order, as the run calls them; `faulty`: where the
-  // block whose code throws is recorded (the Simulation's), if nothing is yet.
+  // block whose code throws is recorded (the Simulation's), if nothing is yet; `given`: the
+  // executor's, read at every evaluation.
   AlgebraicLoopSolver(const CompiledModel& model, const AlgebraicLoop& loop,
-                      std::vector<Member> members, double* signals, const Block** faulty);
+                      std::vector<Member> members, double* signals, const Block** faulty,
+                      const GivenAlgebraic* given);
 
   // Solves the loop at the evaluation `context` is part of, from the cut signals' values
   // of the previous evaluation: every block's outputs are then those of the solution.
@@ -34,6 +44,10 @@ class AlgebraicLoopSolver final : public Block {
   }
   long solves() const { return solves_; }
   long iterations() const { return iterations_; }
+  // A loop cut at algebraic outputs only (its unknowns among the model's algebraic
+  // variables): their values now, at its place there.
+  bool algebraic() const { return loop_.algebraic_offset >= 0; }
+  void algebraic_values(double* z) const;
 
  private:
   // One pass at the guess z: every block in order, each cut output put back to its guess
@@ -57,6 +71,7 @@ class AlgebraicLoopSolver final : public Block {
   double tolerance_;
   int max_iterations_;
   const Block** faulty_;
+  const GivenAlgebraic* given_;
   // Per run, as the Simulation that owns the solver is.
   mutable Eigen::VectorXd z_, residual_, trial_, trial_residual_, step_;
   mutable Eigen::MatrixXd jacobian_;

@@ -1281,6 +1281,17 @@ class Compiler {
         loop.residual_inputs.push_back(model_.blocks[b].block->outputs()[port].algebraic_residual);
         loop.elements += widths(b)[port];
       }
+      if (!algebraic.empty() && cut.outputs == algebraic) {
+        loop.algebraic_offset = model_.algebraic_size;
+        model_.algebraic_size += loop.elements;
+      } else if (!algebraic.empty() && model_.solver == "ida") {
+        report_at_block(members.front(),
+                        "algebraic loop " + cycle_text(members) +
+                            " is not broken by its algebraic outputs alone: ida takes "
+                            "their values as its algebraic variables, and cannot yet take "
+                            "the loop's other unknowns; choose another solver");
+        continue;
+      }
       // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.
       constexpr int kMaxUnknowns = 1024;
       if (loop.elements > kMaxUnknowns) {

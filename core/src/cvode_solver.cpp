@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "jacobian_sparsity.h"
+#include "sundials_support.h"
 
 namespace blockflow::detail {
 namespace {
@@ -62,15 +63,12 @@ class CvodeSolver final : public Solver {
     double* y = N_VGetArrayPointer(y_);
     // A state the last step did not leave (the engine moved it to a located crossing, or
     // an event set it anew) starts CVODE afresh from it: order 1, its history dropped.
-    if (!started_ || restart_ || !same_time(t) || !std::equal(x.begin(), x.end(), y)) {
+    if (!started_ || restart_ || !same_instant(t, t_end_) || !std::equal(x.begin(), x.end(), y)) {
       std::copy(x.begin(), x.end(), y);
       start(t);
     }
     check(CVodeSetStopTime(memory_, t + h_max), "CVodeSetStopTime");
-    // The engine's smallest step, as for its own solvers: below it a state that blows up
-    // would have CVODE creep on at one instant (x' = x^2 past its pole) instead of failing.
-    const double minimum = minimum_step(t);
-    check(CVodeSetMinStep(memory_, minimum), "CVodeSetMinStep");
+    check(CVodeSetMinStep(memory_, sundials_minimum_step(t)), "CVodeSetMinStep");
     double reached = t;
     message_.clear();
     const int flag = CVode(memory_, t + h_max, y_, &reached, CV_ONE_STEP);
@@ -83,12 +81,9 @@ class CvodeSolver final : public Solver {
       started_ = false;
       throw SolverFailure(describe(flag, t), worst_state());
     }
-    if (reached - t < minimum && reached < t + h_max) {
+    if (step_too_small(t, reached, t + h_max)) {
       started_ = false;
-      char text[128];
-      std::snprintf(text, sizeof text, "step size %.17g is below the minimum %.17g at t = %.17g",
-                    reached - t, minimum, t);
-      throw SolverFailure(text, worst_state());
+      throw_step_too_small(t, reached, worst_state());
     }
     std::copy(y, y + n_, x.begin());
     t_start_ = t;
@@ -130,16 +125,6 @@ class CvodeSolver final : public Solver {
     static_cast<CvodeSolver*>(self)->message_ = std::string(function) + ": " + message;
   }
 
-  static double minimum_step(double t) {
-    return 16 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
-  }
-
-  // Where the last step ended, to a few ulps: the engine computes a step's end as t + h or
-  // as the hit it was cut at, which may differ from CVODE's by rounding.
-  bool same_time(double t) const {
-    return std::abs(t - t_end_) <=
-           16 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t_end_));
-  }
 
   void start(double t) {
     if (!initialized_) {
@@ -319,13 +304,7 @@ class CvodeSolver final : public Solver {
       default:
         why = "CVODE error " + std::to_string(flag);
     }
-    std::string text = "could not take a step from t = ";
-    char number[32];
-    std::snprintf(number, sizeof number, "%.17g", t);
-    text += number;
-    text += ": " + why;
-    if (!message_.empty()) text += " (" + message_ + ")";
-    return text;
+    return step_failure_text(t, why, message_);
   }
 
   void count() {

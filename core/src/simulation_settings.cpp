@@ -118,7 +118,7 @@ void SimulationSettings::read_error_control(CompiledModel& model) {
   }
   if (initial_step) s.initial_step = *initial_step;
   if (options_.max_order || sim.max_order) {
-    // CVODE's orders: BDF 1 to 5, Adams 1 to 12; a higher one is the method's highest, and
+    // SUNDIALS' orders: BDF 1 to 5, Adams 1 to 12; a higher one is the method's highest, and
     // other solvers have no order to cap (as atol is a fixed step's), so that --solver
     // can change the method of a file that sets it.
     const std::optional<double> order =
@@ -126,7 +126,7 @@ void SimulationSettings::read_error_control(CompiledModel& model) {
     if (order && !(*order >= 1 && *order <= 12 && *order == std::floor(*order))) {
       diagnostics_.add(place(options_.max_order),
                        std::string(options_.max_order ? "--max-order" : "max_order") +
-                           " is a whole number from 1 to 12 (cvode goes to 5 at most)");
+                           " is a whole number from 1 to 12 (cvode and ida go to 5 at most)");
     } else if (order) {
       s.max_order = static_cast<int>(*order);
     }

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "cvode_solver.h"
+#include "ida_solver.h"
 #include "runge_kutta.h"
 
 namespace blockflow {
@@ -14,16 +15,17 @@ void Solver::interpolate(double, std::span<double>) const {
 std::unique_ptr<Solver> make_solver(std::string_view name, int n, const SolverSettings& settings) {
   if (auto s = detail::make_runge_kutta(name, n, settings)) return s;
   if (auto s = detail::make_cvode(name, n, settings)) return s;
+  if (auto s = detail::make_ida(name, n, settings)) return s;
   return detail::make_rosenbrock(name, n, settings);
 }
 
 std::vector<std::string> solver_names() {
-  return {"euler", "heun", "rk4", "bs23", "dopri5", "rosenbrock23", "cvode", "cvode_adams"};
+  return {"euler", "heun", "rk4", "bs23", "dopri5", "rosenbrock23", "cvode", "cvode_adams", "ida"};
 }
 
 bool is_error_controlled(std::string_view name) {
   return name == "bs23" || name == "dopri5" || name == "rosenbrock23" || name == "cvode" ||
-         name == "cvode_adams";
+         name == "cvode_adams" || name == "ida";
 }
 
 }  // namespace blockflow

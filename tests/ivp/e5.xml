@@ -7,7 +7,8 @@
      p1 = A x1, p2 = B x1 x3, p3 = CM x2 x3, p4 = C x4:
          x1' = -p1 - p2,  x2' = p1 - p3,  x4' = p2 - p4,  x3' = x2' - x4'.
      The reference values at t = 1e13 are the Test Set's (e5.f, solut: RADAU in extended
-     precision, uround 1.01e-19, rtol = 1.1e-18, atol = 1.1e-40), in tests/ivp_test.cpp. -->
+     precision, uround 1.01e-19, rtol = 1.1e-18, atol = 1.1e-40), in
+     tests/ivp/problems.csv. -->
 <diagram name="e5" format="1">
   <parameters>
     <parameter name="A" value="7.89e-10"/>

@@ -3,7 +3,7 @@
      for IVP Solvers (F. Mazzia and F. Iavernaro, University of Bari; problem HIRES, after
      Schaefer 1975; Hairer & Wanner, Solving ODEs II, section IV.10). The reference values
      at t = 321.8122 are the Test Set's (hiressol: RADAU5 in quadruple precision,
-     rtol = atol = 1.1e-18), in tests/ivp_test.cpp. -->
+     rtol = atol = 1.1e-18), in tests/ivp/problems.csv. -->
 <diagram name="hires" format="1">
   <simulation stop="321.8122" solver="cvode" rtol="1e-6" atol="1e-10"/>
   <block type="ODE" name="y" states="8" initial="1, 0, 0, 0, 0, 0, 0, 0.0057"

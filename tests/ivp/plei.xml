@@ -7,7 +7,8 @@
          x_i'' = sum over j != i of j (x_j - x_i) / r_ij^3,   likewise y_i'',
          r_ij^2 = (x_i - x_j)^2 + (y_i - y_j)^2.
      A close encounter near t = 1.68 takes steps 500 times shorter than the longest.
-     The reference values at t = 3 are the Test Set's (plei.f, solut), in tests/ivp_test.cpp. -->
+     The reference values at t = 3 are the Test Set's (plei.f, solut), in
+     tests/ivp/problems.csv. -->
 <diagram name="plei" format="1">
   <simulation stop="3" solver="dopri5" rtol="1e-6" atol="1e-6"/>
   <block type="ODE" name="y" states="28" initial="3, 3, -1, -3, 2, -2, 2, 3, -3, 2, 0, 0, -4, 4, 0, 0, 0, 0, 0, 1.75, -1.5, 0, 0, 0, -1.25, 1, 0, 0"

@@ -6,7 +6,8 @@
      Written here reaction by reaction: r1 = k1 x1, r2 = k2 x2 x4, ... as in the Test Set's
      pollu.f, each derivative the sum of the rates that make and take its species. The
      reference values at t = 60 are the Test Set's (pollu.f, solut: RADAU5 in the double
-     precision of a Cray C90, uround 1.01e-19, rtol = atol = 1.1e-18), in tests/ivp_test.cpp. -->
+     precision of a Cray C90, uround 1.01e-19, rtol = atol = 1.1e-18), in
+     tests/ivp/problems.csv. -->
 <diagram name="pollu" format="1">
   <parameters>
     <parameter name="k1" value="0.35"/>

@@ -2,7 +2,7 @@
 <!-- ROBER: Robertson's chemical reaction, 3 stiff ODEs over eleven decades of time, from
      the Test Set for IVP Solvers (Mazzia and Iavernaro, University of Bari; Hairer &
      Wanner, Solving ODEs II, section IV.1). The reference values at t = 1e11 are the Test
-     Set's, in tests/ivp_test.cpp; y2 is of order 1e-13 there, so its digits count against
+     Set's, in tests/ivp/problems.csv; y2 is of order 1e-13 there, so its digits count against
      an absolute floor. -->
 <diagram name="rober" format="1">
   <simulation stop="1e11" solver="cvode" rtol="1e-6" atol="1e-20"/>

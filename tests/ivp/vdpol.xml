@@ -4,7 +4,7 @@
      The Test Set for IVP Solvers (Mazzia and Iavernaro, University of Bari; Hairer &
      Wanner, Solving ODEs II, section IV.10) writes it scaled (t/mu, mu x2, eps = 1/mu^2)
      and gives y = (1.706167732170483, -0.8928097010247975) at its t = 2: here
-     x = (1.706167732170483, -0.8928097010247975e-3) at t = 2000, in tests/ivp_test.cpp. -->
+     x = (1.706167732170483, -0.8928097010247975e-3) at t = 2000, in tests/ivp/problems.csv. -->
 <diagram name="vdpol" format="1">
   <parameters><parameter name="mu" value="1000"/></parameters>
   <simulation stop="2000" solver="cvode" rtol="1e-6" atol="1e-8"/>

@@ -22,7 +22,7 @@ struct CompileOptions {
   std::optional<std::string> rtol;
   std::optional<std::string> atol;
   std::optional<std::string> max_step;         // error-controlled solvers' longest step
-  std::optional<std::string> max_order;        // cvode, cvode_adams
+  std::optional<std::string> max_order;        // cvode, cvode_adams, ida
   std::optional<std::string> algebraic_loops;  // "solve" or "error"
   bool force = false;  // run even when the run would take more than 1e9 major steps
 };

@@ -23,6 +23,7 @@ struct StateRange {
 };
 
 class OdeSystemParts;
+class DaeSystem;
 
 // Where the Jacobian df/dx of a system may be nonzero, by column: the derivatives x_i' that
 // may change with state j are rows[column_starts[j]] ... rows[column_starts[j + 1] - 1],
@@ -56,12 +57,30 @@ class OdeSystem {
   // The system in parts (see OdeSystemParts), or nullptr: whole. Not virtual: a solver
   // that can use parts asks at every step.
   OdeSystemParts* parts() const { return parts_; }
+  // The system as a DAE (see DaeSystem), or nullptr: an ODE.
+  DaeSystem* dae() const { return dae_; }
 
  protected:
   void set_parts(OdeSystemParts* parts) { parts_ = parts; }
+  void set_dae(DaeSystem* dae) { dae_ = dae; }
 
  private:
   OdeSystemParts* parts_ = nullptr;
+  DaeSystem* dae_ = nullptr;
+};
+
+// Optional, beside an OdeSystem whose evaluations solve algebraic variables z (the elements
+// of its algebraic outputs, see Block::declare_algebraic_output) for each state: the system
+// as the semi-explicit DAE it is, x' = f(t, x, z), 0 = g(t, x, z), for a DAE solver (ida)
+// to integrate z with x instead of solving it at every evaluation.
+class DaeSystem {
+ public:
+  virtual ~DaeSystem() = default;
+  virtual int algebraic_size() const = 0;
+  // z as the system's last evaluation left it: solved, at the state it was made at.
+  virtual void algebraic_values(double* z) const = 0;
+  // f and g at (t, x, z), z taken as given: nothing is solved.
+  virtual void residuals(double t, const double* x, const double* z, double* dx, double* g) = 0;
 };
 
 // Optional, beside an OdeSystem: a large system may come in parts, which a fixed-step
@@ -89,7 +108,7 @@ struct SolverSettings {
   double max_step = std::numeric_limits<double>::infinity();
   double initial_step = 0;  // 0: chosen from the derivatives at the start
   int max_rejections = 64;  // in a row, before the run fails
-  int max_order = 0;        // cvode, cvode_adams: the highest order (0: 5 and 12, theirs)
+  int max_order = 0;        // cvode, ida, cvode_adams: the highest order (0: 5, 5, 12)
 };
 
 struct SolverStats {

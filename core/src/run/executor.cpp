@@ -31,10 +31,11 @@ double finite_sum(const double* v, std::size_t n) {
 
 // The continuous part as the solver sees it: at each stage, the continuous blocks' outputs
 // and then the derivatives of the blocks with continuous state; in parts, if planned so.
-class Executor::Continuous final : public OdeSystem, private OdeSystemParts {
+class Executor::Continuous final : public OdeSystem, private OdeSystemParts, private DaeSystem {
  public:
   explicit Continuous(Executor& executor) : e_(executor) {
     if (!e_.plan_.parts.empty()) set_parts(this);
+    if (e_.model_.algebraic_size > 0) set_dae(this);
   }
   int size() const override { return e_.model_.continuous_state_size; }
   // The signal buffer's copy of the state: a stage built there needs no copy.
@@ -73,6 +74,23 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts {
                    bool outputs_current) override {
     e_.begin_evaluation(t, const_cast<double*>(x), dx, outputs_current);
     e_.call_part(e_.plan_.parts[static_cast<std::size_t>(p)], stage, outputs_current);
+  }
+
+  int algebraic_size() const override { return e_.model_.algebraic_size; }
+  void algebraic_values(double* z) const override {
+    for (const auto& loop : e_.loop_solvers_) {
+      if (loop->algebraic()) loop->algebraic_values(z);
+    }
+  }
+  void residuals(double t, const double* x, const double* z, double* dx, double* g) override {
+    e_.given_algebraic_ = {z, g};
+    try {
+      derivatives(t, x, dx, false);
+    } catch (...) {
+      e_.given_algebraic_ = {};
+      throw;
+    }
+    e_.given_algebraic_ = {};
   }
 
   // Out of the solver's innermost loop: a stage of an error-controlled solver that
@@ -131,7 +149,7 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
     std::vector<AlgebraicLoopSolver::Member> members;
     for (int b : loop.blocks) members.push_back({calls_[b].block, calls_[b].context});
     loop_solvers_.push_back(std::make_unique<AlgebraicLoopSolver>(
-        model, loop, std::move(members), signals_.data(), &calling_block_));
+        model, loop, std::move(members), signals_.data(), &calling_block_, &given_algebraic_));
     loop_calls_.push_back({loop_solvers_.back().get(), calls_[loop.blocks.front()].context});
   }
   constant_calls_ = schedule(plan_.constant);

@@ -19,13 +19,13 @@
 #include <utility>
 #include <vector>
 
+#include "algebraic_loop_solver.h"
 #include "blockflow/detail/block_internals.h"
 #include "blockflow/simulator.h"
 #include "plan/run_plan.h"
 
 namespace blockflow::detail {
 
-class AlgebraicLoopSolver;
 
 // A time in a message: every digit, so the user can restart or plot exactly there.
 std::string time_text(double t);
@@ -217,6 +217,7 @@ class Executor {
   std::vector<BlockCall> calls_;  // per block, in model order
   // One per algebraic loop: in the schedules, its call stands for the loop's blocks.
   std::vector<std::unique_ptr<AlgebraicLoopSolver>> loop_solvers_;
+  GivenAlgebraic given_algebraic_;  // set while a DAE solver evaluates (DaeSystem::residuals)
   // Per conditional subsystem: whether it runs now (its gates read it): an enabled one
   // while enabled, a triggered one at the major step it fired at. Its blocks' gates.
   std::vector<char> running_;

@@ -1,0 +1,370 @@
+// ida: SUNDIALS' IDA behind the Solver interface (docs/solvers.md). Variable-order BDF (1-5)
+// on F(t, y, y') = 0 with y = (x, z): the continuous states x, with F = x' - f(t, x, z), and
+// the model's algebraic variables z (its AlgebraicConstraints' outputs, DaeSystem), with
+// F = g(t, x, z), the constraints' inputs. IDA integrates z with x instead of the engine
+// solving z at every evaluation; a model without algebraic variables is an ODE to it.
+// Consistent initial values by IDACalcIC (z and x' from x). As cvode does, one call of
+// step() is one IDA step (IDA_ONE_STEP), never past the engine's limit (IDASetStopTime),
+// and interpolate() is IDA's dense output (IDAGetDky), of x.
+#include "ida_solver.h"
+
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sundials_support.h"
+
+namespace blockflow::detail {
+namespace {
+
+class IdaSolver final : public Solver {
+ public:
+  IdaSolver(int n, const SolverSettings& settings) : n_(n), settings_(settings) {
+    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+    memory_ = IDACreate(context_);
+    if (memory_ == nullptr) {
+      release();
+      throw std::bad_alloc();
+    }
+    IDASetErrHandlerFn(memory_, &IdaSolver::keep_message, this);
+  }
+  ~IdaSolver() override { release(); }
+  IdaSolver(const IdaSolver&) = delete;
+  IdaSolver& operator=(const IdaSolver&) = delete;
+
+  std::string_view name() const override { return "ida"; }
+  bool error_controlled() const override { return true; }
+
+  double step(OdeSystem& system, double t, double h_max, std::span<double> x) override {
+    system_ = &system;
+    if (y_ == nullptr) allocate(system);
+    double* y = N_VGetArrayPointer(y_);
+    // As cvode: a state the last step did not leave starts IDA afresh from it, with z and
+    // x' made consistent with it.
+    if (!started_ || restart_ || !same_instant(t, t_end_) || !std::equal(x.begin(), x.end(), y)) {
+      std::copy(x.begin(), x.end(), y);
+      start(t, h_max);
+    }
+    check(IDASetStopTime(memory_, t + h_max), "IDASetStopTime");
+    check(IDASetMinStep(memory_, sundials_minimum_step(t)), "IDASetMinStep");
+    double reached = t;
+    message_.clear();
+    const int flag = IDASolve(memory_, t + h_max, &reached, y_, yp_, IDA_ONE_STEP);
+    rethrow_block_failure();
+    if (flag < 0) {
+      started_ = false;
+      throw SolverFailure(step_failure_text(t, why(flag), message_), worst_state());
+    }
+    if (step_too_small(t, reached, t + h_max)) {
+      started_ = false;
+      throw_step_too_small(t, reached, worst_state());
+    }
+    std::copy(y, y + n_, x.begin());
+    t_start_ = t;
+    t_end_ = reached;
+    count();
+    return reached - t;
+  }
+
+  void interpolate(double theta, std::span<double> out) const override {
+    const double t = theta >= 1 ? t_end_ : t_start_ + theta * (t_end_ - t_start_);
+    if (IDAGetDky(memory_, t, 0, dense_) != IDA_SUCCESS) {
+      throw SolverFailure("ida: no dense output at t = " + number_17(t), -1);
+    }
+    const double* d = N_VGetArrayPointer(dense_);
+    std::copy(d, d + n_, out.begin());
+  }
+
+  void restart() override { restart_ = true; }
+
+ private:
+  // F(t, y, y') into r: x' - f and g (the engine evaluates the diagram at x and z).
+  static int residual(double t, N_Vector y, N_Vector yp, N_Vector r, void* self) {
+    auto* solver = static_cast<IdaSolver*>(self);
+    if (solver->failure_) return -1;  // as cvode: nothing is evaluated once a block threw
+    try {
+      solver->evaluate(t, N_VGetArrayPointer(y), N_VGetArrayPointer(r));
+      const double* p = N_VGetArrayPointer(yp);
+      double* out = N_VGetArrayPointer(r);
+      for (int i = 0; i < solver->n_; ++i) out[i] = p[i] - out[i];
+      return 0;
+    } catch (...) {
+      solver->failure_ = std::current_exception();
+      return -1;  // unrecoverable
+    }
+  }
+
+  // f(t, x, z) into out[0, n), g into out[n, n + m).
+  void evaluate(double t, const double* y, double* out) {
+    if (m_ == 0) {
+      system_->derivatives(t, y, out, false);
+    } else {
+      system_->dae()->residuals(t, y, y + n_, out, out + n_);
+    }
+  }
+
+  static void keep_message(int, const char*, const char* function, char* message, void* self) {
+    static_cast<IdaSolver*>(self)->message_ = std::string(function) + ": " + message;
+  }
+
+  void rethrow_block_failure() {
+    if (!failure_) return;
+    std::exception_ptr failure = std::exchange(failure_, nullptr);
+    started_ = false;
+    std::rethrow_exception(failure);
+  }
+
+  void allocate(OdeSystem& system) {
+    m_ = system.dae() == nullptr ? 0 : system.dae()->algebraic_size();
+    const int size = n_ + m_;
+    y_ = N_VNew_Serial(size, context_);
+    yp_ = N_VNew_Serial(size, context_);
+    dense_ = N_VNew_Serial(size, context_);
+    if (y_ == nullptr || yp_ == nullptr || dense_ == nullptr) throw std::bad_alloc();
+  }
+
+  // y = (x, z) with z as the engine last solved it, y' = (f, 0); then IDACalcIC makes z and
+  // x' consistent with x, over a first step of at most h_max.
+  void start(double t, double h_max) {
+    double* y = N_VGetArrayPointer(y_);
+    double* yp = N_VGetArrayPointer(yp_);
+    if (m_ > 0) system_->dae()->algebraic_values(y + n_);
+    std::vector<double> f(static_cast<std::size_t>(n_ + m_));
+    evaluate(t, y, f.data());
+    rethrow_block_failure();
+    std::copy(f.begin(), f.begin() + n_, yp);
+    std::fill(yp + n_, yp + n_ + m_, 0.0);
+    if (!initialized_) {
+      check(IDAInit(memory_, &IdaSolver::residual, t, y_, yp_), "IDAInit");
+      check(IDASetUserData(memory_, this), "IDASetUserData");
+      configure();
+      initialized_ = true;
+    } else {
+      check(IDAReInit(memory_, t, y_, yp_), "IDAReInit");
+    }
+    if (m_ > 0) {
+      message_.clear();
+      // IDACalcIC's Newton iteration takes its scale from the time to the first output:
+      // a short one, as a stiff start needs (the engine's z is consistent already, to its
+      // algebraic_tolerance; IDA's own start is what this makes sure of).
+      const double first = settings_.initial_step > 0 ? settings_.initial_step
+                                                      : 1e-6 * std::max(1.0, std::abs(t));
+      const int flag = IDACalcIC(memory_, IDA_YA_YDP_INIT, t + std::min(h_max, first));
+      rethrow_block_failure();
+      if (flag < 0) {
+        throw SolverFailure(
+            step_failure_text(t, "no consistent algebraic values (IDACalcIC failed)", message_), -1);
+      }
+      check(IDAGetConsistentIC(memory_, y_, yp_), "IDAGetConsistentIC");
+    }
+    last_ = {};
+    started_ = true;
+    restart_ = false;
+    t_end_ = t;
+  }
+
+  void configure() {
+    const int size = n_ + m_;
+    // atol per state as given; the algebraic variables take the smallest of it.
+    const std::vector<double>& atol = settings_.atol;
+    absolute_ = N_VNew_Serial(size, context_);
+    double* a = N_VGetArrayPointer(absolute_);
+    for (int i = 0; i < size; ++i) {
+      a[i] = atol.size() == 1 ? atol.front()
+             : i < n_         ? atol[static_cast<std::size_t>(i)]
+                              : *std::min_element(atol.begin(), atol.end());
+    }
+    check(IDASVtolerances(memory_, settings_.rtol, absolute_), "IDASVtolerances");
+    differential_ = N_VNew_Serial(size, context_);
+    double* id = N_VGetArrayPointer(differential_);
+    for (int i = 0; i < size; ++i) id[i] = i < n_ ? 1.0 : 0.0;
+    check(IDASetId(memory_, differential_), "IDASetId");
+    check(IDASetSuppressAlg(memory_, SUNTRUE), "IDASetSuppressAlg");
+    matrix_ = SUNDenseMatrix(size, size, context_);
+    linear_ = SUNLinSol_Dense(y_, matrix_, context_);
+    if (matrix_ == nullptr || linear_ == nullptr) throw std::bad_alloc();
+    check(IDASetLinearSolver(memory_, linear_, matrix_), "IDASetLinearSolver");
+    check(IDASetJacFn(memory_, &IdaSolver::jacobian), "IDASetJacFn");
+    if (std::isfinite(settings_.max_step)) {
+      check(IDASetMaxStep(memory_, settings_.max_step), "IDASetMaxStep");
+    }
+    if (settings_.initial_step > 0) {
+      check(IDASetInitStep(memory_, settings_.initial_step), "IDASetInitStep");
+    }
+    if (settings_.max_order > 0) {
+      check(IDASetMaxOrd(memory_, std::min(settings_.max_order, 5)), "IDASetMaxOrd");
+    }
+    check(IDASetMaxErrTestFails(memory_, settings_.max_rejections), "IDASetMaxErrTestFails");
+  }
+
+  static int jacobian(double t, double c_j, N_Vector y, N_Vector yp, N_Vector r, SUNMatrix J,
+                      void* self, N_Vector tmp1, N_Vector tmp2, N_Vector tmp3) {
+    return static_cast<IdaSolver*>(self)->difference_quotients(t, c_j, y, yp, r, J, tmp1, tmp2,
+                                                               tmp3);
+  }
+
+  // dF/dy + c_j dF/dy' by forward differences, a column per evaluation, with IDA's own
+  // increments (y_j and y'_j moved together, by inc and c_j inc) but for one safeguard: an
+  // increment lost in the rounding of the residual (z = 0 beside terms of order 1 in a
+  // conservation law, with an atol of 1e-16) reads as a zero column, a singular matrix;
+  // such an increment is taken a thousand times larger, up to sqrt(eps) max(1, |y_j|).
+  int difference_quotients(double t, double c_j, N_Vector y_vector, N_Vector yp_vector,
+                           N_Vector r_vector, SUNMatrix J, N_Vector weights, N_Vector trial,
+                           N_Vector trial_r) {
+    check(IDAGetErrWeights(memory_, weights), "IDAGetErrWeights");
+    double h = 0;
+    IDAGetCurrentStep(memory_, &h);
+    const double root = std::sqrt(std::numeric_limits<double>::epsilon());
+    const int size = n_ + m_;
+    double* y = N_VGetArrayPointer(y_vector);
+    double* yp = N_VGetArrayPointer(yp_vector);
+    const double* r = N_VGetArrayPointer(r_vector);
+    const double* w = N_VGetArrayPointer(weights);
+    const double* rt = N_VGetArrayPointer(trial_r);
+    (void)trial;
+    for (int j = 0; j < size; ++j) {
+      const double y_j = y[j], yp_j = yp[j];
+      const double largest = root * std::max(1.0, std::abs(y_j));
+      double inc = std::max(root * std::max(std::abs(y_j), std::abs(h * yp_j)), 1 / w[j]);
+      double* column = SUNDenseMatrix_Column(J, j);
+      for (;;) {
+        y[j] = y_j + inc;
+        yp[j] = yp_j + c_j * inc;
+        const double taken = y[j] - y_j;
+        if (residual(t, y_vector, yp_vector, trial_r, this) != 0) {
+          y[j] = y_j;
+          yp[j] = yp_j;
+          return -1;
+        }
+        ++stats_.evaluations;
+        bool moved = false;
+        for (int i = 0; i < size; ++i) {
+          column[i] = (rt[i] - r[i]) / taken;
+          moved |= rt[i] != r[i];
+        }
+        if (moved || inc >= largest) break;
+        inc = std::min(1000 * inc, largest);
+      }
+      y[j] = y_j;
+      yp[j] = yp_j;
+    }
+    return 0;
+  }
+
+  // The state (a continuous one: an algebraic variable has no block state to name) whose
+  // weighted local error estimate is the largest; else the largest against its tolerance.
+  int worst_state() const {
+    N_Vector error = N_VClone(y_), weight = N_VClone(y_);
+    int worst = -1;
+    if (IDAGetEstLocalErrors(memory_, error) == IDA_SUCCESS &&
+        IDAGetErrWeights(memory_, weight) == IDA_SUCCESS) {
+      const double* w = N_VGetArrayPointer(weight);
+      for (const double* measured : {N_VGetArrayPointer(error), N_VGetArrayPointer(y_)}) {
+        double largest = 0;
+        for (int i = 0; i < n_; ++i) {
+          const double size = std::abs(measured[i] * w[i]);
+          if (size > largest) {
+            largest = size;
+            worst = i;
+          }
+        }
+        if (worst >= 0) break;
+      }
+    }
+    N_VDestroy(error);
+    N_VDestroy(weight);
+    return worst;
+  }
+
+  static std::string why(int flag) {
+    switch (flag) {
+      case IDA_TOO_MUCH_WORK:
+        return "too many steps";
+      case IDA_TOO_MUCH_ACC:
+        return "rtol and atol ask for more accuracy than the arithmetic has";
+      case IDA_ERR_FAIL:
+        return "the error test failed repeatedly (or with the step at its minimum)";
+      case IDA_CONV_FAIL:
+        return "the Newton iteration failed to converge repeatedly (a constraint without a "
+               "root near its last value, or a discontinuity)";
+      case IDA_LSETUP_FAIL:
+      case IDA_LSOLVE_FAIL:
+        return "the linear solver failed (a singular Jacobian: a constraint that does not fix "
+               "its variable, or of index 2)";
+      case IDA_ILL_INPUT:
+        return "a setting IDA cannot take";
+      default:
+        return "IDA error " + std::to_string(flag);
+    }
+  }
+
+  void count() {
+    long steps = 0, residuals = 0, jacobian_residuals = 0, jacobians = 0, setups = 0,
+         error_fails = 0, convergence_fails = 0;
+    IDAGetNumSteps(memory_, &steps);
+    IDAGetNumResEvals(memory_, &residuals);
+    IDAGetNumLinResEvals(memory_, &jacobian_residuals);
+    IDAGetNumJacEvals(memory_, &jacobians);
+    IDAGetNumLinSolvSetups(memory_, &setups);
+    IDAGetNumErrTestFails(memory_, &error_fails);
+    IDAGetNumNonlinSolvConvFails(memory_, &convergence_fails);
+    // IDA counts from its last (re)initialisation; the run's totals add up the segments.
+    const SolverStats now{steps, error_fails + convergence_fails, residuals + jacobian_residuals,
+                          jacobians, setups};
+    stats_.accepted += now.accepted - last_.accepted;
+    stats_.rejected += now.rejected - last_.rejected;
+    stats_.evaluations += now.evaluations - last_.evaluations;
+    stats_.jacobians += now.jacobians - last_.jacobians;
+    stats_.factorizations += now.factorizations - last_.factorizations;
+    last_ = now;
+  }
+
+  static void check(int flag, const char* call) {
+    if (flag < 0) throw SolverFailure(std::string("ida: ") + call + " failed", -1);
+  }
+
+  void release() {
+    if (memory_ != nullptr) IDAFree(&memory_);
+    if (linear_ != nullptr) SUNLinSolFree(linear_);
+    if (matrix_ != nullptr) SUNMatDestroy(matrix_);
+    for (N_Vector v : {y_, yp_, dense_, absolute_, differential_}) {
+      if (v != nullptr) N_VDestroy(v);
+    }
+    if (context_ != nullptr) SUNContext_Free(&context_);
+  }
+
+  int n_;
+  int m_ = 0;  // algebraic variables
+  SolverSettings settings_;
+  SUNContext context_ = nullptr;
+  void* memory_ = nullptr;
+  N_Vector y_ = nullptr, yp_ = nullptr, dense_ = nullptr, absolute_ = nullptr,
+           differential_ = nullptr;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver linear_ = nullptr;
+  OdeSystem* system_ = nullptr;
+  std::exception_ptr failure_;
+  std::string message_;
+  bool initialized_ = false, started_ = false, restart_ = false;
+  double t_start_ = 0, t_end_ = 0;  // the last step
+  SolverStats last_;                // IDA's counters at the last step, since its last start
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> make_ida(std::string_view name, int n, const SolverSettings& settings) {
+  if (name != "ida") return nullptr;
+  return std::make_unique<IdaSolver>(std::max(n, 1), settings);
+}
+
+}  // namespace blockflow::detail
