@@ -382,10 +382,29 @@ Example sample_and_hold() {
           {"delay", "0.2"}};  // the first edge late
 }
 
+// --- two_tanks ---------------------------------------------------------------------------
+// d = h1 - h2 with d' = -(2/A) q and q = sqrt(d/r): sqrt(d) = sqrt(d0) - t/(A sqrt(r)); the
+// total h1 + h2 is constant.
+Example two_tanks() {
+  const double A = 1, r = 100, h10 = 2, h20 = 1, stop = 8;
+  const double root = std::sqrt(h10 - h20) - stop / (A * std::sqrt(r)), d = root * root;
+  const std::string why =
+      "ida at rtol 1e-10, atol 1e-12 on a smooth DAE whose levels are of order 1: 1e-9";
+  return {"two_tanks.xml",
+          {{"level of tank 1 at 8 s [m]", metric("h1_end"), (h10 + h20 + d) / 2, 1e-9, why},
+           {"flow at 8 s [m^3/s]", metric("q_end"), std::sqrt(d / r), 1e-9, why},
+           {"least total level [m]", metric("total_min"), h10 + h20, 1e-12,
+            "q leaves one tank as it enters the other: rounding only"},
+           {"largest total level [m]", metric("total_max"), h10 + h20, 1e-12,
+            "q leaves one tank as it enters the other: rounding only"}},
+          {"r", "120"}};  // a pipe of 20 % more loss
+}
+
 const std::vector<Example>& examples() {
   static const std::vector<Example> all = {
       dc_motor_pid(),    thermostat(),       lookup_actuator(), noisy_measurement(),
       fopdt_p_control(), measured_voltage(), bouncing_ball(),   sample_and_hold(),
+      two_tanks(),
   };
   return all;
 }
