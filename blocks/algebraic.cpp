@@ -15,7 +15,8 @@ void AlgebraicConstraint::configure(Configuration& config) {
   const int width = config.output_width(0);
   if (initial_guess_.size() != 1 && initial_guess_.size() != width) {
     throw BlockError("initial_guess has " + std::to_string(initial_guess_.size()) +
-                     " values; z has " + std::to_string(width) + " elements (give one, or one each)");
+                     " values; z has " + std::to_string(width) +
+                     " elements (give one, or one each)");
   }
 }
 
@@ -42,6 +43,8 @@ BlockType AlgebraicConstraint::type() {
           }};
 }
 
-void register_algebraic_blocks(BlockRegistry& registry) { registry.add(AlgebraicConstraint::type()); }
+void register_algebraic_blocks(BlockRegistry& registry) {
+  registry.add(AlgebraicConstraint::type());
+}
 
 }  // namespace blockflow::blocks

@@ -76,7 +76,8 @@ CompiledModel load_and_compile(const DiagramOptions& options) {
 void warn_unused_solver_options(const DiagramOptions& options, const CompiledModel& model) {
   if (!options.max_order.empty() && model.solver != "cvode" && model.solver != "cvode_adams" &&
       model.solver != "ida") {
-    std::fprintf(stderr, "blockflow: warning: --max-order is for cvode, cvode_adams and ida, not %s\n",
+    std::fprintf(stderr,
+                 "blockflow: warning: --max-order is for cvode, cvode_adams and ida, not %s\n",
                  model.solver.c_str());
   }
   if (is_error_controlled(model.solver)) {

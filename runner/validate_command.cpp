@@ -41,8 +41,8 @@ std::string solver_text(const CompiledModel& model) {
   if (s.initial_step > 0) text += ", first step " + g_text(s.initial_step) + " s";
   // The order the run uses: BDF's at most 5, and none for the other solvers.
   const int highest = model.solver == "cvode" || model.solver == "ida" ? 5
-                      : model.solver == "cvode_adams"                 ? 12
-                                                                      : 0;
+                      : model.solver == "cvode_adams"                  ? 12
+                                                                       : 0;
   if (s.max_order > 0 && highest > 0) {
     text += ", order at most " + std::to_string(std::min(s.max_order, highest));
   }

@@ -60,9 +60,9 @@ TEST_CASE("x' = -z with 0 = z - x^2 follows x = 1/(1 + t) under every kind of so
 TEST_CASE("under ida the constraint's z is the DAE's algebraic variable, not solved inside steps",
           "[algebraic][ida]") {
   const auto solves_per_row = [](const char* solver) {
-    const Table t = run_text(diagram(
-        kDae, std::string(R"(<simulation stop="2" rtol="1e-8" atol="1e-10" solver=")") + solver +
-                  R"("/>)"));
+    const Table t = run_text(
+        diagram(kDae, std::string(R"(<simulation stop="2" rtol="1e-8" atol="1e-10" solver=")") +
+                          solver + R"("/>)"));
     return static_cast<double>(t.summary.algebraic_solves) / static_cast<double>(t.rows.size());
   };
   // ida: one Newton solve per major step (the row's outputs), none in its own evaluations;
@@ -71,7 +71,8 @@ TEST_CASE("under ida the constraint's z is the DAE's algebraic variable, not sol
   CHECK(solves_per_row("cvode") > 2);    // measured 2.2
 }
 
-TEST_CASE("ida refuses a loop that its constraints' outputs do not break alone", "[algebraic][ida]") {
+TEST_CASE("ida refuses a loop that its constraints' outputs do not break alone",
+          "[algebraic][ida]") {
   // z's loop also holds a loop of its own, s = u + s/2, which no constraint breaks.
   const std::string xml = diagram(R"(
     <block type="AlgebraicConstraint" name="z"/>
@@ -92,9 +93,10 @@ TEST_CASE("ida refuses a loop that its constraints' outputs do not break alone",
   CHECK(run(compile_text(xml, dopri5)).column("z").back() == Approx(0.5).margin(1e-12));
 }
 
-TEST_CASE("a vector constraint solves A z = b, and a nonlinear one finds the root its guess "
-          "is nearest",
-          "[algebraic]") {
+TEST_CASE(
+    "a vector constraint solves A z = b, and a nonlinear one finds the root its guess "
+    "is nearest",
+    "[algebraic]") {
   // f = A z - b with A = [2 1; 1 3], b = (3, 5): z = (0.8, 1.4).
   const Table linear = run_text(diagram(R"(
     <block type="AlgebraicConstraint" name="z" initial_guess="0"/>
@@ -109,7 +111,8 @@ TEST_CASE("a vector constraint solves A z = b, and a nonlinear one finds the roo
   // f = z^2 - 4: from 1, z = 2; from -1, z = -2.
   for (double guess : {1.0, -1.0}) {
     const Table t = run_text(diagram(R"(
-      <block type="AlgebraicConstraint" name="z" initial_guess=")" + std::to_string(guess) +
+      <block type="AlgebraicConstraint" name="z" initial_guess=")" +
+                                     std::to_string(guess) +
                                      R"("/>
       <block type="Fcn" name="f" expression="u^2 - 4"/>
       <connect from="z" to="f"/><connect from="f" to="z"/>
@@ -151,13 +154,12 @@ TEST_CASE("algebraic_loops=\"error\" keeps a constraint's loop and refuses any o
     <block type="Gain" name="g" gain="0.5"/>
     <connect from="one" to="s.1"/><connect from="s" to="g"/><connect from="g" to="s.2"/>
     <log signal="s"/>)";
-  CHECK_THAT(compile_error(diagram(kDae + other), refuse),
-             Catch::Contains("error: algebraic loop s.y → g.u → g.y → s.2") &&
-                 !Catch::Contains("'z'"));
+  CHECK_THAT(
+      compile_error(diagram(kDae + other), refuse),
+      Catch::Contains("error: algebraic loop s.y → g.u → g.y → s.2") && !Catch::Contains("'z'"));
 }
 
-TEST_CASE("a constraint without a root fails the run at its time, naming the loop",
-          "[algebraic]") {
+TEST_CASE("a constraint without a root fails the run at its time, naming the loop", "[algebraic]") {
   // f = z^2 + 1 - t has no real root before t = 1; from z = 1 Newton wanders.
   const SimulationError e = run_failure(compile_text(diagram(R"(
     <block type="AlgebraicConstraint" name="z" initial_guess="1"/>

@@ -177,8 +177,9 @@ TEST_CASE("cvode's faults and settings are reported as the other solvers' are", 
   CHECK_THAT(o.error, Catch::Contains("cvode failed: could not take a step from t = 0: rtol and "
                                       "atol ask for more accuracy than the arithmetic has"));
   CHECK(o.error.find('\n') == std::string::npos);
-  CHECK_THAT(compile_error(diagram(kStiff, simulation("cvode", "1", R"(max_order="2.5")"))),
-             Catch::Contains("max_order is a whole number from 1 to 12 (cvode and ida go to 5 at most)"));
+  CHECK_THAT(
+      compile_error(diagram(kStiff, simulation("cvode", "1", R"(max_order="2.5")"))),
+      Catch::Contains("max_order is a whole number from 1 to 12 (cvode and ida go to 5 at most)"));
   // Kept for the cvode solvers, and no fault under another: --solver may change the method.
   CHECK(compile_error(diagram(kStiff, simulation("dopri5", "1", R"(max_order="2")"))).empty());
   CHECK(run_text(diagram(kStiff, simulation("cvode", "1", R"(max_order="12")"))).rows.size() > 1);
@@ -232,45 +233,46 @@ TEST_CASE("every shipped diagram runs under cvode and ida as under dopri5", "[so
       const std::string file = entry.path().string();
       if (!load_diagram_file(file).inports.empty()) continue;  // a subsystem, run by others
       for (const char* solver : {"cvode", "ida"}) {
-      DYNAMIC_SECTION(std::string(folder) + "/" + entry.path().filename().string() + " " + solver) {
-        CompileOptions options;
-        options.rtol = "1e-10";
-        options.atol = "1e-12";
-        options.solver = "dopri5";
-        const Table reference = run(compile_file(file, options));
-        options.solver = solver;
-        const Table measured = run(compile_file(file, options));
-        REQUIRE(measured.header == reference.header);
-        std::vector<double> scale(reference.header.size(), 1.0);
-        for (const std::vector<double>& row : reference.rows) {
-          for (std::size_t j = 1; j < row.size(); ++j) {
-            if (std::isfinite(row[j])) scale[j] = std::max(scale[j], std::abs(row[j]));
+        DYNAMIC_SECTION(std::string(folder) + "/" + entry.path().filename().string() + " " +
+                        solver) {
+          CompileOptions options;
+          options.rtol = "1e-10";
+          options.atol = "1e-12";
+          options.solver = "dopri5";
+          const Table reference = run(compile_file(file, options));
+          options.solver = solver;
+          const Table measured = run(compile_file(file, options));
+          REQUIRE(measured.header == reference.header);
+          std::vector<double> scale(reference.header.size(), 1.0);
+          for (const std::vector<double>& row : reference.rows) {
+            for (std::size_t j = 1; j < row.size(); ++j) {
+              if (std::isfinite(row[j])) scale[j] = std::max(scale[j], std::abs(row[j]));
+            }
           }
-        }
-        const auto worst_difference = [&](const std::vector<double>& a,
-                                          const std::vector<double>& b) {
-          double worst = 0;
-          for (std::size_t j = 1; j < a.size(); ++j) {
-            if (std::isnan(a[j]) != std::isnan(b[j])) return HUGE_VAL;
-            if (std::isnan(a[j])) continue;  // a column neither has written yet
-            worst = std::max(worst, std::abs(a[j] - b[j]) / scale[j]);
+          const auto worst_difference = [&](const std::vector<double>& a,
+                                            const std::vector<double>& b) {
+            double worst = 0;
+            for (std::size_t j = 1; j < a.size(); ++j) {
+              if (std::isnan(a[j]) != std::isnan(b[j])) return HUGE_VAL;
+              if (std::isnan(a[j])) continue;  // a column neither has written yet
+              worst = std::max(worst, std::abs(a[j] - b[j]) / scale[j]);
+            }
+            return worst;
+          };
+          const std::map<double, std::vector<double>> cvode_rows = rows_by_time(measured);
+          double worst = worst_difference(reference.rows.back(), measured.rows.back());
+          int common = 0;
+          for (const auto& [time, row] : rows_by_time(reference)) {
+            const auto other = cvode_rows.find(time);
+            if (other == cvode_rows.end()) continue;
+            ++common;
+            worst = std::max(worst, worst_difference(row, other->second));
           }
-          return worst;
-        };
-        const std::map<double, std::vector<double>> cvode_rows = rows_by_time(measured);
-        double worst = worst_difference(reference.rows.back(), measured.rows.back());
-        int common = 0;
-        for (const auto& [time, row] : rows_by_time(reference)) {
-          const auto other = cvode_rows.find(time);
-          if (other == cvode_rows.end()) continue;
-          ++common;
-          worst = std::max(worst, worst_difference(row, other->second));
+          INFO(common << " common times; largest scaled difference " << worst);
+          CHECK(common >= 1);
+          CHECK(worst <= tolerance);
+          ++diagrams;
         }
-        INFO(common << " common times; largest scaled difference " << worst);
-        CHECK(common >= 1);
-        CHECK(worst <= tolerance);
-        ++diagrams;
-      }
       }
     }
   }

@@ -402,9 +402,9 @@ Example two_tanks() {
 
 const std::vector<Example>& examples() {
   static const std::vector<Example> all = {
-      dc_motor_pid(),    thermostat(),       lookup_actuator(), noisy_measurement(),
-      fopdt_p_control(), measured_voltage(), bouncing_ball(),   sample_and_hold(),
-      two_tanks(),
+      dc_motor_pid(),      thermostat(),      lookup_actuator(),
+      noisy_measurement(), fopdt_p_control(), measured_voltage(),
+      bouncing_ball(),     sample_and_hold(), two_tanks(),
   };
   return all;
 }

@@ -136,8 +136,9 @@ TEST_CASE("the Arenstorf orbit comes back to its start under dopri5 and cvode_ad
 TEST_CASE("E5 runs its 13 decades under cvode and rosenbrock23, to a few digits",
           "[solver][cvode][ivp]") {
   // A robustness test: the concentrations end near 1e-22 (x4 at 0, x1 at 1e-290), each
-  // error counted against 1e-22 at least; atol is rtol * 1e-20 (tests/ivp/problems.csv). At rtol 1e-4 the answer is
-  // not expected to be right (measured -4.6 and -0.7 digits) but the run must end.
+  // error counted against 1e-22 at least; atol is rtol * 1e-20 (tests/ivp/problems.csv). At rtol
+  // 1e-4 the answer is not expected to be right (measured -4.6 and -0.7 digits) but the run must
+  // end.
   const Problem& e5 = problem("e5.xml");
   for (const char* solver : {"cvode", "rosenbrock23"}) {
     INFO(solver);
@@ -179,9 +180,10 @@ TEST_CASE("every diagram of tests/ivp is in problems.csv, with its reference", "
   }
 }
 
-TEST_CASE("ROBER as a DAE: ida integrates its algebraic variable, cvode solves it, both to "
-          "the ODE's digits",
-          "[solver][ida][ivp]") {
+TEST_CASE(
+    "ROBER as a DAE: ida integrates its algebraic variable, cvode solves it, both to "
+    "the ODE's digits",
+    "[solver][ida][ivp]") {
   const Problem& p = problem("rober_dae.xml");
   for (const char* solver : {"ida", "cvode"}) {
     for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {

@@ -47,8 +47,8 @@ std::string chain_of_lags(int lags) {
   std::string previous = "stiff";
   for (int i = 1; i <= lags; ++i) {
     const std::string name = "lag" + std::to_string(i);
-    body += R"(<block type="TransferFunction" name=")" + name + R"("/><connect from=")" +
-            previous + R"(" to=")" + name + R"("/>)";
+    body += R"(<block type="TransferFunction" name=")" + name + R"("/><connect from=")" + previous +
+            R"(" to=")" + name + R"("/>)";
     previous = name;
   }
   return body + R"(<log signal=")" + previous + R"(" name="y"/>)";
@@ -137,13 +137,14 @@ TEST_CASE("independent columns: a chain in two groups, any pattern in valid ones
   }
 }
 
-TEST_CASE("cvode on a chain of 300 lags with a stiff one: its closed form, at 2 evaluations "
-          "a Jacobian",
-          "[solver][cvode][sparsity]") {
+TEST_CASE(
+    "cvode on a chain of 300 lags with a stiff one: its closed form, at 2 evaluations "
+    "a Jacobian",
+    "[solver][cvode][sparsity]") {
   // 301 states: KLU's sparse LU, the Jacobian in two groups of columns. The lags' step
   // response is P(300, t); the stiff lag's 1e-6 s delays it by 1e-6 s (2e-8 at most).
-  const Table t = run_text(diagram(chain_of_lags(300),
-                                   R"(<simulation stop="500" solver="cvode" rtol="1e-8" atol="1e-12"/>)"));
+  const Table t = run_text(diagram(
+      chain_of_lags(300), R"(<simulation stop="500" solver="cvode" rtol="1e-8" atol="1e-12"/>)"));
   const std::vector<double> time = t.times(), y = t.column("y");
   double worst = 0;
   for (std::size_t i = 0; i < time.size(); ++i) {

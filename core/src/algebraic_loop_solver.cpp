@@ -57,7 +57,8 @@ void AlgebraicLoopSolver::pass(const Eigen::VectorXd& z, Eigen::VectorXd& residu
       const SignalSlice& cut = cuts_[static_cast<std::size_t>(c)];
       const SignalSlice& zeroed = residuals_[static_cast<std::size_t>(c)];
       for (int i = 0; i < cut.width; ++i, ++e) {
-        residual[e] = zeroed.width > 0 ? signals_[zeroed.offset + i] : signals_[cut.offset + i] - z[e];
+        residual[e] =
+            zeroed.width > 0 ? signals_[zeroed.offset + i] : signals_[cut.offset + i] - z[e];
         signals_[cut.offset + i] = z[e];
       }
     }

@@ -675,7 +675,8 @@ class Compiler {
     for (int b : members) {
       const auto& outputs = model_.blocks[b].block->outputs();
       for (std::size_t o = 0; o < outputs.size(); ++o) {
-        if (outputs[o].algebraic_residual != kNotAlgebraic) found.emplace_back(b, static_cast<int>(o));
+        if (outputs[o].algebraic_residual != kNotAlgebraic)
+          found.emplace_back(b, static_cast<int>(o));
       }
     }
     std::sort(found.begin(), found.end());
@@ -1310,11 +1311,10 @@ class Compiler {
                 model_.execution_order.begin() + static_cast<std::ptrdiff_t>(first));
       // No warning for the model's own constraints: the loop their algebraic outputs break.
       if (cut.outputs != algebraic) {
-        model_.warnings.push_back({loop.where, "algebraic loop through " + loop.names + " (" +
-                                                   std::to_string(loop.elements) +
-                                                   " signal element" +
-                                                   (loop.elements == 1 ? "" : "s") +
-                                                   ") solved by Newton's method"});
+        model_.warnings.push_back(
+            {loop.where, "algebraic loop through " + loop.names + " (" +
+                             std::to_string(loop.elements) + " signal element" +
+                             (loop.elements == 1 ? "" : "s") + ") solved by Newton's method"});
       }
       model_.algebraic_loops.push_back(std::move(loop));
     }

@@ -125,7 +125,6 @@ class CvodeSolver final : public Solver {
     static_cast<CvodeSolver*>(self)->message_ = std::string(function) + ": " + message;
   }
 
-
   void start(double t) {
     if (!initialized_) {
       check(CVodeInit(memory_, &CvodeSolver::right_hand_side, t, y_), "CVodeInit");
@@ -176,8 +175,8 @@ class CvodeSolver final : public Solver {
     if (sparsity_ != nullptr) groups_ = independent_columns(*sparsity_);
     if (groups_.size() >= static_cast<std::size_t>(n_)) sparsity_ = nullptr;  // nothing saved
     const long nonzeros = sparsity_ == nullptr ? 0 : static_cast<long>(sparsity_->rows.size());
-    sparse_ = sparsity_ != nullptr && n_ >= kSparseStates &&
-              4 * nonzeros <= static_cast<long>(n_) * n_;
+    sparse_ =
+        sparsity_ != nullptr && n_ >= kSparseStates && 4 * nonzeros <= static_cast<long>(n_) * n_;
     if (sparse_) {
       matrix_ = SUNSparseMatrix(n_, n_, nonzeros, CSC_MAT, context_);
       linear_ = SUNLinSol_KLU(y_, matrix_, context_);
@@ -229,8 +228,8 @@ class CvodeSolver final : public Solver {
       for (int j : group) {
         const double inverse = 1 / increments_[static_cast<std::size_t>(j)];
         double* column = sparse_ ? nullptr : SUNDenseMatrix_Column(J, j);
-        for (int k = starts[static_cast<std::size_t>(j)]; k < starts[static_cast<std::size_t>(j) + 1];
-             ++k) {
+        for (int k = starts[static_cast<std::size_t>(j)];
+             k < starts[static_cast<std::size_t>(j) + 1]; ++k) {
           const int i = rows[static_cast<std::size_t>(k)];
           const double quotient = (fp[i] - f[i]) * inverse;
           if (sparse_) {

@@ -157,13 +157,14 @@ class IdaSolver final : public Solver {
       // IDACalcIC's Newton iteration takes its scale from the time to the first output:
       // a short one, as a stiff start needs (the engine's z is consistent already, to its
       // algebraic_tolerance; IDA's own start is what this makes sure of).
-      const double first = settings_.initial_step > 0 ? settings_.initial_step
-                                                      : 1e-6 * std::max(1.0, std::abs(t));
+      const double first =
+          settings_.initial_step > 0 ? settings_.initial_step : 1e-6 * std::max(1.0, std::abs(t));
       const int flag = IDACalcIC(memory_, IDA_YA_YDP_INIT, t + std::min(h_max, first));
       rethrow_block_failure();
       if (flag < 0) {
         throw SolverFailure(
-            step_failure_text(t, "no consistent algebraic values (IDACalcIC failed)", message_), -1);
+            step_failure_text(t, "no consistent algebraic values (IDACalcIC failed)", message_),
+            -1);
       }
       check(IDAGetConsistentIC(memory_, y_, yp_), "IDAGetConsistentIC");
     }

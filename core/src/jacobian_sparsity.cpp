@@ -21,11 +21,14 @@ void merge(States& into, const States& more) {
 
 States own_states(const CompiledBlock& b) {
   States states(static_cast<std::size_t>(b.continuous_size));
-  for (int i = 0; i < b.continuous_size; ++i) states[static_cast<std::size_t>(i)] = b.continuous_offset + i;
+  for (int i = 0; i < b.continuous_size; ++i)
+    states[static_cast<std::size_t>(i)] = b.continuous_offset + i;
   return states;
 }
 
-bool constant_inside_steps(const CompiledBlock& b) { return b.rate != kContinuousRate; }
+bool constant_inside_steps(const CompiledBlock& b) {
+  return b.rate != kContinuousRate;
+}
 
 }  // namespace
 
@@ -57,8 +60,9 @@ JacobianSparsity derivative_sparsity(const CompiledModel& model) {
         for (int p : inputs_of_output(*block.block, o)) {
           const PortRef driver = block.drivers[static_cast<std::size_t>(p)];
           if (driver.block < 0) continue;
-          merge(states, reads[static_cast<std::size_t>(driver.block)]
-                             [static_cast<std::size_t>(driver.port)]);
+          merge(
+              states,
+              reads[static_cast<std::size_t>(driver.block)][static_cast<std::size_t>(driver.port)]);
         }
         States& known = reads[static_cast<std::size_t>(b)][o];
         if (states.size() != known.size()) {  // states only grow
@@ -76,8 +80,8 @@ JacobianSparsity derivative_sparsity(const CompiledModel& model) {
     States columns = own_states(block);
     for (const PortRef& driver : block.drivers) {
       if (driver.block < 0) continue;
-      merge(columns, reads[static_cast<std::size_t>(driver.block)]
-                          [static_cast<std::size_t>(driver.port)]);
+      merge(columns,
+            reads[static_cast<std::size_t>(driver.block)][static_cast<std::size_t>(driver.port)]);
     }
     for (int i = 0; i < block.continuous_size; ++i) {
       rows[static_cast<std::size_t>(block.continuous_offset + i)] = columns;
@@ -111,7 +115,8 @@ std::vector<std::vector<int>> independent_columns(const JacobianSparsity& sparsi
   for (int j = 0; j < n; ++j) {
     for (int k = sparsity.column_starts[static_cast<std::size_t>(j)];
          k < sparsity.column_starts[static_cast<std::size_t>(j) + 1]; ++k) {
-      row_columns[static_cast<std::size_t>(sparsity.rows[static_cast<std::size_t>(k)])].push_back(j);
+      row_columns[static_cast<std::size_t>(sparsity.rows[static_cast<std::size_t>(k)])].push_back(
+          j);
     }
   }
   std::vector<int> group_of(static_cast<std::size_t>(n), -1);
@@ -120,7 +125,8 @@ std::vector<std::vector<int>> independent_columns(const JacobianSparsity& sparsi
   for (int j = 0; j < n; ++j) {
     for (int k = sparsity.column_starts[static_cast<std::size_t>(j)];
          k < sparsity.column_starts[static_cast<std::size_t>(j) + 1]; ++k) {
-      for (int other : row_columns[static_cast<std::size_t>(sparsity.rows[static_cast<std::size_t>(k)])]) {
+      for (int other :
+           row_columns[static_cast<std::size_t>(sparsity.rows[static_cast<std::size_t>(k)])]) {
         const int g = group_of[static_cast<std::size_t>(other)];
         if (g >= 0) taken_by[static_cast<std::size_t>(g)] = j;
       }

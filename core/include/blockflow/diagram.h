@@ -97,7 +97,7 @@ struct SimulationDefinition {
   std::optional<std::string> atol;  // one value, or one per continuous state
   std::optional<std::string> max_step;
   std::optional<std::string> initial_step;
-  std::optional<std::string> max_order;  // cvode, cvode_adams, ida
+  std::optional<std::string> max_order;        // cvode, cvode_adams, ida
   std::optional<std::string> zero_crossings;   // "on" (default) or "off"
   std::optional<std::string> algebraic_loops;  // "solve" (default) or "error"
   std::optional<std::string> algebraic_tolerance;

@@ -91,9 +91,9 @@ struct AlgebraicLoop {
   // A loop whose cuts are all algebraic outputs: where its elements start among the
   // model's algebraic variables (CompiledModel::algebraic_size); else -1.
   int algebraic_offset = -1;
-  int elements = 0;           // signal elements guessed: the unknowns
-  std::string names;          // "'sum', 'gain'", for messages
-  SourceLocation where;       // its first block's
+  int elements = 0;      // signal elements guessed: the unknowns
+  std::string names;     // "'sum', 'gain'", for messages
+  SourceLocation where;  // its first block's
 };
 
 // A conditional subsystem (docs/events.md). Enabled: its blocks run while its signal is
@@ -164,7 +164,7 @@ struct CompiledModel {
   int condition_crossing_offset = 0;
 
   std::vector<AlgebraicLoop> algebraic_loops;
-  std::vector<int> loop_of_block;      // per block: its loop in algebraic_loops, or -1
+  std::vector<int> loop_of_block;  // per block: its loop in algebraic_loops, or -1
   // The algebraic variables: the elements of the loops cut at algebraic outputs only, loop
   // after loop (what a DAE solver integrates beside the continuous state).
   int algebraic_size = 0;

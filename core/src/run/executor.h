@@ -26,7 +26,6 @@
 
 namespace blockflow::detail {
 
-
 // A time in a message: every digit, so the user can restart or plot exactly there.
 std::string time_text(double t);
 
