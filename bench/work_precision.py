@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The work-precision table of docs/solvers.md: each problem of tests/ivp/ (problems.csv)
 under blockflow's solvers (bench/ivp_bench, in its own process) and SciPy's solve_ivp
-(BDF, Radau, LSODA; DOP853 too on the non-stiff ones; not the DAE), measured in the same run: the end
+(BDF, Radau, LSODA on the stiff ones, DOP853 and LSODA on the non-stiff ones, none on the
+DAE), measured in the same run: the end
 values' significant correct digits, steps, evaluations, Jacobians and wall time, at rtol
 1e-4, 1e-6, 1e-8 and 1e-10. Then the issue's goals (#23): on each stiff problem, the fastest
 run with at least 6 digits of cvode against SciPy's fastest; cvode against rosenbrock23 at

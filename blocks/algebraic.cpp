@@ -33,7 +33,8 @@ BlockType AlgebraicConstraint::type() {
   return {"AlgebraicConstraint",
           "z such that f(z) = 0 (Simulink's Algebraic Constraint): wire f, computed from z "
           "through direct feedthrough, back to the input; the engine drives it to zero by "
-          "Newton's method at every evaluation, under every solver",
+          "Newton's method at every evaluation (under ida, z is the DAE's algebraic variable), "
+          "to algebraic_tolerance x max(1, |z|): scale a z much smaller than 1",
           {{"initial_guess", ParameterKind::kVector, "0",
             "z's first guess: one value, or one per element (later solves start from the last)"}},
           {{"f", "the constraint's value, any width; driven to zero"}},

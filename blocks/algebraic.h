@@ -1,7 +1,8 @@
 // Algebraic constraints (docs/blocks.md; the engine's side: Block::declare_algebraic_output).
 //   AlgebraicConstraint  z such that f(z) = 0: its input f, computed from z through direct
 //                        feedthrough, is driven to zero by Newton's method at every
-//                        evaluation (Simulink's Algebraic Constraint)
+//                        evaluation, or integrated as a DAE's algebraic variable by ida
+//                        (Simulink's Algebraic Constraint)
 #pragma once
 
 #include "blockflow/registry.h"

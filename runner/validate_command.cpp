@@ -108,8 +108,12 @@ int run_validate(const ValidateOptions& options) {
       const CompiledBlock& b = model.blocks[cut.block];
       cuts.push_back(b.name + "." + b.block->outputs()[cut.port].name);
     }
-    std::printf("  %s: %d unknown%s, at %s\n", loop.names.c_str(), loop.elements,
-                loop.elements == 1 ? "" : "s", join(cuts, ", ").c_str());
+    // Under ida a constraint's unknowns are its algebraic variables, solved only for rows.
+    const bool integrated =
+        loop.algebraic_offset >= 0 && integrates_algebraic_variables(model.solver);
+    std::printf("  %s: %d unknown%s, at %s%s\n", loop.names.c_str(), loop.elements,
+                loop.elements == 1 ? "" : "s", join(cuts, ", ").c_str(),
+                integrated ? (" (" + model.solver + "'s algebraic variables)").c_str() : "");
   }
   if (options.verbose) {
     std::printf("execution order:\n");

@@ -83,14 +83,38 @@ TEST_CASE("ida refuses a loop that its constraints' outputs do not break alone",
     <connect from="s" to="f"/><connect from="f" to="z"/>
     <log signal="z"/>)",
                                   R"(<simulation stop="1" solver="ida"/>)");
-  CHECK_THAT(compile_error(xml), Catch::StartsWith("test.xml:4: error: algebraic loop ") &&
-                                     Catch::Contains("is not broken by its algebraic outputs "
-                                                     "alone: ida takes their values as its "
-                                                     "algebraic variables"));
+  // The loop named is the one no constraint breaks, at its first block.
+  CHECK(compile_error(xml) ==
+        "test.xml:5: error: algebraic loop s.y → half.u → half.y → s.2 lies inside an algebraic "
+        "output's loop: ida takes the algebraic outputs as its algebraic variables, and cannot "
+        "yet take their loops' other unknowns; choose another solver");
   // Under another solver both are solved by Newton's method: s = 1, so z = 0.5.
   CompileOptions dopri5;
   dopri5.solver = "dopri5";
   CHECK(run(compile_text(xml, dopri5)).column("z").back() == Approx(0.5).margin(1e-12));
+  // algebraic_loops="error" names the same inner loop.
+  dopri5.algebraic_loops = "error";
+  CHECK_THAT(compile_error(xml, dopri5),
+             Catch::StartsWith("test.xml:5: error: algebraic loop s.y → half.u → half.y → s.2: "
+                               "each output depends directly on the input before it"));
+}
+
+TEST_CASE("under ida a constraint that no derivative reads, or a constant one, is still kept",
+          "[algebraic][ida]") {
+  // z = 2x with x' = -x, only logged; w = 3, a constant constraint, beside it.
+  const Table t = run_text(diagram(R"(
+    <block type="ODE" name="x" derivatives="-x1" initial="1"/>
+    <block type="AlgebraicConstraint" name="z"/>
+    <block type="Fcn" name="g" inputs="2" expression="u1 - 2*u2"/>
+    <connect from="z" to="g.u1"/><connect from="x" to="g.u2"/><connect from="g" to="z"/>
+    <block type="AlgebraicConstraint" name="w"/>
+    <block type="Fcn" name="h" expression="u - 3"/>
+    <connect from="w" to="h"/><connect from="h" to="w"/>
+    <log signal="x"/><log signal="z"/><log signal="w"/>)",
+                                   R"(<simulation stop="1" solver="ida" rtol="1e-8"/>)"));
+  CHECK(t.column("x").back() == Approx(std::exp(-1.0)).margin(1e-6));
+  CHECK(t.column("z").back() == Approx(2 * std::exp(-1.0)).margin(2e-6));
+  CHECK(t.column("w").back() == Approx(3).margin(1e-12));
 }
 
 TEST_CASE(

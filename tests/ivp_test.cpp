@@ -103,7 +103,7 @@ TEST_CASE(
     for (const char* solver : {"cvode", "ida", "rosenbrock23"}) {
       for (double rtol : {1e-4, 1e-6, 1e-8}) {
         INFO(p.file << " " << solver << " rtol " << rtol);
-        // Measured 1.9 to 7.1 digits; within 3.5 of the tolerance's on every one (POLLU's
+        // Measured 1.9 to 7.7 digits; within 3.5 of the tolerance's on every one (POLLU's
         // 4.0 at 1e-6 under cvode: its 4e-18 species, held by atol).
         CHECK(digits(p, solver, rtol) > -std::log10(rtol) - 3.5);
       }

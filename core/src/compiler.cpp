@@ -21,6 +21,7 @@
 #include <deque>
 #include <limits>
 #include <optional>
+#include <set>
 #include <span>
 #include <stdexcept>
 #include <tuple>
@@ -661,8 +662,10 @@ class Compiler {
       // A loop that algebraic outputs break is the model's own constraint, meant to be solved.
       const std::vector<detail::OutputRef> algebraic = algebraic_outputs(loop);
       if (!algebraic.empty() && detail::breaks_loop(loop, edges_, algebraic)) continue;
-      report_at_block(loop.front(),
-                      "algebraic loop " + cycle_text(loop) +
+      int at = loop.front();
+      const std::string cycle = cycle_text(loop, algebraic, &at);  // one no constraint breaks
+      report_at_block(at,
+                      "algebraic loop " + cycle +
                           ": each output depends directly on the input before it; break it with "
                           "a block whose output depends on its state only (a delay, an "
                           "integrator), or let it be solved (algebraic_loops=\"solve\")");
@@ -683,13 +686,35 @@ class Compiler {
     return found;
   }
 
-  // Each algebraic output is as wide as the input it drives to zero, and reaches that input
-  // through direct feedthrough: on a loop of its own (else no value of it moves the input).
-  void check_algebraic_outputs() {
-    std::vector<char> in_loop(model_.blocks.size(), 0);
-    for (const std::vector<int>& loop : loops_) {
-      for (int b : loop) in_loop[static_cast<std::size_t>(b)] = 1;
+  // Whether output `z` of block b reaches its input `f` through direct feedthrough: from
+  // each input it reaches, on through the outputs of that block that depend on it.
+  bool reaches_own_input(int b, int z, int f) const {
+    std::vector<std::vector<const detail::FeedthroughEdge*>> leaving(model_.blocks.size());
+    for (const detail::FeedthroughEdge& e : edges_)
+      leaving[static_cast<std::size_t>(e.from)].push_back(&e);
+    std::set<std::pair<int, int>> seen{{b, z}};
+    std::vector<std::pair<int, int>> outputs{{b, z}};
+    while (!outputs.empty()) {
+      const auto [block, port] = outputs.back();
+      outputs.pop_back();
+      for (const detail::FeedthroughEdge* e : leaving[static_cast<std::size_t>(block)]) {
+        if (e->from_port != port) continue;
+        if (e->to == b && e->to_port == f) return true;
+        const Block& reader = *model_.blocks[e->to].block;
+        for (std::size_t o = 0; o < reader.outputs().size(); ++o) {
+          const std::vector<int> on = detail::inputs_of_output(reader, o);
+          if (std::find(on.begin(), on.end(), e->to_port) == on.end()) continue;
+          if (seen.insert({e->to, static_cast<int>(o)}).second)
+            outputs.emplace_back(e->to, static_cast<int>(o));
+        }
+      }
     }
+    return false;
+  }
+
+  // Each algebraic output is as wide as the input it drives to zero, and reaches that input
+  // through direct feedthrough (else no value of it moves the input).
+  void check_algebraic_outputs() {
     std::vector<int> in;
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
       const Block& block = *model_.blocks[b].block;
@@ -706,7 +731,7 @@ class Compiler {
                                      std::to_string(z_width) + " wide and its input " + f +
                                      ", which it drives to zero, " + std::to_string(f_width) +
                                      ": they must be as wide");
-        } else if (!in_loop[b]) {
+        } else if (!reaches_own_input(index, static_cast<int>(o), residual)) {
           report_at_block(index, describe(index) + ": its input " + f +
                                      " does not depend on its output " + z +
                                      " through direct feedthrough, so no value of " + z +
@@ -717,16 +742,33 @@ class Compiler {
     }
   }
 
-  // "a.y → b.u → b.y → a.u": a cycle of the loop, from its first block.
-  std::string cycle_text(const std::vector<int>& loop) const {
-    std::string text;
-    for (const detail::FeedthroughEdge& e : detail::cycle_of(loop, edges_)) {
-      if (!text.empty()) text += " → ";
-      text += model_.blocks[e.from].name + "." +
-              model_.blocks[e.from].block->outputs()[e.from_port].name + " → " +
-              model_.blocks[e.to].name + "." + model_.blocks[e.to].block->inputs()[e.to_port].name;
+  // "a.y → b.u → b.y → a.u": a cycle of the loop, from its first block. With `guessed`
+  // outputs, a cycle that none of them is on, from the first block on one (into `first`).
+  std::string cycle_text(const std::vector<int>& loop,
+                         const std::vector<detail::OutputRef>& guessed = {},
+                         int* first = nullptr) const {
+    std::vector<detail::FeedthroughEdge> kept;
+    for (const detail::FeedthroughEdge& e : edges_) {
+      const detail::OutputRef from{e.from, e.from_port};
+      if (std::find(guessed.begin(), guessed.end(), from) == guessed.end()) kept.push_back(e);
     }
-    return text;
+    std::vector<int> members = loop;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const std::vector<detail::FeedthroughEdge> cycle = detail::cycle_of(members, kept);
+      std::rotate(members.begin(), members.begin() + 1, members.end());
+      if (cycle.empty()) continue;
+      if (first != nullptr) *first = cycle.front().from;
+      std::string text;
+      for (const detail::FeedthroughEdge& e : cycle) {
+        if (!text.empty()) text += " → ";
+        text += model_.blocks[e.from].name + "." +
+                model_.blocks[e.from].block->outputs()[e.from_port].name + " → " +
+                model_.blocks[e.to].name + "." +
+                model_.blocks[e.to].block->inputs()[e.to_port].name;
+      }
+      return text;
+    }
+    return "";
   }
 
   void propagate_widths() {
@@ -1282,15 +1324,19 @@ class Compiler {
         loop.residual_inputs.push_back(model_.blocks[b].block->outputs()[port].algebraic_residual);
         loop.elements += widths(b)[port];
       }
-      if (!algebraic.empty() && cut.outputs == algebraic) {
+      // A DAE solver integrates a constraint that changes inside steps; one at a discrete or
+      // constant rate is solved at its hits, as under any solver.
+      const bool continuous = model_.blocks[members.front()].sample_time.is_continuous();
+      if (!algebraic.empty() && cut.outputs == algebraic && continuous) {
         loop.algebraic_offset = model_.algebraic_size;
         model_.algebraic_size += loop.elements;
-      } else if (!algebraic.empty() && model_.solver == "ida") {
-        report_at_block(members.front(),
-                        "algebraic loop " + cycle_text(members) +
-                            " is not broken by its algebraic outputs alone: ida takes "
-                            "their values as its algebraic variables, and cannot yet take "
-                            "the loop's other unknowns; choose another solver");
+      } else if (!algebraic.empty() && integrates_algebraic_variables(model_.solver)) {
+        int at = members.front();
+        const std::string cycle = cycle_text(members, algebraic, &at);
+        report_at_block(at, "algebraic loop " + cycle +
+                                " lies inside an algebraic output's loop: ida takes the "
+                                "algebraic outputs as its algebraic variables, and cannot yet "
+                                "take their loops' other unknowns; choose another solver");
         continue;
       }
       // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.

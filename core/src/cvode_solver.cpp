@@ -95,7 +95,7 @@ class CvodeSolver final : public Solver {
   void interpolate(double theta, std::span<double> out) const override {
     const double t = theta >= 1 ? t_end_ : t_start_ + theta * (t_end_ - t_start_);
     if (CVodeGetDky(memory_, t, 0, dense_) != CV_SUCCESS) {
-      throw SolverFailure("cvode: no dense output at t = " + std::to_string(t), -1);
+      throw SolverFailure("cvode: no dense output at t = " + number_17(t), -1);
     }
     const double* d = N_VGetArrayPointer(dense_);
     std::copy(d, d + n_, out.begin());
@@ -122,7 +122,10 @@ class CvodeSolver final : public Solver {
 
   // CVODE's messages go into the failure the engine reports, not to stderr.
   static void keep_message(int, const char*, const char* function, char* message, void* self) {
-    static_cast<CvodeSolver*>(self)->message_ = std::string(function) + ": " + message;
+    try {  // nothing thrown through CVODE's C frames
+      static_cast<CvodeSolver*>(self)->message_ = std::string(function) + ": " + message;
+    } catch (...) {
+    }
   }
 
   void start(double t) {
@@ -202,7 +205,7 @@ class CvodeSolver final : public Solver {
   // the error weights and the step make significant.
   int difference_quotients(double t, N_Vector y_vector, N_Vector f_vector, SUNMatrix J,
                            N_Vector weights, N_Vector perturbed_vector, N_Vector f_perturbed) {
-    check(CVodeGetErrWeights(memory_, weights), "CVodeGetErrWeights");
+    if (CVodeGetErrWeights(memory_, weights) != CV_SUCCESS) return -1;
     double h = 0;
     CVodeGetCurrentStep(memory_, &h);
     const double roundoff = std::numeric_limits<double>::epsilon();
@@ -256,20 +259,8 @@ class CvodeSolver final : public Solver {
     int worst = -1;
     if (CVodeGetEstLocalErrors(memory_, error) == CV_SUCCESS &&
         CVodeGetErrWeights(memory_, weight) == CV_SUCCESS) {
-      const double* e = N_VGetArrayPointer(error);
-      const double* w = N_VGetArrayPointer(weight);
-      const double* y = N_VGetArrayPointer(y_);
-      for (const double* measured : {e, y}) {
-        double largest = 0;
-        for (int i = 0; i < n_; ++i) {
-          const double size = std::abs(measured[i] * w[i]);
-          if (size > largest) {
-            largest = size;
-            worst = i;
-          }
-        }
-        if (worst >= 0) break;
-      }
+      worst = worst_weighted(N_VGetArrayPointer(error), N_VGetArrayPointer(weight),
+                             N_VGetArrayPointer(y_), n_);
     }
     N_VDestroy(error);
     N_VDestroy(weight);

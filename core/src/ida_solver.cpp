@@ -1,7 +1,7 @@
 // ida: SUNDIALS' IDA behind the Solver interface (docs/solvers.md). Variable-order BDF (1-5)
 // on F(t, y, y') = 0 with y = (x, z): the continuous states x, with F = x' - f(t, x, z), and
-// the model's algebraic variables z (its AlgebraicConstraints' outputs, DaeSystem), with
-// F = g(t, x, z), the constraints' inputs. IDA integrates z with x instead of the engine
+// the model's algebraic variables z (its blocks' algebraic outputs, DaeSystem), with
+// F = g(t, x, z), the inputs they drive to zero. IDA integrates z with x instead of the engine
 // solving z at every evaluation; a model without algebraic variables is an ODE to it.
 // Consistent initial values by IDACalcIC (z and x' from x). As cvode does, one call of
 // step() is one IDA step (IDA_ONE_STEP), never past the engine's limit (IDASetStopTime),
@@ -114,7 +114,10 @@ class IdaSolver final : public Solver {
   }
 
   static void keep_message(int, const char*, const char* function, char* message, void* self) {
-    static_cast<IdaSolver*>(self)->message_ = std::string(function) + ": " + message;
+    try {  // nothing thrown through IDA's C frames
+      static_cast<IdaSolver*>(self)->message_ = std::string(function) + ": " + message;
+    } catch (...) {
+    }
   }
 
   void rethrow_block_failure() {
@@ -220,9 +223,9 @@ class IdaSolver final : public Solver {
   // conservation law, with an atol of 1e-16) reads as a zero column, a singular matrix;
   // such an increment is taken a thousand times larger, up to sqrt(eps) max(1, |y_j|).
   int difference_quotients(double t, double c_j, N_Vector y_vector, N_Vector yp_vector,
-                           N_Vector r_vector, SUNMatrix J, N_Vector weights, N_Vector trial,
+                           N_Vector r_vector, SUNMatrix J, N_Vector weights, N_Vector,
                            N_Vector trial_r) {
-    check(IDAGetErrWeights(memory_, weights), "IDAGetErrWeights");
+    if (IDAGetErrWeights(memory_, weights) != IDA_SUCCESS) return -1;
     double h = 0;
     IDAGetCurrentStep(memory_, &h);
     const double root = std::sqrt(std::numeric_limits<double>::epsilon());
@@ -232,7 +235,6 @@ class IdaSolver final : public Solver {
     const double* r = N_VGetArrayPointer(r_vector);
     const double* w = N_VGetArrayPointer(weights);
     const double* rt = N_VGetArrayPointer(trial_r);
-    (void)trial;
     for (int j = 0; j < size; ++j) {
       const double y_j = y[j], yp_j = yp[j];
       const double largest = root * std::max(1.0, std::abs(y_j));
@@ -240,8 +242,8 @@ class IdaSolver final : public Solver {
       double* column = SUNDenseMatrix_Column(J, j);
       for (;;) {
         y[j] = y_j + inc;
-        yp[j] = yp_j + c_j * inc;
-        const double taken = y[j] - y_j;
+        const double taken = y[j] - y_j;  // exactly as taken
+        yp[j] = yp_j + c_j * taken;
         if (residual(t, y_vector, yp_vector, trial_r, this) != 0) {
           y[j] = y_j;
           yp[j] = yp_j;
@@ -269,18 +271,8 @@ class IdaSolver final : public Solver {
     int worst = -1;
     if (IDAGetEstLocalErrors(memory_, error) == IDA_SUCCESS &&
         IDAGetErrWeights(memory_, weight) == IDA_SUCCESS) {
-      const double* w = N_VGetArrayPointer(weight);
-      for (const double* measured : {N_VGetArrayPointer(error), N_VGetArrayPointer(y_)}) {
-        double largest = 0;
-        for (int i = 0; i < n_; ++i) {
-          const double size = std::abs(measured[i] * w[i]);
-          if (size > largest) {
-            largest = size;
-            worst = i;
-          }
-        }
-        if (worst >= 0) break;
-      }
+      worst = worst_weighted(N_VGetArrayPointer(error), N_VGetArrayPointer(weight),
+                             N_VGetArrayPointer(y_), n_);
     }
     N_VDestroy(error);
     N_VDestroy(weight);

@@ -28,4 +28,8 @@ bool is_error_controlled(std::string_view name) {
          name == "cvode_adams" || name == "ida";
 }
 
+bool integrates_algebraic_variables(std::string_view name) {
+  return name == "ida";
+}
+
 }  // namespace blockflow

@@ -24,6 +24,26 @@ inline bool same_instant(double t, double last_end) {
   return std::abs(t - last_end) <= sundials_minimum_step(last_end);
 }
 
+// The state whose local error estimate `error`, weighted as the error test weighs it
+// (`weights`), is the largest among the first n; else (no estimate: a failure before a step,
+// or of the Newton iteration) the one of y largest against its tolerance, the one that blows
+// up; -1 if none.
+inline int worst_weighted(const double* error, const double* weights, const double* y, int n) {
+  for (const double* measured : {error, y}) {
+    int worst = -1;
+    double largest = 0;
+    for (int i = 0; i < n; ++i) {
+      const double size = std::abs(measured[i] * weights[i]);
+      if (size > largest) {
+        largest = size;
+        worst = i;
+      }
+    }
+    if (worst >= 0) return worst;
+  }
+  return -1;
+}
+
 inline std::string number_17(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.17g", v);

@@ -331,8 +331,9 @@ class Block : public detail::ArenaAllocated {
   // An algebraic output z (Simulink's Algebraic Constraint): its value is not computed by
   // output() but chosen by the engine, at every evaluation, so that input `residual` (as
   // wide) is zero, by Newton's method on the algebraic loop that input and z must form
-  // through direct feedthrough. output() does not write it; initialize() may, a first guess
-  // (else 0); each solve starts from the last one's value.
+  // through direct feedthrough (a DAE solver integrates z instead, see DaeSystem).
+  // output() does not write it; initialize() may, a first guess (else 0); each solve
+  // starts from the last one's value.
   int declare_algebraic_output(std::string name, int residual, int width = kInheritedWidth);
   void declare_sample_time(SampleTime sample_time) { declarations_->sample_time = sample_time; }
 

@@ -88,8 +88,8 @@ struct AlgebraicLoop {
   std::vector<PortRef> cuts;  // the outputs whose values are guessed
   // Per cut: for an algebraic output, the input of its block it drives to zero; else -1.
   std::vector<int> residual_inputs;
-  // A loop whose cuts are all algebraic outputs: where its elements start among the
-  // model's algebraic variables (CompiledModel::algebraic_size); else -1.
+  // A continuous loop whose cuts are all algebraic outputs: where its elements start among
+  // the model's algebraic variables (CompiledModel::algebraic_size); else -1.
   int algebraic_offset = -1;
   int elements = 0;      // signal elements guessed: the unknowns
   std::string names;     // "'sum', 'gain'", for messages

@@ -79,7 +79,8 @@ class DaeSystem {
   virtual int algebraic_size() const = 0;
   // z as the system's last evaluation left it: solved, at the state it was made at.
   virtual void algebraic_values(double* z) const = 0;
-  // f and g at (t, x, z), z taken as given: nothing is solved.
+  // f and g at (t, x, z), z taken as given, not solved (the model's other algebraic loops
+  // still are).
   virtual void residuals(double t, const double* x, const double* z, double* dx, double* g) = 0;
 };
 
@@ -166,5 +167,7 @@ std::unique_ptr<Solver> make_solver(std::string_view name, int state_size,
                                     const SolverSettings& settings = {});
 std::vector<std::string> solver_names();
 bool is_error_controlled(std::string_view name);
+// Whether the solver integrates a model's algebraic variables itself (see DaeSystem): ida.
+bool integrates_algebraic_variables(std::string_view name);
 
 }  // namespace blockflow

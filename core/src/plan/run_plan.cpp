@@ -106,6 +106,13 @@ BlockLists block_lists(const CompiledModel& model) {
   for (const ConditionalSubsystem& e : model.conditional_subsystems) {
     if (e.signal.block >= 0) roots.push_back(e.signal.block);
   }
+  // A DAE solver's residual holds every constraint, read by a derivative or not.
+  if (integrates_algebraic_variables(model.solver)) {
+    for (const AlgebraicLoop& loop : model.algebraic_loops) {
+      if (loop.algebraic_offset >= 0)
+        roots.insert(roots.end(), loop.blocks.begin(), loop.blocks.end());
+    }
+  }
   lists.minor = continuous_closure(model, reads, lists.continuous, roots, has_dynamics);
   // A major step without a hit computes what the stages need, what is logged or measured at
   // every step, blocks with modes or without outputs (they run for their effect), and
