@@ -195,3 +195,20 @@ TEST_CASE("a constraint without a root fails the run at its time, naming the loo
              Catch::StartsWith("test.xml:4: error: algebraic loop through 'z', 'f' did not "
                                "converge at t = 0"));
 }
+
+TEST_CASE("a state that blows up through a constraint is reported as not finite, not singular",
+          "[algebraic]") {
+  // x' = z with z = -1000 x under rk4 at 10 ms: h λ = -10, far outside its stability.
+  const SimulationError e =
+      run_failure(compile_text(diagram(R"(
+    <block type="Integrator" name="x" initial="1"/>
+    <block type="AlgebraicConstraint" name="z"/>
+    <block type="Fcn" name="g" inputs="2" expression="u1 + 1000*u2"/>
+    <connect from="z" to="g.u1"/><connect from="x" to="g.u2"/><connect from="g" to="z"/>
+    <connect from="z" to="x"/>
+    <log signal="x"/>)",
+                                       R"(<simulation stop="10" solver="rk4" step="0.01"/>)")));
+  CHECK_THAT(std::string(e.what()),
+             Catch::StartsWith("test.xml:5: error: algebraic loop through 'z', 'g' has a residual "
+                               "that is not finite at t = "));
+}

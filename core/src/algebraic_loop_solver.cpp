@@ -159,6 +159,15 @@ void AlgebraicLoopSolver::fail(const Context& context, const std::string& why,
                                const Eigen::VectorXd& residual, int iterations) const {
   std::ostringstream message;
   message.precision(17);
+  if (!residual.allFinite()) {
+    // Not the loop's fault, most often: what it reads has left the numbers (a state that
+    // blew up under too long a step), and Newton's method has nothing to work on.
+    message << "algebraic loop through " << loop_.names << " has a residual that is not finite "
+            << "at t = " << context.time()
+            << ": a NaN or an infinity reaches the loop (a state that blew up? an unstable "
+               "step?) or comes out of one of its blocks";
+    throw SimulationError(loop_.where, message.str(), context.time());
+  }
   message << "algebraic loop through " << loop_.names << " " << why << " at t = " << context.time();
   message.precision(3);
   message << ": residual " << residual.lpNorm<Eigen::Infinity>() << " after " << iterations
