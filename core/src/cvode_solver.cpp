@@ -37,94 +37,52 @@ namespace {
 // factorised sparse (KLU): below it a dense LU costs little, and KLU's ordering more.
 constexpr int kSparseStates = 50;
 
-class CvodeSolver final : public Solver {
+class CvodeSolver final : public SundialsSolver {
  public:
   CvodeSolver(bool stiff, int n, const SolverSettings& settings)
-      : stiff_(stiff), n_(n), settings_(settings) {
-    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+      : SundialsSolver(n), stiff_(stiff), n_(n), settings_(settings) {
     y_ = N_VNew_Serial(n, context_);
-    dense_ = N_VNew_Serial(n, context_);
     memory_ = CVodeCreate(stiff ? CV_BDF : CV_ADAMS, context_);
-    if (y_ == nullptr || dense_ == nullptr || memory_ == nullptr) {
+    if (y_ == nullptr || memory_ == nullptr) {
       release();
       throw std::bad_alloc();
     }
-    CVodeSetErrHandlerFn(memory_, &CvodeSolver::keep_message, this);
+    CVodeSetErrHandlerFn(memory_, &SundialsSolver::keep_message,
+                         static_cast<SundialsSolver*>(this));
   }
   ~CvodeSolver() override { release(); }
-  CvodeSolver(const CvodeSolver&) = delete;
-  CvodeSolver& operator=(const CvodeSolver&) = delete;
 
   std::string_view name() const override { return stiff_ ? "cvode" : "cvode_adams"; }
-  bool error_controlled() const override { return true; }
 
   double step(OdeSystem& system, double t, double h_max, std::span<double> x) override {
     system_ = &system;
     double* y = N_VGetArrayPointer(y_);
-    // A state the last step did not leave (the engine moved it to a located crossing, or
-    // an event set it anew) starts CVODE afresh from it: order 1, its history dropped.
-    if (!started_ || restart_ || !same_instant(t, t_end_) || !std::equal(x.begin(), x.end(), y)) {
+    // A state the last step did not leave starts CVODE afresh: order 1, its history dropped.
+    if (needs_start(t, x, y)) {
       std::copy(x.begin(), x.end(), y);
       start(t);
     }
     check(CVodeSetStopTime(memory_, t + h_max), "CVodeSetStopTime");
     check(CVodeSetMinStep(memory_, sundials_minimum_step(t)), "CVodeSetMinStep");
     double reached = t;
-    message_.clear();
+    clear_message();
     const int flag = CVode(memory_, t + h_max, y_, &reached, CV_ONE_STEP);
-    if (failure_) {  // a block threw inside the right-hand side: its error, as it was
-      std::exception_ptr failure = std::exchange(failure_, nullptr);
-      started_ = false;
-      std::rethrow_exception(failure);
-    }
-    if (flag < 0) {
-      started_ = false;
-      throw SolverFailure(describe(flag, t), worst_state());
-    }
-    if (step_too_small(t, reached, t + h_max)) {
-      started_ = false;
-      throw_step_too_small(t, reached, worst_state());
-    }
-    std::copy(y, y + n_, x.begin());
-    t_start_ = t;
-    t_end_ = reached;
+    const double h = finish_step(flag, t, h_max, reached, y, x);
     count();
-    return reached - t;
+    return h;
   }
-
-  void interpolate(double theta, std::span<double> out) const override {
-    const double t = theta >= 1 ? t_end_ : t_start_ + theta * (t_end_ - t_start_);
-    if (CVodeGetDky(memory_, t, 0, dense_) != CV_SUCCESS) {
-      throw SolverFailure("cvode: no dense output at t = " + number_17(t), -1);
-    }
-    const double* d = N_VGetArrayPointer(dense_);
-    std::copy(d, d + n_, out.begin());
-  }
-
-  void restart() override { restart_ = true; }
 
  private:
+  int dense_output(double t, N_Vector v) const override { return CVodeGetDky(memory_, t, 0, v); }
+
   static int right_hand_side(double t, N_Vector y, N_Vector dy, void* self) {
     auto* solver = static_cast<CvodeSolver*>(self);
-    // Once a block has thrown, nothing is evaluated again: Adams' fixed-point iteration
-    // takes a failure as recoverable and would try a smaller step, moving the time the
-    // fault is reported at.
-    if (solver->failure_) return -1;
+    if (solver->block_failed()) return -1;
     try {
       solver->system_->derivatives(t, N_VGetArrayPointer(y), N_VGetArrayPointer(dy), false);
       return 0;
     } catch (...) {
-      // Not through CVODE's C frames: kept, and thrown again once CVode() returns.
-      solver->failure_ = std::current_exception();
-      return -1;  // unrecoverable
-    }
-  }
-
-  // CVODE's messages go into the failure the engine reports, not to stderr.
-  static void keep_message(int, const char*, const char* function, char* message, void* self) {
-    try {  // nothing thrown through CVODE's C frames
-      static_cast<CvodeSolver*>(self)->message_ = std::string(function) + ": " + message;
-    } catch (...) {
+      return solver->keep_block_failure();  // thrown again once CVode() returns
     }
   }
 
@@ -137,10 +95,7 @@ class CvodeSolver final : public Solver {
     } else {
       check(CVodeReInit(memory_, t, y_), "CVodeReInit");
     }
-    last_ = {};  // CVODE counts from here
-    started_ = true;
-    restart_ = false;
-    t_end_ = t;
+    started(t, n_);
   }
 
   void configure() {
@@ -254,7 +209,7 @@ class CvodeSolver final : public Solver {
   // The state whose local error estimate, weighted as the test weighs it, is the largest.
   // Else (no estimate: a failure before a step, or of the Newton iteration) the state
   // largest against its tolerance, the one that blows up.
-  int worst_state() const {
+  int worst_state() const override {
     N_Vector error = N_VClone(y_), weight = N_VClone(y_);
     int worst = -1;
     if (CVodeGetEstLocalErrors(memory_, error) == CV_SUCCESS &&
@@ -267,34 +222,25 @@ class CvodeSolver final : public Solver {
     return worst;
   }
 
-  std::string describe(int flag, double t) const {
-    std::string why;
+  std::string why(int flag) const override {
     switch (flag) {
       case CV_TOO_MUCH_WORK:
-        why = "too many steps";
-        break;
+        return "too many steps";
       case CV_TOO_MUCH_ACC:
-        why = "rtol and atol ask for more accuracy than the arithmetic has";
-        break;
+        return "rtol and atol ask for more accuracy than the arithmetic has";
       case CV_ERR_FAILURE:
-        why = "the error test failed repeatedly (or with the step at its minimum)";
-        break;
+        return "the error test failed repeatedly (or with the step at its minimum)";
       case CV_CONV_FAILURE:
-        why =
-            "the Newton iteration failed to converge repeatedly (a stiff plant with a "
-            "discontinuity, or a step at its minimum)";
-        break;
+        return "the Newton iteration failed to converge repeatedly (a stiff plant with a "
+               "discontinuity, or a step at its minimum)";
       case CV_ILL_INPUT:
-        why = "a setting CVODE cannot take (an atol of 0 on a state that starts at 0?)";
-        break;
+        return "a setting CVODE cannot take (an atol of 0 on a state that starts at 0?)";
       case CV_LSETUP_FAIL:
       case CV_LSOLVE_FAIL:
-        why = "the linear solver failed (a singular Jacobian)";
-        break;
+        return "the linear solver failed (a singular Jacobian)";
       default:
-        why = "CVODE error " + std::to_string(flag);
+        return "CVODE error " + std::to_string(flag);
     }
-    return step_failure_text(t, why, message_);
   }
 
   void count() {
@@ -309,14 +255,8 @@ class CvodeSolver final : public Solver {
       CVodeGetNumJacEvals(memory_, &jacobians);
       CVodeGetNumLinSolvSetups(memory_, &setups);
     }
-    // CVODE counts from its last (re)initialisation; the run's totals add up the segments.
-    stats_.accepted += steps - last_.accepted;
-    stats_.rejected += error_fails + convergence_fails - last_.rejected;
-    stats_.evaluations += evaluations + jacobian_evaluations - last_.evaluations;
-    stats_.jacobians += jacobians - last_.jacobians;
-    stats_.factorizations += setups - last_.factorizations;
-    last_ = {steps, error_fails + convergence_fails, evaluations + jacobian_evaluations, jacobians,
-             setups};
+    add_counts({steps, error_fails + convergence_fails, evaluations + jacobian_evaluations,
+                jacobians, setups});
   }
 
   static void check(int flag, const char* call) {
@@ -328,18 +268,16 @@ class CvodeSolver final : public Solver {
     if (linear_ != nullptr) SUNLinSolFree(linear_);
     if (nonlinear_ != nullptr) SUNNonlinSolFree(nonlinear_);
     if (matrix_ != nullptr) SUNMatDestroy(matrix_);
-    for (N_Vector v : {y_, dense_, absolute_}) {
+    for (N_Vector v : {y_, absolute_}) {
       if (v != nullptr) N_VDestroy(v);
     }
-    if (context_ != nullptr) SUNContext_Free(&context_);
   }
 
   bool stiff_;
   int n_;
   SolverSettings settings_;
-  SUNContext context_ = nullptr;
   void* memory_ = nullptr;
-  N_Vector y_ = nullptr, dense_ = nullptr, absolute_ = nullptr;
+  N_Vector y_ = nullptr, absolute_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_ = nullptr;
   SUNNonlinearSolver nonlinear_ = nullptr;
@@ -349,11 +287,7 @@ class CvodeSolver final : public Solver {
   std::vector<std::vector<int>> groups_;
   std::vector<double> increments_;
   bool sparse_ = false;
-  std::exception_ptr failure_;
-  std::string message_;
-  bool initialized_ = false, started_ = false, restart_ = false;
-  double t_start_ = 0, t_end_ = 0;  // the last step
-  SolverStats last_;                // CVODE's counters at the last step, since its last start
+  bool initialized_ = false;
 };
 
 }  // namespace

@@ -27,23 +27,16 @@
 namespace blockflow::detail {
 namespace {
 
-class IdaSolver final : public Solver {
+class IdaSolver final : public SundialsSolver {
  public:
-  IdaSolver(int n, const SolverSettings& settings) : n_(n), settings_(settings) {
-    check(SUNContext_Create(nullptr, &context_), "SUNContext_Create");
+  IdaSolver(int n, const SolverSettings& settings) : SundialsSolver(n), n_(n), settings_(settings) {
     memory_ = IDACreate(context_);
-    if (memory_ == nullptr) {
-      release();
-      throw std::bad_alloc();
-    }
-    IDASetErrHandlerFn(memory_, &IdaSolver::keep_message, this);
+    if (memory_ == nullptr) throw std::bad_alloc();
+    IDASetErrHandlerFn(memory_, &SundialsSolver::keep_message, static_cast<SundialsSolver*>(this));
   }
   ~IdaSolver() override { release(); }
-  IdaSolver(const IdaSolver&) = delete;
-  IdaSolver& operator=(const IdaSolver&) = delete;
 
   std::string_view name() const override { return "ida"; }
-  bool error_controlled() const override { return true; }
 
   double step(OdeSystem& system, double t, double h_max, std::span<double> x) override {
     system_ = &system;
@@ -51,47 +44,26 @@ class IdaSolver final : public Solver {
     double* y = N_VGetArrayPointer(y_);
     // As cvode: a state the last step did not leave starts IDA afresh from it, with z and
     // x' made consistent with it.
-    if (!started_ || restart_ || !same_instant(t, t_end_) || !std::equal(x.begin(), x.end(), y)) {
+    if (needs_start(t, x, y)) {
       std::copy(x.begin(), x.end(), y);
       start(t, h_max);
     }
     check(IDASetStopTime(memory_, t + h_max), "IDASetStopTime");
     check(IDASetMinStep(memory_, sundials_minimum_step(t)), "IDASetMinStep");
     double reached = t;
-    message_.clear();
+    clear_message();
     const int flag = IDASolve(memory_, t + h_max, &reached, y_, yp_, IDA_ONE_STEP);
-    rethrow_block_failure();
-    if (flag < 0) {
-      started_ = false;
-      throw SolverFailure(step_failure_text(t, why(flag), message_), worst_state());
-    }
-    if (step_too_small(t, reached, t + h_max)) {
-      started_ = false;
-      throw_step_too_small(t, reached, worst_state());
-    }
-    std::copy(y, y + n_, x.begin());
-    t_start_ = t;
-    t_end_ = reached;
+    const double h = finish_step(flag, t, h_max, reached, y, x);
     count();
-    return reached - t;
+    return h;
   }
-
-  void interpolate(double theta, std::span<double> out) const override {
-    const double t = theta >= 1 ? t_end_ : t_start_ + theta * (t_end_ - t_start_);
-    if (IDAGetDky(memory_, t, 0, dense_) != IDA_SUCCESS) {
-      throw SolverFailure("ida: no dense output at t = " + number_17(t), -1);
-    }
-    const double* d = N_VGetArrayPointer(dense_);
-    std::copy(d, d + n_, out.begin());
-  }
-
-  void restart() override { restart_ = true; }
 
  private:
+  int dense_output(double t, N_Vector v) const override { return IDAGetDky(memory_, t, 0, v); }
   // F(t, y, y') into r: x' - f and g (the engine evaluates the diagram at x and z).
   static int residual(double t, N_Vector y, N_Vector yp, N_Vector r, void* self) {
     auto* solver = static_cast<IdaSolver*>(self);
-    if (solver->failure_) return -1;  // as cvode: nothing is evaluated once a block threw
+    if (solver->block_failed()) return -1;
     try {
       solver->evaluate(t, N_VGetArrayPointer(y), N_VGetArrayPointer(r));
       const double* p = N_VGetArrayPointer(yp);
@@ -99,8 +71,7 @@ class IdaSolver final : public Solver {
       for (int i = 0; i < solver->n_; ++i) out[i] = p[i] - out[i];
       return 0;
     } catch (...) {
-      solver->failure_ = std::current_exception();
-      return -1;  // unrecoverable
+      return solver->keep_block_failure();  // thrown again once IDASolve() returns
     }
   }
 
@@ -113,27 +84,12 @@ class IdaSolver final : public Solver {
     }
   }
 
-  static void keep_message(int, const char*, const char* function, char* message, void* self) {
-    try {  // nothing thrown through IDA's C frames
-      static_cast<IdaSolver*>(self)->message_ = std::string(function) + ": " + message;
-    } catch (...) {
-    }
-  }
-
-  void rethrow_block_failure() {
-    if (!failure_) return;
-    std::exception_ptr failure = std::exchange(failure_, nullptr);
-    started_ = false;
-    std::rethrow_exception(failure);
-  }
-
   void allocate(OdeSystem& system) {
     m_ = system.dae() == nullptr ? 0 : system.dae()->algebraic_size();
     const int size = n_ + m_;
     y_ = N_VNew_Serial(size, context_);
     yp_ = N_VNew_Serial(size, context_);
-    dense_ = N_VNew_Serial(size, context_);
-    if (y_ == nullptr || yp_ == nullptr || dense_ == nullptr) throw std::bad_alloc();
+    if (y_ == nullptr || yp_ == nullptr) throw std::bad_alloc();
   }
 
   // y = (x, z) with z as the engine last solved it, y' = (f, 0); then IDACalcIC makes z and
@@ -156,7 +112,7 @@ class IdaSolver final : public Solver {
       check(IDAReInit(memory_, t, y_, yp_), "IDAReInit");
     }
     if (m_ > 0) {
-      message_.clear();
+      clear_message();
       // IDACalcIC's Newton iteration takes its scale from the time to the first output:
       // a short one, as a stiff start needs (the engine's z is consistent already, to its
       // algebraic_tolerance; IDA's own start is what this makes sure of).
@@ -166,15 +122,12 @@ class IdaSolver final : public Solver {
       rethrow_block_failure();
       if (flag < 0) {
         throw SolverFailure(
-            step_failure_text(t, "no consistent algebraic values (IDACalcIC failed)", message_),
+            step_failure_text(t, "no consistent algebraic values (IDACalcIC failed)", message()),
             -1);
       }
       check(IDAGetConsistentIC(memory_, y_, yp_), "IDAGetConsistentIC");
     }
-    last_ = {};
-    started_ = true;
-    restart_ = false;
-    t_end_ = t;
+    started(t, n_ + m_);
   }
 
   void configure() {
@@ -266,7 +219,7 @@ class IdaSolver final : public Solver {
 
   // The state (a continuous one: an algebraic variable has no block state to name) whose
   // weighted local error estimate is the largest; else the largest against its tolerance.
-  int worst_state() const {
+  int worst_state() const override {
     N_Vector error = N_VClone(y_), weight = N_VClone(y_);
     int worst = -1;
     if (IDAGetEstLocalErrors(memory_, error) == IDA_SUCCESS &&
@@ -279,7 +232,7 @@ class IdaSolver final : public Solver {
     return worst;
   }
 
-  static std::string why(int flag) {
+  std::string why(int flag) const override {
     switch (flag) {
       case IDA_TOO_MUCH_WORK:
         return "too many steps";
@@ -311,15 +264,8 @@ class IdaSolver final : public Solver {
     IDAGetNumLinSolvSetups(memory_, &setups);
     IDAGetNumErrTestFails(memory_, &error_fails);
     IDAGetNumNonlinSolvConvFails(memory_, &convergence_fails);
-    // IDA counts from its last (re)initialisation; the run's totals add up the segments.
-    const SolverStats now{steps, error_fails + convergence_fails, residuals + jacobian_residuals,
-                          jacobians, setups};
-    stats_.accepted += now.accepted - last_.accepted;
-    stats_.rejected += now.rejected - last_.rejected;
-    stats_.evaluations += now.evaluations - last_.evaluations;
-    stats_.jacobians += now.jacobians - last_.jacobians;
-    stats_.factorizations += now.factorizations - last_.factorizations;
-    last_ = now;
+    add_counts({steps, error_fails + convergence_fails, residuals + jacobian_residuals, jacobians,
+                setups});
   }
 
   static void check(int flag, const char* call) {
@@ -330,27 +276,20 @@ class IdaSolver final : public Solver {
     if (memory_ != nullptr) IDAFree(&memory_);
     if (linear_ != nullptr) SUNLinSolFree(linear_);
     if (matrix_ != nullptr) SUNMatDestroy(matrix_);
-    for (N_Vector v : {y_, yp_, dense_, absolute_, differential_}) {
+    for (N_Vector v : {y_, yp_, absolute_, differential_}) {
       if (v != nullptr) N_VDestroy(v);
     }
-    if (context_ != nullptr) SUNContext_Free(&context_);
   }
 
   int n_;
   int m_ = 0;  // algebraic variables
   SolverSettings settings_;
-  SUNContext context_ = nullptr;
   void* memory_ = nullptr;
-  N_Vector y_ = nullptr, yp_ = nullptr, dense_ = nullptr, absolute_ = nullptr,
-           differential_ = nullptr;
+  N_Vector y_ = nullptr, yp_ = nullptr, absolute_ = nullptr, differential_ = nullptr;
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_ = nullptr;
   OdeSystem* system_ = nullptr;
-  std::exception_ptr failure_;
-  std::string message_;
-  bool initialized_ = false, started_ = false, restart_ = false;
-  double t_start_ = 0, t_end_ = 0;  // the last step
-  SolverStats last_;                // IDA's counters at the last step, since its last start
+  bool initialized_ = false;
 };
 
 }  // namespace

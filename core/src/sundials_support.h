@@ -2,11 +2,17 @@
 // step, when a step starts where the last ended, and how a failed step reads.
 #pragma once
 
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
+#include <span>
 #include <string>
+#include <utility>
 
 #include "blockflow/solver.h"
 
@@ -69,5 +75,121 @@ inline bool step_too_small(double t, double reached, double limit) {
                           number_17(sundials_minimum_step(t)) + " at t = " + number_17(t),
                       worst_state);
 }
+
+// What cvode and ida share as solvers: the bookkeeping around one step of the library's,
+// its dense output, a block's fault kept across the library's C frames, its messages, and
+// its counters added up across restarts. A derived solver owns the library's memory.
+class SundialsSolver : public Solver {
+ public:
+  bool error_controlled() const override { return true; }
+  void restart() override { restart_ = true; }
+
+  void interpolate(double theta, std::span<double> out) const override {
+    const double t = theta >= 1 ? t_end_ : t_start_ + theta * (t_end_ - t_start_);
+    if (dense_output(t, dense_) != 0) {
+      throw SolverFailure(std::string(name()) + ": no dense output at t = " + number_17(t), -1);
+    }
+    const double* d = N_VGetArrayPointer(dense_);
+    std::copy(d, d + states_, out.begin());
+  }
+
+ protected:
+  explicit SundialsSolver(int states) : states_(states) {
+    if (SUNContext_Create(nullptr, &context_) < 0) throw std::bad_alloc();
+  }
+  ~SundialsSolver() override {
+    if (dense_ != nullptr) N_VDestroy(dense_);
+    if (context_ != nullptr) SUNContext_Free(&context_);
+  }
+  SundialsSolver(const SundialsSolver&) = delete;
+  SundialsSolver& operator=(const SundialsSolver&) = delete;
+
+  // The library's reason for a failed step's flag, and the state most at fault (or -1).
+  virtual std::string why(int flag) const = 0;
+  virtual int worst_state() const = 0;
+  // The state at time t of the last step, into v (the library's GetDky); 0 on success.
+  virtual int dense_output(double t, N_Vector v) const = 0;
+
+  // Whether the step from (t, x) must start the library afresh: the first, after restart(),
+  // or from a state the last step did not leave (the engine moved it to a located crossing,
+  // or an event set it anew). `y`: the library's state after the last step.
+  bool needs_start(double t, std::span<const double> x, const double* y) const {
+    return !started_ || restart_ || !same_instant(t, t_end_) || !std::equal(x.begin(), x.end(), y);
+  }
+  // After a (re)initialisation at t: the library counts from here.
+  void started(double t, int dense_size) {
+    if (dense_ == nullptr) dense_ = N_VNew_Serial(dense_size, context_);
+    if (dense_ == nullptr) throw std::bad_alloc();
+    last_ = {};
+    started_ = true;
+    restart_ = false;
+    t_end_ = t;
+  }
+  // After the library's step from t, which returned `flag` and reached `reached`, its state
+  // y: a block's fault thrown again as it was, a failed or too short step thrown as a
+  // SolverFailure, or x set from y and the step's length returned.
+  double finish_step(int flag, double t, double h_max, double reached, const double* y,
+                     std::span<double> x) {
+    rethrow_block_failure();
+    if (flag < 0) {
+      started_ = false;
+      throw SolverFailure(step_failure_text(t, why(flag), message_), worst_state());
+    }
+    if (step_too_small(t, reached, t + h_max)) {
+      started_ = false;
+      throw_step_too_small(t, reached, worst_state());
+    }
+    std::copy(y, y + states_, x.begin());
+    t_start_ = t;
+    t_end_ = reached;
+    return reached - t;
+  }
+  // In a callback of the library's: nothing is evaluated once a block has thrown (a
+  // fixed-point iteration would take a failure as one it can recover from by a smaller
+  // step, moving the time the fault is reported at).
+  bool block_failed() const { return failure_ != nullptr; }
+  // Called in a callback's catch: the block's fault kept for finish_step(); returns the
+  // library's "unrecoverable".
+  int keep_block_failure() {
+    failure_ = std::current_exception();
+    return -1;
+  }
+  void rethrow_block_failure() {
+    if (!failure_) return;
+    started_ = false;
+    std::rethrow_exception(std::exchange(failure_, nullptr));
+  }
+  // The library's error handler (user data: this object): its message goes into the
+  // failure the engine reports, not to stderr.
+  static void keep_message(int, const char*, const char* function, char* message, void* self) {
+    try {  // nothing thrown through the library's C frames
+      static_cast<SundialsSolver*>(self)->message_ = std::string(function) + ": " + message;
+    } catch (...) {
+    }
+  }
+  void clear_message() { message_.clear(); }
+  const std::string& message() const { return message_; }
+  // The library's counters since its last (re)initialisation: the run's totals add up the
+  // segments.
+  void add_counts(const SolverStats& now) {
+    stats_.accepted += now.accepted - last_.accepted;
+    stats_.rejected += now.rejected - last_.rejected;
+    stats_.evaluations += now.evaluations - last_.evaluations;
+    stats_.jacobians += now.jacobians - last_.jacobians;
+    stats_.factorizations += now.factorizations - last_.factorizations;
+    last_ = now;
+  }
+
+  SUNContext context_ = nullptr;
+
+ private:
+  int states_;
+  N_Vector dense_ = nullptr;
+  std::exception_ptr failure_;
+  std::string message_;
+  bool started_ = false, restart_ = false;
+  double t_start_ = 0, t_end_ = 0;  // the last step
+  SolverStats last_;                // the library's counters at the last step, since its start
+};
 
 }  // namespace blockflow::detail
