@@ -688,10 +688,10 @@ class Compiler {
 
   // Whether output `z` of block b reaches its input `f` through direct feedthrough: from
   // each input it reaches, on through the outputs of that block that depend on it.
-  bool reaches_own_input(int b, int z, int f) const {
-    std::vector<std::vector<const detail::FeedthroughEdge*>> leaving(model_.blocks.size());
-    for (const detail::FeedthroughEdge& e : edges_)
-      leaving[static_cast<std::size_t>(e.from)].push_back(&e);
+  // `leaving`: per block, the edges from its outputs.
+  bool reaches_own_input(
+      int b, int z, int f,
+      const std::vector<std::vector<const detail::FeedthroughEdge*>>& leaving) const {
     std::set<std::pair<int, int>> seen{{b, z}};
     std::vector<std::pair<int, int>> outputs{{b, z}};
     while (!outputs.empty()) {
@@ -715,12 +715,18 @@ class Compiler {
   // Each algebraic output is as wide as the input it drives to zero, and reaches that input
   // through direct feedthrough (else no value of it moves the input).
   void check_algebraic_outputs() {
+    std::vector<std::vector<const detail::FeedthroughEdge*>> leaving;  // per block: its edges out
     std::vector<int> in;
     for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
       const Block& block = *model_.blocks[b].block;
       for (std::size_t o = 0; o < block.outputs().size(); ++o) {
         const int residual = block.outputs()[o].algebraic_residual;
         if (residual == kNotAlgebraic) continue;
+        if (leaving.empty()) {  // at the first algebraic output: a model has few
+          leaving.resize(model_.blocks.size());
+          for (const detail::FeedthroughEdge& e : edges_)
+            leaving[static_cast<std::size_t>(e.from)].push_back(&e);
+        }
         const int index = static_cast<int>(b);
         const std::string z = "'" + block.outputs()[o].name + "'";
         const std::string f = "'" + block.inputs()[static_cast<std::size_t>(residual)].name + "'";
@@ -731,7 +737,7 @@ class Compiler {
                                      std::to_string(z_width) + " wide and its input " + f +
                                      ", which it drives to zero, " + std::to_string(f_width) +
                                      ": they must be as wide");
-        } else if (!reaches_own_input(index, static_cast<int>(o), residual)) {
+        } else if (!reaches_own_input(index, static_cast<int>(o), residual, leaving)) {
           report_at_block(index, describe(index) + ": its input " + f +
                                      " does not depend on its output " + z +
                                      " through direct feedthrough, so no value of " + z +

@@ -210,16 +210,7 @@ class CvodeSolver final : public SundialsSolver {
   // Else (no estimate: a failure before a step, or of the Newton iteration) the state
   // largest against its tolerance, the one that blows up.
   int worst_state() const override {
-    N_Vector error = N_VClone(y_), weight = N_VClone(y_);
-    int worst = -1;
-    if (CVodeGetEstLocalErrors(memory_, error) == CV_SUCCESS &&
-        CVodeGetErrWeights(memory_, weight) == CV_SUCCESS) {
-      worst = worst_weighted(N_VGetArrayPointer(error), N_VGetArrayPointer(weight),
-                             N_VGetArrayPointer(y_), n_);
-    }
-    N_VDestroy(error);
-    N_VDestroy(weight);
-    return worst;
+    return worst_state_of(memory_, y_, CVodeGetEstLocalErrors, CVodeGetErrWeights);
   }
 
   std::string why(int flag) const override {

@@ -220,16 +220,7 @@ class IdaSolver final : public SundialsSolver {
   // The state (a continuous one: an algebraic variable has no block state to name) whose
   // weighted local error estimate is the largest; else the largest against its tolerance.
   int worst_state() const override {
-    N_Vector error = N_VClone(y_), weight = N_VClone(y_);
-    int worst = -1;
-    if (IDAGetEstLocalErrors(memory_, error) == IDA_SUCCESS &&
-        IDAGetErrWeights(memory_, weight) == IDA_SUCCESS) {
-      worst = worst_weighted(N_VGetArrayPointer(error), N_VGetArrayPointer(weight),
-                             N_VGetArrayPointer(y_), n_);
-    }
-    N_VDestroy(error);
-    N_VDestroy(weight);
-    return worst;
+    return worst_state_of(memory_, y_, IDAGetEstLocalErrors, IDAGetErrWeights);
   }
 
   std::string why(int flag) const override {

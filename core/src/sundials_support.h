@@ -107,6 +107,20 @@ class SundialsSolver : public Solver {
   // The library's reason for a failed step's flag, and the state most at fault (or -1).
   virtual std::string why(int flag) const = 0;
   virtual int worst_state() const = 0;
+  // worst_weighted() of the library's estimates, from its getters of the local errors and
+  // the error weights (CVodeGetEstLocalErrors, IDAGetErrWeights, ...), y the state.
+  int worst_state_of(void* memory, N_Vector y, int (*local_errors)(void*, N_Vector),
+                     int (*error_weights)(void*, N_Vector)) const {
+    N_Vector error = N_VClone(y), weight = N_VClone(y);
+    int worst = -1;
+    if (local_errors(memory, error) == 0 && error_weights(memory, weight) == 0) {
+      worst = worst_weighted(N_VGetArrayPointer(error), N_VGetArrayPointer(weight),
+                             N_VGetArrayPointer(y), states_);
+    }
+    N_VDestroy(error);
+    N_VDestroy(weight);
+    return worst;
+  }
   // The state at time t of the last step, into v (the library's GetDky); 0 on success.
   virtual int dense_output(double t, N_Vector v) const = 0;
 
