@@ -10,6 +10,7 @@ add_library(blockflow_blocks
   elementwise.cpp
   events.cpp
   expression_blocks.cpp
+  expression_derivatives.cpp
   from_file.cpp
   library.cpp
   linear.cpp

@@ -43,6 +43,21 @@ void Gain::configure(Configuration& config) {
                      width_text(static_cast<int>(gain_->size())) + " elements");
   }
   scalar_io_ = !gain_ && u == 1;
+  config.set_supplies_jacobian();
+}
+
+bool Gain::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  const int u = c.input_width(0), y = c.output_width(0);
+  for (int i = 0; i < y; ++i) {
+    if (matrix_) {
+      for (int k = 0; k < u; ++k) {
+        if ((*gain_)(i, k) != 0) jacobian.output_by_input(0, i, 0, k, (*gain_)(i, k));
+      }
+    } else {
+      jacobian.output_by_input(0, i, 0, u == 1 ? 0 : i, gain_ ? (*gain_)(i, 0) : scalar_);
+    }
+  }
+  return true;
 }
 
 // Out of line, so that the scalar path in output() needs no stack frame.
@@ -95,6 +110,21 @@ void Sum::configure(Configuration& config) {
   bool scalars = signs_.size() == 2 && config.output_width(0) == 1;
   for (int p = 0; p < config.input_count(); ++p) scalars &= config.input_width(p) == 1;
   scalar_inputs_ = scalars ? 2 : 0;
+  config.set_supplies_jacobian();
+}
+
+bool Sum::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  if (signs_.size() == 1) {  // the sum of u's elements
+    for (int k = 0; k < c.input_width(0); ++k) jacobian.output_by_input(0, 0, 0, k, signs_[0]);
+    return true;
+  }
+  for (int i = 0; i < c.output_width(0); ++i) {
+    for (std::size_t p = 0; p < signs_.size(); ++p) {
+      const int port = static_cast<int>(p);
+      jacobian.output_by_input(0, i, port, c.input_width(port) == 1 ? 0 : i, signs_[p]);
+    }
+  }
+  return true;
 }
 
 [[gnu::noinline]] void Sum::general_output(Context& c) const {
@@ -150,6 +180,37 @@ void Product::infer_output_widths(std::span<const int> in, std::span<int> out) c
 
 void Product::configure(Configuration& config) {
   if (divide_.size() > 1) Block::configure(config);
+  config.set_supplies_jacobian();
+}
+
+// Each factor's partial: the product of the others, times its own derivative (1, or -1/u^2
+// for a divisor); taken factor by factor, so that a zero factor needs no division.
+bool Product::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  if (divide_.size() == 1) {
+    const auto u = c.input(0);
+    for (Eigen::Index k = 0; k < u.size(); ++k) {
+      double others = 1;
+      for (Eigen::Index l = 0; l < u.size(); ++l) others *= l == k ? 1.0 : u[l];
+      const double p = others * u[k];
+      const int element = static_cast<int>(k);
+      jacobian.output_by_input(0, 0, 0, element, divide_[0] ? -others / (p * p) : others);
+    }
+    return true;
+  }
+  for (int i = 0; i < c.output_width(0); ++i) {
+    for (std::size_t p = 0; p < divide_.size(); ++p) {
+      double others = 1;
+      for (std::size_t q = 0; q < divide_.size(); ++q) {
+        if (q == p) continue;
+        const double v = at(c.input(static_cast<int>(q)), i);
+        others = divide_[q] ? others / v : others * v;
+      }
+      const auto u = c.input(static_cast<int>(p));
+      const double own = divide_[p] ? -1 / (at(u, i) * at(u, i)) : 1.0;
+      jacobian.output_by_input(0, i, static_cast<int>(p), u.size() == 1 ? 0 : i, others * own);
+    }
+  }
+  return true;
 }
 
 void Product::output(Context& c) const {

@@ -30,6 +30,7 @@ class Gain final : public Block {
       general_output(c);
     }
   }
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 
  private:
   void general_output(Context& c) const;
@@ -59,6 +60,7 @@ class Sum final : public Block {
       general_output(c);
     }
   }
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 
  private:
   void general_output(Context& c) const;
@@ -76,6 +78,7 @@ class Product final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void output(Context& c) const override;
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 
  private:
   std::vector<bool> divide_;

@@ -18,6 +18,7 @@ void Integrator::infer_output_widths(std::span<const int> in, std::span<int> out
 void Integrator::configure(Configuration& config) {
   config.set_continuous_state_size(initial_.check(config));
   scalar_ = config.continuous_state_size() == 1 && config.input_width(0) == 1;
+  config.set_supplies_jacobian();
 }
 
 void Integrator::initialize(InitialContext& c) const {
@@ -27,6 +28,11 @@ void Integrator::initialize(InitialContext& c) const {
 // Out of line, so that the scalar path in derivatives() needs no stack frame.
 [[gnu::noinline]] void Integrator::general_derivatives(Context& c) const {
   c.derivatives() = c.input(0);
+}
+
+bool Integrator::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  for (int i = 0; i < c.input_width(0); ++i) jacobian.derivative_by_input(i, 0, i, 1);
+  return true;
 }
 
 // --- IntegratorWithEvents ----------------------------------------------------------------

@@ -29,6 +29,7 @@ class Integrator final : public Block {
       general_derivatives(c);
     }
   }
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 
  private:
   void general_derivatives(Context& c) const;

@@ -9,6 +9,7 @@
 
 #include "blockflow/error.h"
 #include "blockflow/text.h"
+#include "expression_derivatives.h"
 
 namespace blockflow::blocks {
 
@@ -177,6 +178,11 @@ ExpressionList::ExpressionList(std::string parameter, const std::string& text,
     }
     int results = 0;
     p.Eval(results);  // compiles the bytecode, which every later call runs
+    std::vector<std::string> slot_names;
+    for (const ExpressionVariable& v : variables_) slot_names.push_back(v.name);
+    std::vector<std::pair<std::string, double>> named = constants;
+    named.emplace_back("pi", 3.14159265358979323846);
+    derivatives_ = ExpressionDerivatives::read(written, slot_names, named);
     if (results != size_) {
       throw parameter_error(parameter_, "'" + text_ + "' gives " + std::to_string(results) +
                                             " values, but is written as " + std::to_string(size_) +
@@ -205,9 +211,8 @@ int ExpressionList::highest_element(int port) const {
   return highest;
 }
 
-void ExpressionList::evaluate(const Context& c, double* out) const {
+void ExpressionList::load_slots(const Context& c) const {
   using Source = ExpressionVariable::Source;
-  const std::lock_guard lock(evaluating_);
   double* slot = parser_->slots.data();
   for (const ExpressionVariable& v : variables_) {
     switch (v.source) {
@@ -222,6 +227,9 @@ void ExpressionList::evaluate(const Context& c, double* out) const {
         break;
     }
   }
+}
+
+void ExpressionList::evaluate_slots(double* out) const {
   if (size_ == 1) {
     out[0] = parser_->parser.Eval();
     return;
@@ -229,6 +237,58 @@ void ExpressionList::evaluate(const Context& c, double* out) const {
   int results = 0;
   const double* values = parser_->parser.Eval(results);
   std::copy(values, values + size_, out);
+}
+
+void ExpressionList::evaluate(const Context& c, double* out) const {
+  const std::lock_guard lock(evaluating_);
+  load_slots(c);
+  evaluate_slots(out);
+}
+
+bool ExpressionList::differentiate(const Context& c, std::vector<double>& partials) const {
+  if (!derivatives_) return false;
+  const std::size_t count = variables_.size();
+  partials.resize(static_cast<std::size_t>(size_) * count);
+  std::vector<double> derived(static_cast<std::size_t>(size_)), values(derived.size());
+  const std::lock_guard lock(evaluating_);
+  load_slots(c);
+  derivatives_->evaluate(parser_->slots.data(), derived.data(), partials.data());
+  evaluate_slots(values.data());
+  // Where this reading of the text and muParser's agree (to rounding), its partials hold.
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!(std::abs(derived[i] - values[i]) <=
+          1e-9 * std::max(std::abs(derived[i]), std::abs(values[i])))) {
+      return false;
+    }
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    for (int i = 0; i < size_; ++i) {
+      double& d = partials[static_cast<std::size_t>(i) * count + k];
+      if (variables_[k].source == ExpressionVariable::Source::kTime) d = 0;  // not a state
+      if (!std::isfinite(d)) return false;
+    }
+  }
+  return true;
+}
+
+bool ExpressionList::add_partials(const Context& c, BlockJacobian& jacobian,
+                                  bool derivatives) const {
+  thread_local std::vector<double> partials;
+  if (!differentiate(c, partials)) return false;
+  const std::size_t count = variables_.size();
+  for (int i = 0; i < size_; ++i) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const double d = partials[static_cast<std::size_t>(i) * count + k];
+      const ExpressionVariable& v = variables_[k];
+      if (d == 0 || v.source == ExpressionVariable::Source::kTime) continue;
+      const bool state = v.source == ExpressionVariable::Source::kState;
+      if (derivatives && state) jacobian.derivative_by_state(i, v.element, d);
+      if (derivatives && !state) jacobian.derivative_by_input(i, v.port, v.element, d);
+      if (!derivatives && state) jacobian.output_by_state(0, i, v.element, d);
+      if (!derivatives && !state) jacobian.output_by_input(0, i, v.port, v.element, d);
+    }
+  }
+  return true;
 }
 
 namespace {
@@ -283,6 +343,11 @@ Fcn::Fcn(const std::string& expression, int inputs,
 
 void Fcn::configure(Configuration& config) {
   if (inputs().size() == 1) check_elements(expressions_, config);
+  config.set_supplies_jacobian();
+}
+
+bool Fcn::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  return expressions_.add_partials(c, jacobian, false);
 }
 
 void Fcn::output(Context& c) const {
@@ -343,6 +408,7 @@ ODE::ODE(int states, const Eigen::VectorXd& initial, const std::string& derivati
 
 void ODE::configure(Configuration& config) {
   config.set_continuous_state_size(static_cast<int>(initial_.size()));
+  config.set_supplies_jacobian();
   if (inputs().size() != 1) return;
   check_elements(derivatives_, config);
   if (outputs_) check_elements(*outputs_, config);
@@ -358,6 +424,11 @@ void ODE::output(Context& c) const {
 
 void ODE::derivatives(Context& c) const {
   derivatives_.evaluate(c, c.derivatives().data());
+}
+
+bool ODE::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  return derivatives_.add_partials(c, jacobian, true) &&
+         (!outputs_ || outputs_->add_partials(c, jacobian, false));
 }
 
 // --- Spec sheets ------------------------------------------------------------------------

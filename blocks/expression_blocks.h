@@ -29,6 +29,8 @@
 
 namespace blockflow::blocks {
 
+class ExpressionDerivatives;
+
 // What a block's expressions may name.
 struct ExpressionNames {
   int inputs = 0;     // the `inputs` rule above
@@ -68,13 +70,28 @@ class ExpressionList {
 
   // Every expression at the context's inputs, state and time, into out[0 .. size()).
   void evaluate(const Context& c, double* out) const;
+  // Every expression's partial derivative by each variable but t, at the context's values,
+  // into partials[i * variables().size() + k] (0 for t), exact (expression_derivatives.h).
+  // False where the text was not read for its derivatives, where that reading's values
+  // differ from muParser's, or where a partial is not finite (sqrt's at 0): the engine
+  // then differentiates numerically.
+  bool differentiate(const Context& c, std::vector<double>& partials) const;
+  // The partials of differentiate() added to `jacobian`: as an output's (port 0) or, with
+  // `derivatives`, as the derivatives'.
+  bool add_partials(const Context& c, BlockJacobian& jacobian, bool derivatives) const;
 
  private:
   struct Parser;
+  // The variables' values from the context into the parser's slots; the expressions at the
+  // slots' values. Under the lock.
+  void load_slots(const Context& c) const;
+  void evaluate_slots(double* out) const;
   std::string parameter_, text_;
   int size_ = 0;
   std::vector<ExpressionVariable> variables_;
   std::unique_ptr<Parser> parser_;
+  // The same text read for its derivatives; null where it could not be.
+  std::unique_ptr<ExpressionDerivatives> derivatives_;
   // The run-time methods are const and a compiled model may run on several threads at
   // once (docs/writing-blocks.md), but muParser's bytecode reads its variables from fixed
   // addresses and evaluates on the parser's own stack: both are this list's and change at
@@ -91,6 +108,7 @@ class Fcn final : public Block {
       const std::vector<std::pair<std::string, double>>& constants = {});
   void configure(Configuration& config) override;
   void output(Context& c) const override;
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
   const ExpressionList& expressions() const { return expressions_; }
 
  private:
@@ -108,6 +126,7 @@ class ODE final : public Block {
   void initialize(InitialContext& c) const override;
   void output(Context& c) const override;
   void derivatives(Context& c) const override;
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 
  private:
   Eigen::VectorXd initial_;

@@ -279,6 +279,7 @@ LinearSystem::LinearSystem(LinearModel model) : model_(std::move(model)) {
 
 void LinearSystem::configure(Configuration& config) {
   config.set_continuous_state_size(model_.states());
+  config.set_supplies_jacobian();
 }
 
 void LinearSystem::initialize(InitialContext& c) const {
@@ -291,6 +292,28 @@ void LinearSystem::output(Context& c) const {
 
 void LinearSystem::derivatives(Context& c) const {
   model_.advance(c.continuous_state().data(), c.input(0).data(), c.derivatives().data());
+}
+
+// Its own matrices: A, B of the derivatives, C, D of y (D only with direct feedthrough).
+bool LinearSystem::jacobian(const Context&, BlockJacobian& jacobian) const {
+  const LinearModel& m = model_;
+  for (int i = 0; i < m.states(); ++i) {
+    for (int j = 0; j < m.states(); ++j) {
+      if (m.A(i, j) != 0) jacobian.derivative_by_state(i, j, m.A(i, j));
+    }
+    for (int k = 0; k < m.inputs(); ++k) {
+      if (m.B(i, k) != 0) jacobian.derivative_by_input(i, 0, k, m.B(i, k));
+    }
+  }
+  for (int r = 0; r < m.outputs(); ++r) {
+    for (int j = 0; j < m.states(); ++j) {
+      if (m.C(r, j) != 0) jacobian.output_by_state(0, r, j, m.C(r, j));
+    }
+    for (int k = 0; k < m.inputs() && m.direct; ++k) {
+      if (m.D(r, k) != 0) jacobian.output_by_input(0, r, 0, k, m.D(r, k));
+    }
+  }
+  return true;
 }
 
 namespace {

@@ -69,6 +69,7 @@ class LinearSystem final : public Block {
   void initialize(InitialContext& c) const override;
   void output(Context& c) const override;
   void derivatives(Context& c) const override;
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
   const LinearModel& model() const { return model_; }
 
  private:

@@ -32,6 +32,14 @@ void Mux::output(Context& c) const {
   }
 }
 
+bool Mux::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  int element = 0;
+  for (int p = 0; p < static_cast<int>(inputs().size()); ++p) {
+    for (int k = 0; k < c.input_width(p); ++k) jacobian.output_by_input(0, element++, p, k, 1);
+  }
+  return true;
+}
+
 Demux::Demux(int outputs, std::vector<int> widths) : widths_(std::move(widths)) {
   declare_input("u");
   const int n = widths_.empty() ? outputs : static_cast<int>(widths_.size());
@@ -56,6 +64,7 @@ void Demux::configure(Configuration& config) {
                                             std::to_string(config.output_count()) + " equal parts"
                                       : ", but the widths add up to " + std::to_string(total)));
   }
+  config.set_supplies_jacobian();
 }
 
 void Demux::output(Context& c) const {
@@ -64,6 +73,14 @@ void Demux::output(Context& c) const {
     auto y = c.output(p);
     for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = *u++;
   }
+}
+
+bool Demux::jacobian(const Context& c, BlockJacobian& jacobian) const {
+  int element = 0;
+  for (int p = 0; p < static_cast<int>(outputs().size()); ++p) {
+    for (int r = 0; r < c.output_width(p); ++r) jacobian.output_by_input(p, r, 0, element++, 1);
+  }
+  return true;
 }
 
 Selector::Selector(std::vector<int> indices) : indices_(std::move(indices)) {
@@ -80,6 +97,7 @@ void Selector::configure(Configuration& config) {
                        std::to_string(config.input_width(0)) + ")");
     }
   }
+  config.set_supplies_jacobian();
 }
 
 void Selector::output(Context& c) const {
@@ -87,6 +105,13 @@ void Selector::output(Context& c) const {
   auto y = c.output(0);
   for (std::size_t i = 0; i < indices_.size(); ++i)
     y[static_cast<Eigen::Index>(i)] = u[indices_[i]];
+}
+
+bool Selector::jacobian(const Context&, BlockJacobian& jacobian) const {
+  for (std::size_t i = 0; i < indices_.size(); ++i) {
+    jacobian.output_by_input(0, static_cast<int>(i), 0, indices_[i], 1);
+  }
+  return true;
 }
 
 Terminator::Terminator() {

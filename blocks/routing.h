@@ -15,8 +15,9 @@ class Mux final : public Block {
   // <block type="Mux" name="X" inputs="3"/>
   explicit Mux(int inputs);
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
-  void configure(Configuration&) override {}
+  void configure(Configuration& config) override { config.set_supplies_jacobian(); }
   void output(Context& c) const override;
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 };
 
 class Demux final : public Block {
@@ -26,6 +27,7 @@ class Demux final : public Block {
   void infer_output_widths(std::span<const int> in, std::span<int> out) const override;
   void configure(Configuration& config) override;
   void output(Context& c) const override;
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 
  private:
   std::vector<int> widths_;  // empty: equal pieces
@@ -37,6 +39,7 @@ class Selector final : public Block {
   explicit Selector(std::vector<int> indices);  // 0-based
   void configure(Configuration& config) override;
   void output(Context& c) const override;
+  bool jacobian(const Context& c, BlockJacobian& jacobian) const override;
 
  private:
   std::vector<int> indices_;

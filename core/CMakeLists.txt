@@ -13,6 +13,7 @@ add_library(blockflow_core SHARED
   src/dependence.cpp
   src/execution_order.cpp
   src/ida_solver.cpp
+  src/analytic_jacobian.cpp
   src/jacobian_sparsity.cpp
   src/expression.cpp
   src/flatten.cpp

@@ -5,6 +5,7 @@ add_executable(blockflow_tests
   adaptive_test.cpp
   algebraic_constraint_test.cpp
   algebraic_loop_test.cpp
+  analytic_jacobian_test.cpp
   blocks_test.cpp
   continuous_blocks_test.cpp
   custom_block_test.cpp

@@ -144,12 +144,20 @@ class ScratchLag final : public Block {
   void configure(Configuration& config) override {
     config.set_continuous_state_size(1);
     config.set_scratch_size(1);
+    config.set_supplies_jacobian();
   }
   void output(Context& c) const override {
     c.output_value(0) = c.continuous_state()[0];
     c.scratch()[0] = (c.input_value(0) - c.continuous_state()[0]) / tau_;
   }
   void derivatives(Context& c) const override { c.derivatives()[0] = c.scratch()[0]; }
+  // As FirstOrderLag's, so that rosenbrock23 forms the same Jacobian for both.
+  bool jacobian(const Context&, BlockJacobian& j) const override {
+    j.derivative_by_state(0, 0, -1 / tau_);
+    j.derivative_by_input(0, 0, 0, 1 / tau_);
+    j.output_by_state(0, 0, 0, 1);
+    return true;
+  }
 
  private:
   double tau_;

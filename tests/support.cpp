@@ -206,6 +206,13 @@ void BlockHarness::call(void (Block::*method)(Context&) const, double t) {
   (block_.*method)(c);
 }
 
+bool BlockHarness::jacobian(BlockJacobian& jacobian, double t) {
+  std::vector<SignalSlice> ports;
+  detail::Evaluation evaluation;
+  const Context c = context(ports, evaluation, t);
+  return block_.jacobian(c, jacobian);
+}
+
 std::unique_ptr<Block> make_builtin_block(const std::string& type,
                                           const std::map<std::string, std::string>& written) {
   static const BlockRegistry registry = builtin_registry();

@@ -84,6 +84,7 @@ class BlockHarness {
   void output(double t = 0) { call(&Block::output, t); }
   void update(double t = 0) { call(&Block::update, t); }
   void derivatives(double t = 0) { call(&Block::derivatives, t); }
+  bool jacobian(BlockJacobian& jacobian, double t = 0);
 
   std::vector<double> signals, continuous_state, derivative, discrete_state, modes, scratch;
 

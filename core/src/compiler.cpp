@@ -925,6 +925,7 @@ class Compiler {
       cb.scratch_offset = append(model_.scratch_size, cb.scratch_size, "scratch elements");
       cb.updated_at_major_steps = config.updated_at_major_steps();
       cb.resets_state = config.resets_state();
+      cb.supplies_jacobian = config.supplies_jacobian();
       cb.zero_crossing_count = config.zero_crossing_count();
       cb.zero_crossing_offset =
           append(model_.zero_crossing_size, cb.zero_crossing_count, "zero crossings");

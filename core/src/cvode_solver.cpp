@@ -1,12 +1,13 @@
 // cvode and cvode_adams: SUNDIALS' CVODE behind the Solver interface (docs/solvers.md).
 // BDF of variable order 1-5 with a Newton iteration, or Adams-Moulton of order 1-12 with a
-// fixed-point iteration for non-stiff plants. BDF's Jacobian is formed by difference
-// quotients: CVODE's own, one evaluation per state, where every derivative may read every
-// state; else ours, one evaluation per group of states no derivative reads two of (from the
-// diagram's sparsity, see jacobian_sparsity.h), into a dense LU or, for a large and sparse
-// system, KLU's sparse LU. One call of step() is one CVODE step (CV_ONE_STEP), never
-// past the engine's limit (CVodeSetStopTime); interpolate() is CVODE's dense output over
-// that step (CVodeGetDky), from which the engine locates zero crossings and logs rows.
+// fixed-point iteration for non-stiff plants. BDF's Jacobian is CVODE's own difference
+// quotients, one evaluation per state, where every derivative may read every state and no
+// block gives its partials; else ours (solver_jacobian.h): the blocks' own partial
+// derivatives where they give them, and one evaluation per group of the other states no
+// derivative reads two of (from the diagram's sparsity, see jacobian_sparsity.h), into a
+// dense LU or, for a large and sparse system, KLU's sparse LU. One call of step() is one CVODE step
+// (CV_ONE_STEP), never past the engine's limit (CVodeSetStopTime); interpolate() is CVODE's dense
+// output over that step (CVodeGetDky), from which the engine locates zero crossings and logs rows.
 #include "cvode_solver.h"
 
 #include <cvode/cvode.h>
@@ -23,11 +24,12 @@
 #include <cstdio>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "jacobian_sparsity.h"
+#include "solver_jacobian.h"
 #include "sundials_support.h"
 
 namespace blockflow::detail {
@@ -126,15 +128,12 @@ class CvodeSolver final : public SundialsSolver {
     check(CVodeSetMaxErrTestFails(memory_, settings_.max_rejections), "CVodeSetMaxErrTestFails");
   }
 
-  // The Newton iteration's linear solver, and the Jacobian's difference quotients where the
-  // system's sparsity groups its states.
+  // The Newton iteration's linear solver, and our Jacobian where it saves evaluations.
   void configure_linear_solver() {
-    sparsity_ = n_ > 1 ? system_->jacobian_sparsity() : nullptr;
-    if (sparsity_ != nullptr) groups_ = independent_columns(*sparsity_);
-    if (groups_.size() >= static_cast<std::size_t>(n_)) sparsity_ = nullptr;  // nothing saved
-    const long nonzeros = sparsity_ == nullptr ? 0 : static_cast<long>(sparsity_->rows.size());
-    sparse_ =
-        sparsity_ != nullptr && n_ >= kSparseStates && 4 * nonzeros <= static_cast<long>(n_) * n_;
+    jacobian_.emplace(*system_);
+    if (!jacobian_->saves_evaluations()) jacobian_.reset();
+    const long nonzeros = jacobian_ ? static_cast<long>(jacobian_->sparsity().rows.size()) : 0;
+    sparse_ = jacobian_ && n_ >= kSparseStates && 4 * nonzeros <= static_cast<long>(n_) * n_;
     if (sparse_) {
       matrix_ = SUNSparseMatrix(n_, n_, nonzeros, CSC_MAT, context_);
       linear_ = SUNLinSol_KLU(y_, matrix_, context_);
@@ -144,22 +143,28 @@ class CvodeSolver final : public SundialsSolver {
     }
     if (matrix_ == nullptr || linear_ == nullptr) throw std::bad_alloc();
     check(CVodeSetLinearSolver(memory_, linear_, matrix_), "CVodeSetLinearSolver");
-    if (sparsity_ != nullptr) {
-      increments_.resize(static_cast<std::size_t>(n_));
+    if (jacobian_) {
+      values_.resize(jacobian_->sparsity().rows.size());
       check(CVodeSetJacFn(memory_, &CvodeSolver::jacobian), "CVodeSetJacFn");
     }
   }
 
   static int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* self, N_Vector tmp1,
                       N_Vector tmp2, N_Vector tmp3) {
-    return static_cast<CvodeSolver*>(self)->difference_quotients(t, y, fy, J, tmp1, tmp2, tmp3);
+    auto* solver = static_cast<CvodeSolver*>(self);
+    if (solver->block_failed()) return -1;
+    try {
+      return solver->form_jacobian(t, y, fy, J, tmp1, tmp2, tmp3);
+    } catch (...) {
+      return solver->keep_block_failure();  // thrown again once CVode() returns
+    }
   }
 
-  // df/dx by forward differences, a group of columns per evaluation, with CVODE's own
-  // increments (cvLsDenseDQJac): sqrt(unit roundoff) relative to |x_j|, at least a size
-  // the error weights and the step make significant.
-  int difference_quotients(double t, N_Vector y_vector, N_Vector f_vector, SUNMatrix J,
-                           N_Vector weights, N_Vector perturbed_vector, N_Vector f_perturbed) {
+  // df/dx (solver_jacobian.h), its difference quotients with CVODE's own increments
+  // (cvLsDenseDQJac): sqrt(unit roundoff) relative to |x_j|, at least a size the error
+  // weights and the step make significant.
+  int form_jacobian(double t, N_Vector y_vector, N_Vector f_vector, SUNMatrix J, N_Vector weights,
+                    N_Vector perturbed_vector, N_Vector f_perturbed) {
     if (CVodeGetErrWeights(memory_, weights) != CV_SUCCESS) return -1;
     double h = 0;
     CVodeGetCurrentStep(memory_, &h);
@@ -169,34 +174,28 @@ class CvodeSolver final : public SundialsSolver {
     const double* y = N_VGetArrayPointer(y_vector);
     const double* f = N_VGetArrayPointer(f_vector);
     const double* w = N_VGetArrayPointer(weights);
-    double* perturbed = N_VGetArrayPointer(perturbed_vector);
-    const double* fp = N_VGetArrayPointer(f_perturbed);
-    std::copy(y, y + n_, perturbed);
-    const std::vector<int>& starts = sparsity_->column_starts;
-    const std::vector<int>& rows = sparsity_->rows;
-    double* values = sparse_ ? SUNSparseMatrix_Data(J) : nullptr;
-    for (const std::vector<int>& group : groups_) {
-      for (int j : group) {
-        const double step = std::max(std::sqrt(roundoff) * std::abs(y[j]), smallest / w[j]);
-        perturbed[j] = y[j] + step;
-        increments_[static_cast<std::size_t>(j)] = perturbed[j] - y[j];  // exactly as taken
-      }
-      if (right_hand_side(t, perturbed_vector, f_perturbed, this) != 0) return -1;
-      ++stats_.evaluations;
-      for (int j : group) {
-        const double inverse = 1 / increments_[static_cast<std::size_t>(j)];
-        double* column = sparse_ ? nullptr : SUNDenseMatrix_Column(J, j);
+    auto increment = [&](int j) {
+      return std::max(std::sqrt(roundoff) * std::abs(y[j]), smallest / w[j]);
+    };
+    auto evaluate = [&](double*, double*) {
+      return right_hand_side(t, perturbed_vector, f_perturbed, this) == 0;
+    };
+    const JacobianSparsity& sparsity = jacobian_->sparsity();
+    double* values = sparse_ ? SUNSparseMatrix_Data(J) : values_.data();
+    const long evaluations =
+        jacobian_->compute(t, y, f, N_VGetArrayPointer(perturbed_vector),
+                           N_VGetArrayPointer(f_perturbed), increment, evaluate, values);
+    if (evaluations < 0) return -1;
+    stats_.evaluations += evaluations;
+    const std::vector<int>& starts = sparsity.column_starts;
+    const std::vector<int>& rows = sparsity.rows;
+    if (!sparse_) {  // CVODE zeroes the dense matrix before asking for it
+      for (int j = 0; j < n_; ++j) {
+        double* column = SUNDenseMatrix_Column(J, j);
         for (int k = starts[static_cast<std::size_t>(j)];
              k < starts[static_cast<std::size_t>(j) + 1]; ++k) {
-          const int i = rows[static_cast<std::size_t>(k)];
-          const double quotient = (fp[i] - f[i]) * inverse;
-          if (sparse_) {
-            values[k] = quotient;
-          } else {
-            column[i] = quotient;
-          }
+          column[rows[static_cast<std::size_t>(k)]] = values[k];
         }
-        perturbed[j] = y[j];
       }
     }
     if (sparse_) {  // CVODE zeroes the matrix, pattern and all, before asking for it
@@ -273,10 +272,9 @@ class CvodeSolver final : public SundialsSolver {
   SUNLinearSolver linear_ = nullptr;
   SUNNonlinearSolver nonlinear_ = nullptr;
   OdeSystem* system_ = nullptr;
-  // BDF's Jacobian by groups of columns (when sparsity_ is set), into a sparse matrix or not.
-  const JacobianSparsity* sparsity_ = nullptr;
-  std::vector<std::vector<int>> groups_;
-  std::vector<double> increments_;
+  // BDF's Jacobian, where ours saves evaluations, into a sparse matrix or not.
+  std::optional<SolverJacobian> jacobian_;
+  std::vector<double> values_;  // in the sparsity's order, for a dense matrix
   bool sparse_ = false;
   bool initialized_ = false;
 };

@@ -32,9 +32,8 @@ bool constant_inside_steps(const CompiledBlock& b) {
 
 }  // namespace
 
-JacobianSparsity derivative_sparsity(const CompiledModel& model) {
-  // The states each output can change with, per block and output port.
-  std::vector<std::vector<States>> reads(model.blocks.size());
+OutputStates output_state_dependence(const CompiledModel& model) {
+  OutputStates reads(model.blocks.size());
   for (std::size_t b = 0; b < model.blocks.size(); ++b) {
     const CompiledBlock& block = model.blocks[b];
     reads[b].resize(block.outputs.size());
@@ -72,6 +71,10 @@ JacobianSparsity derivative_sparsity(const CompiledModel& model) {
       }
     }
   }
+  return reads;
+}
+
+JacobianSparsity derivative_sparsity(const CompiledModel& model, const OutputStates& reads) {
   // Rows: each derivative reads its block's states and inputs.
   const int n = model.continuous_state_size;
   std::vector<States> rows(static_cast<std::size_t>(n));

@@ -1,18 +1,23 @@
 // rosenbrock23: the L-stable Rosenbrock (W-)method of Shampine and Reichelt (MATLAB's
 // ode23s), order 2 with a third-order error estimate, for stiff systems.
 //
-//   W = I - h·d·J,  d = 1/(2 + √2),  J ≈ ∂f/∂x (finite differences), T ≈ ∂f/∂t
+//   W = I - h·d·J,  d = 1/(2 + √2),  J ≈ ∂f/∂x, T ≈ ∂f/∂t (a finite difference)
 //   k1 = W⁻¹ (f(t, x) + h·d·T)
 //   k2 = W⁻¹ (f(t + h/2, x + h/2·k1) - k1) + k1
 //   x1 = x + h·k2
 //   k3 = W⁻¹ (f(t + h, x1) - e32·(k2 - F1) - 2·(k1 - F0) + h·d·T),  e32 = 6 + √2
 //   error ≈ h/6·(k1 - 2·k2 + k3)
 //
-// J and T are computed once per step and kept through its rejected attempts; W is
-// factorised (PartialPivLU) once per attempt and used for all three stages.
+// J (solver_jacobian.h: the blocks' own partials where they give them, else forward
+// differences by groups of states) and T are computed once per step and kept through its
+// rejected attempts; W is factorised (PartialPivLU) once per attempt and used for all three
+// stages.
+#include <optional>
+
 #include <Eigen/LU>
 
 #include "runge_kutta.h"
+#include "solver_jacobian.h"
 
 namespace blockflow::detail {
 namespace {
@@ -50,7 +55,7 @@ class Rosenbrock23 final : public Solver {
     ++stats_.evaluations;
     double h =
         control_.propose(h_max, [&] { return first_step(eval, t, x, f0_, control_, 3, h_max); });
-    jacobian(eval, t, state);
+    jacobian(f, eval, t, state);
 
     const double d = 1 / (2 + std::sqrt(2.0)), e32 = 6 + std::sqrt(2.0);
     for (;;) {
@@ -87,17 +92,28 @@ class Rosenbrock23 final : public Solver {
   void restart() override { control_.restart(); }
 
  private:
-  // Forward differences around (t, x), from f0 = f(t, x).
+  // J at (t, x), its difference quotients forward from f0 = f(t, x).
   template <typename Eval>
-  void jacobian(Eval& eval, double t, const Map& x) {
+  void jacobian(OdeSystem& f, Eval& eval, double t, const Map& x) {
     const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
-    stage_ = x;
-    for (Eigen::Index j = 0; j < x.size(); ++j) {
-      const double delta = root_eps * std::max(std::abs(x[j]), 1e-5);
-      stage_[j] = x[j] + delta;
-      eval(t, stage_.data(), f1_.data());
-      J_.col(j) = (f1_ - f0_) / delta;
-      stage_[j] = x[j];
+    if (!jacobian_) {
+      jacobian_.emplace(f);
+      values_.resize(jacobian_->sparsity().rows.size());
+    }
+    auto increment = [&](int j) { return root_eps * std::max(std::abs(x[j]), 1e-5); };
+    auto evaluate = [&](double* perturbed, double* f_perturbed) {
+      f.derivatives(t, perturbed, f_perturbed, false);
+      return true;
+    };
+    stats_.evaluations += jacobian_->compute(t, x.data(), f0_.data(), stage_.data(), f1_.data(),
+                                             increment, evaluate, values_.data());
+    const JacobianSparsity& sparsity = jacobian_->sparsity();
+    J_.setZero();
+    for (int j = 0; j < sparsity.size; ++j) {
+      for (int k = sparsity.column_starts[static_cast<std::size_t>(j)];
+           k < sparsity.column_starts[static_cast<std::size_t>(j) + 1]; ++k) {
+        J_(sparsity.rows[static_cast<std::size_t>(k)], j) = values_[static_cast<std::size_t>(k)];
+      }
     }
     const double dt = root_eps * std::max(std::abs(t), 1e-5);
     eval(t + dt, x.data(), f1_.data());
@@ -106,6 +122,8 @@ class Rosenbrock23 final : public Solver {
   }
 
   StepControl control_;
+  std::optional<SolverJacobian> jacobian_;  // at the first step: the system's
+  std::vector<double> values_;              // J's, in its sparsity's order
   Eigen::MatrixXd J_, W_;
   Eigen::VectorXd T_, f0_, f1_, f2_, k1_, k2_, k3_, x0_, x1_, stage_, err_;
   double h_ = 0;

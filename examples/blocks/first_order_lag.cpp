@@ -15,13 +15,23 @@ class FirstOrderLag final : public blockflow::Block {
     declare_output("y", 1);
     declare_sample_time(blockflow::SampleTime::continuous());
   }
-  void configure(blockflow::Configuration& config) override { config.set_continuous_state_size(1); }
+  void configure(blockflow::Configuration& config) override {
+    config.set_continuous_state_size(1);
+    config.set_supplies_jacobian();  // jacobian() below
+  }
   void initialize(blockflow::InitialContext& c) const override {
     c.continuous_state()[0] = initial_;
   }
   void output(blockflow::Context& c) const override { c.output_value(0) = c.continuous_state()[0]; }
   void derivatives(blockflow::Context& c) const override {
     c.derivatives()[0] = (c.input_value(0) - c.continuous_state()[0]) / tau_;
+  }
+  // Its partial derivatives, for the stiff solvers: d(x')/dx, d(x')/du, dy/dx.
+  bool jacobian(const blockflow::Context&, blockflow::BlockJacobian& j) const override {
+    j.derivative_by_state(0, 0, -1 / tau_);
+    j.derivative_by_input(0, 0, 0, 1 / tau_);
+    j.output_by_state(0, 0, 0, 1);
+    return true;
   }
 
  private:

@@ -204,6 +204,47 @@ class ResetContext : public Context {
   explicit ResetContext(const Context& context) : Context(context) {}
 };
 
+// A block's partial derivatives at one evaluation (Block::jacobian): those of what
+// derivatives() writes, x' = f(x, u), and of the outputs output() computes, y = g(x, u), with
+// respect to the block's own continuous state x and its inputs u (the A, B, C and D of a
+// linearization). Indices are 0-based: an element of the state, or of a port. An entry not
+// given is zero; an entry given twice is the sum.
+class BlockJacobian {
+ public:
+  static constexpr int kState = -1;  // Entry::of_port of a derivative, by_port of a state
+  struct Entry {
+    int of_port;     // the output port, or kState: derivative of_element
+    int of_element;  // of the port, or of the state
+    int by_port;     // the input port, or kState: state by_element
+    int by_element;
+    double value;
+  };
+
+  // d x'[state] / d x[by_state]
+  void derivative_by_state(int state, int by_state, double value) {
+    entries_.push_back({kState, state, kState, by_state, value});
+  }
+  // d x'[state] / d u_input[element]
+  void derivative_by_input(int state, int input, int element, double value) {
+    entries_.push_back({kState, state, input, element, value});
+  }
+  // d y_output[element] / d x[by_state]
+  void output_by_state(int output, int element, int by_state, double value) {
+    entries_.push_back({output, element, kState, by_state, value});
+  }
+  // d y_output[element] / d u_input[input_element]: only for an input the output depends on
+  // (declare_output's depends_on).
+  void output_by_input(int output, int element, int input, int input_element, double value) {
+    entries_.push_back({output, element, input, input_element, value});
+  }
+
+  const std::vector<Entry>& entries() const { return entries_; }
+  void clear() { entries_.clear(); }
+
+ private:
+  std::vector<Entry> entries_;
+};
+
 // What configure() sees and declares once every port width is known.
 class Configuration {
  public:
@@ -229,6 +270,8 @@ class Configuration {
   void set_updated_at_major_steps() { updated_at_major_steps_ = true; }
   // The block may set its continuous state at a major step (Block::reset): an event.
   void set_resets_state() { resets_state_ = true; }
+  // The block gives its partial derivatives (Block::jacobian).
+  void set_supplies_jacobian() { supplies_jacobian_ = true; }
   int continuous_state_size() const { return continuous_size_; }
   int discrete_state_size() const { return discrete_size_; }
   int mode_count() const { return mode_count_; }
@@ -236,6 +279,7 @@ class Configuration {
   int zero_crossing_count() const { return zero_crossing_count_; }
   bool updated_at_major_steps() const { return updated_at_major_steps_; }
   bool resets_state() const { return resets_state_; }
+  bool supplies_jacobian() const { return supplies_jacobian_; }
 
  private:
   std::span<const int> inputs_;
@@ -247,6 +291,7 @@ class Configuration {
   int zero_crossing_count_ = 0;
   bool updated_at_major_steps_ = false;
   bool resets_state_ = false;
+  bool supplies_jacobian_ = false;
 };
 
 // Its allocation functions place a compiled model's blocks side by side (block_arena.h).
@@ -277,6 +322,7 @@ class Block : public detail::ArenaAllocated {
   //   update         the discrete state
   //   derivatives    the derivatives
   //   reset          the continuous state and the modes
+  //   jacobian       nothing (it reads what output() reads)
   // and nothing else: the engine calls them in whatever order and as often as its schedules
   // need, relying on that.
   //
@@ -312,6 +358,14 @@ class Block : public detail::ArenaAllocated {
   // (docs/events.md). Locate the instant with a zero crossing; the updates of discrete blocks
   // follow, from the outputs after the reset.
   virtual bool reset(ResetContext&) const { return false; }
+  // Blocks that set_supplies_jacobian(): adds to `jacobian` the partial derivatives of
+  // derivatives() and of the computed outputs (not state outputs) at the context's time,
+  // state and inputs (BlockJacobian), exactly where the block can (a linear block's
+  // matrices), else as accurately as it can. Returns false where it cannot give them (a
+  // point outside the domain of its difference stencil): the engine then differentiates
+  // the model numerically for that Jacobian. The stiff solvers (cvode, rosenbrock23) use
+  // these where every block on the path from a state to a derivative gives them.
+  virtual bool jacobian(const Context&, BlockJacobian&) const { return false; }
 
  protected:
   Block() : declarations_(std::make_unique<Declarations>()) {}

@@ -58,6 +58,7 @@ struct CompiledBlock {
   bool computes_outputs = true;         // false: its outputs are all state outputs; never called
   bool updated_at_major_steps = false;  // see Configuration::set_updated_at_major_steps
   bool resets_state = false;            // see Configuration::set_resets_state
+  bool supplies_jacobian = false;       // see Block::jacobian
   // The innermost conditional subsystem it is in (CompiledModel::conditional_subsystems).
   int conditional_subsystem = -1;
 };

@@ -53,6 +53,14 @@ class OdeSystem {
   // Where df/dx may be nonzero, or nullptr: anywhere. Computed at the first call, kept
   // for the system's life.
   virtual const JacobianSparsity* jacobian_sparsity() { return nullptr; }
+  // The columns of df/dx that jacobian() gives, sorted: those of the states from which every
+  // path to a derivative passes only blocks that give their own partial derivatives
+  // (Block::jacobian). None by default. Computed at the first call, kept for the system's life.
+  virtual std::span<const int> analytic_columns() { return {}; }
+  // Evaluates the system at (t, x), then writes analytic_columns() of df/dx there into
+  // `values`, in jacobian_sparsity()'s order (its other entries untouched). False where a
+  // block could not give its partials: the solver then differentiates every column.
+  virtual bool jacobian(double /*t*/, const double* /*x*/, double* /*values*/) { return false; }
 
   // The system in parts (see OdeSystemParts), or nullptr: whole. Not virtual: a solver
   // that can use parts asks at every step.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "algebraic_loop_solver.h"
+#include "analytic_jacobian.h"
 #include "blockflow/detail/context_layout.h"
 #include "blockflow/error.h"
 #include "jacobian_sparsity.h"
@@ -41,8 +42,36 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts, pri
   // The signal buffer's copy of the state: a stage built there needs no copy.
   double* stage_state() override { return e_.signals_.data(); }
   const JacobianSparsity* jacobian_sparsity() override {
-    if (!sparsity_) sparsity_ = derivative_sparsity(e_.model_);
+    if (!sparsity_) {
+      const OutputStates reads = output_state_dependence(e_.model_);
+      sparsity_ = derivative_sparsity(e_.model_, reads);
+      analytic_ = std::make_unique<AnalyticJacobian>(e_.model_, *sparsity_, reads);
+    }
     return &*sparsity_;
+  }
+  std::span<const int> analytic_columns() override {
+    jacobian_sparsity();
+    return analytic_->columns();
+  }
+  bool jacobian(double t, const double* x, double* values) override {
+    jacobian_sparsity();
+    derivatives_at_.resize(static_cast<std::size_t>(size()));
+    derivatives(t, x, derivatives_at_.data(), false);
+    auto partials = [this](int b, BlockJacobian& partials) {
+      Executor::BlockCall& call = e_.calls_[static_cast<std::size_t>(b)];
+      try {
+        return call.block->jacobian(call.context, partials);
+      } catch (...) {
+        if (e_.calling_block_ == nullptr) e_.calling_block_ = call.block;
+        throw;
+      }
+    };
+    try {
+      return analytic_->evaluate(partials, values);
+    } catch (const AnalyticJacobian::BadEntry& bad) {
+      e_.calling_block_ = e_.calls_[static_cast<std::size_t>(bad.block)].block;
+      throw std::logic_error(bad.what());
+    }
   }
   void derivatives(double t, const double* x, double* dx, bool outputs_current) override {
     // Blocks read the state through the view initialize() writes through; at a stage they
@@ -103,6 +132,8 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts, pri
 
   Executor& e_;
   std::optional<JacobianSparsity> sparsity_;
+  std::unique_ptr<AnalyticJacobian> analytic_;  // with the sparsity
+  std::vector<double> derivatives_at_;          // jacobian()'s evaluation's
 };
 
 Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
@@ -262,6 +293,54 @@ RunSummary Executor::run(LogSink* log, const Simulation::Progress& progress) {
   } catch (...) {
     block_threw();
   }
+}
+
+std::vector<double> Executor::start_jacobian(bool analytic) {
+  const double t = model_.start_time;
+  double* x = continuous_state_.data();
+  begin_evaluation(t, x, nullptr, true);
+  initialize_blocks();
+  call_each(constant_calls_, &Block::output);
+  std::fill(hit_.begin(), hit_.end(), 1);
+  compute_outputs(t);
+  std::fill(hit_.begin(), hit_.end(), 0);
+  const int n = model_.continuous_state_size;
+  std::vector<double> jacobian(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
+  std::vector<char> given(static_cast<std::size_t>(n), 0);
+  const std::vector<double> start(continuous_state_);
+  if (analytic) {
+    const JacobianSparsity& sparsity = *continuous_->jacobian_sparsity();
+    std::vector<double> values(sparsity.rows.size());
+    if (continuous_->jacobian(t, start.data(), values.data())) {
+      for (int j : continuous_->analytic_columns()) {
+        given[static_cast<std::size_t>(j)] = 1;
+        for (int k = sparsity.column_starts[static_cast<std::size_t>(j)];
+             k < sparsity.column_starts[static_cast<std::size_t>(j) + 1]; ++k) {
+          jacobian[static_cast<std::size_t>(j) * static_cast<std::size_t>(n) +
+                   static_cast<std::size_t>(sparsity.rows[static_cast<std::size_t>(k)])] =
+              values[static_cast<std::size_t>(k)];
+        }
+      }
+    }
+  }
+  std::vector<double> point(start), above(static_cast<std::size_t>(n)),
+      below(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    if (given[static_cast<std::size_t>(j)]) continue;
+    const std::size_t c = static_cast<std::size_t>(j);
+    const double h =
+        std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(start[c]));
+    point[c] = start[c] + h;
+    continuous_->derivatives(t, point.data(), above.data(), false);
+    point[c] = start[c] - h;
+    continuous_->derivatives(t, point.data(), below.data(), false);
+    point[c] = start[c];
+    for (int i = 0; i < n; ++i) {
+      const std::size_t r = static_cast<std::size_t>(i);
+      jacobian[c * static_cast<std::size_t>(n) + r] = (above[r] - below[r]) / (2 * h);
+    }
+  }
+  return jacobian;
 }
 
 void Executor::add_metrics(double t, bool all) {

@@ -38,6 +38,11 @@ class Executor {
   Executor& operator=(const Executor&) = delete;
 
   RunSummary run(LogSink* log, const Simulation::Progress& progress);
+  // df/dx at the start of a run (the blocks initialized, every output computed there),
+  // dense, column by column: with `analytic`, the blocks' own partials in the columns they
+  // give (OdeSystem::jacobian) and central differences in the others; without, central
+  // differences in all. What the solvers' Jacobian is checked against.
+  std::vector<double> start_jacobian(bool analytic);
   int stage_parts() const { return std::max(1, static_cast<int>(plan_.parts.size())); }
 
  private:

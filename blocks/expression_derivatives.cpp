@@ -1,0 +1,475 @@
+#include "expression_derivatives.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <string_view>
+
+namespace blockflow::blocks {
+namespace {
+
+using Op = ExpressionDerivatives::Op;
+using Node = ExpressionDerivatives::Node;
+
+// Not this reading's: the list falls back to the stencil.
+struct Unread {};
+
+const std::map<std::string_view, Op>& functions() {
+  static const std::map<std::string_view, Op> table = {
+      {"sin", Op::kSin},     {"cos", Op::kCos},     {"tan", Op::kTan},     {"asin", Op::kAsin},
+      {"acos", Op::kAcos},   {"atan", Op::kAtan},   {"sinh", Op::kSinh},   {"cosh", Op::kCosh},
+      {"tanh", Op::kTanh},   {"asinh", Op::kAsinh}, {"acosh", Op::kAcosh}, {"atanh", Op::kAtanh},
+      {"log", Op::kLog},     {"ln", Op::kLog},      {"log2", Op::kLog2},   {"log10", Op::kLog10},
+      {"exp", Op::kExp},     {"sqrt", Op::kSqrt},   {"abs", Op::kAbs},     {"sign", Op::kSign},
+      {"rint", Op::kRint},   {"min", Op::kMin},     {"max", Op::kMax},     {"sum", Op::kSum},
+      {"avg", Op::kAverage}, {"atan2", Op::kAtan2},
+  };
+  return table;
+}
+
+bool variadic(Op op) {
+  return op == Op::kMin || op == Op::kMax || op == Op::kSum || op == Op::kAverage;
+}
+
+// Recursive descent in muParser's precedence, loosest first: ?:, ||, &&, comparisons,
+// + -, * / and unary signs, ^ (right to left).
+class Reader {
+ public:
+  Reader(std::string_view text, const std::vector<std::string>& variables,
+         const std::vector<std::pair<std::string, double>>& constants, std::vector<Node>& nodes)
+      : text_(text), nodes_(nodes) {
+    for (std::size_t k = 0; k < variables.size(); ++k) names_[variables[k]] = static_cast<int>(k);
+    for (const auto& [name, value] : constants) constants_[name] = value;
+    constants_["_pi"] = 3.14159265358979323846;
+    constants_["_e"] = 2.71828182845904523536;
+  }
+
+  std::vector<int> list() {
+    std::vector<int> results{choice()};
+    while (take(",")) results.push_back(choice());
+    skip_space();
+    if (at_ < text_.size()) throw Unread{};
+    return results;
+  }
+
+ private:
+  int choice() {
+    const int condition = either();
+    if (!take("?")) return condition;
+    const int yes = choice();
+    if (!take(":")) throw Unread{};
+    const int no = choice();
+    return add(Op::kChoose, {condition, yes, no});
+  }
+  int either() {
+    int left = both();
+    while (take("||")) left = add(Op::kOr, {left, both()});
+    return left;
+  }
+  int both() {
+    int left = comparison();
+    while (take("&&")) left = add(Op::kAnd, {left, comparison()});
+    return left;
+  }
+  int comparison() {
+    int left = sum();
+    for (;;) {
+      // Two-character operators before their one-character prefixes.
+      if (take("<=")) {
+        left = add(Op::kLessEqual, {left, sum()});
+      } else if (take(">=")) {
+        left = add(Op::kGreaterEqual, {left, sum()});
+      } else if (take("==")) {
+        left = add(Op::kEqual, {left, sum()});
+      } else if (take("!=")) {
+        left = add(Op::kNotEqual, {left, sum()});
+      } else if (take("<")) {
+        left = add(Op::kLess, {left, sum()});
+      } else if (take(">")) {
+        left = add(Op::kGreater, {left, sum()});
+      } else {
+        return left;
+      }
+    }
+  }
+  int sum() {
+    int left = product();
+    for (;;) {
+      if (take("+")) {
+        left = add(Op::kAdd, {left, product()});
+      } else if (take("-")) {
+        left = add(Op::kSubtract, {left, product()});
+      } else {
+        return left;
+      }
+    }
+  }
+  int product() {
+    int left = signed_factor();
+    for (;;) {
+      if (take("*")) {
+        left = add(Op::kMultiply, {left, signed_factor()});
+      } else if (take("/")) {
+        left = add(Op::kDivide, {left, signed_factor()});
+      } else {
+        return left;
+      }
+    }
+  }
+  // A sign binds as * and / do, looser than ^: -x^2 is -(x^2).
+  int signed_factor() {
+    if (take("-")) return add(Op::kNegate, {signed_factor()});
+    if (take("+")) return signed_factor();
+    return power();
+  }
+  int power() {
+    const int base = primary();
+    if (!take("^")) return base;
+    return add(Op::kPower, {base, signed_factor_of_power()});
+  }
+  // The exponent: a signed power, right to left (2^3^2 is 2^9, 2^-1 is 0.5).
+  int signed_factor_of_power() {
+    if (take("-")) return add(Op::kNegate, {signed_factor_of_power()});
+    if (take("+")) return signed_factor_of_power();
+    return power();
+  }
+  int primary() {
+    skip_space();
+    if (take("(")) {
+      const int inside = choice();
+      if (!take(")")) throw Unread{};
+      return inside;
+    }
+    if (at_ < text_.size() &&
+        (std::isdigit(static_cast<unsigned char>(text_[at_])) || text_[at_] == '.')) {
+      return number();
+    }
+    const std::string name = identifier();
+    if (take("(")) {
+      const auto f = functions().find(name);
+      if (f == functions().end()) throw Unread{};
+      std::vector<int> arguments{choice()};
+      while (take(",")) arguments.push_back(choice());
+      if (!take(")")) throw Unread{};
+      const std::size_t wanted = f->second == Op::kAtan2 ? 2 : 1;
+      if (!variadic(f->second) && arguments.size() != wanted) throw Unread{};
+      return add(f->second, std::move(arguments));
+    }
+    if (const auto v = names_.find(name); v != names_.end()) {
+      Node node{Op::kVariable, 0, 0, {}};
+      node.variable = v->second;
+      return push(std::move(node));
+    }
+    if (const auto c = constants_.find(name); c != constants_.end()) {
+      Node node{Op::kNumber, 0, 0, {}};
+      node.number = c->second;
+      return push(std::move(node));
+    }
+    throw Unread{};
+  }
+  int number() {
+    const std::size_t begin = at_;
+    while (at_ < text_.size() &&
+           (std::isdigit(static_cast<unsigned char>(text_[at_])) || text_[at_] == '.')) {
+      ++at_;
+    }
+    if (at_ < text_.size() && (text_[at_] == 'e' || text_[at_] == 'E')) {
+      std::size_t end = at_ + 1;
+      if (end < text_.size() && (text_[end] == '+' || text_[end] == '-')) ++end;
+      if (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) {
+        at_ = end;
+        while (at_ < text_.size() && std::isdigit(static_cast<unsigned char>(text_[at_]))) ++at_;
+      }
+    }
+    const std::string written(text_.substr(begin, at_ - begin));
+    char* end = nullptr;
+    Node node{Op::kNumber, 0, 0, {}};
+    node.number = std::strtod(written.c_str(), &end);
+    if (end != written.c_str() + written.size()) throw Unread{};
+    return push(std::move(node));
+  }
+  std::string identifier() {
+    skip_space();
+    const std::size_t begin = at_;
+    while (at_ < text_.size() &&
+           (std::isalnum(static_cast<unsigned char>(text_[at_])) || text_[at_] == '_')) {
+      ++at_;
+    }
+    if (at_ == begin) throw Unread{};
+    return std::string(text_.substr(begin, at_ - begin));
+  }
+
+  bool take(std::string_view token) {
+    skip_space();
+    if (text_.substr(at_, token.size()) != token) return false;
+    // "<" is not the start of "<=", nor "&" of anything else here.
+    at_ += token.size();
+    return true;
+  }
+  void skip_space() {
+    while (at_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[at_]))) ++at_;
+  }
+  int add(Op op, std::vector<int> operands) {
+    Node node{op, 0, 0, {}};
+    node.operands = std::move(operands);
+    return push(std::move(node));
+  }
+  int push(Node node) {
+    nodes_.push_back(std::move(node));
+    return static_cast<int>(nodes_.size()) - 1;
+  }
+
+  std::string_view text_;
+  std::size_t at_ = 0;
+  std::vector<Node>& nodes_;
+  std::map<std::string, int, std::less<>> names_;
+  std::map<std::string, double, std::less<>> constants_;
+};
+
+// d/da of a one-operand function at a (its value f).
+double slope(Op op, double a, double f) {
+  switch (op) {
+    case Op::kSin:
+      return std::cos(a);
+    case Op::kCos:
+      return -std::sin(a);
+    case Op::kTan:
+      return 1 + f * f;
+    case Op::kAsin:
+      return 1 / std::sqrt(1 - a * a);
+    case Op::kAcos:
+      return -1 / std::sqrt(1 - a * a);
+    case Op::kAtan:
+      return 1 / (1 + a * a);
+    case Op::kSinh:
+      return std::cosh(a);
+    case Op::kCosh:
+      return std::sinh(a);
+    case Op::kTanh:
+      return 1 - f * f;
+    case Op::kAsinh:
+      return 1 / std::sqrt(a * a + 1);
+    case Op::kAcosh:
+      return 1 / std::sqrt(a * a - 1);
+    case Op::kAtanh:
+      return 1 / (1 - a * a);
+    case Op::kLog:
+      return 1 / a;
+    case Op::kLog2:
+      return 1 / (a * std::log(2.0));
+    case Op::kLog10:
+      return 1 / (a * std::log(10.0));
+    case Op::kExp:
+      return f;
+    case Op::kSqrt:
+      return 1 / (2 * f);
+    case Op::kAbs:
+      return a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0;
+    default:
+      return 0;  // sign, rint: steps
+  }
+}
+
+double apply(Op op, double a) {
+  switch (op) {
+    case Op::kSin:
+      return std::sin(a);
+    case Op::kCos:
+      return std::cos(a);
+    case Op::kTan:
+      return std::tan(a);
+    case Op::kAsin:
+      return std::asin(a);
+    case Op::kAcos:
+      return std::acos(a);
+    case Op::kAtan:
+      return std::atan(a);
+    case Op::kSinh:
+      return std::sinh(a);
+    case Op::kCosh:
+      return std::cosh(a);
+    case Op::kTanh:
+      return std::tanh(a);
+    case Op::kAsinh:
+      return std::asinh(a);
+    case Op::kAcosh:
+      return std::acosh(a);
+    case Op::kAtanh:
+      return std::atanh(a);
+    case Op::kLog:
+      return std::log(a);
+    case Op::kLog2:
+      return std::log2(a);
+    case Op::kLog10:
+      return std::log10(a);
+    case Op::kExp:
+      return std::exp(a);
+    case Op::kSqrt:
+      return std::sqrt(a);
+    case Op::kAbs:
+      return std::abs(a);
+    case Op::kSign:
+      return a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0;
+    case Op::kRint:
+      return std::rint(a);
+    default:
+      return 0;
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<ExpressionDerivatives> ExpressionDerivatives::read(
+    const std::string& text, const std::vector<std::string>& variables,
+    const std::vector<std::pair<std::string, double>>& constants) {
+  std::unique_ptr<ExpressionDerivatives> d(new ExpressionDerivatives());
+  d->variables_ = static_cast<int>(variables.size());
+  try {
+    d->results_ = Reader(text, variables, constants, d->nodes_).list();
+  } catch (const Unread&) {
+    return nullptr;
+  }
+  d->values_.resize(d->nodes_.size());
+  d->gradients_.resize(d->nodes_.size() * variables.size());
+  return d;
+}
+
+void ExpressionDerivatives::evaluate(const double* slots, double* values, double* partials) const {
+  const std::size_t n = static_cast<std::size_t>(variables_);
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& node = nodes_[i];
+    double* g = gradients_.data() + i * n;
+    std::fill(g, g + n, 0.0);
+    auto operand = [&](std::size_t k) { return static_cast<std::size_t>(node.operands[k]); };
+    auto value_of = [&](std::size_t k) { return values_[operand(k)]; };
+    auto gradient_of = [&](std::size_t k) { return gradients_.data() + operand(k) * n; };
+    // g += scale * (the gradient of operand k)
+    auto add_gradient = [&](std::size_t k, double scale) {
+      if (scale == 0) return;
+      const double* from = gradient_of(k);
+      for (std::size_t v = 0; v < n; ++v) g[v] += scale * from[v];
+    };
+    double& value = values_[i];
+    switch (node.op) {
+      case Op::kNumber:
+        value = node.number;
+        break;
+      case Op::kVariable:
+        value = slots[node.variable];
+        g[static_cast<std::size_t>(node.variable)] = 1;
+        break;
+      case Op::kAdd:
+        value = value_of(0) + value_of(1);
+        add_gradient(0, 1);
+        add_gradient(1, 1);
+        break;
+      case Op::kSubtract:
+        value = value_of(0) - value_of(1);
+        add_gradient(0, 1);
+        add_gradient(1, -1);
+        break;
+      case Op::kMultiply:
+        value = value_of(0) * value_of(1);
+        add_gradient(0, value_of(1));
+        add_gradient(1, value_of(0));
+        break;
+      case Op::kDivide:
+        value = value_of(0) / value_of(1);
+        add_gradient(0, 1 / value_of(1));
+        add_gradient(1, -value / value_of(1));
+        break;
+      case Op::kPower: {
+        const double a = value_of(0), b = value_of(1);
+        value = std::pow(a, b);
+        // d(a^b) = b a^(b-1) da + a^b ln(a) db; the second only where b varies.
+        add_gradient(0, b == 0 ? 0.0 : b * std::pow(a, b - 1));
+        const double* db = gradient_of(1);
+        if (std::any_of(db, db + n, [](double x) { return x != 0; })) {
+          add_gradient(1, value * std::log(a));
+        }
+        break;
+      }
+      case Op::kAtan2: {  // atan2(a, b): the angle of (b, a)
+        const double a = value_of(0), b = value_of(1), r2 = a * a + b * b;
+        value = std::atan2(a, b);
+        add_gradient(0, b / r2);
+        add_gradient(1, -a / r2);
+        break;
+      }
+      case Op::kNegate:
+        value = -value_of(0);
+        add_gradient(0, -1);
+        break;
+      case Op::kLess:
+        value = value_of(0) < value_of(1);
+        break;
+      case Op::kLessEqual:
+        value = value_of(0) <= value_of(1);
+        break;
+      case Op::kGreater:
+        value = value_of(0) > value_of(1);
+        break;
+      case Op::kGreaterEqual:
+        value = value_of(0) >= value_of(1);
+        break;
+      case Op::kEqual:
+        value = value_of(0) == value_of(1);
+        break;
+      case Op::kNotEqual:
+        value = value_of(0) != value_of(1);
+        break;
+      case Op::kAnd:
+        value = value_of(0) != 0 && value_of(1) != 0;
+        break;
+      case Op::kOr:
+        value = value_of(0) != 0 || value_of(1) != 0;
+        break;
+      case Op::kChoose: {
+        const std::size_t chosen = value_of(0) != 0 ? 1 : 2;
+        value = value_of(chosen);
+        add_gradient(chosen, 1);
+        break;
+      }
+      case Op::kMin:
+      case Op::kMax: {
+        std::size_t chosen = 0;
+        for (std::size_t k = 1; k < node.operands.size(); ++k) {
+          const bool better =
+              node.op == Op::kMin ? value_of(k) < value_of(chosen) : value_of(k) > value_of(chosen);
+          if (better) chosen = k;
+        }
+        value = value_of(chosen);
+        add_gradient(chosen, 1);
+        break;
+      }
+      case Op::kSum:
+      case Op::kAverage: {
+        const double scale =
+            node.op == Op::kSum ? 1.0 : 1.0 / static_cast<double>(node.operands.size());
+        value = 0;
+        for (std::size_t k = 0; k < node.operands.size(); ++k) {
+          value += value_of(k);
+          add_gradient(k, scale);
+        }
+        value *= scale;
+        break;
+      }
+      default: {  // a function of one operand
+        const double a = value_of(0);
+        value = apply(node.op, a);
+        add_gradient(0, slope(node.op, a, value));
+        break;
+      }
+    }
+  }
+  for (std::size_t r = 0; r < results_.size(); ++r) {
+    const std::size_t node = static_cast<std::size_t>(results_[r]);
+    values[r] = values_[node];
+    std::copy(gradients_.data() + node * n, gradients_.data() + (node + 1) * n, partials + r * n);
+  }
+}
+
+}  // namespace blockflow::blocks

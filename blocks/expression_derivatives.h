@@ -1,0 +1,94 @@
+// Exact partial derivatives of the expression blocks' equations (Fcn, ODE), for the stiff
+// solvers' Jacobian (Block::jacobian). muParser evaluates the expressions but has no
+// derivative, so the text is read a second time, here, into a tree of the operations the
+// blocks' expressions use (numbers, variables, constants, + - * / ^, comparisons, && ||,
+// ?:, muParser's functions), and differentiated forward (automatic differentiation: each
+// operation's value with its gradient by the variables). An expression list that uses
+// anything else is not read, and its block gives no partials (the engine differentiates
+// numerically); nor at a point where this reading's values and muParser's differ (a
+// difference in reading the text would otherwise pass unseen).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace blockflow::blocks {
+
+class ExpressionDerivatives {
+ public:
+  // The list in muParser's text (expressions separated by ','), over these variables (by
+  // slot) and named constants; null where it uses what this reading does not know.
+  static std::unique_ptr<ExpressionDerivatives> read(
+      const std::string& text, const std::vector<std::string>& variables,
+      const std::vector<std::pair<std::string, double>>& constants);
+
+  int size() const { return static_cast<int>(results_.size()); }
+
+  // Every expression's value, values[i], and its partials by the variables,
+  // partials[i * variables + k], at the variables' values `slots`.
+  void evaluate(const double* slots, double* values, double* partials) const;
+
+  enum class Op {
+    kNumber,
+    kVariable,
+    kAdd,
+    kSubtract,
+    kMultiply,
+    kDivide,
+    kPower,
+    kNegate,
+    kLess,
+    kLessEqual,
+    kGreater,
+    kGreaterEqual,
+    kEqual,
+    kNotEqual,
+    kAnd,
+    kOr,
+    kChoose,
+    kSin,
+    kCos,
+    kTan,
+    kAsin,
+    kAcos,
+    kAtan,
+    kSinh,
+    kCosh,
+    kTanh,
+    kAsinh,
+    kAcosh,
+    kAtanh,
+    kLog,
+    kLog2,
+    kLog10,
+    kExp,
+    kSqrt,
+    kAbs,
+    kSign,
+    kRint,
+    kMin,
+    kMax,
+    kSum,
+    kAverage,
+    kAtan2,
+  };
+  // One operation; its operands come before it in nodes_.
+  struct Node {
+    Op op;
+    double number = 0;          // kNumber
+    int variable = 0;           // kVariable
+    std::vector<int> operands;  // indices into nodes_
+  };
+
+ private:
+  ExpressionDerivatives() = default;
+  int variables_ = 0;
+  std::vector<Node> nodes_;
+  std::vector<int> results_;  // per expression, its node
+  // Per node while evaluating: its value and its gradient (the caller holds its list's lock).
+  mutable std::vector<double> values_, gradients_;
+};
+
+}  // namespace blockflow::blocks

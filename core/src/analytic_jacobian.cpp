@@ -1,0 +1,223 @@
+#include "analytic_jacobian.h"
+
+#include <algorithm>
+#include <cstddef>
+
+#include "dependence.h"
+
+namespace blockflow::detail {
+namespace {
+
+using Entry = BlockJacobian::Entry;
+constexpr int kState = BlockJacobian::kState;
+
+std::size_t at(int i) {
+  return static_cast<std::size_t>(i);
+}
+
+}  // namespace
+
+AnalyticJacobian::AnalyticJacobian(const CompiledModel& model, const JacobianSparsity& sparsity,
+                                   const OutputStates& reads)
+    : model_(model),
+      sparsity_(sparsity),
+      given_(at(sparsity.size), 0),
+      depends_on_(model.blocks.size()),
+      rows_(at(std::max(0, model.signal_size - model.continuous_state_size))),
+      accumulated_(at(sparsity.size), 0.0),
+      touched_(at(sparsity.size), 0) {
+  if (!model.conditional_subsystems.empty()) return;
+  const int n = sparsity.size;
+  std::vector<char> differenced(at(n), 0);  // columns left to difference quotients
+  auto difference = [&](const std::vector<int>& states) {
+    for (int j : states) differenced[at(j)] = 1;
+  };
+  std::vector<char> outputs_move(model.blocks.size(), 0);
+  for (std::size_t b = 0; b < model.blocks.size(); ++b) {
+    const CompiledBlock& block = model.blocks[b];
+    if (block.rate != kContinuousRate) continue;
+    const bool gives = block.supplies_jacobian && model.loop_of_block[b] < 0;
+    for (std::size_t o = 0; o < block.outputs.size(); ++o) {
+      depends_on_[b].push_back(inputs_of_output(*block.block, o));
+      if (block.block->outputs()[o].state != kNotState || reads[b][o].empty()) continue;
+      outputs_move[b] = 1;
+      if (!gives) difference(reads[b][o]);
+    }
+    if (block.continuous_size == 0) continue;
+    if (gives) {
+      derivative_blocks_.push_back(static_cast<int>(b));
+      continue;
+    }
+    for (int i = 0; i < block.continuous_size; ++i)
+      differenced[at(block.continuous_offset + i)] = 1;
+    for (const PortRef& driver : block.drivers) {
+      if (driver.block >= 0) difference(reads[at(driver.block)][at(driver.port)]);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    if (differenced[at(j)]) continue;
+    columns_.push_back(j);
+    given_[at(j)] = 1;
+  }
+  if (columns_.empty()) return;
+  for (int b : model.execution_order) {
+    const CompiledBlock& block = model.blocks[at(b)];
+    if (outputs_move[at(b)] && block.supplies_jacobian && model.loop_of_block[at(b)] < 0) {
+      output_blocks_.push_back(b);
+    }
+  }
+}
+
+bool AnalyticJacobian::evaluate(const BlockPartials& partials, double* values) {
+  for (int j : columns_) {
+    std::fill(values + sparsity_.column_starts[at(j)], values + sparsity_.column_starts[at(j) + 1],
+              0.0);
+  }
+  std::fill(rows_.begin(), rows_.end(), Row{});
+  terms_.clear();
+  std::vector<Entry> entries;
+  // The rows of the outputs, in execution order (a block called apart once per call: its
+  // last call's rows are those of its inputs computed).
+  for (int b : output_blocks_) {
+    const CompiledBlock& block = model_.blocks[at(b)];
+    partials_.clear();
+    if (!partials(b, partials_)) return false;
+    entries.clear();
+    for (const Entry& e : partials_.entries()) {
+      check(b, e);
+      if (e.of_port != kState) entries.push_back(e);
+    }
+    std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& c) {
+      return a.of_port != c.of_port ? a.of_port < c.of_port : a.of_element < c.of_element;
+    });
+    for (std::size_t o = 0; o < block.outputs.size(); ++o) {
+      if (block.block->outputs()[o].state != kNotState) continue;
+      for (int r = 0; r < block.outputs[o].width; ++r) {
+        rows_[at(block.outputs[o].offset + r - model_.continuous_state_size)] = Row{};
+      }
+    }
+    for (std::size_t k = 0; k < entries.size();) {
+      const Entry& first = entries[k];
+      for (; k < entries.size() && entries[k].of_port == first.of_port &&
+             entries[k].of_element == first.of_element;
+           ++k) {
+        const Entry& e = entries[k];
+        if (e.by_port == kState) {
+          add_signal(block.continuous_offset + e.by_element, e.value);  // the state's copy
+        } else {
+          add_signal(block.inputs[at(e.by_port)].offset + e.by_element, e.value);
+        }
+      }
+      const int offset = block.outputs[at(first.of_port)].offset + first.of_element;
+      rows_[at(offset - model_.continuous_state_size)] = take_accumulated();
+    }
+  }
+  // The derivatives' rows, into the values.
+  for (int b : derivative_blocks_) {
+    const CompiledBlock& block = model_.blocks[at(b)];
+    partials_.clear();
+    if (!partials(b, partials_)) return false;
+    entries.clear();
+    for (const Entry& e : partials_.entries()) {
+      check(b, e);
+      if (e.of_port == kState) entries.push_back(e);
+    }
+    std::stable_sort(entries.begin(), entries.end(),
+                     [](const Entry& a, const Entry& c) { return a.of_element < c.of_element; });
+    for (std::size_t k = 0; k < entries.size();) {
+      const int state = entries[k].of_element;
+      for (; k < entries.size() && entries[k].of_element == state; ++k) {
+        const Entry& e = entries[k];
+        if (e.by_port == kState) {
+          add_signal(block.continuous_offset + e.by_element, e.value);
+        } else {
+          add_signal(block.inputs[at(e.by_port)].offset + e.by_element, e.value);
+        }
+      }
+      const int row = block.continuous_offset + state;
+      const Row terms = take_accumulated();
+      for (int t = terms.begin; t < terms.end; ++t) {
+        const Term& term = terms_[at(t)];
+        if (given_[at(term.column)]) values[position(row, term.column)] += term.value;
+      }
+    }
+  }
+  return true;
+}
+
+void AnalyticJacobian::add_signal(int offset, double value) {
+  auto add = [&](int column, double v) {
+    if (!touched_[at(column)]) {
+      touched_[at(column)] = 1;
+      touched_columns_.push_back(column);
+    }
+    accumulated_[at(column)] += v;
+  };
+  if (offset < model_.continuous_state_size) {  // a state output: the state itself
+    add(offset, value);
+    return;
+  }
+  const Row row = rows_[at(offset - model_.continuous_state_size)];
+  for (int t = row.begin; t < row.end; ++t) {
+    add(terms_[at(t)].column, value * terms_[at(t)].value);
+  }
+}
+
+AnalyticJacobian::Row AnalyticJacobian::take_accumulated() {
+  Row row{static_cast<int>(terms_.size()), 0};
+  for (int column : touched_columns_) {
+    if (accumulated_[at(column)] != 0) terms_.push_back({column, accumulated_[at(column)]});
+    accumulated_[at(column)] = 0;
+    touched_[at(column)] = 0;
+  }
+  touched_columns_.clear();
+  row.end = static_cast<int>(terms_.size());
+  return row;
+}
+
+void AnalyticJacobian::check(int b, const Entry& e) const {
+  const CompiledBlock& block = model_.blocks[at(b)];
+  auto outside = [&](const std::string& what) {
+    throw BadEntry(b, "its jacobian() gave an entry " + what);
+  };
+  auto in_range = [](int i, int size) { return i >= 0 && i < size; };
+  if (e.of_port == kState) {
+    if (!in_range(e.of_element, block.continuous_size)) outside("of a state it does not have");
+  } else {
+    if (!in_range(e.of_port, static_cast<int>(block.outputs.size())) ||
+        !in_range(e.of_element, block.outputs[at(e.of_port)].width)) {
+      outside("of an output element it does not have");
+    }
+    if (block.block->outputs()[at(e.of_port)].state != kNotState) {
+      outside("of state output '" + block.block->outputs()[at(e.of_port)].name +
+              "', which is its state");
+    }
+  }
+  if (e.by_port == kState) {
+    if (!in_range(e.by_element, block.continuous_size)) outside("by a state it does not have");
+    return;
+  }
+  if (!in_range(e.by_port, static_cast<int>(block.inputs.size())) ||
+      !in_range(e.by_element, block.inputs[at(e.by_port)].width)) {
+    outside("by an input element it does not have");
+  }
+  if (e.of_port != kState) {
+    const std::vector<int>& on = depends_on_[at(b)][at(e.of_port)];
+    if (!std::binary_search(on.begin(), on.end(), e.by_port)) {
+      outside("of output '" + block.block->outputs()[at(e.of_port)].name + "' by input '" +
+              block.block->inputs()[at(e.by_port)].name + "', which it does not depend on");
+    }
+  }
+}
+
+int AnalyticJacobian::position(int row, int column) const {
+  const auto begin = sparsity_.rows.begin() + sparsity_.column_starts[at(column)];
+  const auto end = sparsity_.rows.begin() + sparsity_.column_starts[at(column) + 1];
+  const auto found = std::lower_bound(begin, end, row);
+  if (found == end || *found != row) {
+    throw std::logic_error("the Jacobian's sparsity misses a nonzero the blocks give");
+  }
+  return static_cast<int>(found - sparsity_.rows.begin());
+}
+
+}  // namespace blockflow::detail
