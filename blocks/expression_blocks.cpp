@@ -180,9 +180,11 @@ ExpressionList::ExpressionList(std::string parameter, const std::string& text,
     p.Eval(results);  // compiles the bytecode, which every later call runs
     std::vector<std::string> slot_names;
     for (const ExpressionVariable& v : variables_) slot_names.push_back(v.name);
-    std::vector<std::pair<std::string, double>> named = constants;
-    named.emplace_back("pi", 3.14159265358979323846);
+    // As defined above: pi, then the constants.
+    std::vector<std::pair<std::string, double>> named{{"pi", 3.14159265358979323846}};
+    named.insert(named.end(), constants.begin(), constants.end());
     derivatives_ = ExpressionDerivatives::read(written, slot_names, named);
+    if (derivatives_ && derivatives_->size() != size_) derivatives_.reset();
     if (results != size_) {
       throw parameter_error(parameter_, "'" + text_ + "' gives " + std::to_string(results) +
                                             " values, but is written as " + std::to_string(size_) +
@@ -249,17 +251,16 @@ bool ExpressionList::differentiate(const Context& c, std::vector<double>& partia
   if (!derivatives_) return false;
   const std::size_t count = variables_.size();
   partials.resize(static_cast<std::size_t>(size_) * count);
-  std::vector<double> derived(static_cast<std::size_t>(size_)), values(derived.size());
+  std::vector<double> derived(static_cast<std::size_t>(size_)), values(derived.size()),
+      magnitudes(derived.size());
   const std::lock_guard lock(evaluating_);
   load_slots(c);
-  derivatives_->evaluate(parser_->slots.data(), derived.data(), partials.data());
+  derivatives_->evaluate(parser_->slots.data(), derived.data(), partials.data(), magnitudes.data());
   evaluate_slots(values.data());
-  // Where this reading of the text and muParser's agree (to rounding), its partials hold.
+  // Where this reading of the text and muParser's agree (to their rounding), its partials
+  // hold.
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!(std::abs(derived[i] - values[i]) <=
-          1e-9 * std::max(std::abs(derived[i]), std::abs(values[i])))) {
-      return false;
-    }
+    if (!(std::abs(derived[i] - values[i]) <= 1e-9 * magnitudes[i])) return false;
   }
   for (std::size_t k = 0; k < count; ++k) {
     for (int i = 0; i < size_; ++i) {

@@ -42,9 +42,10 @@ class Reader {
          const std::vector<std::pair<std::string, double>>& constants, std::vector<Node>& nodes)
       : text_(text), nodes_(nodes) {
     for (std::size_t k = 0; k < variables.size(); ++k) names_[variables[k]] = static_cast<int>(k);
-    for (const auto& [name, value] : constants) constants_[name] = value;
+    // muParser's own constants, then those defined after them, which replace them.
     constants_["_pi"] = 3.14159265358979323846;
     constants_["_e"] = 2.71828182845904523536;
+    for (const auto& [name, value] : constants) constants_[name] = value;
   }
 
   std::vector<int> list() {
@@ -333,11 +334,13 @@ std::unique_ptr<ExpressionDerivatives> ExpressionDerivatives::read(
     return nullptr;
   }
   d->values_.resize(d->nodes_.size());
+  d->magnitudes_.resize(d->nodes_.size());
   d->gradients_.resize(d->nodes_.size() * variables.size());
   return d;
 }
 
-void ExpressionDerivatives::evaluate(const double* slots, double* values, double* partials) const {
+void ExpressionDerivatives::evaluate(const double* slots, double* values, double* partials,
+                                     double* magnitudes) const {
   const std::size_t n = static_cast<std::size_t>(variables_);
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& node = nodes_[i];
@@ -346,9 +349,11 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
     auto operand = [&](std::size_t k) { return static_cast<std::size_t>(node.operands[k]); };
     auto value_of = [&](std::size_t k) { return values_[operand(k)]; };
     auto gradient_of = [&](std::size_t k) { return gradients_.data() + operand(k) * n; };
-    // g += scale * (the gradient of operand k)
+    double magnitude = 0;  // but |value|, added below
+    // g += scale * (the gradient of operand k): scale is the value's partial by operand k.
     auto add_gradient = [&](std::size_t k, double scale) {
       if (scale == 0) return;
+      magnitude += std::abs(scale) * magnitudes_[operand(k)];
       const double* from = gradient_of(k);
       for (std::size_t v = 0; v < n; ++v) g[v] += scale * from[v];
     };
@@ -464,10 +469,12 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
         break;
       }
     }
+    magnitudes_[i] = std::abs(value) + magnitude;
   }
   for (std::size_t r = 0; r < results_.size(); ++r) {
     const std::size_t node = static_cast<std::size_t>(results_[r]);
     values[r] = values_[node];
+    magnitudes[r] = magnitudes_[node];
     std::copy(gradients_.data() + node * n, gradients_.data() + (node + 1) * n, partials + r * n);
   }
 }

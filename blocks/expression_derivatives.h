@@ -27,8 +27,11 @@ class ExpressionDerivatives {
   int size() const { return static_cast<int>(results_.size()); }
 
   // Every expression's value, values[i], and its partials by the variables,
-  // partials[i * variables + k], at the variables' values `slots`.
-  void evaluate(const double* slots, double* values, double* partials) const;
+  // partials[i * variables + k], at the variables' values `slots`; and the size its rounding
+  // is relative to, magnitudes[i]: |value| plus each operand's magnitude times the size of
+  // the value's partial by it, so that terms which cancel keep theirs (a first-order bound:
+  // another order of the same operations, muParser's, differs by a few units of it).
+  void evaluate(const double* slots, double* values, double* partials, double* magnitudes) const;
 
   enum class Op {
     kNumber,
@@ -88,7 +91,7 @@ class ExpressionDerivatives {
   std::vector<Node> nodes_;
   std::vector<int> results_;  // per expression, its node
   // Per node while evaluating: its value and its gradient (the caller holds its list's lock).
-  mutable std::vector<double> values_, gradients_;
+  mutable std::vector<double> values_, gradients_, magnitudes_;
 };
 
 }  // namespace blockflow::blocks

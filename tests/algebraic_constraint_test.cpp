@@ -71,32 +71,74 @@ TEST_CASE("under ida the constraint's z is the DAE's algebraic variable, not sol
   CHECK(solves_per_row("cvode") > 2);    // measured 2.2
 }
 
-TEST_CASE("ida refuses a loop that its constraints' outputs do not break alone",
+TEST_CASE("ida takes a loop inside a constraint's loop as algebraic variables too",
           "[algebraic][ida]") {
-  // z's loop also holds a loop of its own, s = u + s/2, which no constraint breaks.
-  const std::string xml = diagram(R"(
+  // z's loop also holds a loop of its own, s = z + s/2, which no constraint breaks: under
+  // ida both z and s are its algebraic variables; under another solver both are solved by
+  // Newton's method. f = s - 1 = 0: s = 1, so z = 0.5.
+  const std::string xml =
+      diagram(R"(
     <block type="AlgebraicConstraint" name="z"/>
     <block type="Sum" name="s" signs="++"/>
     <block type="Gain" name="half" gain="0.5"/>
     <block type="Fcn" name="f" expression="u - 1"/>
     <connect from="z" to="s.1"/><connect from="s" to="half"/><connect from="half" to="s.2"/>
     <connect from="s" to="f"/><connect from="f" to="z"/>
-    <log signal="z"/>)",
-                                  R"(<simulation stop="1" solver="ida"/>)");
-  // The loop named is the one no constraint breaks, at its first block.
-  CHECK(compile_error(xml) ==
-        "test.xml:5: error: algebraic loop s.y → half.u → half.y → s.2 lies inside an algebraic "
-        "output's loop: ida takes the algebraic outputs as its algebraic variables, and cannot "
-        "yet take their loops' other unknowns; choose another solver");
-  // Under another solver both are solved by Newton's method: s = 1, so z = 0.5.
+    <block type="Integrator" name="x" initial="1"/><block type="Gain" name="k" gain="-1"/>
+    <block type="Product" name="zx" ops="**"/>
+    <connect from="z" to="zx.1"/><connect from="x" to="zx.2"/><connect from="zx" to="k"/>
+    <connect from="k" to="x"/>
+    <log signal="z"/><log signal="x"/>)",
+              R"(<simulation stop="1" solver="ida" rtol="1e-9" atol="1e-12"/>)");
+  const CompiledModel ida = compile_text(xml);
+  REQUIRE(ida.algebraic_loops.size() == 1);
+  CHECK(ida.algebraic_loops[0].algebraic_offset == 0);
+  CHECK(ida.algebraic_size == 2);  // z and the cut of s's own loop
+  REQUIRE(ida.warnings.size() == 1);
+  CHECK_THAT(ida.warnings[0].message,
+             Catch::EndsWith("(2 signal elements) integrated by ida as algebraic variables"));
+  const Table t = run(ida);
+  CHECK(t.column("z").back() == Approx(0.5).margin(1e-12));
+  CHECK(t.column("x").back() == Approx(std::exp(-0.5)).epsilon(1e-7));  // x' = -z x
   CompileOptions dopri5;
   dopri5.solver = "dopri5";
-  CHECK(run(compile_text(xml, dopri5)).column("z").back() == Approx(0.5).margin(1e-12));
-  // algebraic_loops="error" names the same inner loop.
+  const CompiledModel newton = compile_text(xml, dopri5);
+  CHECK(newton.algebraic_size == 0);
+  CHECK(run(newton).column("z").back() == Approx(0.5).margin(1e-12));
+  // algebraic_loops="error" names the inner loop no constraint breaks.
   dopri5.algebraic_loops = "error";
   CHECK_THAT(compile_error(xml, dopri5),
              Catch::StartsWith("test.xml:5: error: algebraic loop s.y → half.u → half.y → s.2: "
                                "each output depends directly on the input before it"));
+}
+
+TEST_CASE("under ida an algebraic loop is integrated, not solved inside steps",
+          "[algebraic][ida]") {
+  // s = x - s/2 (s = 2x/3), x' = -s: x = exp(-2t/3).
+  const std::string body = R"(
+    <block type="Integrator" name="x" initial="1"/>
+    <block type="Sum" name="s" signs="+-"/><block type="Gain" name="half" gain="0.5"/>
+    <block type="Gain" name="k" gain="-1"/>
+    <connect from="x" to="s.1"/><connect from="s" to="half"/><connect from="half" to="s.2"/>
+    <connect from="s" to="k"/><connect from="k" to="x"/>
+    <log signal="x"/>)";
+  for (const char* solver : {"ida", "cvode"}) {
+    INFO(solver);
+    const CompiledModel model = compile_text(
+        diagram(body, std::string(R"(<simulation stop="3" rtol="1e-9" atol="1e-12" solver=")") +
+                          solver + R"("/>)"));
+    CHECK(model.algebraic_size == (std::string(solver) == "ida" ? 1 : 0));
+    const Table t = run(model);
+    CHECK(t.column("x").back() == Approx(std::exp(-2.0)).epsilon(1e-7));
+    const double solves =
+        static_cast<double>(t.summary.algebraic_solves) / static_cast<double>(t.rows.size());
+    // ida: a Newton solve per row only; cvode: one in every evaluation too.
+    if (std::string(solver) == "ida") {
+      CHECK(solves <= 1.01);
+    } else {
+      CHECK(solves > 2);
+    }
+  }
 }
 
 TEST_CASE("under ida a constraint that no derivative reads, or a constant one, is still kept",

@@ -272,3 +272,29 @@ TEST_CASE("the expression blocks' partials: every operation muParser has, as its
     }
   }
 }
+
+TEST_CASE("the expression blocks' partials where terms cancel", "[solver][jacobian]") {
+  // u^3 - 3.375 near its root: muParser computes u^3 as u*u*u, the reading as pow(u, 3); the
+  // two differ in the last bit of terms of 3.375, which their difference must not refuse.
+  const auto f = make_builtin_block("Fcn", {{"expression", "u1^3 - 3.375"}, {"inputs", "1"}});
+  BlockHarness h(*f, {1});
+  for (int k = -100; k <= 100; ++k) {
+    const double u = 1.5 + k * 1e-9;
+    h.set_input(0, {u});
+    BlockJacobian j;
+    INFO("u = " << u);
+    REQUIRE(h.jacobian(j));
+    CHECK(j.entries().at(0).value == Approx(3 * u * u).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("a block no derivative reads leaves the Jacobian to the blocks' partials",
+          "[solver][jacobian]") {
+  // x' = -x; the Saturation (no partials) reads x but feeds only a log.
+  const CompiledModel model = compile_text(diagram(R"(
+    <block type="Integrator" name="x" initial="1"/><block type="Gain" name="k" gain="-1"/>
+    <connect from="x" to="k"/><connect from="k" to="x"/>
+    <block type="Saturation" name="sat" lower="0" upper="0.5"/>
+    <connect from="x" to="sat"/><log signal="sat"/>)"));
+  CHECK(analytic_columns(model) == std::vector<int>{0});
+}

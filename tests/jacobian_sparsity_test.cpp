@@ -158,3 +158,49 @@ TEST_CASE(
   CHECK(stats.jacobians > 0);
   CHECK(stats.evaluations < 2 * (stats.accepted + stats.rejected) + 2 * stats.jacobians);
 }
+
+TEST_CASE("a DAE's residual sparsity: the states' rows with x', the constraints' from their inputs",
+          "[solver][ida][sparsity]") {
+  // y = (h1, h2, l, q): the two tanks of examples/models/two_tanks.xml beside a lag l that
+  // reads nothing of them.
+  const CompiledModel model = compile_text(diagram(R"xml(
+    <block type="Integrator" name="h1" initial="2"/><block type="Integrator" name="h2" initial="1"/>
+    <block type="Gain" name="out" gain="-1"/><block type="Gain" name="in" gain="1"/>
+    <block type="AlgebraicConstraint" name="q" initial_guess="0.1"/>
+    <block type="Fcn" name="loss" inputs="3" expression="u1 - u2 - 100*u3*abs(u3)"/>
+    <block type="Step" name="u"/><block type="TransferFunction" name="l"/>
+    <connect from="q" to="out"/><connect from="q" to="in"/>
+    <connect from="out" to="h1"/><connect from="in" to="h2"/>
+    <connect from="h1" to="loss.u1"/><connect from="h2" to="loss.u2"/>
+    <connect from="q" to="loss.u3"/><connect from="loss" to="q"/>
+    <connect from="u" to="l"/>)xml"));
+  REQUIRE(model.continuous_state_size == 3);
+  REQUIRE(model.algebraic_size == 1);
+  const JacobianSparsity s = detail::residual_sparsity(model);
+  REQUIRE(s.size == 4);
+  const int h1 = state_of(model, "h1"), h2 = state_of(model, "h2"), l = state_of(model, "l");
+  const int q = 3;
+  CHECK(column(s, h1) == std::set<int>{h1, q});  // x' of h1, and the loss
+  CHECK(column(s, h2) == std::set<int>{h2, q});
+  CHECK(column(s, l) == std::set<int>{l});
+  CHECK(column(s, q) == std::set<int>{h1, h2, q});  // both tanks' flows, and the loss
+  check_groups(s, detail::independent_columns(s));
+}
+
+TEST_CASE("ida on a chain of 300 lags with a stiff one: its closed form, by groups of columns",
+          "[solver][ida][sparsity]") {
+  const Table t = run_text(diagram(
+      chain_of_lags(300), R"(<simulation stop="500" solver="ida" rtol="1e-8" atol="1e-12"/>)"));
+  const std::vector<double> time = t.times(), y = t.column("y");
+  double worst = 0;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    worst = std::max(worst, std::abs(y[i] - gamma_p(300, time[i])));
+  }
+  CHECK(worst < 1e-6);
+  const SolverStats& stats = t.summary.solver;
+  INFO(stats.evaluations << " evaluations, " << stats.accepted << " steps, " << stats.jacobians
+                         << " Jacobians");
+  CHECK(stats.jacobians > 0);
+  // A Jacobian in 2 groups (the bidiagonal chain), not 301 columns.
+  CHECK(stats.evaluations < 3 * (stats.accepted + stats.rejected) + 2 * stats.jacobians);
+}

@@ -32,13 +32,36 @@ AnalyticJacobian::AnalyticJacobian(const CompiledModel& model, const JacobianSpa
   auto difference = [&](const std::vector<int>& states) {
     for (int j : states) differenced[at(j)] = 1;
   };
+  // The blocks a derivative reads through direct feedthrough (a superset, block by block):
+  // the others are not computed at a solver's stages, and change no derivative.
+  std::vector<char> reaches(model.blocks.size(), 0);
+  std::vector<int> pending;
+  for (std::size_t b = 0; b < model.blocks.size(); ++b) {
+    if (model.blocks[b].continuous_size > 0) {
+      reaches[b] = 1;
+      pending.push_back(static_cast<int>(b));
+    }
+  }
+  while (!pending.empty()) {
+    const CompiledBlock& block = model.blocks[at(pending.back())];
+    pending.pop_back();
+    const std::vector<char> read = inputs_read_by_outputs(*block.block);
+    for (std::size_t p = 0; p < block.drivers.size(); ++p) {
+      const int driver = block.drivers[p].block;
+      if ((read[p] || block.continuous_size > 0) && driver >= 0 && !reaches[at(driver)]) {
+        reaches[at(driver)] = 1;
+        pending.push_back(driver);
+      }
+    }
+  }
   std::vector<char> outputs_move(model.blocks.size(), 0);
   for (std::size_t b = 0; b < model.blocks.size(); ++b) {
     const CompiledBlock& block = model.blocks[b];
-    if (block.rate != kContinuousRate) continue;
+    depends_on_[b].resize(block.outputs.size());
+    if (block.rate != kContinuousRate || !reaches[b]) continue;
     const bool gives = block.supplies_jacobian && model.loop_of_block[b] < 0;
     for (std::size_t o = 0; o < block.outputs.size(); ++o) {
-      depends_on_[b].push_back(inputs_of_output(*block.block, o));
+      depends_on_[b][o] = inputs_of_output(*block.block, o);
       if (block.block->outputs()[o].state != kNotState || reads[b][o].empty()) continue;
       outputs_move[b] = 1;
       if (!gives) difference(reads[b][o]);

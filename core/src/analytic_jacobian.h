@@ -4,10 +4,10 @@
 // row); then each derivative's row of df/dx is A + B·du/dx. As exact as the blocks' partials.
 //
 // A column j is given only where every block on a path from state j to a derivative gives
-// its partials. A block that does not (a saturation, a lookup table, or one of a loop's
-// blocks, solved by Newton's method at each evaluation) leaves the columns of the states it
-// reads to the solver's difference quotients; in every other column its rows are zero,
-// which is what they are taken to be.
+// its partials. A block on such a path that does not (a saturation, a lookup table, or one
+// of a loop's blocks, solved by Newton's method at each evaluation) leaves the columns of
+// the states it reads to the solver's difference quotients; in every other column its rows
+// are zero, which is what they are taken to be. A block no derivative reads is not asked.
 #pragma once
 
 #include <functional>

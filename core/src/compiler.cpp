@@ -1331,20 +1331,14 @@ class Compiler {
         loop.residual_inputs.push_back(model_.blocks[b].block->outputs()[port].algebraic_residual);
         loop.elements += widths(b)[port];
       }
-      // A DAE solver integrates a constraint that changes inside steps; one at a discrete or
-      // constant rate is solved at its hits, as under any solver.
+      // A constraint that changes inside steps is the model's algebraic variables, and so,
+      // under a DAE solver (which integrates them), is any loop that does; one at a discrete
+      // or constant rate is solved at its hits, as under any solver.
       const bool continuous = model_.blocks[members.front()].sample_time.is_continuous();
-      if (!algebraic.empty() && cut.outputs == algebraic && continuous) {
+      const bool dae_solver = integrates_algebraic_variables(model_.solver);
+      if (continuous && ((!algebraic.empty() && cut.outputs == algebraic) || dae_solver)) {
         loop.algebraic_offset = model_.algebraic_size;
         model_.algebraic_size += loop.elements;
-      } else if (!algebraic.empty() && integrates_algebraic_variables(model_.solver)) {
-        int at = members.front();
-        const std::string cycle = cycle_text(members, algebraic, &at);
-        report_at_block(at, "algebraic loop " + cycle +
-                                " lies inside an algebraic output's loop: ida takes the "
-                                "algebraic outputs as its algebraic variables, and cannot yet "
-                                "take their loops' other unknowns; choose another solver");
-        continue;
       }
       // Each Newton iteration may cost a Jacobian of n passes and an n x n factorisation.
       constexpr int kMaxUnknowns = 1024;
@@ -1364,10 +1358,13 @@ class Compiler {
                 model_.execution_order.begin() + static_cast<std::ptrdiff_t>(first));
       // No warning for the model's own constraints: the loop their algebraic outputs break.
       if (cut.outputs != algebraic) {
-        model_.warnings.push_back(
-            {loop.where, "algebraic loop through " + loop.names + " (" +
-                             std::to_string(loop.elements) + " signal element" +
-                             (loop.elements == 1 ? "" : "s") + ") solved by Newton's method"});
+        const std::string how = continuous && dae_solver
+                                    ? "integrated by " + model_.solver + " as algebraic variables"
+                                    : "solved by Newton's method";
+        model_.warnings.push_back({loop.where, "algebraic loop through " + loop.names + " (" +
+                                                   std::to_string(loop.elements) +
+                                                   " signal element" +
+                                                   (loop.elements == 1 ? "" : "s") + ") " + how});
       }
       model_.algebraic_loops.push_back(std::move(loop));
     }

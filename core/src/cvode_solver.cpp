@@ -182,11 +182,11 @@ class CvodeSolver final : public SundialsSolver {
     };
     const JacobianSparsity& sparsity = jacobian_->sparsity();
     double* values = sparse_ ? SUNSparseMatrix_Data(J) : values_.data();
-    const long evaluations =
+    const SolverJacobian::Outcome outcome =
         jacobian_->compute(t, y, f, N_VGetArrayPointer(perturbed_vector),
                            N_VGetArrayPointer(f_perturbed), increment, evaluate, values);
-    if (evaluations < 0) return -1;
-    stats_.evaluations += evaluations;
+    stats_.evaluations += outcome.evaluations;
+    if (!outcome.formed) return -1;
     const std::vector<int>& starts = sparsity.column_starts;
     const std::vector<int>& rows = sparsity.rows;
     if (!sparse_) {  // CVODE zeroes the dense matrix before asking for it

@@ -5,14 +5,19 @@
 // solving z at every evaluation; a model without algebraic variables is an ODE to it.
 // Consistent initial values by IDACalcIC (z and x' from x). As cvode does, one call of
 // step() is one IDA step (IDA_ONE_STEP), never past the engine's limit (IDASetStopTime),
-// and interpolate() is IDA's dense output (IDAGetDky), of x.
+// and interpolate() is IDA's dense output (IDAGetDky), of x. The Jacobian is formed by
+// difference quotients, a group of the unknowns per evaluation where the diagram's
+// sparsity allows (jacobian_sparsity.h, residual_sparsity), into a dense LU or, for a large
+// and sparse system, KLU's.
 #include "ida_solver.h"
 
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,10 +27,14 @@
 #include <utility>
 #include <vector>
 
+#include "jacobian_sparsity.h"
 #include "sundials_support.h"
 
 namespace blockflow::detail {
 namespace {
+
+// As cvode's: from this many unknowns, a Jacobian at most a quarter full is factorised by KLU.
+constexpr int kSparseUnknowns = 50;
 
 class IdaSolver final : public SundialsSolver {
  public:
@@ -147,9 +156,7 @@ class IdaSolver final : public SundialsSolver {
     for (int i = 0; i < size; ++i) id[i] = i < n_ ? 1.0 : 0.0;
     check(IDASetId(memory_, differential_), "IDASetId");
     check(IDASetSuppressAlg(memory_, SUNTRUE), "IDASetSuppressAlg");
-    matrix_ = SUNDenseMatrix(size, size, context_);
-    linear_ = SUNLinSol_Dense(y_, matrix_, context_);
-    if (matrix_ == nullptr || linear_ == nullptr) throw std::bad_alloc();
+    configure_linear_solver();
     check(IDASetLinearSolver(memory_, linear_, matrix_), "IDASetLinearSolver");
     check(IDASetJacFn(memory_, &IdaSolver::jacobian), "IDASetJacFn");
     if (std::isfinite(settings_.max_step)) {
@@ -164,17 +171,47 @@ class IdaSolver final : public SundialsSolver {
     check(IDASetMaxErrTestFails(memory_, settings_.max_rejections), "IDASetMaxErrTestFails");
   }
 
+  // The pattern of the Jacobian (dense where the system gives none), its groups, and the
+  // matrix and linear solver it suits.
+  void configure_linear_solver() {
+    const int size = n_ + m_;
+    const JacobianSparsity* given = system_->residual_sparsity();
+    if (given != nullptr && given->size == size) {
+      sparsity_ = *given;
+    } else {
+      sparsity_ = JacobianSparsity{size, {}, {}};
+      for (int j = 0; j <= size; ++j) sparsity_.column_starts.push_back(j * size);
+      for (int j = 0; j < size; ++j) {
+        for (int i = 0; i < size; ++i) sparsity_.rows.push_back(i);
+      }
+    }
+    groups_ = independent_columns(sparsity_);
+    const long nonzeros = static_cast<long>(sparsity_.rows.size());
+    sparse_ = size >= kSparseUnknowns && 4 * nonzeros <= static_cast<long>(size) * size;
+    if (sparse_) {
+      matrix_ = SUNSparseMatrix(size, size, nonzeros, CSC_MAT, context_);
+      linear_ = SUNLinSol_KLU(y_, matrix_, context_);
+    } else {
+      matrix_ = SUNDenseMatrix(size, size, context_);
+      linear_ = SUNLinSol_Dense(y_, matrix_, context_);
+    }
+    if (matrix_ == nullptr || linear_ == nullptr) throw std::bad_alloc();
+    values_.resize(sparsity_.rows.size());
+    steps_.resize(static_cast<std::size_t>(size));
+  }
+
   static int jacobian(double t, double c_j, N_Vector y, N_Vector yp, N_Vector r, SUNMatrix J,
                       void* self, N_Vector tmp1, N_Vector tmp2, N_Vector tmp3) {
     return static_cast<IdaSolver*>(self)->difference_quotients(t, c_j, y, yp, r, J, tmp1, tmp2,
                                                                tmp3);
   }
 
-  // dF/dy + c_j dF/dy' by forward differences, a column per evaluation, with IDA's own
-  // increments (y_j and y'_j moved together, by inc and c_j inc) but for one safeguard: an
-  // increment lost in the rounding of the residual (z = 0 beside terms of order 1 in a
-  // conservation law, with an atol of 1e-16) reads as a zero column, a singular matrix;
-  // such an increment is taken a thousand times larger, up to sqrt(eps) max(1, |y_j|).
+  // dF/dy + c_j dF/dy' by forward differences, a group of columns no row has two of per
+  // evaluation, with IDA's own increments (y_j and y'_j moved together, by inc and c_j inc)
+  // but for one safeguard: an increment lost in the rounding of the residual (z = 0 beside
+  // terms of order 1 in a conservation law, with an atol of 1e-16) reads as a zero column,
+  // a singular matrix; such a column is taken again with an increment a thousand times
+  // larger, up to sqrt(eps) max(1, |y_j|).
   int difference_quotients(double t, double c_j, N_Vector y_vector, N_Vector yp_vector,
                            N_Vector r_vector, SUNMatrix J, N_Vector weights, N_Vector,
                            N_Vector trial_r) {
@@ -182,37 +219,67 @@ class IdaSolver final : public SundialsSolver {
     double h = 0;
     IDAGetCurrentStep(memory_, &h);
     const double root = std::sqrt(std::numeric_limits<double>::epsilon());
-    const int size = n_ + m_;
     double* y = N_VGetArrayPointer(y_vector);
     double* yp = N_VGetArrayPointer(yp_vector);
     const double* r = N_VGetArrayPointer(r_vector);
     const double* w = N_VGetArrayPointer(weights);
     const double* rt = N_VGetArrayPointer(trial_r);
-    for (int j = 0; j < size; ++j) {
-      const double y_j = y[j], yp_j = yp[j];
-      const double largest = root * std::max(1.0, std::abs(y_j));
-      double inc = std::max(root * std::max(std::abs(y_j), std::abs(h * yp_j)), 1 / w[j]);
-      double* column = SUNDenseMatrix_Column(J, j);
-      for (;;) {
-        y[j] = y_j + inc;
-        const double taken = y[j] - y_j;  // exactly as taken
-        yp[j] = yp_j + c_j * taken;
-        if (residual(t, y_vector, yp_vector, trial_r, this) != 0) {
-          y[j] = y_j;
-          yp[j] = yp_j;
-          return -1;
-        }
-        ++stats_.evaluations;
-        bool moved = false;
-        for (int i = 0; i < size; ++i) {
-          column[i] = (rt[i] - r[i]) / taken;
-          moved |= rt[i] != r[i];
-        }
-        if (moved || inc >= largest) break;
-        inc = std::min(1000 * inc, largest);
+    const std::vector<int>& starts = sparsity_.column_starts;
+    const std::vector<int>& rows = sparsity_.rows;
+    std::vector<int> columns, again;
+    for (const std::vector<int>& group : groups_) {
+      columns = group;
+      for (int j : columns) {
+        const std::size_t c = static_cast<std::size_t>(j);
+        steps_[c] = std::max(root * std::max(std::abs(y[j]), std::abs(h * yp[j])), 1 / w[j]);
       }
-      y[j] = y_j;
-      yp[j] = yp_j;
+      while (!columns.empty()) {
+        std::vector<double> saved_y, saved_yp;
+        for (int j : columns) {
+          saved_y.push_back(y[j]);
+          saved_yp.push_back(yp[j]);
+          const double y_j = y[j];
+          y[j] = y_j + steps_[static_cast<std::size_t>(j)];
+          steps_[static_cast<std::size_t>(j)] = y[j] - y_j;  // exactly as taken
+          yp[j] += c_j * steps_[static_cast<std::size_t>(j)];
+        }
+        const int status = residual(t, y_vector, yp_vector, trial_r, this);
+        for (std::size_t k = 0; k < columns.size(); ++k) {
+          y[columns[k]] = saved_y[k];
+          yp[columns[k]] = saved_yp[k];
+        }
+        if (status != 0) return -1;
+        ++stats_.evaluations;
+        again.clear();
+        for (int j : columns) {
+          const std::size_t c = static_cast<std::size_t>(j);
+          bool moved = false;
+          for (int k = starts[c]; k < starts[c + 1]; ++k) {
+            const int i = rows[static_cast<std::size_t>(k)];
+            values_[static_cast<std::size_t>(k)] = (rt[i] - r[i]) / steps_[c];
+            moved |= rt[i] != r[i];
+          }
+          const double largest = root * std::max(1.0, std::abs(y[j]));
+          if (!moved && steps_[c] < largest) {
+            steps_[c] = std::min(1000 * steps_[c], largest);
+            again.push_back(j);
+          }
+        }
+        columns.swap(again);
+      }
+    }
+    if (sparse_) {  // IDA zeroes the matrix, pattern and all, before asking for it
+      std::copy(starts.begin(), starts.end(), SUNSparseMatrix_IndexPointers(J));
+      std::copy(rows.begin(), rows.end(), SUNSparseMatrix_IndexValues(J));
+      std::copy(values_.begin(), values_.end(), SUNSparseMatrix_Data(J));
+      return 0;
+    }
+    for (int j = 0; j < sparsity_.size; ++j) {
+      double* column = SUNDenseMatrix_Column(J, j);
+      for (int k = starts[static_cast<std::size_t>(j)]; k < starts[static_cast<std::size_t>(j) + 1];
+           ++k) {
+        column[rows[static_cast<std::size_t>(k)]] = values_[static_cast<std::size_t>(k)];
+      }
     }
     return 0;
   }
@@ -280,6 +347,12 @@ class IdaSolver final : public SundialsSolver {
   SUNMatrix matrix_ = nullptr;
   SUNLinearSolver linear_ = nullptr;
   OdeSystem* system_ = nullptr;
+  // The Jacobian's pattern over y = (x, z), its groups of columns, and its values in the
+  // pattern's order; a sparse matrix or not.
+  JacobianSparsity sparsity_;
+  std::vector<std::vector<int>> groups_;
+  std::vector<double> values_, steps_;
+  bool sparse_ = false;
   bool initialized_ = false;
 };
 

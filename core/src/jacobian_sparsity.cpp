@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <iterator>
+#include <stdexcept>
 
 #include "dependence.h"
 
@@ -30,10 +31,73 @@ bool constant_inside_steps(const CompiledBlock& b) {
   return b.rate != kContinuousRate;
 }
 
+// The cut outputs of the loops whose unknowns are algebraic variables, each with its first
+// variable, as the loop solver orders them (its blocks in order, each one's cuts in the
+// loop's order).
+std::vector<std::pair<PortRef, int>> algebraic_outputs(const CompiledModel& model) {
+  std::vector<std::pair<PortRef, int>> outputs;
+  for (const AlgebraicLoop& loop : model.algebraic_loops) {
+    if (loop.algebraic_offset < 0) continue;
+    int variable = model.continuous_state_size + loop.algebraic_offset;
+    for (int b : loop.blocks) {
+      for (const PortRef& cut : loop.cuts) {
+        if (cut.block != b) continue;
+        outputs.emplace_back(cut, variable);
+        variable += model.blocks[static_cast<std::size_t>(b)]
+                        .outputs[static_cast<std::size_t>(cut.port)]
+                        .width;
+      }
+    }
+  }
+  return outputs;
+}
+
+// Rows (each sorted) by column, `size` columns.
+JacobianSparsity by_column(const std::vector<States>& rows, int size) {
+  JacobianSparsity sparsity;
+  sparsity.size = size;
+  sparsity.column_starts.assign(static_cast<std::size_t>(size) + 1, 0);
+  for (const States& row : rows) {
+    for (int j : row) ++sparsity.column_starts[static_cast<std::size_t>(j) + 1];
+  }
+  for (int j = 0; j < size; ++j) {
+    sparsity.column_starts[static_cast<std::size_t>(j) + 1] +=
+        sparsity.column_starts[static_cast<std::size_t>(j)];
+  }
+  sparsity.rows.resize(static_cast<std::size_t>(sparsity.column_starts.back()));
+  std::vector<int> next(sparsity.column_starts.begin(), sparsity.column_starts.end() - 1);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (int j : rows[i]) {
+      sparsity.rows[static_cast<std::size_t>(next[static_cast<std::size_t>(j)]++)] =
+          static_cast<int>(i);
+    }
+  }
+  return sparsity;
+}
+
+// Each derivative's row: its block's states and what its inputs read.
+std::vector<States> derivative_rows(const CompiledModel& model, const OutputStates& reads) {
+  std::vector<States> rows(static_cast<std::size_t>(model.continuous_state_size));
+  for (const CompiledBlock& block : model.blocks) {
+    if (block.continuous_size == 0) continue;
+    States columns = own_states(block);
+    for (const PortRef& driver : block.drivers) {
+      if (driver.block < 0) continue;
+      merge(columns,
+            reads[static_cast<std::size_t>(driver.block)][static_cast<std::size_t>(driver.port)]);
+    }
+    for (int i = 0; i < block.continuous_size; ++i) {
+      rows[static_cast<std::size_t>(block.continuous_offset + i)] = columns;
+    }
+  }
+  return rows;
+}
+
 }  // namespace
 
-OutputStates output_state_dependence(const CompiledModel& model) {
+OutputStates output_state_dependence(const CompiledModel& model, bool algebraic_variables) {
   OutputStates reads(model.blocks.size());
+  std::vector<std::vector<char>> variable(model.blocks.size());  // outputs that are variables
   for (std::size_t b = 0; b < model.blocks.size(); ++b) {
     const CompiledBlock& block = model.blocks[b];
     reads[b].resize(block.outputs.size());
@@ -46,6 +110,16 @@ OutputStates output_state_dependence(const CompiledModel& model) {
       }
     }
   }
+  if (algebraic_variables) {
+    for (const auto& [output, first] : algebraic_outputs(model)) {
+      const std::size_t b = static_cast<std::size_t>(output.block);
+      const std::size_t o = static_cast<std::size_t>(output.port);
+      variable[b].resize(model.blocks[b].outputs.size(), 0);
+      variable[b][o] = 1;
+      reads[b][o].clear();
+      for (int i = 0; i < model.blocks[b].outputs[o].width; ++i) reads[b][o].push_back(first + i);
+    }
+  }
   // Computed outputs, in execution order (a driver before its readers) until nothing
   // changes: a second pass for a model without algebraic loops, more around a loop.
   for (bool changed = true; changed;) {
@@ -55,6 +129,10 @@ OutputStates output_state_dependence(const CompiledModel& model) {
       if (constant_inside_steps(block)) continue;
       for (std::size_t o = 0; o < block.outputs.size(); ++o) {
         if (block.block->outputs()[o].state != kNotState) continue;
+        if (o < variable[static_cast<std::size_t>(b)].size() &&
+            variable[static_cast<std::size_t>(b)][o]) {
+          continue;
+        }
         States states = own_states(block);
         for (int p : inputs_of_output(*block.block, o)) {
           const PortRef driver = block.drivers[static_cast<std::size_t>(p)];
@@ -75,40 +153,39 @@ OutputStates output_state_dependence(const CompiledModel& model) {
 }
 
 JacobianSparsity derivative_sparsity(const CompiledModel& model, const OutputStates& reads) {
-  // Rows: each derivative reads its block's states and inputs.
-  const int n = model.continuous_state_size;
-  std::vector<States> rows(static_cast<std::size_t>(n));
-  for (const CompiledBlock& block : model.blocks) {
-    if (block.continuous_size == 0) continue;
-    States columns = own_states(block);
-    for (const PortRef& driver : block.drivers) {
-      if (driver.block < 0) continue;
-      merge(columns,
-            reads[static_cast<std::size_t>(driver.block)][static_cast<std::size_t>(driver.port)]);
+  return by_column(derivative_rows(model, reads), model.continuous_state_size);
+}
+
+JacobianSparsity residual_sparsity(const CompiledModel& model) {
+  const OutputStates reads = output_state_dependence(model, true);
+  std::vector<States> rows = derivative_rows(model, reads);
+  for (std::size_t i = 0; i < rows.size(); ++i) merge(rows[i], {static_cast<int>(i)});  // x'
+  for (const auto& [output, first] : algebraic_outputs(model)) {
+    const CompiledBlock& block = model.blocks[static_cast<std::size_t>(output.block)];
+    const std::size_t o = static_cast<std::size_t>(output.port);
+    if (static_cast<int>(rows.size()) != first) {
+      throw std::logic_error("the algebraic variables are not in their loops' order");
     }
-    for (int i = 0; i < block.continuous_size; ++i) {
-      rows[static_cast<std::size_t>(block.continuous_offset + i)] = columns;
+    auto driven = [&](int input) {
+      const PortRef driver = block.drivers[static_cast<std::size_t>(input)];
+      return driver.block < 0 ? States{}
+                              : reads[static_cast<std::size_t>(driver.block)]
+                                     [static_cast<std::size_t>(driver.port)];
+    };
+    States g;
+    const int residual = block.block->outputs()[o].algebraic_residual;
+    if (residual != kNotAlgebraic) {  // the input the constraint drives to zero
+      g = driven(residual);
+    } else {  // the output computed around the loop, less its guess
+      g = own_states(block);
+      for (int p : inputs_of_output(*block.block, o)) merge(g, driven(p));
+      States guess;
+      for (int i = 0; i < block.outputs[o].width; ++i) guess.push_back(first + i);
+      merge(g, guess);
     }
+    for (int i = 0; i < block.outputs[o].width; ++i) rows.push_back(g);
   }
-  // By column.
-  JacobianSparsity sparsity;
-  sparsity.size = n;
-  sparsity.column_starts.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (const States& row : rows) {
-    for (int j : row) ++sparsity.column_starts[static_cast<std::size_t>(j) + 1];
-  }
-  for (int j = 0; j < n; ++j) {
-    sparsity.column_starts[static_cast<std::size_t>(j) + 1] +=
-        sparsity.column_starts[static_cast<std::size_t>(j)];
-  }
-  sparsity.rows.resize(static_cast<std::size_t>(sparsity.column_starts.back()));
-  std::vector<int> next(sparsity.column_starts.begin(), sparsity.column_starts.end() - 1);
-  for (int i = 0; i < n; ++i) {
-    for (int j : rows[static_cast<std::size_t>(i)]) {
-      sparsity.rows[static_cast<std::size_t>(next[static_cast<std::size_t>(j)]++)] = i;
-    }
-  }
-  return sparsity;
+  return by_column(rows, static_cast<int>(rows.size()));
 }
 
 std::vector<std::vector<int>> independent_columns(const JacobianSparsity& sparsity) {

@@ -96,7 +96,7 @@ class Rosenbrock23 final : public Solver {
   template <typename Eval>
   void jacobian(OdeSystem& f, Eval& eval, double t, const Map& x) {
     const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
-    if (!jacobian_) {
+    if (!jacobian_ || &jacobian_->system() != &f) {
       jacobian_.emplace(f);
       values_.resize(jacobian_->sparsity().rows.size());
     }
@@ -105,8 +105,10 @@ class Rosenbrock23 final : public Solver {
       f.derivatives(t, perturbed, f_perturbed, false);
       return true;
     };
-    stats_.evaluations += jacobian_->compute(t, x.data(), f0_.data(), stage_.data(), f1_.data(),
-                                             increment, evaluate, values_.data());
+    stats_.evaluations += jacobian_
+                              ->compute(t, x.data(), f0_.data(), stage_.data(), f1_.data(),
+                                        increment, evaluate, values_.data())
+                              .evaluations;
     const JacobianSparsity& sparsity = jacobian_->sparsity();
     J_.setZero();
     for (int j = 0; j < sparsity.size; ++j) {
@@ -122,7 +124,7 @@ class Rosenbrock23 final : public Solver {
   }
 
   StepControl control_;
-  std::optional<SolverJacobian> jacobian_;  // at the first step: the system's
+  std::optional<SolverJacobian> jacobian_;  // the system's, formed at its first step
   std::vector<double> values_;              // J's, in its sparsity's order
   Eigen::MatrixXd J_, W_;
   Eigen::VectorXd T_, f0_, f1_, f2_, k1_, k2_, k3_, x0_, x1_, stage_, err_;

@@ -57,14 +57,21 @@ class SolverJacobian {
     return analytic_ || all_groups_.size() < static_cast<std::size_t>(sparsity_.size);
   }
 
+  // The system that jacobian_sparsity() and analytic_columns() came from.
+  const OdeSystem& system() const { return system_; }
+
+  struct Outcome {
+    long evaluations = 0;  // of f, made (the system's own at (t, x) included)
+    bool formed = true;    // false: an evaluation failed
+  };
   // df/dx at (t, x), f = f(t, x), into `values`. `increment(j)` is column j's difference
   // step; `evaluate(perturbed, f_perturbed)` evaluates f at t and returns false if it failed.
-  // `perturbed` and `f_perturbed` are the caller's workspace, size() long. Returns the
-  // evaluations made, or -1 if one failed.
+  // `perturbed` and `f_perturbed` are the caller's workspace, size() long.
   template <typename Increment, typename Evaluate>
-  long compute(double t, const double* x, const double* f, double* perturbed, double* f_perturbed,
-               Increment increment, Evaluate evaluate, double* values) {
-    long evaluations = 0;
+  Outcome compute(double t, const double* x, const double* f, double* perturbed,
+                  double* f_perturbed, Increment increment, Evaluate evaluate, double* values) {
+    Outcome outcome;
+    long& evaluations = outcome.evaluations;
     const std::vector<std::vector<int>>* groups = &all_groups_;
     if (analytic_) {
       ++evaluations;  // the system evaluates at (t, x) for its blocks' partials
@@ -78,7 +85,10 @@ class SolverJacobian {
         perturbed[j] = x[j] + increment(j);
         steps_[static_cast<std::size_t>(j)] = perturbed[j] - x[j];  // exactly as taken
       }
-      if (!evaluate(perturbed, f_perturbed)) return -1;
+      if (!evaluate(perturbed, f_perturbed)) {
+        outcome.formed = false;
+        return outcome;
+      }
       ++evaluations;
       for (int j : group) {
         const double inverse = 1 / steps_[static_cast<std::size_t>(j)];
@@ -89,7 +99,7 @@ class SolverJacobian {
         perturbed[j] = x[j];
       }
     }
-    return evaluations;
+    return outcome;
   }
 
  private:

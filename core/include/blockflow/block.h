@@ -362,9 +362,9 @@ class Block : public detail::ArenaAllocated {
   // derivatives() and of the computed outputs (not state outputs) at the context's time,
   // state and inputs (BlockJacobian), exactly where the block can (a linear block's
   // matrices), else as accurately as it can. Returns false where it cannot give them (a
-  // point outside the domain of its difference stencil): the engine then differentiates
-  // the model numerically for that Jacobian. The stiff solvers (cvode, rosenbrock23) use
-  // these where every block on the path from a state to a derivative gives them.
+  // partial that is not finite there): the engine then differentiates the model
+  // numerically for that Jacobian. The stiff solvers (cvode, rosenbrock23) use these where
+  // every block on the path from a state to a derivative gives them.
   virtual bool jacobian(const Context&, BlockJacobian&) const { return false; }
 
  protected:

@@ -89,8 +89,9 @@ struct AlgebraicLoop {
   std::vector<PortRef> cuts;  // the outputs whose values are guessed
   // Per cut: for an algebraic output, the input of its block it drives to zero; else -1.
   std::vector<int> residual_inputs;
-  // A continuous loop whose cuts are all algebraic outputs: where its elements start among
-  // the model's algebraic variables (CompiledModel::algebraic_size); else -1.
+  // A continuous loop whose cuts are all algebraic outputs, or under a DAE solver (ida) any
+  // continuous loop: where its elements start among the model's algebraic variables
+  // (CompiledModel::algebraic_size); else -1.
   int algebraic_offset = -1;
   int elements = 0;      // signal elements guessed: the unknowns
   std::string names;     // "'sum', 'gain'", for messages
@@ -166,8 +167,8 @@ struct CompiledModel {
 
   std::vector<AlgebraicLoop> algebraic_loops;
   std::vector<int> loop_of_block;  // per block: its loop in algebraic_loops, or -1
-  // The algebraic variables: the elements of the loops cut at algebraic outputs only, loop
-  // after loop (what a DAE solver integrates beside the continuous state).
+  // The algebraic variables: the elements of the loops with an algebraic_offset, loop after
+  // loop (what a DAE solver integrates beside the continuous state).
   int algebraic_size = 0;
   double algebraic_tolerance = 1e-12;  // on each unknown, relative to max(1, |value|)
   int algebraic_iterations = 50;       // Newton iterations per solve, at most

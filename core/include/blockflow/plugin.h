@@ -22,7 +22,7 @@ namespace blockflow {
 
 // Raised whenever a change to the headers a plugin compiles against would break a plugin
 // already built; a plugin built for another version is refused when loaded.
-inline constexpr int kPluginAbiVersion = 10;
+inline constexpr int kPluginAbiVersion = 11;
 
 // A library's registration function: adds its block types to `registry`. It may throw
 // (a std::exception); then none of its types is kept.

@@ -61,6 +61,10 @@ class OdeSystem {
   // `values`, in jacobian_sparsity()'s order (its other entries untouched). False where a
   // block could not give its partials: the solver then differentiates every column.
   virtual bool jacobian(double /*t*/, const double* /*x*/, double* /*values*/) { return false; }
+  // For a DAE solver, which integrates y = (x, z) (z: DaeSystem's algebraic variables, none
+  // for an ODE): where dF/dy + c dF/dy' of F = (x' - f, g) may be nonzero, or nullptr:
+  // anywhere. Computed at the first call, kept for the system's life.
+  virtual const JacobianSparsity* residual_sparsity() { return nullptr; }
 
   // The system in parts (see OdeSystemParts), or nullptr: whole. Not virtual: a solver
   // that can use parts asks at every step.

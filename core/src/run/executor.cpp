@@ -49,6 +49,10 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts, pri
     }
     return &*sparsity_;
   }
+  const JacobianSparsity* residual_sparsity() override {
+    if (!residual_sparsity_) residual_sparsity_ = detail::residual_sparsity(e_.model_);
+    return &*residual_sparsity_;
+  }
   std::span<const int> analytic_columns() override {
     jacobian_sparsity();
     return analytic_->columns();
@@ -131,7 +135,7 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts, pri
   }
 
   Executor& e_;
-  std::optional<JacobianSparsity> sparsity_;
+  std::optional<JacobianSparsity> sparsity_, residual_sparsity_;
   std::unique_ptr<AnalyticJacobian> analytic_;  // with the sparsity
   std::vector<double> derivatives_at_;          // jacobian()'s evaluation's
 };
