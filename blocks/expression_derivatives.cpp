@@ -57,7 +57,21 @@ class Reader {
   }
 
  private:
+  // Each level of the descent is a frame of the stack: a text nested deeper than this (a
+  // hostile one, which muParser may still take) is not read.
+  static constexpr int kDeepest = 200;
+  struct Level {
+    explicit Level(int& depth) : depth_(depth) {
+      if (++depth_ > kDeepest) throw Unread{};
+    }
+    ~Level() { --depth_; }
+    Level(const Level&) = delete;
+    Level& operator=(const Level&) = delete;
+    int& depth_;
+  };
+
   int choice() {
+    const Level level(depth_);
     const int condition = either();
     if (!take("?")) return condition;
     const int yes = choice();
@@ -122,6 +136,7 @@ class Reader {
   }
   // A sign binds as * and / do, looser than ^: -x^2 is -(x^2).
   int signed_factor() {
+    const Level level(depth_);
     if (take("-")) return add(Op::kNegate, {signed_factor()});
     if (take("+")) return signed_factor();
     return power();
@@ -133,6 +148,7 @@ class Reader {
   }
   // The exponent: a signed power, right to left (2^3^2 is 2^9, 2^-1 is 0.5).
   int signed_factor_of_power() {
+    const Level level(depth_);
     if (take("-")) return add(Op::kNegate, {signed_factor_of_power()});
     if (take("+")) return signed_factor_of_power();
     return power();
@@ -225,6 +241,7 @@ class Reader {
 
   std::string_view text_;
   std::size_t at_ = 0;
+  int depth_ = 0;
   std::vector<Node>& nodes_;
   std::map<std::string, int, std::less<>> names_;
   std::map<std::string, double, std::less<>> constants_;

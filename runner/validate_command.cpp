@@ -101,6 +101,7 @@ int run_validate(const ValidateOptions& options) {
   };
   std::printf("blocks:\n");
   for (const CompiledBlock& b : model.blocks) print_block(b);
+  // Solved by Newton's method, but under a DAE solver a continuous loop, which it integrates.
   if (!model.algebraic_loops.empty()) std::printf("algebraic loops (solved by Newton's method):\n");
   for (const AlgebraicLoop& loop : model.algebraic_loops) {
     std::vector<std::string> cuts;
@@ -108,7 +109,7 @@ int run_validate(const ValidateOptions& options) {
       const CompiledBlock& b = model.blocks[cut.block];
       cuts.push_back(b.name + "." + b.block->outputs()[cut.port].name);
     }
-    // Under ida a constraint's unknowns are its algebraic variables, solved only for rows.
+    // Under ida a continuous loop's unknowns are its algebraic variables, solved only for rows.
     const bool integrated =
         loop.algebraic_offset >= 0 && integrates_algebraic_variables(model.solver);
     std::printf("  %s: %d unknown%s, at %s%s\n", loop.names.c_str(), loop.elements,

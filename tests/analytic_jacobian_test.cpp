@@ -298,3 +298,18 @@ TEST_CASE("a block no derivative reads leaves the Jacobian to the blocks' partia
     <connect from="x" to="sat"/><log signal="sat"/>)"));
   CHECK(analytic_columns(model) == std::vector<int>{0});
 }
+
+TEST_CASE("an expression nested too deep for the second reading gives no partials",
+          "[solver][jacobian]") {
+  // muParser takes a tower of 300 powers; the reading for derivatives, a recursive descent,
+  // stops at 200 levels instead of exhausting the stack (a hostile diagram's text).
+  std::string tower;
+  for (int i = 0; i < 300; ++i) tower += "u1^";
+  const auto f = make_builtin_block("Fcn", {{"expression", tower + "1"}, {"inputs", "1"}});
+  BlockHarness h(*f, {1});
+  h.set_input(0, {1.0});
+  BlockJacobian j;
+  CHECK_FALSE(h.jacobian(j));
+  h.output();
+  CHECK(h.value(0) == 1);  // muParser still evaluates it
+}
