@@ -283,8 +283,9 @@ int run_run(const RunOptions& options) {
     std::fprintf(out.stream(), "# blockflow: incomplete: %s\n", why.c_str());
     const std::string where = out.where();
     out.keep_partial();
-    std::fprintf(stderr, "blockflow: %s; %s holds the %ld rows before it%s\n",
+    std::fprintf(stderr, "blockflow: %s; %s holds the %ld %s before it%s\n",
                  status > 128 ? why.c_str() : "the simulation did not finish", where.c_str(), rows,
+                 rows == 1 ? "row" : "rows",
                  out.kind() == OutputFile::Kind::kReplace
                      ? (" and " + path + " was not written").c_str()
                      : ", then a last line saying it is incomplete");

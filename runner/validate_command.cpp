@@ -102,7 +102,12 @@ int run_validate(const ValidateOptions& options) {
   std::printf("blocks:\n");
   for (const CompiledBlock& b : model.blocks) print_block(b);
   // Solved by Newton's method, but under a DAE solver a continuous loop, which it integrates.
-  if (!model.algebraic_loops.empty()) std::printf("algebraic loops (solved by Newton's method):\n");
+  const bool dae_solver = integrates_algebraic_variables(model.solver);
+  if (!model.algebraic_loops.empty()) {
+    std::printf("algebraic loops (%s):\n",
+                dae_solver ? "integrated where marked, else solved by Newton's method"
+                           : "solved by Newton's method");
+  }
   for (const AlgebraicLoop& loop : model.algebraic_loops) {
     std::vector<std::string> cuts;
     for (const PortRef& cut : loop.cuts) {
@@ -110,8 +115,7 @@ int run_validate(const ValidateOptions& options) {
       cuts.push_back(b.name + "." + b.block->outputs()[cut.port].name);
     }
     // Under ida a continuous loop's unknowns are its algebraic variables, solved only for rows.
-    const bool integrated =
-        loop.algebraic_offset >= 0 && integrates_algebraic_variables(model.solver);
+    const bool integrated = loop.algebraic_offset >= 0 && dae_solver;
     std::printf("  %s: %d unknown%s, at %s%s\n", loop.names.c_str(), loop.elements,
                 loop.elements == 1 ? "" : "s", join(cuts, ", ").c_str(),
                 integrated ? (" (" + model.solver + "'s algebraic variables)").c_str() : "");

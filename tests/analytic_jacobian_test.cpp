@@ -160,6 +160,26 @@ class BadPartials final : public Block {
   }
 };
 
+// The same x' = u, its partial by u NaN.
+class NanPartials final : public Block {
+ public:
+  NanPartials() {
+    declare_input("u");
+    declare_state_output("y", 0, 1);
+    declare_sample_time(SampleTime::continuous());
+  }
+  void configure(Configuration& config) override {
+    config.set_continuous_state_size(1);
+    config.set_supplies_jacobian();
+  }
+  void output(Context&) const override {}
+  void derivatives(Context& c) const override { c.derivatives()[0] = c.input_value(0); }
+  bool jacobian(const Context&, BlockJacobian& jacobian) const override {
+    jacobian.derivative_by_input(0, 0, 0, std::nan(""));
+    return true;
+  }
+};
+
 }  // namespace
 
 TEST_CASE("a block's partial by an input its output does not read is its run's failure",
@@ -174,9 +194,21 @@ TEST_CASE("a block's partial by an input its output does not read is its run's f
                                 "test.xml"),
               registry);
   const SimulationError e = run_failure(model);
-  CHECK_THAT(e.what(), Catch::Contains("block 'bad' (BadPartials") &&
+  CHECK_THAT(e.what(), Catch::Contains("block 'bad' (BadPartials, built-in) failed at t = ") &&
                            Catch::Contains("its jacobian() gave an entry of output 'y' by input "
                                            "'u', which it does not depend on"));
+  add_test_block<NanPartials>(registry, "NanPartials");
+  const CompiledModel nan =
+      compile(load_diagram_text(diagram(R"(
+    <block type="NanPartials" name="nan"/><block type="Gain" name="k" gain="-1"/>
+    <connect from="nan" to="k"/><connect from="k" to="nan"/>)",
+                                        R"(<simulation stop="1" solver="rosenbrock23"/>)"),
+                                "test.xml"),
+              registry);
+  CHECK_THAT(run_failure(nan).what(),
+             Catch::Contains("block 'nan' (NanPartials, built-in) failed at t = 0: its jacobian() "
+                             "gave a partial derivative of the derivative of state 0 by input "
+                             "'u' that is not finite (NaN)"));
 }
 
 TEST_CASE("the expression blocks' partials: exact, and none where one is not finite",

@@ -1,6 +1,7 @@
 #include "analytic_jacobian.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 #include "dependence.h"
@@ -200,36 +201,69 @@ AnalyticJacobian::Row AnalyticJacobian::take_accumulated() {
 
 void AnalyticJacobian::check(int b, const Entry& e) const {
   const CompiledBlock& block = model_.blocks[at(b)];
-  auto outside = [&](const std::string& what) {
-    throw BadEntry(b, "its jacobian() gave an entry " + what);
+  const auto& inputs = block.block->inputs();
+  const auto& outputs = block.block->outputs();
+  auto fault = [&](const std::string& what) { throw BadEntry(b, "its jacobian() gave " + what); };
+  auto in_range = [](int i, std::size_t size) { return i >= 0 && at(i) < size; };
+  auto count = [](std::size_t n, const char* what) {
+    return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
   };
-  auto in_range = [](int i, int size) { return i >= 0 && i < size; };
+  const std::size_t states = at(block.continuous_size);
+  // What the entry is of, then by, as its message names them.
+  std::string of, by;
   if (e.of_port == kState) {
-    if (!in_range(e.of_element, block.continuous_size)) outside("of a state it does not have");
+    if (!in_range(e.of_element, states)) {
+      fault("an entry of the derivative of state " + std::to_string(e.of_element) +
+            ", but the block has " + count(states, "state"));
+    }
+    of = "the derivative of state " + std::to_string(e.of_element);
   } else {
-    if (!in_range(e.of_port, static_cast<int>(block.outputs.size())) ||
-        !in_range(e.of_element, block.outputs[at(e.of_port)].width)) {
-      outside("of an output element it does not have");
+    if (!in_range(e.of_port, outputs.size())) {
+      fault("an entry of output " + std::to_string(e.of_port) + ", but the block has " +
+            count(outputs.size(), "output"));
     }
-    if (block.block->outputs()[at(e.of_port)].state != kNotState) {
-      outside("of state output '" + block.block->outputs()[at(e.of_port)].name +
-              "', which is its state");
+    const std::size_t width = at(block.outputs[at(e.of_port)].width);
+    const std::string& name = outputs[at(e.of_port)].name;
+    if (!in_range(e.of_element, width)) {
+      fault("an entry of element " + std::to_string(e.of_element) + " of output '" + name +
+            "', which has " + count(width, "element"));
     }
+    if (outputs[at(e.of_port)].state != kNotState) {
+      fault("an entry of state output '" + name + "', which is its state");
+    }
+    of = "output '" + name + "'";
   }
   if (e.by_port == kState) {
-    if (!in_range(e.by_element, block.continuous_size)) outside("by a state it does not have");
-    return;
-  }
-  if (!in_range(e.by_port, static_cast<int>(block.inputs.size())) ||
-      !in_range(e.by_element, block.inputs[at(e.by_port)].width)) {
-    outside("by an input element it does not have");
-  }
-  if (e.of_port != kState) {
-    const std::vector<int>& on = depends_on_[at(b)][at(e.of_port)];
-    if (!std::binary_search(on.begin(), on.end(), e.by_port)) {
-      outside("of output '" + block.block->outputs()[at(e.of_port)].name + "' by input '" +
-              block.block->inputs()[at(e.by_port)].name + "', which it does not depend on");
+    if (!in_range(e.by_element, states)) {
+      fault("an entry by state " + std::to_string(e.by_element) + ", but the block has " +
+            count(states, "state"));
     }
+    by = "state " + std::to_string(e.by_element);
+  } else {
+    if (!in_range(e.by_port, inputs.size())) {
+      fault("an entry by input " + std::to_string(e.by_port) + ", but the block has " +
+            count(inputs.size(), "input"));
+    }
+    const std::size_t width = at(block.inputs[at(e.by_port)].width);
+    const std::string& name = inputs[at(e.by_port)].name;
+    if (!in_range(e.by_element, width)) {
+      fault("an entry by element " + std::to_string(e.by_element) + " of input '" + name +
+            "', which has " + count(width, "element"));
+    }
+    by = "input '" + name + "'";
+    if (e.of_port != kState) {
+      const std::vector<int>& on = depends_on_[at(b)][at(e.of_port)];
+      if (!std::binary_search(on.begin(), on.end(), e.by_port)) {
+        fault("an entry of " + of + " by " + by + ", which it does not depend on");
+      }
+    }
+  }
+  if (!std::isfinite(e.value)) {
+    fault("a partial derivative of " + of + " by " + by + " that is not finite (" +
+          (std::isnan(e.value) ? std::string("NaN")
+           : e.value > 0       ? "+Inf"
+                               : "-Inf") +
+          ")");
   }
 }
 

@@ -74,7 +74,7 @@ class Executor::Continuous final : public OdeSystem, private OdeSystemParts, pri
       return analytic_->evaluate(partials, values);
     } catch (const AnalyticJacobian::BadEntry& bad) {
       e_.calling_block_ = e_.calls_[static_cast<std::size_t>(bad.block)].block;
-      throw std::logic_error(bad.what());
+      throw;  // block_threw() names the block, for what the engine found wrong in its entries
     }
   }
   void derivatives(double t, const double* x, double* dx, bool outputs_current) override {

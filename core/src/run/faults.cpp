@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "analytic_jacobian.h"
 #include "blockflow/error.h"
 #include "run/executor.h"
 
@@ -88,10 +89,18 @@ void Executor::block_threw() const {
                    [&](const CompiledBlock& b) { return b.block.get() == calling_block_; });
   if (threw == model_.blocks.end()) throw;
   const CompiledBlock& b = *threw;
+  // Its code threw, or gave partial derivatives the engine found wrong.
+  const char* what = "threw";
+  try {
+    throw;
+  } catch (const AnalyticJacobian::BadEntry&) {
+    what = "failed";
+  } catch (...) {
+  }
   std::ostringstream message;
   message.precision(17);
-  message << "block '" << b.name << "' (" << b.type << ", " << b.origin
-          << ") threw at t = " << evaluation_.time << ": " << describe_exception();
+  message << "block '" << b.name << "' (" << b.type << ", " << b.origin << ") " << what
+          << " at t = " << evaluation_.time << ": " << describe_exception();
   throw SimulationError(b.where, message.str(), evaluation_.time);
 }
 
