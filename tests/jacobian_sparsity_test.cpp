@@ -137,25 +137,36 @@ TEST_CASE("independent columns: a chain in two groups, any pattern in valid ones
   }
 }
 
-TEST_CASE(
-    "cvode on a chain of 300 lags with a stiff one: its closed form, at 2 evaluations "
-    "a Jacobian",
-    "[solver][cvode][sparsity]") {
-  // 301 states: KLU's sparse LU, the Jacobian in two groups of columns. The lags' step
-  // response is P(300, t); the stiff lag's 1e-6 s delays it by 1e-6 s (2e-8 at most).
-  const Table t = run_text(diagram(
-      chain_of_lags(300), R"(<simulation stop="500" solver="cvode" rtol="1e-8" atol="1e-12"/>)"));
+namespace {
+
+// The chain of 300 lags with a stiff one under `solver` against its closed form: the lags'
+// step response is P(300, t); the stiff lag's 1e-6 s delays it by 1e-6 s (2e-8 at most).
+SolverStats chain_against_closed_form(const std::string& solver) {
+  const Table t =
+      run_text(diagram(chain_of_lags(300), R"(<simulation stop="500" solver=")" + solver +
+                                               R"(" rtol="1e-8" atol="1e-12"/>)"));
   const std::vector<double> time = t.times(), y = t.column("y");
   double worst = 0;
   for (std::size_t i = 0; i < time.size(); ++i) {
     worst = std::max(worst, std::abs(y[i] - gamma_p(300, time[i])));
   }
-  CHECK(worst < 1e-6);  // measured 2.2e-7
+  CHECK(worst < 1e-6);  // measured 2.2e-7 under cvode
   const SolverStats& stats = t.summary.solver;
-  // Each step takes one evaluation or a few (Newton's iterations); each Jacobian two.
   INFO(stats.evaluations << " evaluations, " << stats.accepted << " steps, " << stats.jacobians
                          << " Jacobians");
   CHECK(stats.jacobians > 0);
+  return stats;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "cvode on a chain of 300 lags with a stiff one: its closed form, at 2 evaluations "
+    "a Jacobian",
+    "[solver][cvode][sparsity]") {
+  // 301 states: KLU's sparse LU, the Jacobian from the lags' own partials.
+  const SolverStats stats = chain_against_closed_form("cvode");
+  // Each step takes one evaluation or a few (Newton's iterations); each Jacobian two.
   CHECK(stats.evaluations < 2 * (stats.accepted + stats.rejected) + 2 * stats.jacobians);
 }
 
@@ -189,18 +200,7 @@ TEST_CASE("a DAE's residual sparsity: the states' rows with x', the constraints'
 
 TEST_CASE("ida on a chain of 300 lags with a stiff one: its closed form, by groups of columns",
           "[solver][ida][sparsity]") {
-  const Table t = run_text(diagram(
-      chain_of_lags(300), R"(<simulation stop="500" solver="ida" rtol="1e-8" atol="1e-12"/>)"));
-  const std::vector<double> time = t.times(), y = t.column("y");
-  double worst = 0;
-  for (std::size_t i = 0; i < time.size(); ++i) {
-    worst = std::max(worst, std::abs(y[i] - gamma_p(300, time[i])));
-  }
-  CHECK(worst < 1e-6);
-  const SolverStats& stats = t.summary.solver;
-  INFO(stats.evaluations << " evaluations, " << stats.accepted << " steps, " << stats.jacobians
-                         << " Jacobians");
-  CHECK(stats.jacobians > 0);
+  const SolverStats stats = chain_against_closed_form("ida");
   // A Jacobian in 2 groups (the bidiagonal chain), not 301 columns.
   CHECK(stats.evaluations < 3 * (stats.accepted + stats.rejected) + 2 * stats.jacobians);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <span>
 
 #include "dependence.h"
 
@@ -99,39 +100,20 @@ bool AnalyticJacobian::evaluate(const BlockPartials& partials, double* values) {
   }
   std::fill(rows_.begin(), rows_.end(), Row{});
   terms_.clear();
-  std::vector<Entry> entries;
   // The rows of the outputs, in execution order (a block called apart once per call: its
   // last call's rows are those of its inputs computed).
   for (int b : output_blocks_) {
     const CompiledBlock& block = model_.blocks[at(b)];
-    partials_.clear();
-    if (!partials(b, partials_)) return false;
-    entries.clear();
-    for (const Entry& e : partials_.entries()) {
-      check(b, e);
-      if (e.of_port != kState) entries.push_back(e);
-    }
-    std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& c) {
-      return a.of_port != c.of_port ? a.of_port < c.of_port : a.of_element < c.of_element;
-    });
+    if (!gather(partials, b, false)) return false;
     for (std::size_t o = 0; o < block.outputs.size(); ++o) {
       if (block.block->outputs()[o].state != kNotState) continue;
       for (int r = 0; r < block.outputs[o].width; ++r) {
         rows_[at(block.outputs[o].offset + r - model_.continuous_state_size)] = Row{};
       }
     }
-    for (std::size_t k = 0; k < entries.size();) {
-      const Entry& first = entries[k];
-      for (; k < entries.size() && entries[k].of_port == first.of_port &&
-             entries[k].of_element == first.of_element;
-           ++k) {
-        const Entry& e = entries[k];
-        if (e.by_port == kState) {
-          add_signal(block.continuous_offset + e.by_element, e.value);  // the state's copy
-        } else {
-          add_signal(block.inputs[at(e.by_port)].offset + e.by_element, e.value);
-        }
-      }
+    for (std::size_t k = 0; k < entries_.size();) {
+      const Entry& first = entries_[k];
+      k = accumulate_row(block, k);
       const int offset = block.outputs[at(first.of_port)].offset + first.of_element;
       rows_[at(offset - model_.continuous_state_size)] = take_accumulated();
     }
@@ -139,26 +121,10 @@ bool AnalyticJacobian::evaluate(const BlockPartials& partials, double* values) {
   // The derivatives' rows, into the values.
   for (int b : derivative_blocks_) {
     const CompiledBlock& block = model_.blocks[at(b)];
-    partials_.clear();
-    if (!partials(b, partials_)) return false;
-    entries.clear();
-    for (const Entry& e : partials_.entries()) {
-      check(b, e);
-      if (e.of_port == kState) entries.push_back(e);
-    }
-    std::stable_sort(entries.begin(), entries.end(),
-                     [](const Entry& a, const Entry& c) { return a.of_element < c.of_element; });
-    for (std::size_t k = 0; k < entries.size();) {
-      const int state = entries[k].of_element;
-      for (; k < entries.size() && entries[k].of_element == state; ++k) {
-        const Entry& e = entries[k];
-        if (e.by_port == kState) {
-          add_signal(block.continuous_offset + e.by_element, e.value);
-        } else {
-          add_signal(block.inputs[at(e.by_port)].offset + e.by_element, e.value);
-        }
-      }
-      const int row = block.continuous_offset + state;
+    if (!gather(partials, b, true)) return false;
+    for (std::size_t k = 0; k < entries_.size();) {
+      const int row = block.continuous_offset + entries_[k].of_element;
+      k = accumulate_row(block, k);
       const Row terms = take_accumulated();
       for (int t = terms.begin; t < terms.end; ++t) {
         const Term& term = terms_[at(t)];
@@ -167,6 +133,33 @@ bool AnalyticJacobian::evaluate(const BlockPartials& partials, double* values) {
     }
   }
   return true;
+}
+
+bool AnalyticJacobian::gather(const BlockPartials& partials, int b, bool derivatives) {
+  partials_.clear();
+  if (!partials(b, partials_)) return false;
+  entries_.clear();
+  for (const Entry& e : partials_.entries()) {
+    check(b, e);
+    if ((e.of_port == kState) == derivatives) entries_.push_back(e);
+  }
+  std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& c) {
+    return a.of_port != c.of_port ? a.of_port < c.of_port : a.of_element < c.of_element;
+  });
+  return true;
+}
+
+std::size_t AnalyticJacobian::accumulate_row(const CompiledBlock& block, std::size_t k) {
+  const Entry& first = entries_[k];
+  for (; k < entries_.size() && entries_[k].of_port == first.of_port &&
+         entries_[k].of_element == first.of_element;
+       ++k) {
+    const Entry& e = entries_[k];
+    add_signal(e.by_port == kState ? block.continuous_offset + e.by_element  // the state's copy
+                                   : block.inputs[at(e.by_port)].offset + e.by_element,
+               e.value);
+  }
+  return k;
 }
 
 void AnalyticJacobian::add_signal(int offset, double value) {
@@ -201,61 +194,50 @@ AnalyticJacobian::Row AnalyticJacobian::take_accumulated() {
 
 void AnalyticJacobian::check(int b, const Entry& e) const {
   const CompiledBlock& block = model_.blocks[at(b)];
-  const auto& inputs = block.block->inputs();
-  const auto& outputs = block.block->outputs();
   auto fault = [&](const std::string& what) { throw BadEntry(b, "its jacobian() gave " + what); };
   auto in_range = [](int i, std::size_t size) { return i >= 0 && at(i) < size; };
-  auto count = [](std::size_t n, const char* what) {
+  auto count = [](std::size_t n, const std::string& what) {
     return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
   };
-  const std::size_t states = at(block.continuous_size);
-  // What the entry is of, then by, as its message names them.
-  std::string of, by;
-  if (e.of_port == kState) {
-    if (!in_range(e.of_element, states)) {
-      fault("an entry of the derivative of state " + std::to_string(e.of_element) +
+  // What the entry is of (`side` "of") or by ("by"), as its message names it; a fault where
+  // the block has no such state, port or element.
+  auto state = [&](const char* side, int element) {
+    const std::size_t states = at(block.continuous_size);
+    if (!in_range(element, states)) {
+      fault(std::string("an entry ") + side + " state " + std::to_string(element) +
             ", but the block has " + count(states, "state"));
     }
-    of = "the derivative of state " + std::to_string(e.of_element);
-  } else {
-    if (!in_range(e.of_port, outputs.size())) {
-      fault("an entry of output " + std::to_string(e.of_port) + ", but the block has " +
-            count(outputs.size(), "output"));
+    return "state " + std::to_string(element);
+  };
+  auto port = [&](const char* side, const std::string& kind, int index, int element,
+                  const std::vector<PortDeclaration>& declared,
+                  std::span<const SignalSlice> slices) {
+    if (!in_range(index, declared.size())) {
+      fault(std::string("an entry ") + side + " " + kind + " " + std::to_string(index) +
+            ", but the block has " + count(declared.size(), kind));
     }
-    const std::size_t width = at(block.outputs[at(e.of_port)].width);
-    const std::string& name = outputs[at(e.of_port)].name;
-    if (!in_range(e.of_element, width)) {
-      fault("an entry of element " + std::to_string(e.of_element) + " of output '" + name +
-            "', which has " + count(width, "element"));
+    const std::size_t width = at(slices[at(index)].width);
+    const std::string& name = declared[at(index)].name;
+    if (!in_range(element, width)) {
+      fault(std::string("an entry ") + side + " element " + std::to_string(element) + " of " +
+            kind + " '" + name + "', which has " + count(width, "element"));
     }
-    if (outputs[at(e.of_port)].state != kNotState) {
-      fault("an entry of state output '" + name + "', which is its state");
-    }
-    of = "output '" + name + "'";
+    return kind + " '" + name + "'";
+  };
+  const auto& outputs = block.block->outputs();
+  const std::string of =
+      e.of_port == kState ? "the derivative of " + state("of", e.of_element)
+                          : port("of", "output", e.of_port, e.of_element, outputs, block.outputs);
+  if (e.of_port != kState && outputs[at(e.of_port)].state != kNotState) {
+    fault("an entry of state " + of + ", which is its state");
   }
-  if (e.by_port == kState) {
-    if (!in_range(e.by_element, states)) {
-      fault("an entry by state " + std::to_string(e.by_element) + ", but the block has " +
-            count(states, "state"));
-    }
-    by = "state " + std::to_string(e.by_element);
-  } else {
-    if (!in_range(e.by_port, inputs.size())) {
-      fault("an entry by input " + std::to_string(e.by_port) + ", but the block has " +
-            count(inputs.size(), "input"));
-    }
-    const std::size_t width = at(block.inputs[at(e.by_port)].width);
-    const std::string& name = inputs[at(e.by_port)].name;
-    if (!in_range(e.by_element, width)) {
-      fault("an entry by element " + std::to_string(e.by_element) + " of input '" + name +
-            "', which has " + count(width, "element"));
-    }
-    by = "input '" + name + "'";
-    if (e.of_port != kState) {
-      const std::vector<int>& on = depends_on_[at(b)][at(e.of_port)];
-      if (!std::binary_search(on.begin(), on.end(), e.by_port)) {
-        fault("an entry of " + of + " by " + by + ", which it does not depend on");
-      }
+  const std::string by = e.by_port == kState ? state("by", e.by_element)
+                                             : port("by", "input", e.by_port, e.by_element,
+                                                    block.block->inputs(), block.inputs);
+  if (e.of_port != kState && e.by_port != kState) {
+    const std::vector<int>& on = depends_on_[at(b)][at(e.of_port)];
+    if (!std::binary_search(on.begin(), on.end(), e.by_port)) {
+      fault("an entry of " + of + " by " + by + ", which it does not depend on");
     }
   }
   if (!std::isfinite(e.value)) {

@@ -59,6 +59,12 @@ class AnalyticJacobian {
     int end = 0;
   };
 
+  // Block b's partials into entries_: those of its derivatives, or of its outputs; sorted by
+  // what they are of. False where the block gave none.
+  bool gather(const BlockPartials& partials, int b, bool derivatives);
+  // The entries from k on of one row (what entries_[k] is of) added to the accumulator;
+  // returns where the next row's start.
+  std::size_t accumulate_row(const CompiledBlock& block, std::size_t k);
   // Adds value·(row of the signal at `offset`) to the accumulator.
   void add_signal(int offset, double value);
   // The accumulator's terms appended to terms_ (and the accumulator cleared).
@@ -76,7 +82,8 @@ class AnalyticJacobian {
   std::vector<int> derivative_blocks_;  // giving blocks with continuous states
   std::vector<std::vector<std::vector<int>>> depends_on_;  // per block, per output: inputs
   BlockJacobian partials_;
-  std::vector<Row> rows_;  // per signal offset past the state's copy
+  std::vector<BlockJacobian::Entry> entries_;  // gather()'s
+  std::vector<Row> rows_;                      // per signal offset past the state's copy
   std::vector<Term> terms_;
   std::vector<double> accumulated_;  // per state
   std::vector<char> touched_;        // per state

@@ -13,10 +13,6 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
@@ -34,10 +30,6 @@
 
 namespace blockflow::detail {
 namespace {
-
-// From this many states, a Jacobian with at most a quarter of its entries nonzero is
-// factorised sparse (KLU): below it a dense LU costs little, and KLU's ordering more.
-constexpr int kSparseStates = 50;
 
 class CvodeSolver final : public SundialsSolver {
  public:
@@ -133,15 +125,10 @@ class CvodeSolver final : public SundialsSolver {
     jacobian_.emplace(*system_);
     if (!jacobian_->saves_evaluations()) jacobian_.reset();
     const long nonzeros = jacobian_ ? static_cast<long>(jacobian_->sparsity().rows.size()) : 0;
-    sparse_ = jacobian_ && n_ >= kSparseStates && 4 * nonzeros <= static_cast<long>(n_) * n_;
-    if (sparse_) {
-      matrix_ = SUNSparseMatrix(n_, n_, nonzeros, CSC_MAT, context_);
-      linear_ = SUNLinSol_KLU(y_, matrix_, context_);
-    } else {
-      matrix_ = SUNDenseMatrix(n_, n_, context_);
-      linear_ = SUNLinSol_Dense(y_, matrix_, context_);
-    }
-    if (matrix_ == nullptr || linear_ == nullptr) throw std::bad_alloc();
+    const LinearAlgebra made = make_linear_algebra(y_, n_, nonzeros, context_);
+    matrix_ = made.matrix;
+    linear_ = made.solver;
+    sparse_ = made.sparse;
     check(CVodeSetLinearSolver(memory_, linear_, matrix_), "CVodeSetLinearSolver");
     if (jacobian_) {
       values_.resize(jacobian_->sparsity().rows.size());
@@ -180,28 +167,12 @@ class CvodeSolver final : public SundialsSolver {
     auto evaluate = [&](double*, double*) {
       return right_hand_side(t, perturbed_vector, f_perturbed, this) == 0;
     };
-    const JacobianSparsity& sparsity = jacobian_->sparsity();
-    double* values = sparse_ ? SUNSparseMatrix_Data(J) : values_.data();
     const SolverJacobian::Outcome outcome =
         jacobian_->compute(t, y, f, N_VGetArrayPointer(perturbed_vector),
-                           N_VGetArrayPointer(f_perturbed), increment, evaluate, values);
+                           N_VGetArrayPointer(f_perturbed), increment, evaluate, values_.data());
     stats_.evaluations += outcome.evaluations;
     if (!outcome.formed) return -1;
-    const std::vector<int>& starts = sparsity.column_starts;
-    const std::vector<int>& rows = sparsity.rows;
-    if (!sparse_) {  // CVODE zeroes the dense matrix before asking for it
-      for (int j = 0; j < n_; ++j) {
-        double* column = SUNDenseMatrix_Column(J, j);
-        for (int k = starts[static_cast<std::size_t>(j)];
-             k < starts[static_cast<std::size_t>(j) + 1]; ++k) {
-          column[rows[static_cast<std::size_t>(k)]] = values[k];
-        }
-      }
-    }
-    if (sparse_) {  // CVODE zeroes the matrix, pattern and all, before asking for it
-      std::copy(starts.begin(), starts.end(), SUNSparseMatrix_IndexPointers(J));
-      std::copy(rows.begin(), rows.end(), SUNSparseMatrix_IndexValues(J));
-    }
+    fill_matrix(J, sparse_, jacobian_->sparsity(), values_.data());
     return 0;
   }
 
@@ -274,7 +245,7 @@ class CvodeSolver final : public SundialsSolver {
   OdeSystem* system_ = nullptr;
   // BDF's Jacobian, where ours saves evaluations, into a sparse matrix or not.
   std::optional<SolverJacobian> jacobian_;
-  std::vector<double> values_;  // in the sparsity's order, for a dense matrix
+  std::vector<double> values_;  // in the sparsity's order
   bool sparse_ = false;
   bool initialized_ = false;
 };

@@ -14,10 +14,6 @@
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,9 +28,6 @@
 
 namespace blockflow::detail {
 namespace {
-
-// As cvode's: from this many unknowns, a Jacobian at most a quarter full is factorised by KLU.
-constexpr int kSparseUnknowns = 50;
 
 class IdaSolver final : public SundialsSolver {
  public:
@@ -186,16 +179,11 @@ class IdaSolver final : public SundialsSolver {
       }
     }
     groups_ = independent_columns(sparsity_);
-    const long nonzeros = static_cast<long>(sparsity_.rows.size());
-    sparse_ = size >= kSparseUnknowns && 4 * nonzeros <= static_cast<long>(size) * size;
-    if (sparse_) {
-      matrix_ = SUNSparseMatrix(size, size, nonzeros, CSC_MAT, context_);
-      linear_ = SUNLinSol_KLU(y_, matrix_, context_);
-    } else {
-      matrix_ = SUNDenseMatrix(size, size, context_);
-      linear_ = SUNLinSol_Dense(y_, matrix_, context_);
-    }
-    if (matrix_ == nullptr || linear_ == nullptr) throw std::bad_alloc();
+    const LinearAlgebra made =
+        make_linear_algebra(y_, size, static_cast<long>(sparsity_.rows.size()), context_);
+    matrix_ = made.matrix;
+    linear_ = made.solver;
+    sparse_ = made.sparse;
     values_.resize(sparsity_.rows.size());
     steps_.resize(static_cast<std::size_t>(size));
   }
@@ -268,19 +256,7 @@ class IdaSolver final : public SundialsSolver {
         columns.swap(again);
       }
     }
-    if (sparse_) {  // IDA zeroes the matrix, pattern and all, before asking for it
-      std::copy(starts.begin(), starts.end(), SUNSparseMatrix_IndexPointers(J));
-      std::copy(rows.begin(), rows.end(), SUNSparseMatrix_IndexValues(J));
-      std::copy(values_.begin(), values_.end(), SUNSparseMatrix_Data(J));
-      return 0;
-    }
-    for (int j = 0; j < sparsity_.size; ++j) {
-      double* column = SUNDenseMatrix_Column(J, j);
-      for (int k = starts[static_cast<std::size_t>(j)]; k < starts[static_cast<std::size_t>(j) + 1];
-           ++k) {
-        column[rows[static_cast<std::size_t>(k)]] = values_[static_cast<std::size_t>(k)];
-      }
-    }
+    fill_matrix(J, sparse_, sparsity_, values_.data());
     return 0;
   }
 

@@ -1,18 +1,25 @@
 // What the SUNDIALS solvers (cvode_solver.cpp, ida_solver.cpp) share: the engine's smallest
-// step, when a step starts where the last ended, and how a failed step reads.
+// step, when a step starts where the last ended, how a failed step reads, and the linear
+// algebra of their Newton iterations.
 #pragma once
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <limits>
+#include <new>
 #include <span>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "blockflow/solver.h"
 
@@ -48,6 +55,54 @@ inline int worst_weighted(const double* error, const double* weights, const doub
     if (worst >= 0) return worst;
   }
   return -1;
+}
+
+// A Newton iteration's matrix and its linear solver (the caller frees both).
+struct LinearAlgebra {
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver solver = nullptr;
+  bool sparse = false;
+};
+
+// For a Jacobian of `size` unknowns with `nonzeros` entries where its pattern is known (else
+// 0): from 50 unknowns, one at most a quarter full is factorised by KLU's sparse LU; else, and
+// below it (where a dense LU costs little, and KLU's ordering more), by a dense LU.
+inline LinearAlgebra make_linear_algebra(N_Vector y, int size, long nonzeros, SUNContext context) {
+  LinearAlgebra made;
+  made.sparse = nonzeros > 0 && size >= 50 && 4 * nonzeros <= static_cast<long>(size) * size;
+  if (made.sparse) {
+    made.matrix = SUNSparseMatrix(size, size, nonzeros, CSC_MAT, context);
+    if (made.matrix != nullptr) made.solver = SUNLinSol_KLU(y, made.matrix, context);
+  } else {
+    made.matrix = SUNDenseMatrix(size, size, context);
+    if (made.matrix != nullptr) made.solver = SUNLinSol_Dense(y, made.matrix, context);
+  }
+  if (made.matrix == nullptr || made.solver == nullptr) {
+    if (made.matrix != nullptr) SUNMatDestroy(made.matrix);
+    throw std::bad_alloc();
+  }
+  return made;
+}
+
+// A Jacobian's values, in its sparsity's order, into J: SUNDIALS zeroes a matrix before it
+// asks for it, a sparse one's pattern and all.
+inline void fill_matrix(SUNMatrix J, bool sparse, const JacobianSparsity& sparsity,
+                        const double* values) {
+  const std::vector<int>& starts = sparsity.column_starts;
+  const std::vector<int>& rows = sparsity.rows;
+  if (sparse) {
+    std::copy(starts.begin(), starts.end(), SUNSparseMatrix_IndexPointers(J));
+    std::copy(rows.begin(), rows.end(), SUNSparseMatrix_IndexValues(J));
+    std::copy(values, values + rows.size(), SUNSparseMatrix_Data(J));
+    return;
+  }
+  for (int j = 0; j < sparsity.size; ++j) {
+    double* column = SUNDenseMatrix_Column(J, j);
+    for (int k = starts[static_cast<std::size_t>(j)]; k < starts[static_cast<std::size_t>(j) + 1];
+         ++k) {
+      column[rows[static_cast<std::size_t>(k)]] = values[k];
+    }
+  }
 }
 
 inline std::string number_17(double v) {
