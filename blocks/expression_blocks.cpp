@@ -18,6 +18,9 @@ struct ExpressionList::Parser {
   // One per variable, in variables_' order; muParser holds their addresses, so the vector
   // is sized once, before they are bound, and never again.
   std::vector<double> slots;
+  // differentiate()'s, per expression: the second reading's values and magnitudes, and
+  // muParser's values (kept: a stiff solver asks at every step).
+  std::vector<double> derived, magnitudes, values;
 };
 
 namespace {
@@ -251,9 +254,13 @@ bool ExpressionList::differentiate(const Context& c, std::vector<double>& partia
   if (!derivatives_) return false;
   const std::size_t count = variables_.size();
   partials.resize(static_cast<std::size_t>(size_) * count);
-  std::vector<double> derived(static_cast<std::size_t>(size_)), values(derived.size()),
-      magnitudes(derived.size());
   const std::lock_guard lock(evaluating_);
+  std::vector<double>& derived = parser_->derived;
+  std::vector<double>& values = parser_->values;
+  std::vector<double>& magnitudes = parser_->magnitudes;
+  derived.resize(static_cast<std::size_t>(size_));
+  values.resize(derived.size());
+  magnitudes.resize(derived.size());
   load_slots(c);
   derivatives_->evaluate(parser_->slots.data(), derived.data(), partials.data(), magnitudes.data());
   evaluate_slots(values.data());

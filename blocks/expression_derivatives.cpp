@@ -350,29 +350,41 @@ std::unique_ptr<ExpressionDerivatives> ExpressionDerivatives::read(
   } catch (const Unread&) {
     return nullptr;
   }
-  d->values_.resize(d->nodes_.size());
-  d->magnitudes_.resize(d->nodes_.size());
-  d->gradients_.resize(d->nodes_.size() * variables.size());
+  const std::size_t count = d->nodes_.size();
+  d->values_.resize(count);
+  d->magnitudes_.resize(count);
+  d->adjoints_.resize(count);
+  d->first_local_.resize(count);
+  d->varies_.resize(count);
+  int locals = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Node& node = d->nodes_[i];
+    d->first_local_[i] = locals;
+    locals += static_cast<int>(node.operands.size());
+    bool varies = node.op == Op::kVariable;
+    for (int k : node.operands) varies = varies || d->varies_[static_cast<std::size_t>(k)];
+    d->varies_[i] = varies;
+  }
+  d->locals_.resize(static_cast<std::size_t>(locals));
   return d;
 }
 
 void ExpressionDerivatives::evaluate(const double* slots, double* values, double* partials,
                                      double* magnitudes) const {
   const std::size_t n = static_cast<std::size_t>(variables_);
+  // Up: each node's value and its partials by its operands.
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& node = nodes_[i];
-    double* g = gradients_.data() + i * n;
-    std::fill(g, g + n, 0.0);
+    double* local = locals_.data() + first_local_[i];
+    std::fill(local, local + node.operands.size(), 0.0);
     auto operand = [&](std::size_t k) { return static_cast<std::size_t>(node.operands[k]); };
     auto value_of = [&](std::size_t k) { return values_[operand(k)]; };
-    auto gradient_of = [&](std::size_t k) { return gradients_.data() + operand(k) * n; };
     double magnitude = 0;  // but |value|, added below
-    // g += scale * (the gradient of operand k): scale is the value's partial by operand k.
+    // `scale` is the value's partial by operand k.
     auto add_gradient = [&](std::size_t k, double scale) {
       if (scale == 0) return;
       magnitude += std::abs(scale) * magnitudes_[operand(k)];
-      const double* from = gradient_of(k);
-      for (std::size_t v = 0; v < n; ++v) g[v] += scale * from[v];
+      local[k] += scale;
     };
     double& value = values_[i];
     switch (node.op) {
@@ -381,7 +393,6 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
         break;
       case Op::kVariable:
         value = slots[node.variable];
-        g[static_cast<std::size_t>(node.variable)] = 1;
         break;
       case Op::kAdd:
         value = value_of(0) + value_of(1);
@@ -408,10 +419,7 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
         value = std::pow(a, b);
         // d(a^b) = b a^(b-1) da + a^b ln(a) db; the second only where b varies.
         add_gradient(0, b == 0 ? 0.0 : b * std::pow(a, b - 1));
-        const double* db = gradient_of(1);
-        if (std::any_of(db, db + n, [](double x) { return x != 0; })) {
-          add_gradient(1, value * std::log(a));
-        }
+        if (varies_[operand(1)]) add_gradient(1, value * std::log(a));
         break;
       }
       case Op::kAtan2: {  // atan2(a, b): the angle of (b, a)
@@ -488,11 +496,31 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
     }
     magnitudes_[i] = std::abs(value) + magnitude;
   }
+  // Down, expression by expression (its nodes follow the one before's): the adjoints.
+  std::size_t begin = 0;
   for (std::size_t r = 0; r < results_.size(); ++r) {
-    const std::size_t node = static_cast<std::size_t>(results_[r]);
-    values[r] = values_[node];
-    magnitudes[r] = magnitudes_[node];
-    std::copy(gradients_.data() + node * n, gradients_.data() + (node + 1) * n, partials + r * n);
+    const std::size_t root = static_cast<std::size_t>(results_[r]);
+    values[r] = values_[root];
+    magnitudes[r] = magnitudes_[root];
+    double* row = partials + r * n;
+    std::fill(row, row + n, 0.0);
+    std::fill(adjoints_.begin() + static_cast<std::ptrdiff_t>(begin),
+              adjoints_.begin() + static_cast<std::ptrdiff_t>(root) + 1, 0.0);
+    adjoints_[root] = 1;
+    for (std::size_t i = root + 1; i-- > begin;) {
+      const double adjoint = adjoints_[i];
+      if (adjoint == 0) continue;
+      const Node& node = nodes_[i];
+      if (node.op == Op::kVariable) {
+        row[node.variable] += adjoint;
+        continue;
+      }
+      const double* local = locals_.data() + first_local_[i];
+      for (std::size_t k = 0; k < node.operands.size(); ++k) {
+        adjoints_[static_cast<std::size_t>(node.operands[k])] += adjoint * local[k];
+      }
+    }
+    begin = root + 1;
   }
 }
 

@@ -2,8 +2,10 @@
 // solvers' Jacobian (Block::jacobian). muParser evaluates the expressions but has no
 // derivative, so the text is read a second time, here, into a tree of the operations the
 // blocks' expressions use (numbers, variables, constants, + - * / ^, comparisons, && ||,
-// ?:, muParser's functions), and differentiated forward (automatic differentiation: each
-// operation's value with its gradient by the variables). An expression list that uses
+// ?:, muParser's functions), and differentiated (automatic differentiation in reverse:
+// each operation's value and its partials by its operands on the way up, then each
+// expression's adjoints on the way down, a cost of about two evaluations for all of its
+// partials). An expression list that uses
 // anything else is not read, and its block gives no partials (the engine differentiates
 // numerically); nor at a point where this reading's values and muParser's differ (a
 // difference in reading the text would otherwise pass unseen).
@@ -88,10 +90,13 @@ class ExpressionDerivatives {
  private:
   ExpressionDerivatives() = default;
   int variables_ = 0;
-  std::vector<Node> nodes_;
-  std::vector<int> results_;  // per expression, its node
-  // Per node while evaluating: its value and its gradient (the caller holds its list's lock).
-  mutable std::vector<double> values_, gradients_, magnitudes_;
+  std::vector<Node> nodes_;       // each expression's after the one before's, operands first
+  std::vector<int> results_;      // per expression, its node: the last of its own
+  std::vector<int> first_local_;  // per node, where its operands' partials start in locals_
+  std::vector<char> varies_;      // per node: whether a variable is among its operands'
+  // While evaluating (the caller holds its list's lock): per node, its value, the size its
+  // rounding is relative to, and its adjoint; per operand, the partial by it.
+  mutable std::vector<double> values_, magnitudes_, adjoints_, locals_;
 };
 
 }  // namespace blockflow::blocks

@@ -143,9 +143,13 @@ bool AnalyticJacobian::gather(const BlockPartials& partials, int b, bool derivat
     check(b, e);
     if ((e.of_port == kState) == derivatives) entries_.push_back(e);
   }
-  std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& c) {
+  const auto before = [](const Entry& a, const Entry& c) {
     return a.of_port != c.of_port ? a.of_port < c.of_port : a.of_element < c.of_element;
-  });
+  };
+  // Blocks mostly give their entries row by row: sorted already, no buffer to allocate.
+  if (!std::is_sorted(entries_.begin(), entries_.end(), before)) {
+    std::stable_sort(entries_.begin(), entries_.end(), before);
+  }
   return true;
 }
 
@@ -194,18 +198,42 @@ AnalyticJacobian::Row AnalyticJacobian::take_accumulated() {
 
 void AnalyticJacobian::check(int b, const Entry& e) const {
   const CompiledBlock& block = model_.blocks[at(b)];
-  auto fault = [&](const std::string& what) { throw BadEntry(b, "its jacobian() gave " + what); };
+  auto in_range = [](int i, std::size_t size) { return i >= 0 && at(i) < size; };
+  const std::size_t states = at(block.continuous_size);
+  const auto& outputs = block.block->outputs();
+  // Checked without a string built (this runs for every entry of every Jacobian); the
+  // message only where an entry is wrong.
+  const bool of_state = e.of_port == kState, by_state = e.by_port == kState;
+  const bool of_ok = of_state ? in_range(e.of_element, states)
+                              : in_range(e.of_port, outputs.size()) &&
+                                    in_range(e.of_element, block.outputs[at(e.of_port)].width) &&
+                                    outputs[at(e.of_port)].state == kNotState;
+  const bool by_ok = by_state ? in_range(e.by_element, states)
+                              : in_range(e.by_port, block.inputs.size()) &&
+                                    in_range(e.by_element, block.inputs[at(e.by_port)].width);
+  bool depends = true;
+  if (of_ok && by_ok && !of_state && !by_state) {
+    const std::vector<int>& on = depends_on_[at(b)][at(e.of_port)];
+    depends = std::binary_search(on.begin(), on.end(), e.by_port);
+  }
+  if (of_ok && by_ok && depends && std::isfinite(e.value)) return;
+  fault(b, e);
+}
+
+void AnalyticJacobian::fault(int b, const Entry& e) const {
+  const CompiledBlock& block = model_.blocks[at(b)];
+  auto fail = [&](const std::string& what) { throw BadEntry(b, "its jacobian() gave " + what); };
   auto in_range = [](int i, std::size_t size) { return i >= 0 && at(i) < size; };
   auto count = [](std::size_t n, const std::string& what) {
     return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
   };
-  // What the entry is of (`side` "of") or by ("by"), as its message names it; a fault where
-  // the block has no such state, port or element.
+  // What the entry is of (`side` "of") or by ("by"), as the message names it; the fault
+  // where the block has no such state, port or element.
   auto state = [&](const char* side, int element) {
     const std::size_t states = at(block.continuous_size);
     if (!in_range(element, states)) {
-      fault(std::string("an entry ") + side + " state " + std::to_string(element) +
-            ", but the block has " + count(states, "state"));
+      fail(std::string("an entry ") + side + " state " + std::to_string(element) +
+           ", but the block has " + count(states, "state"));
     }
     return "state " + std::to_string(element);
   };
@@ -213,14 +241,14 @@ void AnalyticJacobian::check(int b, const Entry& e) const {
                   const std::vector<PortDeclaration>& declared,
                   std::span<const SignalSlice> slices) {
     if (!in_range(index, declared.size())) {
-      fault(std::string("an entry ") + side + " " + kind + " " + std::to_string(index) +
-            ", but the block has " + count(declared.size(), kind));
+      fail(std::string("an entry ") + side + " " + kind + " " + std::to_string(index) +
+           ", but the block has " + count(declared.size(), kind));
     }
     const std::size_t width = at(slices[at(index)].width);
     const std::string& name = declared[at(index)].name;
     if (!in_range(element, width)) {
-      fault(std::string("an entry ") + side + " element " + std::to_string(element) + " of " +
-            kind + " '" + name + "', which has " + count(width, "element"));
+      fail(std::string("an entry ") + side + " element " + std::to_string(element) + " of " + kind +
+           " '" + name + "', which has " + count(width, "element"));
     }
     return kind + " '" + name + "'";
   };
@@ -229,7 +257,7 @@ void AnalyticJacobian::check(int b, const Entry& e) const {
       e.of_port == kState ? "the derivative of " + state("of", e.of_element)
                           : port("of", "output", e.of_port, e.of_element, outputs, block.outputs);
   if (e.of_port != kState && outputs[at(e.of_port)].state != kNotState) {
-    fault("an entry of state " + of + ", which is its state");
+    fail("an entry of state " + of + ", which is its state");
   }
   const std::string by = e.by_port == kState ? state("by", e.by_element)
                                              : port("by", "input", e.by_port, e.by_element,
@@ -237,16 +265,15 @@ void AnalyticJacobian::check(int b, const Entry& e) const {
   if (e.of_port != kState && e.by_port != kState) {
     const std::vector<int>& on = depends_on_[at(b)][at(e.of_port)];
     if (!std::binary_search(on.begin(), on.end(), e.by_port)) {
-      fault("an entry of " + of + " by " + by + ", which it does not depend on");
+      fail("an entry of " + of + " by " + by + ", which it does not depend on");
     }
   }
-  if (!std::isfinite(e.value)) {
-    fault("a partial derivative of " + of + " by " + by + " that is not finite (" +
-          (std::isnan(e.value) ? std::string("NaN")
-           : e.value > 0       ? "+Inf"
-                               : "-Inf") +
-          ")");
-  }
+  throw BadEntry(b, "its jacobian() gave a partial derivative of " + of + " by " + by +
+                        " that is not finite (" +
+                        (std::isnan(e.value) ? std::string("NaN")
+                         : e.value > 0       ? "+Inf"
+                                             : "-Inf") +
+                        ")");
 }
 
 int AnalyticJacobian::position(int row, int column) const {

@@ -71,6 +71,8 @@ class AnalyticJacobian {
   Row take_accumulated();
   // Checks entry e of block b (BadEntry otherwise).
   void check(int b, const BlockJacobian::Entry& e) const;
+  // Throws BadEntry saying what is wrong with entry e of block b.
+  [[noreturn, gnu::cold]] void fault(int b, const BlockJacobian::Entry& e) const;
   // Where derivative `row` of column `column` is in the sparsity's values.
   int position(int row, int column) const;
 
