@@ -10,7 +10,7 @@ each rtol <= 1e-6; and a chain of 1000 lags with a stiff one under cvode.
 
 SciPy integrates the diagram's own ODE block: its expressions, read from the XML and
 evaluated by Python (muParser's ^ as **), with no Jacobian given (SciPy forms it by
-differences, as blockflow does). Wall times: median of 3 runs (one for a run over 2 s).
+differences; blockflow's ODE block gives its exact partials). Wall times: median of 3 runs (one for a run over 2 s).
 
 Usage: bench/work_precision.py BUILD_BIN_DIR   (scripts/bench runs it)"""
 import csv
