@@ -181,6 +181,11 @@ ExpressionList::ExpressionList(std::string parameter, const std::string& text,
     }
     int results = 0;
     p.Eval(results);  // compiles the bytecode, which every later call runs
+    if (results != size_) {
+      throw parameter_error(parameter_, "'" + text_ + "' gives " + std::to_string(results) +
+                                            " values, but is written as " + std::to_string(size_) +
+                                            " expressions");
+    }
     std::vector<std::string> slot_names;
     for (const ExpressionVariable& v : variables_) slot_names.push_back(v.name);
     // As defined above: pi, then the constants.
@@ -188,11 +193,6 @@ ExpressionList::ExpressionList(std::string parameter, const std::string& text,
     named.insert(named.end(), constants.begin(), constants.end());
     derivatives_ = ExpressionDerivatives::read(written, slot_names, named);
     if (derivatives_ && derivatives_->size() != size_) derivatives_.reset();
-    if (results != size_) {
-      throw parameter_error(parameter_, "'" + text_ + "' gives " + std::to_string(results) +
-                                            " values, but is written as " + std::to_string(size_) +
-                                            " expressions");
-    }
   } catch (const mu::ParserError& e) {
     throw parameter_error(parameter_, "cannot read '" + text_ + "': " + e.GetMsg());
   }
@@ -288,7 +288,7 @@ bool ExpressionList::add_partials(const Context& c, BlockJacobian& jacobian,
     for (std::size_t k = 0; k < count; ++k) {
       const double d = partials[static_cast<std::size_t>(i) * count + k];
       const ExpressionVariable& v = variables_[k];
-      if (d == 0 || v.source == ExpressionVariable::Source::kTime) continue;
+      if (d == 0) continue;  // t's among them: differentiate() gives 0 for it
       const bool state = v.source == ExpressionVariable::Source::kState;
       if (derivatives && state) jacobian.derivative_by_state(i, v.element, d);
       if (derivatives && !state) jacobian.derivative_by_input(i, v.port, v.element, d);

@@ -4,8 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <map>
-#include <optional>
 #include <string_view>
 
 namespace blockflow::blocks {
@@ -14,7 +14,7 @@ namespace {
 using Op = ExpressionDerivatives::Op;
 using Node = ExpressionDerivatives::Node;
 
-// Not this reading's: the list falls back to the stencil.
+// Not this reading's: the list is not read, and its block gives no partials.
 struct Unread {};
 
 const std::map<std::string_view, Op>& functions() {
@@ -39,8 +39,9 @@ bool variadic(Op op) {
 class Reader {
  public:
   Reader(std::string_view text, const std::vector<std::string>& variables,
-         const std::vector<std::pair<std::string, double>>& constants, std::vector<Node>& nodes)
-      : text_(text), nodes_(nodes) {
+         const std::vector<std::pair<std::string, double>>& constants, std::vector<Node>& nodes,
+         std::vector<int>& operands)
+      : text_(text), nodes_(nodes), operands_(operands) {
     for (std::size_t k = 0; k < variables.size(); ++k) names_[variables[k]] = static_cast<int>(k);
     // muParser's own constants, then those defined after them, which replace them.
     constants_["_pi"] = 3.14159265358979323846;
@@ -79,60 +80,34 @@ class Reader {
     const int no = choice();
     return add(Op::kChoose, {condition, yes, no});
   }
-  int either() {
-    int left = both();
-    while (take("||")) left = add(Op::kOr, {left, both()});
-    return left;
+  struct Operator {
+    std::string_view token;
+    Op op;
+  };
+  // A level of left-associative operators: operand (operator operand)*. A two-character
+  // operator comes before its one-character prefix ("<=" before "<").
+  int level(int (Reader::*operand)(), std::initializer_list<Operator> operators) {
+    int left = (this->*operand)();
+    for (;;) {
+      const auto taken = std::find_if(operators.begin(), operators.end(),
+                                      [&](const Operator& o) { return take(o.token); });
+      if (taken == operators.end()) return left;
+      left = add(taken->op, {left, (this->*operand)()});
+    }
   }
-  int both() {
-    int left = comparison();
-    while (take("&&")) left = add(Op::kAnd, {left, comparison()});
-    return left;
-  }
+  int either() { return level(&Reader::both, {{"||", Op::kOr}}); }
+  int both() { return level(&Reader::comparison, {{"&&", Op::kAnd}}); }
   int comparison() {
-    int left = sum();
-    for (;;) {
-      // Two-character operators before their one-character prefixes.
-      if (take("<=")) {
-        left = add(Op::kLessEqual, {left, sum()});
-      } else if (take(">=")) {
-        left = add(Op::kGreaterEqual, {left, sum()});
-      } else if (take("==")) {
-        left = add(Op::kEqual, {left, sum()});
-      } else if (take("!=")) {
-        left = add(Op::kNotEqual, {left, sum()});
-      } else if (take("<")) {
-        left = add(Op::kLess, {left, sum()});
-      } else if (take(">")) {
-        left = add(Op::kGreater, {left, sum()});
-      } else {
-        return left;
-      }
-    }
+    return level(&Reader::sum, {{"<=", Op::kLessEqual},
+                                {">=", Op::kGreaterEqual},
+                                {"==", Op::kEqual},
+                                {"!=", Op::kNotEqual},
+                                {"<", Op::kLess},
+                                {">", Op::kGreater}});
   }
-  int sum() {
-    int left = product();
-    for (;;) {
-      if (take("+")) {
-        left = add(Op::kAdd, {left, product()});
-      } else if (take("-")) {
-        left = add(Op::kSubtract, {left, product()});
-      } else {
-        return left;
-      }
-    }
-  }
+  int sum() { return level(&Reader::product, {{"+", Op::kAdd}, {"-", Op::kSubtract}}); }
   int product() {
-    int left = signed_factor();
-    for (;;) {
-      if (take("*")) {
-        left = add(Op::kMultiply, {left, signed_factor()});
-      } else if (take("/")) {
-        left = add(Op::kDivide, {left, signed_factor()});
-      } else {
-        return left;
-      }
-    }
+    return level(&Reader::signed_factor, {{"*", Op::kMultiply}, {"/", Op::kDivide}});
   }
   // A sign binds as * and / do, looser than ^: -x^2 is -(x^2).
   int signed_factor() {
@@ -141,17 +116,11 @@ class Reader {
     if (take("+")) return signed_factor();
     return power();
   }
+  // The exponent is a signed factor too: right to left (2^3^2 is 2^9, 2^-1 is 0.5).
   int power() {
     const int base = primary();
     if (!take("^")) return base;
-    return add(Op::kPower, {base, signed_factor_of_power()});
-  }
-  // The exponent: a signed power, right to left (2^3^2 is 2^9, 2^-1 is 0.5).
-  int signed_factor_of_power() {
-    const Level level(depth_);
-    if (take("-")) return add(Op::kNegate, {signed_factor_of_power()});
-    if (take("+")) return signed_factor_of_power();
-    return power();
+    return add(Op::kPower, {base, signed_factor()});
   }
   int primary() {
     skip_space();
@@ -162,7 +131,7 @@ class Reader {
     }
     if (at_ < text_.size() &&
         (std::isdigit(static_cast<unsigned char>(text_[at_])) || text_[at_] == '.')) {
-      return number();
+      return written_number();
     }
     const std::string name = identifier();
     if (take("(")) {
@@ -175,19 +144,11 @@ class Reader {
       if (!variadic(f->second) && arguments.size() != wanted) throw Unread{};
       return add(f->second, std::move(arguments));
     }
-    if (const auto v = names_.find(name); v != names_.end()) {
-      Node node{Op::kVariable, 0, 0, {}};
-      node.variable = v->second;
-      return push(std::move(node));
-    }
-    if (const auto c = constants_.find(name); c != constants_.end()) {
-      Node node{Op::kNumber, 0, 0, {}};
-      node.number = c->second;
-      return push(std::move(node));
-    }
+    if (const auto v = names_.find(name); v != names_.end()) return variable(v->second);
+    if (const auto c = constants_.find(name); c != constants_.end()) return number(c->second);
     throw Unread{};
   }
-  int number() {
+  int written_number() {
     const std::size_t begin = at_;
     while (at_ < text_.size() &&
            (std::isdigit(static_cast<unsigned char>(text_[at_])) || text_[at_] == '.')) {
@@ -203,10 +164,9 @@ class Reader {
     }
     const std::string written(text_.substr(begin, at_ - begin));
     char* end = nullptr;
-    Node node{Op::kNumber, 0, 0, {}};
-    node.number = std::strtod(written.c_str(), &end);
+    const double value = std::strtod(written.c_str(), &end);
     if (end != written.c_str() + written.size()) throw Unread{};
-    return push(std::move(node));
+    return number(value);
   }
   std::string identifier() {
     skip_space();
@@ -222,20 +182,25 @@ class Reader {
   bool take(std::string_view token) {
     skip_space();
     if (text_.substr(at_, token.size()) != token) return false;
-    // "<" is not the start of "<=", nor "&" of anything else here.
     at_ += token.size();
     return true;
   }
   void skip_space() {
     while (at_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[at_]))) ++at_;
   }
-  int add(Op op, std::vector<int> operands) {
-    Node node{op, 0, 0, {}};
-    node.operands = std::move(operands);
-    return push(std::move(node));
+  // A node of `op` over these operands (nodes already read); its index.
+  int add(Op op, std::initializer_list<int> operands) {
+    return add(op, std::vector<int>(operands));
   }
-  int push(Node node) {
-    nodes_.push_back(std::move(node));
+  int add(Op op, const std::vector<int>& operands) {
+    Node node{op, 0, 0, static_cast<int>(operands_.size()), static_cast<int>(operands.size())};
+    operands_.insert(operands_.end(), operands.begin(), operands.end());
+    return push(node);
+  }
+  int number(double value) { return push({Op::kNumber, value, 0, 0, 0}); }
+  int variable(int slot) { return push({Op::kVariable, 0, slot, 0, 0}); }
+  int push(const Node& node) {
+    nodes_.push_back(node);
     return static_cast<int>(nodes_.size()) - 1;
   }
 
@@ -243,6 +208,7 @@ class Reader {
   std::size_t at_ = 0;
   int depth_ = 0;
   std::vector<Node>& nodes_;
+  std::vector<int>& operands_;
   std::map<std::string, int, std::less<>> names_;
   std::map<std::string, double, std::less<>> constants_;
 };
@@ -346,7 +312,7 @@ std::unique_ptr<ExpressionDerivatives> ExpressionDerivatives::read(
   std::unique_ptr<ExpressionDerivatives> d(new ExpressionDerivatives());
   d->variables_ = static_cast<int>(variables.size());
   try {
-    d->results_ = Reader(text, variables, constants, d->nodes_).list();
+    d->results_ = Reader(text, variables, constants, d->nodes_, d->operands_).list();
   } catch (const Unread&) {
     return nullptr;
   }
@@ -354,18 +320,17 @@ std::unique_ptr<ExpressionDerivatives> ExpressionDerivatives::read(
   d->values_.resize(count);
   d->magnitudes_.resize(count);
   d->adjoints_.resize(count);
-  d->first_local_.resize(count);
   d->varies_.resize(count);
-  int locals = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const Node& node = d->nodes_[i];
-    d->first_local_[i] = locals;
-    locals += static_cast<int>(node.operands.size());
     bool varies = node.op == Op::kVariable;
-    for (int k : node.operands) varies = varies || d->varies_[static_cast<std::size_t>(k)];
+    for (int k = 0; k < node.operand_count; ++k) {
+      varies = varies || d->varies_[static_cast<std::size_t>(
+                             d->operands_[static_cast<std::size_t>(node.first_operand + k)])];
+    }
     d->varies_[i] = varies;
   }
-  d->locals_.resize(static_cast<std::size_t>(locals));
+  d->locals_.resize(d->operands_.size());
   return d;
 }
 
@@ -375,9 +340,10 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
   // Up: each node's value and its partials by its operands.
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& node = nodes_[i];
-    double* local = locals_.data() + first_local_[i];
-    std::fill(local, local + node.operands.size(), 0.0);
-    auto operand = [&](std::size_t k) { return static_cast<std::size_t>(node.operands[k]); };
+    const int* operands = operands_.data() + node.first_operand;
+    double* local = locals_.data() + node.first_operand;
+    std::fill(local, local + node.operand_count, 0.0);
+    auto operand = [&](std::size_t k) { return static_cast<std::size_t>(operands[k]); };
     auto value_of = [&](std::size_t k) { return values_[operand(k)]; };
     double magnitude = 0;  // but |value|, added below
     // `scale` is the value's partial by operand k.
@@ -466,7 +432,7 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
       case Op::kMin:
       case Op::kMax: {
         std::size_t chosen = 0;
-        for (std::size_t k = 1; k < node.operands.size(); ++k) {
+        for (std::size_t k = 1; k < static_cast<std::size_t>(node.operand_count); ++k) {
           const bool better =
               node.op == Op::kMin ? value_of(k) < value_of(chosen) : value_of(k) > value_of(chosen);
           if (better) chosen = k;
@@ -477,10 +443,9 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
       }
       case Op::kSum:
       case Op::kAverage: {
-        const double scale =
-            node.op == Op::kSum ? 1.0 : 1.0 / static_cast<double>(node.operands.size());
+        const double scale = node.op == Op::kSum ? 1.0 : 1.0 / node.operand_count;
         value = 0;
-        for (std::size_t k = 0; k < node.operands.size(); ++k) {
+        for (std::size_t k = 0; k < static_cast<std::size_t>(node.operand_count); ++k) {
           value += value_of(k);
           add_gradient(k, scale);
         }
@@ -515,9 +480,9 @@ void ExpressionDerivatives::evaluate(const double* slots, double* values, double
         row[node.variable] += adjoint;
         continue;
       }
-      const double* local = locals_.data() + first_local_[i];
-      for (std::size_t k = 0; k < node.operands.size(); ++k) {
-        adjoints_[static_cast<std::size_t>(node.operands[k])] += adjoint * local[k];
+      for (int k = node.first_operand; k < node.first_operand + node.operand_count; ++k) {
+        adjoints_[static_cast<std::size_t>(operands_[static_cast<std::size_t>(k)])] +=
+            adjoint * locals_[static_cast<std::size_t>(k)];
       }
     }
     begin = root + 1;

@@ -4,10 +4,9 @@
 // blocks' expressions use (numbers, variables, constants, + - * / ^, comparisons, && ||,
 // ?:, muParser's functions), and differentiated (automatic differentiation in reverse:
 // each operation's value and its partials by its operands on the way up, then each
-// expression's adjoints on the way down, a cost of about two evaluations for all of its
-// partials). An expression list that uses
-// anything else is not read, and its block gives no partials (the engine differentiates
-// numerically); nor at a point where this reading's values and muParser's differ (a
+// expression's adjoints on the way down: one pass each way, however many variables). An expression
+// list that uses anything else is not read, and its block gives no partials (the engine
+// differentiates numerically); nor at a point where this reading's values and muParser's differ (a
 // difference in reading the text would otherwise pass unseen).
 #pragma once
 
@@ -82,20 +81,21 @@ class ExpressionDerivatives {
   // One operation; its operands come before it in nodes_.
   struct Node {
     Op op;
-    double number = 0;          // kNumber
-    int variable = 0;           // kVariable
-    std::vector<int> operands;  // indices into nodes_
+    double number;      // kNumber
+    int variable;       // kVariable: its slot
+    int first_operand;  // where its operands (nodes) start in operands_
+    int operand_count;
   };
 
  private:
   ExpressionDerivatives() = default;
   int variables_ = 0;
-  std::vector<Node> nodes_;       // each expression's after the one before's, operands first
-  std::vector<int> results_;      // per expression, its node: the last of its own
-  std::vector<int> first_local_;  // per node, where its operands' partials start in locals_
-  std::vector<char> varies_;      // per node: whether a variable is among its operands'
+  std::vector<Node> nodes_;    // each expression's after the one before's, operands first
+  std::vector<int> operands_;  // every node's operands, node after node
+  std::vector<int> results_;   // per expression, its node: the last of its own
+  std::vector<char> varies_;   // per node: whether a variable is among its operands'
   // While evaluating (the caller holds its list's lock): per node, its value, the size its
-  // rounding is relative to, and its adjoint; per operand, the partial by it.
+  // rounding is relative to, and its adjoint; per operand (as operands_), the partial by it.
   mutable std::vector<double> values_, magnitudes_, adjoints_, locals_;
 };
 

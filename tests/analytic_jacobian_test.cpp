@@ -186,27 +186,23 @@ TEST_CASE("a block's partial by an input its output does not read is its run's f
           "[solver][jacobian]") {
   BlockRegistry registry = builtin_registry();
   add_test_block<BadPartials>(registry, "BadPartials");
-  const CompiledModel model =
-      compile(load_diagram_text(diagram(R"(
-    <block type="BadPartials" name="bad"/><block type="Gain" name="k" gain="-1"/>
-    <connect from="bad" to="k"/><connect from="k" to="bad"/>)",
-                                        R"(<simulation stop="1" solver="cvode"/>)"),
-                                "test.xml"),
-              registry);
-  const SimulationError e = run_failure(model);
-  CHECK_THAT(e.what(), Catch::Contains("block 'bad' (BadPartials, built-in) failed at t = ") &&
-                           Catch::Contains("its jacobian() gave an entry of output 'y' by input "
-                                           "'u', which it does not depend on"));
   add_test_block<NanPartials>(registry, "NanPartials");
-  const CompiledModel nan =
-      compile(load_diagram_text(diagram(R"(
-    <block type="NanPartials" name="nan"/><block type="Gain" name="k" gain="-1"/>
-    <connect from="nan" to="k"/><connect from="k" to="nan"/>)",
-                                        R"(<simulation stop="1" solver="rosenbrock23"/>)"),
-                                "test.xml"),
-              registry);
-  CHECK_THAT(run_failure(nan).what(),
-             Catch::Contains("block 'nan' (NanPartials, built-in) failed at t = 0: its jacobian() "
+  // The message of a run of `type` fed back through a Gain under `solver`.
+  const auto failure = [&](const std::string& type, const std::string& solver) {
+    const std::string body = "<block type=\"" + type + R"(" name="b"/>
+      <block type="Gain" name="k" gain="-1"/>
+      <connect from="b" to="k"/><connect from="k" to="b"/>)";
+    const std::string simulation = R"(<simulation stop="1" solver=")" + solver + "\"/>";
+    return std::string(
+        run_failure(compile(load_diagram_text(diagram(body, simulation), "test.xml"), registry))
+            .what());
+  };
+  CHECK_THAT(failure("BadPartials", "cvode"),
+             Catch::Contains("block 'b' (BadPartials, built-in) failed at t = ") &&
+                 Catch::Contains("its jacobian() gave an entry of output 'y' by input "
+                                 "'u', which it does not depend on"));
+  CHECK_THAT(failure("NanPartials", "rosenbrock23"),
+             Catch::Contains("block 'b' (NanPartials, built-in) failed at t = 0: its jacobian() "
                              "gave a partial derivative of the derivative of state 0 by input "
                              "'u' that is not finite (NaN)"));
 }

@@ -169,15 +169,7 @@ class IdaSolver final : public SundialsSolver {
   void configure_linear_solver() {
     const int size = n_ + m_;
     const JacobianSparsity* given = system_->residual_sparsity();
-    if (given != nullptr && given->size == size) {
-      sparsity_ = *given;
-    } else {
-      sparsity_ = JacobianSparsity{size, {}, {}};
-      for (int j = 0; j <= size; ++j) sparsity_.column_starts.push_back(j * size);
-      for (int j = 0; j < size; ++j) {
-        for (int i = 0; i < size; ++i) sparsity_.rows.push_back(i);
-      }
-    }
+    sparsity_ = given != nullptr && given->size == size ? *given : dense_sparsity(size);
     groups_ = independent_columns(sparsity_);
     const LinearAlgebra made =
         make_linear_algebra(y_, size, static_cast<long>(sparsity_.rows.size()), context_);

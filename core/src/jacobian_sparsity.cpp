@@ -31,6 +31,22 @@ bool constant_inside_steps(const CompiledBlock& b) {
   return b.rate != kContinuousRate;
 }
 
+// What input `input` of the block reads: its driver's reads (none for an input not driven).
+const States& driven(const OutputStates& reads, const CompiledBlock& block, int input) {
+  static const States none;
+  const PortRef driver = block.drivers[static_cast<std::size_t>(input)];
+  return driver.block < 0
+             ? none
+             : reads[static_cast<std::size_t>(driver.block)][static_cast<std::size_t>(driver.port)];
+}
+
+// What computed output o of the block reads: its states and its feedthrough inputs' reads.
+States computed_reads(const OutputStates& reads, const CompiledBlock& block, std::size_t o) {
+  States states = own_states(block);
+  for (int p : inputs_of_output(*block.block, o)) merge(states, driven(reads, block, p));
+  return states;
+}
+
 // The cut outputs of the loops whose unknowns are algebraic variables, each with its first
 // variable, as the loop solver orders them (its blocks in order, each one's cuts in the
 // loop's order).
@@ -81,10 +97,8 @@ std::vector<States> derivative_rows(const CompiledModel& model, const OutputStat
   for (const CompiledBlock& block : model.blocks) {
     if (block.continuous_size == 0) continue;
     States columns = own_states(block);
-    for (const PortRef& driver : block.drivers) {
-      if (driver.block < 0) continue;
-      merge(columns,
-            reads[static_cast<std::size_t>(driver.block)][static_cast<std::size_t>(driver.port)]);
+    for (std::size_t p = 0; p < block.drivers.size(); ++p) {
+      merge(columns, driven(reads, block, static_cast<int>(p)));
     }
     for (int i = 0; i < block.continuous_size; ++i) {
       rows[static_cast<std::size_t>(block.continuous_offset + i)] = columns;
@@ -133,14 +147,7 @@ OutputStates output_state_dependence(const CompiledModel& model, bool algebraic_
             variable[static_cast<std::size_t>(b)][o]) {
           continue;
         }
-        States states = own_states(block);
-        for (int p : inputs_of_output(*block.block, o)) {
-          const PortRef driver = block.drivers[static_cast<std::size_t>(p)];
-          if (driver.block < 0) continue;
-          merge(
-              states,
-              reads[static_cast<std::size_t>(driver.block)][static_cast<std::size_t>(driver.port)]);
-        }
+        States states = computed_reads(reads, block, o);
         States& known = reads[static_cast<std::size_t>(b)][o];
         if (states.size() != known.size()) {  // states only grow
           known.swap(states);
@@ -166,19 +173,12 @@ JacobianSparsity residual_sparsity(const CompiledModel& model) {
     if (static_cast<int>(rows.size()) != first) {
       throw std::logic_error("the algebraic variables are not in their loops' order");
     }
-    auto driven = [&](int input) {
-      const PortRef driver = block.drivers[static_cast<std::size_t>(input)];
-      return driver.block < 0 ? States{}
-                              : reads[static_cast<std::size_t>(driver.block)]
-                                     [static_cast<std::size_t>(driver.port)];
-    };
     States g;
     const int residual = block.block->outputs()[o].algebraic_residual;
     if (residual != kNotAlgebraic) {  // the input the constraint drives to zero
-      g = driven(residual);
+      g = driven(reads, block, residual);
     } else {  // the output computed around the loop, less its guess
-      g = own_states(block);
-      for (int p : inputs_of_output(*block.block, o)) merge(g, driven(p));
+      g = computed_reads(reads, block, o);
       States guess;
       for (int i = 0; i < block.outputs[o].width; ++i) guess.push_back(first + i);
       merge(g, guess);
@@ -186,6 +186,16 @@ JacobianSparsity residual_sparsity(const CompiledModel& model) {
     for (int i = 0; i < block.outputs[o].width; ++i) rows.push_back(g);
   }
   return by_column(rows, static_cast<int>(rows.size()));
+}
+
+JacobianSparsity dense_sparsity(int size) {
+  JacobianSparsity sparsity;
+  sparsity.size = size;
+  for (int j = 0; j <= size; ++j) sparsity.column_starts.push_back(j * size);
+  for (int j = 0; j < size; ++j) {
+    for (int i = 0; i < size; ++i) sparsity.rows.push_back(i);
+  }
+  return sparsity;
 }
 
 std::vector<std::vector<int>> independent_columns(const JacobianSparsity& sparsity) {

@@ -37,6 +37,9 @@ inline JacobianSparsity derivative_sparsity(const CompiledModel& model) {
 // a loop's cut output computed around the loop less its guess.
 JacobianSparsity residual_sparsity(const CompiledModel& model);
 
+// Every entry of a size x size Jacobian: the pattern of a system that gives none.
+JacobianSparsity dense_sparsity(int size);
+
 // The columns in groups no two of which have a row in common (a greedy colouring, columns in
 // order, each in the first group it fits): a difference quotient perturbs a group's states
 // together, one evaluation per group.

@@ -19,16 +19,7 @@ class SolverJacobian {
   // A system without a sparsity is taken as dense.
   explicit SolverJacobian(OdeSystem& system) : system_(system) {
     const JacobianSparsity* given = system.jacobian_sparsity();
-    if (given != nullptr) {
-      sparsity_ = *given;
-    } else {
-      const int n = system.size();
-      sparsity_.size = n;
-      for (int j = 0; j <= n; ++j) sparsity_.column_starts.push_back(j * n);
-      for (int j = 0; j < n; ++j) {
-        for (int i = 0; i < n; ++i) sparsity_.rows.push_back(i);
-      }
-    }
+    sparsity_ = given != nullptr ? *given : dense_sparsity(system.size());
     all_groups_ = independent_columns(sparsity_);
     const std::span<const int> analytic = system.analytic_columns();
     std::vector<char> given_column(static_cast<std::size_t>(sparsity_.size), 0);
