@@ -20,6 +20,7 @@ add_library(blockflow_core SHARED
   src/loader.cpp
   src/parameter_evaluation.cpp
   src/parameters.cpp
+  src/plugin_host.cpp
   src/plugin_loader.cpp
   src/registry.cpp
   src/sample_time.cpp
@@ -62,4 +63,16 @@ target_compile_options(blockflow_core PRIVATE -fno-semantic-interposition)
 
 install(TARGETS blockflow_core EXPORT blockflowTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# What a plugin compiles against: blockflow/plugin.h (C++, over Eigen) or
+# blockflow/plugin_abi.h (C). Headers only: a plugin links no blockflow library, and so
+# depends on none of its layout (docs/plugins.md).
+add_library(blockflow_plugin INTERFACE)
+add_library(blockflow::plugin ALIAS blockflow_plugin)
+target_include_directories(blockflow_plugin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(blockflow_plugin INTERFACE Eigen3::Eigen)
+set_target_properties(blockflow_plugin PROPERTIES EXPORT_NAME plugin)
+install(TARGETS blockflow_plugin EXPORT blockflowTargets)
 install(DIRECTORY include/blockflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

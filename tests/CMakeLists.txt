@@ -102,6 +102,10 @@ add_subdirectory(fuzz)
 add_subdirectory(plugins)
 add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:blockflow>
          ${CMAKE_BINARY_DIR}/test_plugins)
+# The same plugins built by clang over libstdc++ and libc++, and the C one by cc and clang.
+add_test(NAME plugin_compilers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_compilers_test.sh $<TARGET_FILE:blockflow>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_plugins)
 
 # Install, then build examples/plugins/ out of tree against the installed package.
 add_test(NAME install_and_build_example_plugin

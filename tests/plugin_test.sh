@@ -7,7 +7,8 @@ blockflow=$1
 plugins=$2
 work=$(mktemp -d)
 trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
-source "$(dirname "${BASH_SOURCE[0]}")/check.sh"
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/check.sh"
 cd "$work"
 unset BLOCKFLOW_PLUGIN_PATH
 one_line() { test "$(wc -l <err.txt)" = 1; }  # the error is one line
@@ -51,8 +52,11 @@ check "... and writes no CSV" test ! -e req.csv
 
 # Broken plugins: exit 2 at load time, one line naming the file.
 diagram plain.xml Gain
-for case in "wrong_abi:plugin ABI version 999; this blockflow loads version" \
-            "missing_entry:no entry point 'blockflow_plugin_register'" \
+for case in "wrong_abi:the plugin was built for plugin ABI 999.0; this blockflow loads 1.x" \
+            "missing_entry:no entry point 'blockflow_plugin'" \
+            "former_interface:built for blockflow's former C++ plugin interface; rebuild it" \
+            "null_output:registering the library's block types failed: block type 'NoOutput' has no output() (a required function is NULL)" \
+            "failing_open:registering the library's block types failed: the licence server is unreachable" \
             "duplicate_type:the library registers the block type 'Gain', which the built-in library already has" \
             "throwing_register:registering the library's block types failed: the plugin's registration gave up" \
             "nonexistent:cannot load the plugin"; do
@@ -85,6 +89,67 @@ check "... keeping the rows before it" test "$(tail -2 output.csv.partial | head
 diagram integer.xml ThrowingInteger
 check "a block throwing a non-exception exits 1" test "$(status_of "$blockflow" run integer.xml $throwing -o integer.csv)" = 1
 check "... and says so" grep -q "threw at t = 0: an exception that is not a std::exception" err.txt
+
+# The C boundary (c_boundary_plugin.c): structs of a newer minor version, NULL optional
+# functions, and a failure reported through host->error() in each of a block's functions.
+c_boundary="--plugin $plugins/c_boundary.so"
+diagram grown.xml Grown
+check "a plugin, type and vtable of a newer minor version load" \
+  test "$(status_of "$blockflow" run grown.xml $c_boundary -o grown.csv)" = 0
+check "... and its block computes, its NULL functions the defaults" test "$(tail -1 grown.csv)" = "1,1"
+reporting() {  # reporting FILE PHASE [SOLVER]: a clock into a Reporting block told to fail in PHASE
+  cat >"$1" <<XML
+<diagram name="${1%.xml}" format="1">
+  <simulation stop="1" step="0.1" solver="${3:-rk4}"/>
+  <block type="Clock" name="clock"/>
+  <block type="Reporting" name="probe" phase="$2"/>
+  <connect from="clock" to="probe"/>
+  <log signal="probe.y" name="y"/>
+</diagram>
+XML
+}
+reporting none.xml none rosenbrock23
+check "a C block with every function runs" \
+  test "$(status_of "$blockflow" run none.xml $c_boundary -o none.csv)" = 0
+check "... to the closed form: y(1) = 1/2" \
+  awk -F, 'END { d = $2 - 0.5; exit !($1 == 1 && d * d < 1e-16) }' none.csv
+check "... its zero crossing located where y = 1/4, at t = 1/sqrt(2)" \
+  awk -F, '{ d = $1 - sqrt(0.5) } d * d < 1e-16 { found = 1 } END { exit !found }' none.csv
+for case in "create:2:create() was told to fail" \
+            "parameter:2:this phase is a parameter error" \
+            "configure:2:the block was told to fail here"; do
+  phase=${case%%:*}; rest=${case#*:}; status=${rest%%:*}; message=${rest#*:}
+  reporting "$phase.xml" "$phase"
+  check "$phase: exits $status" test "$(status_of "$blockflow" run "$phase.xml" $c_boundary -o "$phase.csv")" = "$status"
+  check "$phase: names the block and says why" grep -q "^$phase.xml:4: error: block 'probe' (Reporting): $message$" err.txt
+  check "$phase: in one line" one_line
+done
+for case in initialize:rk4 output:rk4 update:rk4 derivatives:rk4 zero_crossings:dopri5 \
+            reset:rk4 jacobian:rosenbrock23; do
+  phase=${case%%:*}; solver=${case#*:}
+  reporting "$phase.xml" "$phase" "$solver"
+  check "$phase: exits 1" test "$(status_of "$blockflow" run "$phase.xml" $c_boundary -o "$phase.csv")" = 1
+  check "$phase: names block, plugin file, time and what it said" \
+    grep -q "^$phase.xml:4: error: block 'probe' (Reporting, plugin c_boundary (.*c_boundary.so)) failed at t = [0-9.e-]*: the block was told to fail here$" err.txt
+done
+check "... output: at the time it failed" grep -q "failed at t = 0.5:" <(reporting o.xml output; "$blockflow" run o.xml $c_boundary -o o.csv 2>&1)
+reporting silent.xml silent
+check "a function failing without a message: exits 1" test "$(status_of "$blockflow" run silent.xml $c_boundary -o silent.csv)" = 1
+check "... and says which function" grep -q "failed at t = 0: initialize() returned BF_ERROR without saying why$" err.txt
+
+# A C++ plugin block computes what the built-in blocks do, to the last bit.
+cp "$here/plugins/lag_compare.xml" lag.xml
+check "a C++ plugin's lag runs" test "$(status_of "$blockflow" run lag.xml --plugin "$plugins/lag.so" -o lag.csv)" = 0
+check "... giving the built-in blocks' numbers exactly" \
+  awk -F, 'NR > 1 && $2 != $3 { bad = 1 } END { exit bad || NR < 10 }' lag.csv
+sed 's/dopri5/rosenbrock23/' lag.xml >lag_stiff.xml
+check "... and under a stiff solver, with its partials" \
+  test "$(status_of "$blockflow" run lag_stiff.xml --plugin "$plugins/lag.so" -o lag_stiff.csv)" = 0
+check "... the same numbers again" awk -F, 'NR > 1 && $2 != $3 { bad = 1 } END { exit bad || NR < 10 }' lag_stiff.csv
+diagram badk.xml PluginLag
+sed -i 's/name="probe"/name="probe" k="-1"/' badk.xml
+check "a C++ plugin's BlockError: exits 2" test "$(status_of "$blockflow" validate badk.xml --plugin "$plugins/lag.so")" = 2
+check "... at the block, naming it" grep -q "^badk.xml:5: error: block 'probe' (PluginLag): k must be positive$" err.txt
 
 # A diagram never loads code: naming a library's path in <requires> does not load it.
 diagram by_path.xml Gain "$plugins/marker.so"

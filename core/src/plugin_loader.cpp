@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "blockflow/error.h"
+#include "plugin_host.h"
 
 namespace blockflow {
 namespace {
@@ -63,37 +64,26 @@ void load_plugin(BlockRegistry& registry, const std::string& file) {
   // RTLD_NOW: a symbol the plugin lacks is reported here, not as a crash mid-run.
   void* library = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (library == nullptr) fail(file, std::string("cannot load the plugin: ") + dlerror());
-  auto symbol = [&](const char* name) {
-    dlerror();
-    void* address = dlsym(library, name);
-    if (address == nullptr) {
-      dlclose(library);
-      fail(file, std::string("not a blockflow plugin: it has no entry point '") + name +
-                     "' (define it with BLOCKFLOW_PLUGIN from blockflow/plugin.h)");
-    }
-    return address;
-  };
-  auto abi_version = reinterpret_cast<int (*)()>(symbol(kPluginAbiVersionSymbol));
-  auto plugin_name = reinterpret_cast<const char* (*)()>(symbol(kPluginNameSymbol));
-  auto register_function =
-      reinterpret_cast<void (*)(BlockRegistry*)>(symbol(kPluginRegisterSymbol));
-  // The version is checked before anything else of the plugin runs: an older plugin's idea
-  // of a Block or a BlockRegistry may not be ours.
-  if (const int version = abi_version(); version != kPluginAbiVersion) {
+  dlerror();
+  auto entry = reinterpret_cast<bf_plugin_entry>(dlsym(library, BF_PLUGIN_ENTRY));
+  if (entry == nullptr) {
+    // Plugins built before the C boundary had these entry points instead.
+    const bool older = dlsym(library, "blockflow_plugin_abi_version") != nullptr;
     dlclose(library);
-    fail(file, "the plugin was built for plugin ABI version " + std::to_string(version) +
-                   "; this blockflow loads version " + std::to_string(kPluginAbiVersion) +
-                   " (rebuild the plugin against this blockflow's headers)");
+    fail(file, older ? "the plugin was built for blockflow's former C++ plugin interface; "
+                       "rebuild it against this blockflow's blockflow/plugin.h"
+                     : std::string("not a blockflow plugin: it has no entry point '") +
+                           BF_PLUGIN_ENTRY +
+                           "' (define it with BLOCKFLOW_PLUGIN from blockflow/plugin.h, or "
+                           "blockflow/plugin_abi.h's descriptor)");
   }
-  const char* name = plugin_name();
-  if (name == nullptr || *name == '\0') {
+  const bf_plugin* descriptor = entry();
+  if (descriptor == nullptr) {
     dlclose(library);
-    fail(file, "the plugin has an empty name");
+    fail(file, std::string(BF_PLUGIN_ENTRY) + "() returned NULL");
   }
-  // Not closed if registering fails: an exception thrown by the plugin may still refer to
-  // its code or data.
-  register_blocks(registry, {name, canonical},
-                  [register_function](BlockRegistry& staged) { register_function(&staged); });
+  // Not closed if registering fails: an exception's message may still be the plugin's data.
+  detail::register_plugin(registry, {"", canonical}, *descriptor);
   // Never dlclose()d: the registry's factories, and every block they make, are its code.
 }
 

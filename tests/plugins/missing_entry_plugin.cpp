@@ -1,9 +1,6 @@
-// Has no registration entry point.
-#include "broken_plugins.h"
+// A shared library without the entry point blockflow_plugin().
+#include <blockflow/plugin_abi.h>
 
-BLOCKFLOW_PLUGIN_EXPORT int blockflow_plugin_abi_version() {
-  return blockflow::kPluginAbiVersion;
-}
-BLOCKFLOW_PLUGIN_EXPORT const char* blockflow_plugin_name() {
-  return "missing_entry";
+extern "C" BF_PLUGIN_EXPORT int blockflow_plugin_version(void) {
+  return 1;
 }

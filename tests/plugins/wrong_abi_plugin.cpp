@@ -1,14 +1,17 @@
-// Built, it says, for another plugin ABI: must be refused before its registration runs.
+// Built, it says, for another major version of the plugin ABI: must be refused before any of
+// its functions runs.
+#include <blockflow/plugin_abi.h>
+
 #include <cstdlib>
 
-#include "broken_plugins.h"
+namespace {
+int never_called() {
+  std::abort();
+}
+const bf_plugin plugin = {999u << 16, sizeof(bf_plugin), "wrong_abi", nullptr,
+                          nullptr,    never_called,      nullptr};
+}  // namespace
 
-BLOCKFLOW_PLUGIN_EXPORT int blockflow_plugin_abi_version() {
-  return 999;
-}
-BLOCKFLOW_PLUGIN_EXPORT const char* blockflow_plugin_name() {
-  return "wrong_abi";
-}
-BLOCKFLOW_PLUGIN_EXPORT void blockflow_plugin_register(blockflow::BlockRegistry*) {
-  std::abort();  // never called
+extern "C" BF_PLUGIN_EXPORT const bf_plugin* blockflow_plugin(void) {
+  return &plugin;
 }

@@ -7,7 +7,6 @@
 #include <string_view>
 #include <vector>
 
-#include "blockflow/plugin.h"
 #include "blockflow/registry.h"
 
 namespace blockflow {

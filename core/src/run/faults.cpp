@@ -6,6 +6,7 @@
 
 #include "analytic_jacobian.h"
 #include "blockflow/error.h"
+#include "plugin_host.h"
 #include "run/executor.h"
 
 namespace blockflow::detail {
@@ -89,11 +90,14 @@ void Executor::block_threw() const {
                    [&](const CompiledBlock& b) { return b.block.get() == calling_block_; });
   if (threw == model_.blocks.end()) throw;
   const CompiledBlock& b = *threw;
-  // Its code threw, or gave partial derivatives the engine found wrong.
+  // Its code threw; or it failed: a plugin's function said so, or it gave partial
+  // derivatives the engine found wrong.
   const char* what = "threw";
   try {
     throw;
   } catch (const AnalyticJacobian::BadEntry&) {
+    what = "failed";
+  } catch (const PluginCallFailed&) {
     what = "failed";
   } catch (...) {
   }
