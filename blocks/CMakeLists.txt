@@ -29,7 +29,9 @@ add_library(blockflow_blocks
 add_library(blockflow::blocks ALIAS blockflow_blocks)
 target_include_directories(blockflow_blocks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # muParser: the expression blocks (Fcn, ODE) compile their own expressions.
-target_link_libraries(blockflow_blocks PUBLIC blockflow::core PRIVATE muparser::muparser)
+# The engine's headers only: a program links the block library with one of the engine's
+# two libraries (core/CMakeLists.txt), the runner the shared one, the tests the static one.
+target_link_libraries(blockflow_blocks PUBLIC blockflow_core_api PRIVATE muparser::muparser)
 set_target_properties(blockflow_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The random sources promise the same numbers on every platform: each operation of theirs one
 # IEEE-754 rounding, never fused into an FMA (GCC contracts by default where FMA exists).

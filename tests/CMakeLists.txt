@@ -43,7 +43,9 @@ add_executable(blockflow_tests
   cvode_test.cpp
   ivp_test.cpp
 )
-target_link_libraries(blockflow_tests PRIVATE blockflow::core blockflow::blocks blockflow_twins
+# The static engine (after the blocks, which need it): the tests reach functions
+# libblockflow.so does not export.
+target_link_libraries(blockflow_tests PRIVATE blockflow::blocks blockflow_core_static blockflow_twins
                       Catch2::Catch2)
 # The run plan is the engine's own (core/src/plan), tested without running a model.
 target_include_directories(blockflow_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
@@ -107,6 +109,11 @@ add_test(NAME plugin_compilers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_compilers_test.sh $<TARGET_FILE:blockflow>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_plugins)
 
+# libblockflow.so exports its public headers' declarations, and only those.
+add_test(NAME exported_symbols
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:blockflow_core>
+                 ${PROJECT_SOURCE_DIR}/core/exported_symbols.txt)
+
 # Install, then build examples/plugins/ out of tree against the installed package.
 add_test(NAME install_and_build_example_plugin
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
@@ -114,6 +121,6 @@ add_test(NAME install_and_build_example_plugin
 # Soak: 10^7 steps of Figure 1 without memory growth. Label "soak": scripts/test leaves it
 # out, .ci/run runs it.
 add_executable(soak_test soak_test.cpp)
-target_link_libraries(soak_test PRIVATE blockflow::core blockflow::blocks)
+target_link_libraries(soak_test PRIVATE blockflow::blocks blockflow_core_static)
 add_test(NAME soak COMMAND soak_test ${PROJECT_SOURCE_DIR}/diagrams/rbf_pid_lugre.xml 1e7)
 set_tests_properties(soak PROPERTIES LABELS soak)

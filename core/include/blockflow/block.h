@@ -28,7 +28,10 @@
 #include <Eigen/Core>
 
 #include "blockflow/detail/block_internals.h"
+#include "blockflow/export.h"
 #include "blockflow/sample_time.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -403,3 +406,5 @@ class Block : public detail::ArenaAllocated {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

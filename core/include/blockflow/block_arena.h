@@ -13,6 +13,10 @@
 #include <memory>
 #include <vector>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 class BlockArena {
@@ -63,3 +67,5 @@ class BlockArena {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -8,8 +8,11 @@
 #include <vector>
 
 #include "blockflow/diagram.h"
+#include "blockflow/export.h"
 #include "blockflow/model.h"
 #include "blockflow/registry.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -47,3 +50,5 @@ struct ExecutionOrder {
 ExecutionOrder sort_by_feedthrough(int block_count, const std::vector<std::pair<int, int>>& edges);
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -13,7 +13,10 @@
 #include <thread>
 #include <vector>
 
+#include "blockflow/export.h"
 #include "blockflow/log_sink.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -82,3 +85,5 @@ class CsvWriter final : public LogSink {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "blockflow/error.h"
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -167,3 +170,5 @@ DiagramDefinition load_diagram_file(const std::string& path);
 DiagramDefinition load_diagram_text(const std::string& text, const std::string& file_name);
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -5,6 +5,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 // A file's name, kept once per process however many places name it: a 300 000-block
@@ -118,3 +122,5 @@ inline std::string describe_exception() {
 }
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -11,6 +11,10 @@
 
 #include <Eigen/Core>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 // Named values visible to expressions: numbers, and vectors or matrices that a block's
@@ -69,3 +73,5 @@ class ExpressionScope {
 std::vector<std::string> split_top_level(std::string_view text, char separator);
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -7,6 +7,10 @@
 #include <string_view>
 #include <vector>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 class LogSink {
@@ -42,3 +46,5 @@ class SignalTable final : public LogSink {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

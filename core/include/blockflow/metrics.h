@@ -31,6 +31,10 @@
 #include <string_view>
 #include <vector>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 enum class Reduction {
@@ -134,3 +138,5 @@ struct MetricValue {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

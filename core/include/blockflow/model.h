@@ -14,9 +14,12 @@
 #include "blockflow/block_arena.h"
 #include "blockflow/diagram.h"
 #include "blockflow/error.h"
+#include "blockflow/export.h"
 #include "blockflow/metrics.h"
 #include "blockflow/sample_time.h"
 #include "blockflow/solver.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -180,3 +183,5 @@ struct CompiledModel {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

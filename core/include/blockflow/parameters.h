@@ -11,6 +11,9 @@
 #include <Eigen/Core>
 
 #include "blockflow/error.h"
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -80,3 +83,5 @@ class ParameterValues {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -7,7 +7,10 @@
 #include <string_view>
 #include <vector>
 
+#include "blockflow/export.h"
 #include "blockflow/registry.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -28,3 +31,5 @@ void load_plugin(BlockRegistry& registry, const std::string& file);
 std::vector<std::string> plugins_on_path(std::string_view search_path);
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -9,8 +9,11 @@
 #include <vector>
 
 #include "blockflow/block.h"
+#include "blockflow/export.h"
 #include "blockflow/parameters.h"
 #include "blockflow/text.h"
+
+BLOCKFLOW_API_BEGIN
 
 namespace blockflow {
 
@@ -66,3 +69,5 @@ class BlockRegistry {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

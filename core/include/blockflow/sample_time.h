@@ -6,6 +6,10 @@
 
 #include <Eigen/Core>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 class SampleTime {
@@ -72,3 +76,5 @@ inline bool same_time(double a, double b) {
 }
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -34,16 +34,20 @@
 #include <functional>
 #include <memory>
 
+#include "blockflow/export.h"
 #include "blockflow/log_sink.h"
 #include "blockflow/metrics.h"
 #include "blockflow/model.h"
 #include "blockflow/solver.h"
 
-namespace blockflow {
-
-namespace detail {
+// The engine's own: not exported (declared before BLOCKFLOW_API_BEGIN).
+namespace blockflow::detail {
 class Executor;
 }
+
+BLOCKFLOW_API_BEGIN
+
+namespace blockflow {
 
 struct RunSummary {
   double end_time = 0;
@@ -97,3 +101,5 @@ class Simulation {
 };
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

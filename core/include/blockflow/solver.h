@@ -14,6 +14,10 @@
 #include <string_view>
 #include <vector>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 // States [begin, end) of a system's state vector.
@@ -183,3 +187,5 @@ bool is_error_controlled(std::string_view name);
 bool integrates_algebraic_variables(std::string_view name);
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

@@ -8,6 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow {
 
 // The names in `candidates` closest to `name` (edit distance, case-insensitive), for "did
@@ -36,3 +40,5 @@ std::optional<std::pair<double, double>> number_range(std::string_view text);
 std::string join(const std::vector<std::string>& parts, std::string_view separator);
 
 }  // namespace blockflow
+
+BLOCKFLOW_API_END

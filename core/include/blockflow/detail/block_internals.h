@@ -6,6 +6,10 @@
 #include <cstddef>
 #include <new>
 
+#include "blockflow/export.h"
+
+BLOCKFLOW_API_BEGIN
+
 namespace blockflow::detail {
 
 // What the Contexts of every block share. The first fields change from one evaluation to
@@ -42,3 +46,5 @@ class ArenaAllocated {
 };
 
 }  // namespace blockflow::detail
+
+BLOCKFLOW_API_END
