@@ -9,9 +9,11 @@
 namespace blockflow::runner {
 
 void add_plugin_option(CLI::App& command, std::vector<std::string>& plugins) {
-  command.add_option("--plugin", plugins,
-                     "load block types from a shared library (repeatable; also every *.so in "
-                     "the directories of BLOCKFLOW_PLUGIN_PATH)");
+  command
+      .add_option("--plugin", plugins,
+                  "load block types from a shared library (repeatable; also every *.so in "
+                  "the directories of BLOCKFLOW_PLUGIN_PATH)")
+      ->allow_extra_args(false);  // one file each: `--plugin P diagram.xml` keeps its diagram
 }
 
 BlockRegistry make_registry(const std::vector<std::string>& plugins) {
@@ -26,7 +28,8 @@ BlockRegistry make_registry(const std::vector<std::string>& plugins) {
 void add_diagram_options(CLI::App& command, DiagramOptions& options, bool simulation_options) {
   command.add_option("diagram", options.diagram, "the diagram file (XML)")->required();
   add_plugin_option(command, options.plugins);
-  command.add_option("--set", options.sets, "override a diagram parameter: NAME=EXPR");
+  command.add_option("--set", options.sets, "override a diagram parameter: NAME=EXPR")
+      ->allow_extra_args(false);
   command.add_option("--algebraic-loops", options.algebraic_loops,
                      "solve (by Newton's method, the default) or error (refuse the diagram)");
   if (simulation_options) {

@@ -84,11 +84,11 @@ check "... naming the block and the plugin file" \
 diagram output.xml ThrowingOutput
 check "a block throwing at run time exits 1" test "$(status_of "$blockflow" run output.xml $throwing -o output.csv)" = 1
 check "... naming block, plugin file, time and what" \
-  grep -q "^output.xml:5: error: block 'probe' (ThrowingOutput, plugin throwing_blocks (.*throwing_blocks.so)) threw at t = 0.5: output() is out of its depth$" err.txt
+  grep -q "^output.xml:5: error: block 'probe' (ThrowingOutput, plugin throwing_blocks (.*throwing_blocks.so)) failed at t = 0.5: output() is out of its depth$" err.txt
 check "... keeping the rows before it" test "$(tail -2 output.csv.partial | head -1)" = "0.4,0.4"
 diagram integer.xml ThrowingInteger
 check "a block throwing a non-exception exits 1" test "$(status_of "$blockflow" run integer.xml $throwing -o integer.csv)" = 1
-check "... and says so" grep -q "threw at t = 0: an exception that is not a std::exception" err.txt
+check "... and says so" grep -q "failed at t = 0: an exception that is not a std::exception" err.txt
 
 # The C boundary (c_boundary_plugin.c): structs of a newer minor version, NULL optional
 # functions, and a failure reported through host->error() in each of a block's functions.
@@ -117,7 +117,8 @@ check "... its zero crossing located where y = 1/4, at t = 1/sqrt(2)" \
   awk -F, '{ d = $1 - sqrt(0.5) } d * d < 1e-16 { found = 1 } END { exit !found }' none.csv
 for case in "create:2:create() was told to fail" \
             "parameter:2:this phase is a parameter error" \
-            "configure:2:the block was told to fail here"; do
+            "configure:2:the block was told to fail here" \
+            "misuse:2:set_size(42, ...): no such size"; do
   phase=${case%%:*}; rest=${case#*:}; status=${rest%%:*}; message=${rest#*:}
   reporting "$phase.xml" "$phase"
   check "$phase: exits $status" test "$(status_of "$blockflow" run "$phase.xml" $c_boundary -o "$phase.csv")" = "$status"
@@ -136,6 +137,9 @@ check "... output: at the time it failed" grep -q "failed at t = 0.5:" <(reporti
 reporting silent.xml silent
 check "a function failing without a message: exits 1" test "$(status_of "$blockflow" run silent.xml $c_boundary -o silent.csv)" = 1
 check "... and says which function" grep -q "failed at t = 0: initialize() returned BF_ERROR without saying why$" err.txt
+
+check "--plugin before the diagram leaves the diagram its own" \
+  test "$(status_of "$blockflow" run --plugin "$plugins/c_boundary.so" none.xml -o before.csv)" = 0
 
 # A C++ plugin block computes what the built-in blocks do, to the last bit.
 cp "$here/plugins/lag_compare.xml" lag.xml

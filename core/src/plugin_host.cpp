@@ -29,7 +29,6 @@ struct CallRecord {
 // A block type as the host keeps it: the plugin's vtable copied (the part of it this
 // version knows, the rest zero), and the kinds of its parameters.
 struct PluginType {
-  std::string name;
   const bf_block_type* descriptor;  // the plugin's own, handed back to create()
   bf_block_vtable vtable{};
   std::vector<std::pair<std::string, ParameterKind>> parameters;
@@ -53,6 +52,7 @@ struct bf_configuration {
   blockflow::detail::CallRecord record;
   blockflow::Configuration* configuration;  // null in infer_output_widths()
   blockflow::detail::PluginBlock* block;
+  bool misused = false;  // a set_size() or set_flag() of no kind this host knows
 };
 struct bf_context {
   blockflow::detail::CallRecord record;
@@ -75,8 +75,9 @@ static_assert(std::is_standard_layout_v<bf_registration> && std::is_standard_lay
               "error() reads a handle's first member through the handle's address");
 
 // A plugin's call returned `status`: nothing, or the exception that says why. Run-time
-// failures name the block at the engine's level (faults.cpp); compile-time ones are the
-// block's parameter or port errors when the plugin said BF_ERROR.
+// failures name the block at the engine's level (faults.cpp: "failed at t = ..."); at
+// compile time BF_ERROR is the block's verdict on its parameters or ports (BlockError),
+// BF_EXCEPTION a fault in its code.
 [[noreturn]] void fail(int status, const CallRecord& record, const char* function,
                        bool compile_time) {
   std::string message = record.said
@@ -85,9 +86,9 @@ static_assert(std::is_standard_layout_v<bf_registration> && std::is_standard_lay
                                   (status == BF_ERROR ? std::string("BF_ERROR")
                                                       : "status " + std::to_string(status)) +
                                   " without saying why";
+  if (!compile_time) throw PluginCallFailed(message);
   if (status == BF_EXCEPTION) throw std::runtime_error(message);
-  if (compile_time) throw BlockError(message, record.parameter);
-  throw PluginCallFailed(message);
+  throw BlockError(message, record.parameter);
 }
 
 inline void check(int status, const CallRecord& record, const char* function,
@@ -113,7 +114,7 @@ class PluginBlock final : public Block {
   void infer_output_widths(std::span<const int> inputs, std::span<int> outputs) const override {
     const bf_block_vtable& v = type_->vtable;
     if (v.infer_output_widths == nullptr) return Block::infer_output_widths(inputs, outputs);
-    bf_configuration call{{}, nullptr, const_cast<PluginBlock*>(this)};
+    bf_configuration call{{}, nullptr, const_cast<PluginBlock*>(this), false};
     check(v.infer_output_widths(instance_, &call, inputs.data(), static_cast<int>(inputs.size()),
                                 outputs.data(), static_cast<int>(outputs.size())),
           call.record, "infer_output_widths", true);
@@ -121,8 +122,9 @@ class PluginBlock final : public Block {
 
   void configure(Configuration& config) override {
     if (type_->vtable.configure == nullptr) return Block::configure(config);
-    bf_configuration call{{}, &config, this};
-    check(type_->vtable.configure(instance_, &call), call.record, "configure", true);
+    bf_configuration call{{}, &config, this, false};
+    const int status = type_->vtable.configure(instance_, &call);
+    check(call.misused ? BF_ERROR : status, call.record, "configure", true);
   }
   // The default configure(), for the host's default_configure().
   void configure_by_default(Configuration& config) { Block::configure(config); }
@@ -327,7 +329,8 @@ void host_set_size(bf_configuration* c, int size, int n) {
       config->set_zero_crossing_count(n);
       break;
     default:
-      break;
+      c->record.say(("set_size(" + std::to_string(size) + ", ...): no such size").c_str());
+      c->misused = true;
   }
 }
 
@@ -345,7 +348,8 @@ void host_set_flag(bf_configuration* c, int flag) {
       config->set_supplies_jacobian();
       break;
     default:
-      break;
+      c->record.say(("set_flag(" + std::to_string(flag) + "): no such flag").c_str());
+      c->misused = true;
   }
 }
 
@@ -398,44 +402,34 @@ const double* host_continuous_state(const bf_context* c, int* size) {
 
 double* host_vector(const bf_context* c, int which, int* size) {
   const Context& context = *c->context;
-  double* data = nullptr;
-  Eigen::Index n = 0;
+  struct Slice {
+    double* data = nullptr;
+    Eigen::Index size = 0;
+  } slice;
+  const auto of = [](Context::Vector v) { return Slice{v.data(), v.size()}; };
   switch (which) {
     case BF_CONTINUOUS_STATE:
-      n = context.continuous_state().size();
-      data = c->writable_state;
-      break;
-    case BF_DERIVATIVES:
-      if (c->in_derivatives) {
-        auto v = context.derivatives();
-        data = v.data();
-        n = v.size();
+      if (c->writable_state != nullptr) {
+        slice = {c->writable_state, context.continuous_state().size()};
       }
       break;
-    case BF_DISCRETE_STATE: {
-      auto v = context.discrete_state();
-      data = v.data();
-      n = v.size();
+    case BF_DERIVATIVES:
+      if (c->in_derivatives) slice = of(context.derivatives());
       break;
-    }
-    case BF_MODES: {
-      auto v = context.modes();
-      data = v.data();
-      n = v.size();
+    case BF_DISCRETE_STATE:
+      slice = of(context.discrete_state());
       break;
-    }
-    case BF_SCRATCH: {
-      auto v = context.scratch();
-      data = v.data();
-      n = v.size();
+    case BF_MODES:
+      slice = of(context.modes());
       break;
-    }
+    case BF_SCRATCH:
+      slice = of(context.scratch());
+      break;
     default:
       break;
   }
-  if (data == nullptr) n = 0;
-  if (size != nullptr) *size = static_cast<int>(n);
-  return data;
+  if (size != nullptr) *size = slice.data != nullptr ? static_cast<int>(slice.size) : 0;
+  return slice.data;
 }
 
 void host_stop_run(const bf_context* c) {
@@ -521,7 +515,6 @@ BlockType type_of(const bf_block_type* theirs, int index) {
   const std::string of = "block type '" + name + "'";
   if (t.vtable == nullptr) refuse(of + " has no vtable");
   auto type = std::make_shared<PluginType>();
-  type->name = name;
   type->descriptor = theirs;
   type->vtable =
       known_part(t.vtable, offsetof(bf_block_vtable, output) + sizeof(void*), of + "'s vtable");
@@ -533,9 +526,10 @@ BlockType type_of(const bf_block_type* theirs, int index) {
   }
 
   auto counted = [&](int count, const void* array, const char* what) {
-    if (count < 0 || count > kMaxPorts || (count > 0 && array == nullptr)) {
-      refuse(of + " declares " + std::to_string(count) + " " + what + " at " +
-             (array == nullptr ? "NULL" : "an address"));
+    if (count < 0 || count > kMaxPorts)
+      refuse(of + " declares " + std::to_string(count) + " " + what);
+    if (count > 0 && array == nullptr) {
+      refuse(of + " declares " + std::to_string(count) + " " + what + " but gives them as NULL");
     }
     return static_cast<std::size_t>(count);
   };
@@ -545,11 +539,14 @@ BlockType type_of(const bf_block_type* theirs, int index) {
   result.zero_crossings = text_of(t.zero_crossings);
   for (std::size_t i = 0; i < counted(t.parameter_count, t.parameters, "parameters"); ++i) {
     const bf_parameter_spec& p = t.parameters[i];
-    if (p.name == nullptr || *p.name == '\0')
+    if (p.name == nullptr || *p.name == '\0') {
       refuse(of + ": parameter " + std::to_string(i) + " has no name");
+    }
     if (p.kind < BF_SCALAR || p.kind > BF_TEXT) {
       refuse(of + ": parameter '" + p.name + "' has no kind " + std::to_string(p.kind));
     }
+    static_assert(static_cast<int>(ParameterKind::kText) == BF_TEXT &&
+                  static_cast<int>(ParameterKind::kScalar) == BF_SCALAR);
     const auto kind = static_cast<ParameterKind>(p.kind);
     ParameterSpec spec{p.name, kind, std::nullopt, text_of(p.doc)};
     if (p.default_value != nullptr) spec.default_value = p.default_value;
@@ -582,10 +579,6 @@ BlockType type_of(const bf_block_type* theirs, int index) {
 }
 
 }  // namespace
-
-const bf_host& plugin_host() {
-  return kHost;
-}
 
 void register_plugin(BlockRegistry& registry, const BlockOrigin& origin, const bf_plugin& theirs) {
   // Only what every version has (abi_version, struct_size) is read before the version is

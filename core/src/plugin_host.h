@@ -10,15 +10,12 @@
 
 namespace blockflow::detail {
 
-// A plugin's function returned BF_ERROR at run time, saying why: the block "failed", where
-// an exception escaping its code (BF_EXCEPTION) "threw".
+// A plugin's function did not return BF_OK at run time: the block "failed" (where a built-in
+// block's exception "threw"), with what the plugin said.
 class PluginCallFailed : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-// The table of functions every plugin is given.
-const bf_host& plugin_host();
 
 // Checks the descriptor (version, sizes, required functions), calls its open() and adds its
 // block types to `registry` under `origin`, all or nothing (register_blocks). Throws

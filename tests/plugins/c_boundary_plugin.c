@@ -1,7 +1,8 @@
 /* The C boundary as the plugin tests probe it, in C99:
  *   "Reporting": fails, saying why through host->error(), in the function its `phase`
  *     parameter names (create, parameter, configure, initialize, output, update,
- *     derivatives, zero_crossings, reset, jacobian), or "silent" (BF_ERROR unexplained);
+ *     derivatives, zero_crossings, reset, jacobian), or "silent" (BF_ERROR unexplained),
+ *     or "misuse" (asks configure() for a size of no kind);
  *     else it integrates its input (x' = u, y = x).
  *   "Grown": a passthrough whose descriptor, type and vtable are larger than this ABI's (as a
  *     newer minor version's would be) and whose optional functions are all NULL.
@@ -60,6 +61,9 @@ static void reporting_destroy(void* block) {
 static int reporting_configure(void* block, bf_configuration* c) {
   if (strcmp(((const Reporting*)block)->phase, "configure") == 0) {
     return fails_in(block, c, "configure");
+  }
+  if (strcmp(((const Reporting*)block)->phase, "misuse") == 0) {
+    host->set_size(c, 42, 1); /* no such size: refused, though configure() says BF_OK */
   }
   host->set_size(c, BF_CONTINUOUS_STATE_SIZE, 1);
   host->set_size(c, BF_DISCRETE_STATE_SIZE, 1);

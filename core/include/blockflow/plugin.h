@@ -15,7 +15,10 @@
 // No C++ type, exception or allocation crosses to blockflow, so a plugin built with another
 // compiler, standard library or Eigen runs in any blockflow of the same ABI major version.
 // Its names live in an inline namespace of their own, never blockflow's internal ones: do
-// not include blockflow's other headers in a plugin.
+// not include blockflow's other headers in a plugin. The small types block.h, registry.h,
+// parameters.h and error.h also declare (DependsOn, ParameterSpec, BlockType, BlockError,
+// ...) are declared here again on purpose, the same to their users: a plugin compiled
+// against the engine's own would depend on its layout.
 //
 // What the C boundary does not carry: ParameterValues::numbers_in_scope() (for a block that
 // compiles its own expressions), and SampleTime's hit arithmetic (a plugin declares one).

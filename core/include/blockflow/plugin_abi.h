@@ -240,7 +240,7 @@ typedef struct bf_plugin {
   uint32_t abi_version; /* BF_ABI_VERSION the plugin was built with */
   uint32_t struct_size; /* sizeof(bf_plugin) of the plugin */
   const char* name;     /* what diagrams name in <requires plugin="NAME"/> */
-  const char* version;  /* the plugin's own, for messages */
+  const char* version;  /* the plugin's own version, or NULL (blockflow does not show it yet) */
   /* Called once, before the types are read; may be NULL. */
   int (*open)(const bf_host* host, bf_registration* call);
   int (*type_count)(void);
