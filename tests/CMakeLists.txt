@@ -33,6 +33,7 @@ add_executable(blockflow_tests
   metrics_test.cpp
   paper_test.cpp
   pid_test.cpp
+  plugin_host_test.cpp
   run_layout_test.cpp
   run_plan_test.cpp
   solver_test.cpp
@@ -53,6 +54,10 @@ target_include_directories(blockflow_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/sr
 target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    BLOCKFLOW_BINARY="$<TARGET_FILE:blockflow>")
 add_dependencies(blockflow_tests blockflow)
+# The plugins tests/plugin_host_test.cpp loads (tests/plugins/).
+target_compile_definitions(blockflow_tests PRIVATE
+                           BLOCKFLOW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test_plugins")
+add_dependencies(blockflow_tests c_boundary_plugin failing_open_plugin)
 # --warn NoTests: a name that reaches Catch mangled (CMake reads an unbalanced '[' in a
 # test's name as the start of a bracket argument) matches nothing, which must fail.
 catch_discover_tests(blockflow_tests EXTRA_ARGS --warn NoTests)
@@ -108,11 +113,15 @@ add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGE
 add_test(NAME plugin_compilers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_compilers_test.sh $<TARGET_FILE:blockflow>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_plugins)
+set_tests_properties(plugin_compilers PROPERTIES SKIP_RETURN_CODE 77)  # no clang++
 
-# libblockflow.so exports its public headers' declarations, and only those.
-add_test(NAME exported_symbols
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:blockflow_core>
-                 ${PROJECT_SOURCE_DIR}/core/exported_symbols.txt)
+# libblockflow.so exports its public headers' declarations, and only those. The list is
+# GCC's over libstdc++ (the names' std:: types are the standard library's).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME exported_symbols
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh
+                   $<TARGET_FILE:blockflow_core> ${PROJECT_SOURCE_DIR}/core/exported_symbols.txt)
+endif()
 
 # Install, then build examples/plugins/ out of tree against the installed package.
 add_test(NAME install_and_build_example_plugin

@@ -18,7 +18,7 @@ unset BLOCKFLOW_PLUGIN_PATH
 includes="-I$src/core/include -I/usr/include/eigen3"
 if ! command -v clang++ >/dev/null; then
   echo "skipped: no clang++ (scripts/setup installs it)"
-  exit 0
+  exit 77  # ctest: skipped
 fi
 toolchains=("clang++ -stdlib=libstdc++")
 if echo '#include <vector>' | clang++ -stdlib=libc++ -x c++ -fsyntax-only - 2>/dev/null; then
@@ -60,6 +60,21 @@ for toolchain in "${toolchains[@]}"; do
   check "... giving the built-in blocks' numbers exactly" \
     awk -F, 'NR > 1 && $2 != $3 { bad = 1 } END { exit bad || NR < 10 }' lag.$tag.csv
 done
+
+# Built without -fvisibility=hidden, as a careless build would: plugin.h keeps its own layer
+# hidden, so two such plugins in one process keep their own registries and host pointers.
+for plugin in friction_models:examples/plugins/stribeck_friction.cpp lag:tests/plugins/lag_plugin.cpp; do
+  name=${plugin%%:*}
+  check "clang++ builds $name with default visibility" clang++ -std=c++20 -O2 -shared -fPIC \
+    $includes "$src/${plugin#*:}" -o "$name.visible.so"
+  check "... exporting blockflow_plugin only" exports_only_entry "$name.visible.so"
+done
+check "two such plugins load into one blockflow" test "$(status_of "$blockflow" run lag.xml \
+  --plugin lag.visible.so --plugin friction_models.visible.so -q -o both.csv)" = 0
+check "... each with its own types" test "$(status_of "$blockflow" run \
+  "$src/examples/plugins/coulomb_servo.xml" --plugin lag.visible.so \
+  --plugin friction_models.visible.so -q -o both_friction.csv)" = 0
+check "... and numbers" cmp -s friction.reference.csv both_friction.csv
 
 for cc in cc clang; do
   check "$cc -std=c99 -Wall -Wextra -pedantic builds the C example without a warning" \

@@ -57,6 +57,7 @@ for case in "wrong_abi:the plugin was built for plugin ABI 999.0; this blockflow
             "former_interface:built for blockflow's former C++ plugin interface; rebuild it" \
             "null_output:registering the library's block types failed: block type 'NoOutput' has no output() (a required function is NULL)" \
             "failing_open:registering the library's block types failed: the licence server is unreachable" \
+            "tiny_descriptor:the descriptor is 8 bytes, too small for plugin ABI 1 (at least" \
             "duplicate_type:the library registers the block type 'Gain', which the built-in library already has" \
             "throwing_register:registering the library's block types failed: the plugin's registration gave up" \
             "nonexistent:cannot load the plugin"; do
@@ -140,6 +141,41 @@ check "... and says which function" grep -q "failed at t = 0: initialize() retur
 
 check "--plugin before the diagram leaves the diagram its own" \
   test "$(status_of "$blockflow" run --plugin "$plugins/c_boundary.so" none.xml -o before.csv)" = 0
+
+# Per-output feedthrough through the plugin layer: a state-computed output fed back is no
+# loop, the direct one is.
+split() {  # split FILE OUTPUT: PluginSplit's OUTPUT fed back to its input through a Gain
+  cat >"$1" <<XML
+<diagram name="${1%.xml}" format="1">
+  <simulation stop="1" solver="dopri5" algebraic_loops="error"/>
+  <block type="Sine" name="u"/>
+  <block type="Sum" name="sum" signs="++"/>
+  <block type="PluginSplit" name="split"/>
+  <block type="Gain" name="back" gain="0.5"/>
+  <connect from="u" to="sum.1"/>
+  <connect from="back" to="sum.2"/>
+  <connect from="sum" to="split"/>
+  <connect from="split.$2" to="back"/>
+  <log signal="split.held" name="held"/>
+</diagram>
+XML
+}
+split held.xml held
+check "an output declared DependsOn::nothing() fed back is no loop" \
+  test "$(status_of "$blockflow" run held.xml --plugin "$plugins/lag.so" -o held.csv)" = 0
+split now.xml now
+check "the direct output fed back is one" \
+  test "$(status_of "$blockflow" validate now.xml --plugin "$plugins/lag.so")" = 2
+check "... named as such" grep -q "algebraic loop" err.txt
+
+# Several plugins in one process, C and C++, and a sweep on threads over a C block.
+check "five plugins load side by side" test "$(status_of "$blockflow" run held.xml \
+  --plugin "$plugins/lag.so" --plugin "$plugins/good.so" --plugin "$plugins/throwing_blocks.so" \
+  --plugin "$plugins/c_boundary.so" --plugin "$plugins/thermostat.so" -o five.csv)" = 0
+check "a sweep on 2 threads runs a C plugin's blocks" test "$(status_of "$blockflow" sweep \
+  "$here/../examples/plugins/thermostat_room.xml" --plugin "$plugins/thermostat.so" \
+  --vary outside=0:5:20 --jobs 2 -o sweep.csv)" = 0
+check "... a row per point" test "$(wc -l <sweep.csv)" = 6
 
 # A C++ plugin block computes what the built-in blocks do, to the last bit.
 cp "$here/plugins/lag_compare.xml" lag.xml

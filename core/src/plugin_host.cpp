@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <type_traits>
 #include <vector>
 
@@ -20,10 +22,19 @@ struct CallRecord {
   std::string parameter;  // the attribute a create() error points at, if any
   bool said = false;
 
-  void say(const char* text) {
-    message = text != nullptr ? text : "";
+  // NULL or "" says nothing. Never throws: it is called from the plugin's C frames.
+  void say(const char* text) noexcept {
+    if (text == nullptr || *text == '\0') return;
+    try {
+      message = text;
+    } catch (...) {
+      message.clear();  // out of memory: the host's own words will do
+      return;
+    }
     said = true;
+    parameter.clear();
   }
+  void say(const std::string& text) noexcept { say(text.c_str()); }
 };
 
 // A block type as the host keeps it: the plugin's vtable copied (the part of it this
@@ -64,6 +75,7 @@ struct bf_context {
 struct bf_jacobian {
   blockflow::detail::CallRecord record;
   blockflow::BlockJacobian* jacobian;
+  bool lost = false;  // an entry could not be kept (out of memory)
 };
 
 namespace blockflow::detail {
@@ -164,9 +176,10 @@ class PluginBlock final : public Block {
   bool jacobian(const Context& c, BlockJacobian& jacobian) const override {
     if (type_->vtable.jacobian == nullptr) return false;
     bf_context call{{}, &c, nullptr, false, this};
-    bf_jacobian partials{{}, &jacobian};
+    bf_jacobian partials{{}, &jacobian, false};
     int given = 0;
     check(type_->vtable.jacobian(instance_, &call, &partials, &given), call.record, "jacobian");
+    if (partials.lost) fail(BF_ERROR, partials.record, "jacobian", false);
     return given != 0;
   }
 
@@ -182,30 +195,43 @@ CallRecord& record_of(const void* call) {
   return *static_cast<CallRecord*>(const_cast<void*>(call));
 }
 
-void host_error(const void* call, const char* message) {
+void host_error(const void* call, const char* message) noexcept {
   if (call != nullptr) record_of(call).say(message);
 }
 
-// Runs `declare` (which may throw BlockError), recording a failure: -1 then.
-template <typename Declare>
-int declaring(bf_setup* setup, Declare declare) {
+// Runs `body`, recording why if it throws (a refused declaration, or out of memory): a host
+// function returns to the plugin's C frames, never unwinds into them. Whether it ran.
+template <typename Body>
+bool recorded(CallRecord& record, Body&& body) noexcept {
   try {
-    return declare();
+    body();
+    return true;
   } catch (const std::exception& e) {
-    setup->record.say(e.what());
-    return -1;
+    record.say(e.what());
+  } catch (...) {
+    record.say("an exception that is not a std::exception");
   }
+  return false;
 }
 
-int host_parameter(const bf_setup* setup, const char* name, bf_parameter_value* value) {
+// A declaration: the port's index, or -1 after recording why.
+template <typename Declare>
+int declaring(bf_setup* setup, Declare declare) noexcept {
+  int port = -1;
+  recorded(setup->record, [&] { port = declare(); });
+  return port;
+}
+
+int host_parameter(const bf_setup* setup, const char* name, bf_parameter_value* value) noexcept {
   const auto& specs = setup->type->parameters;
   const auto spec = std::find_if(specs.begin(), specs.end(),
                                  [&](const auto& s) { return name != nullptr && s.first == name; });
   if (spec == specs.end() || value == nullptr) {
-    const_cast<bf_setup*>(setup)->record.say(("parameter(\"" +
-                                              std::string(name != nullptr ? name : "(null)") +
-                                              "\"): the block type declares no such parameter")
-                                                 .c_str());
+    CallRecord& record = const_cast<bf_setup*>(setup)->record;
+    recorded(record, [&] {
+      record.say("parameter(\"" + std::string(name != nullptr ? name : "(null)") +
+                 "\"): the block type declares no such parameter");
+    });
     return BF_ERROR;
   }
   bf_parameter_value v{};
@@ -226,23 +252,25 @@ int host_parameter(const bf_setup* setup, const char* name, bf_parameter_value* 
   return BF_OK;
 }
 
-const char* host_diagram_file(const bf_setup* setup, int* line) {
+const char* host_diagram_file(const bf_setup* setup, int* line) noexcept {
   const SourceLocation& where = setup->values->where();
   if (line != nullptr) *line = where.line;
   return where.file.empty() ? nullptr : where.file.c_str();
 }
 
-void host_parameter_error(const bf_setup* setup, const char* parameter, const char* message) {
+void host_parameter_error(const bf_setup* setup, const char* parameter,
+                          const char* message) noexcept {
   CallRecord& record = const_cast<bf_setup*>(setup)->record;
   record.say(message);
-  record.parameter = parameter != nullptr ? parameter : "";
+  recorded(record, [&] { record.parameter = parameter != nullptr ? parameter : ""; });
 }
 
 std::string name_of(const char* name) {
   return name != nullptr ? name : "";
 }
 
-int host_declare_input(bf_setup* setup, const char* name, int width, int direct_feedthrough) {
+int host_declare_input(bf_setup* setup, const char* name, int width,
+                       int direct_feedthrough) noexcept {
   return declaring(setup, [&] {
     return setup->block->declare_input(
         name_of(name), width, direct_feedthrough ? Feedthrough::kDirect : Feedthrough::kNone);
@@ -250,30 +278,37 @@ int host_declare_input(bf_setup* setup, const char* name, int width, int direct_
 }
 
 int host_declare_output(bf_setup* setup, const char* name, int width, const int* depends_on,
-                        int depends_on_count) {
+                        int depends_on_count) noexcept {
   return declaring(setup, [&] {
-    if (depends_on == nullptr) return setup->block->declare_output(name_of(name), width);
-    if (depends_on_count < 0 || depends_on_count > kMaxPorts) {
-      throw BlockError("declare_output: depends_on_count is " + std::to_string(depends_on_count));
+    if (depends_on_count == BF_DIRECT_INPUTS) {
+      return setup->block->declare_output(name_of(name), width);
     }
-    return setup->block->declare_output(
-        name_of(name), width,
-        DependsOn::inputs(std::vector<int>(depends_on, depends_on + depends_on_count)));
+    if (depends_on_count < 0 || depends_on_count > kMaxPorts ||
+        (depends_on_count > 0 && depends_on == nullptr)) {
+      throw BlockError("declare_output('" + name_of(name) + "'): depends_on_count is " +
+                       std::to_string(depends_on_count) +
+                       (depends_on == nullptr ? " with depends_on NULL" : ""));
+    }
+    const int* end = depends_on_count > 0 ? depends_on + depends_on_count : depends_on;
+    return setup->block->declare_output(name_of(name), width,
+                                        DependsOn::inputs(std::vector<int>(depends_on, end)));
   });
 }
 
-int host_declare_state_output(bf_setup* setup, const char* name, int first_state, int width) {
+int host_declare_state_output(bf_setup* setup, const char* name, int first_state,
+                              int width) noexcept {
   return declaring(
       setup, [&] { return setup->block->declare_state_output(name_of(name), first_state, width); });
 }
 
-int host_declare_algebraic_output(bf_setup* setup, const char* name, int residual, int width) {
+int host_declare_algebraic_output(bf_setup* setup, const char* name, int residual,
+                                  int width) noexcept {
   return declaring(setup, [&] {
     return setup->block->declare_algebraic_output(name_of(name), residual, width);
   });
 }
 
-int host_declare_sample_time(bf_setup* setup, int kind, double period, double offset) {
+int host_declare_sample_time(bf_setup* setup, int kind, double period, double offset) noexcept {
   const int status = declaring(setup, [&] {
     switch (kind) {
       case BF_CONTINUOUS:
@@ -296,20 +331,20 @@ int host_declare_sample_time(bf_setup* setup, int kind, double period, double of
   return status == 0 ? BF_OK : BF_ERROR;
 }
 
-int host_input_count(const bf_configuration* c) {
+int host_input_count(const bf_configuration* c) noexcept {
   return c->configuration != nullptr ? c->configuration->input_count() : 0;
 }
-int host_output_count(const bf_configuration* c) {
+int host_output_count(const bf_configuration* c) noexcept {
   return c->configuration != nullptr ? c->configuration->output_count() : 0;
 }
-int host_input_width(const bf_configuration* c, int port) {
+int host_input_width(const bf_configuration* c, int port) noexcept {
   return port >= 0 && port < host_input_count(c) ? c->configuration->input_width(port) : 0;
 }
-int host_output_width(const bf_configuration* c, int port) {
+int host_output_width(const bf_configuration* c, int port) noexcept {
   return port >= 0 && port < host_output_count(c) ? c->configuration->output_width(port) : 0;
 }
 
-void host_set_size(bf_configuration* c, int size, int n) {
+void host_set_size(bf_configuration* c, int size, int n) noexcept {
   Configuration* config = c->configuration;
   if (config == nullptr) return;
   switch (size) {
@@ -329,12 +364,13 @@ void host_set_size(bf_configuration* c, int size, int n) {
       config->set_zero_crossing_count(n);
       break;
     default:
-      c->record.say(("set_size(" + std::to_string(size) + ", ...): no such size").c_str());
+      recorded(c->record,
+               [&] { c->record.say("set_size(" + std::to_string(size) + ", ...): no such size"); });
       c->misused = true;
   }
 }
 
-void host_set_flag(bf_configuration* c, int flag) {
+void host_set_flag(bf_configuration* c, int flag) noexcept {
   Configuration* config = c->configuration;
   if (config == nullptr) return;
   switch (flag) {
@@ -348,33 +384,32 @@ void host_set_flag(bf_configuration* c, int flag) {
       config->set_supplies_jacobian();
       break;
     default:
-      c->record.say(("set_flag(" + std::to_string(flag) + "): no such flag").c_str());
+      recorded(c->record,
+               [&] { c->record.say("set_flag(" + std::to_string(flag) + "): no such flag"); });
       c->misused = true;
   }
 }
 
-int host_default_configure(bf_configuration* c) {
-  if (c->configuration == nullptr) return BF_ERROR;
-  try {
-    c->block->configure_by_default(*c->configuration);
-    return BF_OK;
-  } catch (const std::exception& e) {
-    c->record.say(e.what());
+int host_default_configure(bf_configuration* c) noexcept {
+  if (c->configuration == nullptr) {
+    c->record.say("default_configure() is for configure() only");
     return BF_ERROR;
   }
+  return recorded(c->record, [&] { c->block->configure_by_default(*c->configuration); }) ? BF_OK
+                                                                                         : BF_ERROR;
 }
 
-double host_time(const bf_context* c) {
+double host_time(const bf_context* c) noexcept {
   return c->context->time();
 }
 
-int host_flags(const bf_context* c) {
+int host_flags(const bf_context* c) noexcept {
   const Context& context = *c->context;
   return (context.major_step() ? BF_MAJOR_STEP : 0) | (context.hold_mode() ? BF_HOLD_MODE : 0) |
          (context.after_crossing() ? BF_AFTER_CROSSING : 0);
 }
 
-const double* host_input(const bf_context* c, int port, int* width) {
+const double* host_input(const bf_context* c, int port, int* width) noexcept {
   if (port < 0 || static_cast<std::size_t>(port) >= c->block->inputs().size()) {
     if (width != nullptr) *width = 0;
     return nullptr;
@@ -384,7 +419,7 @@ const double* host_input(const bf_context* c, int port, int* width) {
   return values.data();
 }
 
-double* host_output(const bf_context* c, int port, int* width) {
+double* host_output(const bf_context* c, int port, int* width) noexcept {
   if (port < 0 || static_cast<std::size_t>(port) >= c->block->outputs().size()) {
     if (width != nullptr) *width = 0;
     return nullptr;
@@ -394,13 +429,13 @@ double* host_output(const bf_context* c, int port, int* width) {
   return values.data();
 }
 
-const double* host_continuous_state(const bf_context* c, int* size) {
+const double* host_continuous_state(const bf_context* c, int* size) noexcept {
   const auto x = c->context->continuous_state();
   if (size != nullptr) *size = static_cast<int>(x.size());
   return x.data();
 }
 
-double* host_vector(const bf_context* c, int which, int* size) {
+double* host_vector(const bf_context* c, int which, int* size) noexcept {
   const Context& context = *c->context;
   struct Slice {
     double* data = nullptr;
@@ -432,23 +467,25 @@ double* host_vector(const bf_context* c, int which, int* size) {
   return slice.data;
 }
 
-void host_stop_run(const bf_context* c) {
+void host_stop_run(const bf_context* c) noexcept {
   c->context->stop_run();
 }
 
 void host_add_partial(bf_jacobian* j, int of_port, int of_element, int by_port, int by_element,
-                      double value) {
+                      double value) noexcept {
   BlockJacobian& jacobian = *j->jacobian;
   // The engine checks every entry's range against the block's ports and states.
-  if (of_port == BF_STATE && by_port == BF_STATE) {
-    jacobian.derivative_by_state(of_element, by_element, value);
-  } else if (of_port == BF_STATE) {
-    jacobian.derivative_by_input(of_element, by_port, by_element, value);
-  } else if (by_port == BF_STATE) {
-    jacobian.output_by_state(of_port, of_element, by_element, value);
-  } else {
-    jacobian.output_by_input(of_port, of_element, by_port, by_element, value);
-  }
+  j->lost |= !recorded(j->record, [&] {
+    if (of_port == BF_STATE && by_port == BF_STATE) {
+      jacobian.derivative_by_state(of_element, by_element, value);
+    } else if (of_port == BF_STATE) {
+      jacobian.derivative_by_input(of_element, by_port, by_element, value);
+    } else if (by_port == BF_STATE) {
+      jacobian.output_by_state(of_port, of_element, by_element, value);
+    } else {
+      jacobian.output_by_input(of_port, of_element, by_port, by_element, value);
+    }
+  });
 }
 
 const bf_host kHost = {
@@ -578,6 +615,26 @@ BlockType type_of(const bf_block_type* theirs, int index) {
   return result;
 }
 
+// What a plugin's open() returned: it is called once per process, however many registries
+// load the plugin (from whichever thread is first).
+struct Opened {
+  int status = BF_OK;
+  std::string message;
+};
+
+const Opened& open_once(const bf_plugin& theirs, const bf_plugin& plugin) {
+  static std::mutex mutex;
+  static std::map<const bf_plugin*, Opened> opened;  // by the plugin's own descriptor
+  const std::lock_guard lock(mutex);
+  const auto [it, first] = opened.try_emplace(&theirs);
+  if (first) {
+    bf_registration call{};
+    it->second.status = plugin.open(&kHost, &call);
+    if (call.record.said) it->second.message = call.record.message;
+  }
+  return it->second;
+}
+
 }  // namespace
 
 void register_plugin(BlockRegistry& registry, const BlockOrigin& origin, const bf_plugin& theirs) {
@@ -603,11 +660,10 @@ void register_plugin(BlockRegistry& registry, const BlockOrigin& origin, const b
   if (named.name.empty()) throw DiagramError({origin.file, 0}, "the plugin has an empty name");
   register_blocks(registry, named, [&](BlockRegistry& staged) {
     if (plugin.open != nullptr) {
-      bf_registration call{};
-      const int status = plugin.open(&kHost, &call);
-      if (status != BF_OK) {
-        refuse(call.record.said ? call.record.message
-                                : "open() returned status " + std::to_string(status));
+      const Opened& opened = open_once(theirs, plugin);
+      if (opened.status != BF_OK) {
+        refuse(!opened.message.empty() ? opened.message
+                                       : "open() returned status " + std::to_string(opened.status));
       }
     }
     if (plugin.type_count == nullptr || plugin.type == nullptr) {

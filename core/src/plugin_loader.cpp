@@ -82,7 +82,7 @@ void load_plugin(BlockRegistry& registry, const std::string& file) {
     dlclose(library);
     fail(file, std::string(BF_PLUGIN_ENTRY) + "() returned NULL");
   }
-  // Not closed if registering fails: an exception's message may still be the plugin's data.
+  // Not closed when registering fails either: its open() may have handed out what it set up.
   detail::register_plugin(registry, {"", canonical}, *descriptor);
   // Never dlclose()d: the registry's factories, and every block they make, are its code.
 }

@@ -55,7 +55,8 @@ static int create(const bf_host* host, const bf_block_type* type, bf_setup* setu
     host->parameter_error(setup, "high", "needs low < high (the hysteresis band)");
     return BF_ERROR;
   }
-  /* Neither output reads the input at the same instant: no direct feedthrough. */
+  /* Neither output reads the input at the same instant: no direct feedthrough, and the
+   * heater depends on no input (0 of them; BF_DIRECT_INPUTS would say "the direct ones"). */
   if (host->declare_input(setup, "ambient", 1, 0) < 0 ||
       host->declare_state_output(setup, "T", 0, 1) < 0 ||
       host->declare_output(setup, "heater", 1, NULL, 0) < 0 ||

@@ -4,7 +4,7 @@
 enable_language(C)
 set(cxx_plugins good wrong_abi missing_entry former_interface duplicate_type throwing_register
     throwing_blocks marker lag)
-set(c_plugins c_boundary null_output failing_open)
+set(c_plugins c_boundary null_output failing_open tiny_descriptor)
 foreach(name ${cxx_plugins} ${c_plugins})
   if(name IN_LIST c_plugins)
     add_library(${name}_plugin MODULE ${name}_plugin.c)

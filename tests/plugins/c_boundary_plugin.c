@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const bf_host* host;
+static const bf_host* host; /* from open(): the same for the whole process */
 
 typedef struct Reporting {
   char phase[32];
@@ -30,7 +30,6 @@ static int reporting_create(const bf_host* h, const bf_block_type* type, bf_setu
   bf_parameter_value phase;
   Reporting* b;
   (void)type;
-  host = h;
   phase.struct_size = sizeof phase;
   if (h->parameter(setup, "phase", &phase) != BF_OK) return BF_ERROR;
   if (strcmp(phase.text, "create") == 0) {
@@ -43,7 +42,7 @@ static int reporting_create(const bf_host* h, const bf_block_type* type, bf_setu
   }
   if (h->parameter(setup, "no_such_parameter", &phase) == BF_OK) return BF_ERROR;
   if (h->declare_input(setup, "u", 1, 1) < 0 || h->declare_state_output(setup, "y", 0, 1) < 0 ||
-      h->declare_output(setup, "crossed", 1, NULL, 0) < 0) {
+      h->declare_output(setup, "crossed", 1, NULL, 0) < 0) { /* on its state alone */
     return BF_ERROR;
   }
   b = malloc(sizeof *b);
@@ -135,10 +134,9 @@ static const bf_port_doc reporting_outputs[] = {{"y", "the integral of u"},
 /* --- Grown: every struct larger than this version's, as a newer minor version's. --- */
 static int grown_create(const bf_host* h, const bf_block_type* type, bf_setup* setup, void** out) {
   (void)type;
-  host = h;
   *out = NULL; /* nothing of its own to keep: destroy() is not called */
   return h->declare_input(setup, "u", BF_INHERITED_WIDTH, 1) < 0 ||
-                 h->declare_output(setup, "y", BF_INHERITED_WIDTH, NULL, 0) < 0
+                 h->declare_output(setup, "y", BF_INHERITED_WIDTH, NULL, BF_DIRECT_INPUTS) < 0
              ? BF_ERROR
              : BF_OK;
 }
@@ -187,9 +185,13 @@ typedef struct {
 } grown_plugin_t;
 
 static int open_plugin(const bf_host* h, bf_registration* call) {
+  static int opened;
   bf_block_type* t;
-  (void)call;
   host = h;
+  if (opened++) { /* blockflow calls it once per process, however many registries load it */
+    h->error(call, "open() was called twice");
+    return BF_ERROR;
+  }
   t = &types[0].known;
   t->struct_size = sizeof(bf_block_type);
   t->name = "Reporting";

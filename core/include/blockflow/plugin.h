@@ -40,8 +40,16 @@
 
 #include "blockflow/plugin_abi.h"
 
+// Hidden, whatever the plugin's build says: two plugins' copies of this layer (its host
+// pointer, its registry) must never be merged by the dynamic loader.
+#if defined(__GNUC__)
+#define BLOCKFLOW_PLUGIN_LAYER __attribute__((visibility("hidden")))
+#else
+#define BLOCKFLOW_PLUGIN_LAYER
+#endif
+
 namespace blockflow {
-inline namespace plugin_v1 {
+inline namespace plugin_v1 BLOCKFLOW_PLUGIN_LAYER {
 
 inline constexpr int kInheritedWidth = BF_INHERITED_WIDTH;
 
@@ -117,6 +125,9 @@ class SampleTime {
   }
   // A `sample_time` parameter: "PERIOD" or "PERIOD, OFFSET".
   static SampleTime periodic(const Eigen::VectorXd& value) {
+    if (value.size() == 1 && value[0] == -1) {
+      throw BlockError("sample_time -1 (inherited) is not for this block: it needs its period");
+    }
     if (value.size() < 1 || value.size() > 2 || !(value[0] > 0)) {
       throw BlockError("sample_time must be a positive period, or PERIOD, OFFSET");
     }
@@ -125,6 +136,10 @@ class SampleTime {
   // The same, or -1: inherited.
   static SampleTime periodic_or_inherited(const Eigen::VectorXd& value) {
     if (value.size() == 1 && value[0] == -1) return inherited();
+    if (value.size() < 1 || value.size() > 2 || !(value[0] > 0)) {
+      throw BlockError(
+          "sample_time must be a positive period, or PERIOD, OFFSET, or -1 (inherited)");
+    }
     return periodic(value);
   }
   Kind kind() const { return kind_; }
@@ -246,8 +261,8 @@ class Context {
     double* values = detail::host->output(context_, port, &width);
     return Vector(values, width);
   }
-  double input_value(int port) const { return *detail::host->input(context_, port, nullptr); }
-  double& output_value(int port) const { return *detail::host->output(context_, port, nullptr); }
+  double input_value(int port) const { return *port_data(detail::host->input, "input", port); }
+  double& output_value(int port) const { return *port_data(detail::host->output, "output", port); }
 
   bool major_step() const { return (detail::host->flags(context_) & BF_MAJOR_STEP) != 0; }
   bool hold_mode() const { return (detail::host->flags(context_) & BF_HOLD_MODE) != 0; }
@@ -267,6 +282,18 @@ class Context {
  protected:
   friend struct detail::Thunks;
   explicit Context(bf_context* context) : context_(context) {}
+  // A port's first element: a port the block lacks, or an empty one, is an error, not a read
+  // through NULL.
+  template <typename Data>
+  Data* port_data(Data* (*get)(const bf_context*, int, int*), const char* what, int port) const {
+    int width = 0;
+    Data* data = get(context_, port, &width);
+    if (data == nullptr || width == 0) {
+      throw std::out_of_range(std::string(what) + " " + std::to_string(port) +
+                              (data == nullptr ? ": the block has no such port" : " is empty"));
+    }
+    return data;
+  }
   Vector vector(int which) const {
     int size = 0;
     double* v = detail::host->vector(context_, which, &size);
@@ -400,8 +427,8 @@ class Block {
                      DependsOn depends_on = DependsOn::direct_inputs()) {
     const std::vector<int>& on = depends_on.indices();
     const int port = declared(detail::host->declare_output(
-        setup(), name.c_str(), width, depends_on.on_direct_inputs() ? nullptr : on.data(),
-        static_cast<int>(on.size())));
+        setup(), name.c_str(), width, on.data(),
+        depends_on.on_direct_inputs() ? BF_DIRECT_INPUTS : static_cast<int>(on.size())));
     outputs_.push_back({std::move(name), width, Feedthrough::kDirect});
     return port;
   }
@@ -482,7 +509,7 @@ namespace detail {
 // The C functions of every C++ block type: each calls the Block's method inside guarded().
 struct Thunks {
   static int create(const bf_host* h, const bf_block_type* type, bf_setup* setup, void** out) {
-    host = h;
+    (void)h;  // the same as open()'s
     const BlockType& block_type = *static_cast<const BlockType*>(type->data);
     try {
       bf_setup* const outer = current_setup;
@@ -572,33 +599,27 @@ inline const bf_block_vtable vtable = {
     Thunks::derivatives,         Thunks::zero_crossings, Thunks::reset,      Thunks::jacobian,
 };
 
-// The plugin's one registry and registration, made at its first open().
+// The plugin's one registry, filled by its registration in open() (which blockflow calls
+// once per process).
 struct Library {
   RegisterBlocks registration = nullptr;
   BlockRegistry registry;
-  bool opened = false;
-  int status = BF_OK;
-  std::string message;
 };
 inline Library library;
 
 inline int open(const bf_host* h, bf_registration* call) {
   host = h;
-  if (!library.opened) {
-    library.opened = true;
-    try {
-      library.registration(library.registry);
-    } catch (const std::exception& e) {
-      library.status = BF_EXCEPTION;
-      library.message = e.what();
-    } catch (...) {
-      library.status = BF_EXCEPTION;
-      library.message = "an exception that is not a std::exception";
-    }
+  std::string why;
+  try {
+    library.registration(library.registry);
+    return BF_OK;
+  } catch (const std::exception& e) {
+    why = e.what();
+  } catch (...) {
+    why = "an exception that is not a std::exception";
   }
-  // Said again to a second registry that loads the plugin.
-  if (library.status != BF_OK) host->error(call, library.message.c_str());
-  return library.status;
+  host->error(call, why.c_str());
+  return BF_EXCEPTION;
 }
 
 inline const bf_plugin* describe(const char* name, RegisterBlocks registration) {
@@ -649,7 +670,7 @@ inline void BlockRegistry::add(BlockType type) {
   entries_.push_back(std::move(entry));
 }
 
-}  // namespace plugin_v1
+}  // namespace BLOCKFLOW_PLUGIN_LAYER
 }  // namespace blockflow
 
 // Defines the entry point of a plugin called NAME (a string literal: what diagrams name in

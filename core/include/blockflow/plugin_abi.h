@@ -6,7 +6,15 @@
  *
  * A plugin is a shared library that exports one function, blockflow_plugin(), returning a
  * descriptor. The host (blockflow) checks the descriptor's abi_version and struct_size
- * before it calls anything else, then calls open() once, then reads the block types.
+ * before it calls anything else, then calls open() once per process (a second registry
+ * loading the plugin hears the first call's result), then reads the block types. The
+ * descriptor, its block types, their vtables and arrays must stay valid while the plugin
+ * is loaded (static data).
+ *
+ * Threads: create() and every run-time function may be called on several threads at once
+ * (a sweep compiles and runs a model per thread), each call with its own handle. A plugin
+ * keeps nothing it changes in static data; the host pointer it is given is the same for
+ * the whole process (keep it from open(), or in each block).
  *
  * Every function of the plugin returns a status: BF_OK, or BF_ERROR after saying why with
  * host->error(call, message), where `call` is the handle the function was given. The host
@@ -16,8 +24,11 @@
  * (a field moved or removed, a meaning changed); the minor version when something is added
  * at the end of a struct (whose struct_size tells the reader how much of it there is).
  * A plugin of another major version is refused; one of a newer minor version is accepted,
- * the host reading the part of each struct it knows. A plugin that uses a host function
- * added after 1.0 checks host->abi_version (or host->struct_size) first. */
+ * the host reading the part of each struct it knows, and never calling a vtable entry it
+ * does not know. A plugin that uses a host function, an enum value or a flag added after
+ * 1.0 checks host->abi_version (or host->struct_size) first. bf_parameter_spec and
+ * bf_port_doc are arrays without a struct_size: they stay as they are in major version 1
+ * (what they lack would come as a new array). */
 #ifndef BLOCKFLOW_PLUGIN_ABI_H
 #define BLOCKFLOW_PLUGIN_ABI_H
 
@@ -51,6 +62,8 @@ enum {
 
 /* A port width inherited from what drives the port (or, for an output, from the inputs). */
 #define BF_INHERITED_WIDTH (-1)
+/* declare_output's depends_on_count for "every direct-feedthrough input" (the default). */
+#define BF_DIRECT_INPUTS (-1)
 /* In a partial derivative (add_partial): the block's continuous state instead of a port. */
 #define BF_STATE (-1)
 
@@ -105,7 +118,8 @@ typedef struct bf_context bf_context;             /* the run-time calls: one eva
 typedef struct bf_jacobian bf_jacobian;           /* jacobian(): where the partials go */
 typedef struct bf_block_type bf_block_type;       /* below: the plugin's own */
 
-/* A parameter's value (host->parameter). The caller sets struct_size. */
+/* A parameter's value (host->parameter). The caller sets struct_size to the size it has;
+ * the host fills that much at most and sets struct_size to what it filled. */
 typedef struct bf_parameter_value {
   uint32_t struct_size;
   int kind;              /* a bf_parameter_kind */
@@ -121,23 +135,23 @@ typedef struct bf_host {
   uint32_t struct_size; /* sizeof(bf_host) of the host */
 
   /* Says why the function that got `call` (any handle above) is about to return BF_ERROR.
-   * The last message said for a call is the one reported. */
+   * The last message said for a call is the one reported; NULL or "" says nothing. */
   void (*error)(const void* call, const char* message);
 
   /* --- create() --------------------------------------------------------------------- */
   /* A parameter the block type declared, by name: BF_OK, or BF_ERROR for a name it did not
    * declare. */
   int (*parameter)(const bf_setup* setup, const char* name, bf_parameter_value* value);
-  /* Where the block was written: the diagram file (NULL outside a diagram) and its line, for
-   * a block that reads a file named relative to the diagram. */
+  /* Where the block was written: the diagram file (NULL outside a diagram; valid during
+   * create()) and its line, for a block that reads a file named relative to the diagram. */
   const char* (*diagram_file)(const bf_setup* setup, int* line);
   /* Says why create() is about to return BF_ERROR, pointing at `parameter`'s attribute. */
   void (*parameter_error)(const bf_setup* setup, const char* parameter, const char* message);
   /* Ports, in order, as blockflow::Block's declare_* (block.h). Each returns the port's
    * 0-based index, or -1 after recording why (return BF_ERROR then). */
   int (*declare_input)(bf_setup* setup, const char* name, int width, int direct_feedthrough);
-  /* depends_on: the inputs the output depends on at the same instant; NULL (count ignored)
-   * for every direct-feedthrough input. */
+  /* depends_on: the depends_on_count inputs the output depends on at the same instant (none:
+   * 0, depends_on may be NULL), or BF_DIRECT_INPUTS for every direct-feedthrough input. */
   int (*declare_output)(bf_setup* setup, const char* name, int width, const int* depends_on,
                         int depends_on_count);
   int (*declare_state_output)(bf_setup* setup, const char* name, int first_state, int width);
@@ -241,7 +255,7 @@ typedef struct bf_plugin {
   uint32_t struct_size; /* sizeof(bf_plugin) of the plugin */
   const char* name;     /* what diagrams name in <requires plugin="NAME"/> */
   const char* version;  /* the plugin's own version, or NULL (blockflow does not show it yet) */
-  /* Called once, before the types are read; may be NULL. */
+  /* Called once per process, before the types are read; may be NULL. */
   int (*open)(const bf_host* host, bf_registration* call);
   int (*type_count)(void);
   const bf_block_type* (*type)(int index);
