@@ -8,11 +8,13 @@ set -euo pipefail
 library=$1
 list=$2
 
-# Demangled, blockflow's own names only: the standard library's templates instantiated for
-# blockflow's types come and go with the optimizer's inlining.
+# Demangled, blockflow's own names defined by the library (nm's T, D, B, R): what its
+# sources define out of line. Vague-linkage symbols (weak, unique: vtables and typeinfo of
+# inline classes, templates, inline functions' statics) are left out: they come and go with
+# the optimizer's inlining and the sanitizers, and are defined wherever they are used.
 exported() {
-  nm -D --defined-only "$library" | awk '{ print $3 }' | c++filt |
-    grep -E '^((typeinfo|typeinfo name|vtable|VTT|guard variable) for )?blockflow::' |
+  nm -D --defined-only "$library" | awk '$2 ~ /^[TDBR]$/ { print $3 }' | c++filt |
+    grep -E '^((typeinfo|typeinfo name|vtable|VTT|guard variable) for |(non-)?virtual thunk to )?blockflow::' |
     LC_ALL=C sort -u
 }
 
