@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "block_failed.h"
 #include "blockflow/block.h"
 #include "blockflow/model.h"
 #include "blockflow/solver.h"
@@ -29,9 +30,9 @@ class AnalyticJacobian {
   using BlockPartials = std::function<bool(int block, BlockJacobian& partials)>;
 
   // An entry a block gave outside its ports, its state, or what its output depends on.
-  class BadEntry : public std::logic_error {
+  class BadEntry : public BlockFailed {
    public:
-    BadEntry(int block, const std::string& message) : std::logic_error(message), block(block) {}
+    BadEntry(int block, const std::string& message) : BlockFailed(message), block(block) {}
     int block;
   };
 

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "block_failed.h"
 #include "blockflow/error.h"
 #include "blockflow/plugin_loader.h"
 
@@ -98,7 +99,7 @@ static_assert(std::is_standard_layout_v<bf_registration> && std::is_standard_lay
                                   (status == BF_ERROR ? std::string("BF_ERROR")
                                                       : "status " + std::to_string(status)) +
                                   " without saying why";
-  if (!compile_time) throw PluginCallFailed(message);
+  if (!compile_time) throw BlockFailed(message);
   if (status == BF_EXCEPTION) throw std::runtime_error(message);
   throw BlockError(message, record.parameter);
 }
@@ -126,7 +127,7 @@ class PluginBlock final : public Block {
   void infer_output_widths(std::span<const int> inputs, std::span<int> outputs) const override {
     const bf_block_vtable& v = type_->vtable;
     if (v.infer_output_widths == nullptr) return Block::infer_output_widths(inputs, outputs);
-    bf_configuration call{{}, nullptr, const_cast<PluginBlock*>(this), false};
+    bf_configuration call{{}, nullptr, nullptr, false};  // for error() only
     check(v.infer_output_widths(instance_, &call, inputs.data(), static_cast<int>(inputs.size()),
                                 outputs.data(), static_cast<int>(outputs.size())),
           call.record, "infer_output_widths", true);

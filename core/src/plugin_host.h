@@ -2,20 +2,10 @@
 // made into the registry's, each block a Block whose methods call the plugin's functions.
 #pragma once
 
-#include <stdexcept>
-#include <string>
-
 #include "blockflow/plugin_abi.h"
 #include "blockflow/registry.h"
 
 namespace blockflow::detail {
-
-// A plugin's function did not return BF_OK at run time: the block "failed" (where a built-in
-// block's exception "threw"), with what the plugin said.
-class PluginCallFailed : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Checks the descriptor (version, sizes, required functions), calls its open() and adds its
 // block types to `registry` under `origin`, all or nothing (register_blocks). Throws

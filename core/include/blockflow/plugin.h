@@ -523,12 +523,12 @@ struct Thunks {
       block->setup_ = nullptr;
       *out = block.release();
       return BF_OK;
-    } catch (const BlockError& e) {
+    } catch (const BlockError& e) {  // may name the parameter whose attribute is at fault
       host->parameter_error(setup, e.parameter().empty() ? nullptr : e.parameter().c_str(),
                             e.what());
       return BF_ERROR;
     } catch (...) {
-      return guarded(setup, [] { throw; });
+      return guarded(setup, [] { throw; });  // the rest, as every thunk's
     }
   }
   static void destroy(void* block) { delete static_cast<Block*>(block); }

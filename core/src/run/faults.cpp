@@ -4,9 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "analytic_jacobian.h"
+#include "block_failed.h"
 #include "blockflow/error.h"
-#include "plugin_host.h"
 #include "run/executor.h"
 
 namespace blockflow::detail {
@@ -95,9 +94,7 @@ void Executor::block_threw() const {
   const char* what = "threw";
   try {
     throw;
-  } catch (const AnalyticJacobian::BadEntry&) {
-    what = "failed";
-  } catch (const PluginCallFailed&) {
+  } catch (const BlockFailed&) {
     what = "failed";
   } catch (...) {
   }
