@@ -179,9 +179,9 @@ Context BlockHarness::context(std::vector<SignalSlice>& ports, detail::Evaluatio
   const auto whole = [](const std::vector<double>& v) {
     return SignalSlice{0, static_cast<int>(v.size())};
   };
-  const detail::Placement placed =
-      detail::place(ports, inputs_, outputs_,
-                    {whole(continuous_state), whole(discrete_state), whole(modes), whole(scratch)});
+  const detail::Placement placed = detail::place(
+      ports, inputs_, outputs_,
+      {whole(continuous_state), whole(discrete_state), whole(modes), whole(scratch), {}});
   evaluation.time = t;
   evaluation.state = continuous_state.data();
   evaluation.derivatives = derivative.data();

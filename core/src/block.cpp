@@ -30,7 +30,8 @@ Placement place(std::vector<SignalSlice>& ports, std::span<const SignalSlice> in
   const std::size_t first_output = ports.size();
   ports.insert(ports.end(), outputs.begin(), outputs.end());
   std::size_t first_state = 0;  // the shared empty ones
-  const SignalSlice own[] = {states.continuous, states.discrete, states.modes, states.scratch};
+  const SignalSlice own[] = {states.continuous, states.discrete, states.modes, states.scratch,
+                             states.resource};
   static_assert(std::size(own) == kSharedStateSlices);
   if (std::any_of(std::begin(own), std::end(own), [](SignalSlice s) { return s.width > 0; })) {
     first_state = ports.size();

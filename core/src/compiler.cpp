@@ -926,6 +926,7 @@ class Compiler {
       cb.updated_at_major_steps = config.updated_at_major_steps();
       cb.resets_state = config.resets_state();
       cb.supplies_jacobian = config.supplies_jacobian();
+      if (config.holds_run_resource()) cb.resource = model_.resource_count++;
       cb.zero_crossing_count = config.zero_crossing_count();
       cb.zero_crossing_offset =
           append(model_.zero_crossing_size, cb.zero_crossing_count, "zero crossings");

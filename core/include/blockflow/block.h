@@ -94,6 +94,14 @@ struct SignalSlice {
   int width = 0;
 };
 
+// What a block holds for the length of one run that is not numbers (Drake's abstract state):
+// an imported model's instance, an open file. Made by Block::make_run_resource() at the
+// start of each run and destroyed at its end, so that runs on several threads hold their own.
+class RunResource {
+ public:
+  virtual ~RunResource() = default;
+};
+
 // A block's view of the run at one evaluation: time, inputs, outputs and its own states.
 //
 // What a block keeps from one call to the next lives in the run, in one of three kinds:
@@ -105,7 +113,7 @@ struct SignalSlice {
 //                       a sign), held while hold_mode() is true
 // and scratch() is none of them: what output() leaves for derivatives() or update() of the
 // same evaluation, which follow it (an intermediate result computed once). Each is as large
-// as configure() declared.
+// as configure() declared. resource() is the block's RunResource, if it holds one.
 class Context {
  public:
   using ConstVector = Eigen::Map<const Eigen::VectorXd>;
@@ -153,6 +161,11 @@ class Context {
   Vector discrete_state() const { return slice_of(evaluation_->discrete_state, kDiscrete); }
   Vector modes() const { return slice_of(evaluation_->modes, kModes); }
   Vector scratch() const { return slice_of(evaluation_->scratch, kScratch); }
+  // The run's object of a block that set_holds_run_resource(); else null.
+  RunResource* resource() const {
+    const SignalSlice& s = ports_[states_ + kResource];
+    return s.width > 0 ? evaluation_->resources[s.offset] : nullptr;
+  }
 
  private:
   friend struct detail::ContextAccess;
@@ -166,7 +179,7 @@ class Context {
 
   const SignalSlice& input_slice(int port) const { return ports_[-1 - port]; }
   // The block's slices after its ports, in this order (see detail/context_layout.h).
-  enum Kept { kContinuous, kDiscrete, kModes, kScratch };
+  enum Kept { kContinuous, kDiscrete, kModes, kScratch, kResource };
   // The block's part of one of the run's per-block vectors.
   Vector slice_of(double* run_vector, Kept kind) const {
     const SignalSlice& s = ports_[states_ + kind];
@@ -275,6 +288,8 @@ class Configuration {
   void set_resets_state() { resets_state_ = true; }
   // The block gives its partial derivatives (Block::jacobian).
   void set_supplies_jacobian() { supplies_jacobian_ = true; }
+  // The block holds an object for each run (Block::make_run_resource).
+  void set_holds_run_resource() { holds_run_resource_ = true; }
   int continuous_state_size() const { return continuous_size_; }
   int discrete_state_size() const { return discrete_size_; }
   int mode_count() const { return mode_count_; }
@@ -283,6 +298,7 @@ class Configuration {
   bool updated_at_major_steps() const { return updated_at_major_steps_; }
   bool resets_state() const { return resets_state_; }
   bool supplies_jacobian() const { return supplies_jacobian_; }
+  bool holds_run_resource() const { return holds_run_resource_; }
 
  private:
   std::span<const int> inputs_;
@@ -295,6 +311,7 @@ class Configuration {
   bool updated_at_major_steps_ = false;
   bool resets_state_ = false;
   bool supplies_jacobian_ = false;
+  bool holds_run_resource_ = false;
 };
 
 // Its allocation functions place a compiled model's blocks side by side (block_arena.h).
@@ -329,6 +346,9 @@ class Block : public detail::ArenaAllocated {
   // and nothing else: the engine calls them in whatever order and as often as its schedules
   // need, relying on that.
   //
+  // Blocks that set_holds_run_resource(): what Context::resource() gives in one run, made at
+  // its start before initialize() and destroyed when it ends (returned, stopped or failed).
+  virtual std::unique_ptr<RunResource> make_run_resource() const { return nullptr; }
   // Sets the initial states, at the start of each run (modes and scratch start at 0).
   virtual void initialize(InitialContext&) const {}
   // Computes the outputs (at every major step for continuous blocks, at each hit for

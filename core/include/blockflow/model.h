@@ -62,6 +62,7 @@ struct CompiledBlock {
   bool updated_at_major_steps = false;  // see Configuration::set_updated_at_major_steps
   bool resets_state = false;            // see Configuration::set_resets_state
   bool supplies_jacobian = false;       // see Block::jacobian
+  int resource = -1;  // its index among the run's resources (Block::make_run_resource), or -1
   // The innermost conditional subsystem it is in (CompiledModel::conditional_subsystems).
   int conditional_subsystem = -1;
 };
@@ -155,6 +156,7 @@ struct CompiledModel {
   int mode_count = 0;
   int scratch_size = 0;
   int zero_crossing_size = 0;
+  int resource_count = 0;  // blocks that hold a RunResource
 
   double start_time = 0;
   double stop_time = 10;

@@ -167,8 +167,12 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
                            {{b.continuous_offset, b.continuous_size},
                             {b.discrete_offset, b.discrete_size},
                             {b.mode_offset, b.mode_count},
-                            {b.scratch_offset, b.scratch_size}}));
+                            {b.scratch_offset, b.scratch_size},
+                            {std::max(b.resource, 0), b.resource >= 0 ? 1 : 0}}));
   }
+  resources_.resize(static_cast<std::size_t>(model.resource_count));
+  resource_pointers_.assign(resources_.size(), nullptr);
+  evaluation_.resources = resource_pointers_.data();
   evaluation_.signals = signals_.data();
   evaluation_.discrete_state = discrete_state_.data();
   evaluation_.modes = modes_.data();
@@ -285,6 +289,11 @@ void Executor::write_row(LogSink& log, double t) {
 RunSummary Executor::run(LogSink* log, const Simulation::Progress& progress) {
   calling_block_ = nullptr;
   for (auto& loop : loop_solvers_) loop->restart();
+  // A run's resources last as long as it does, whichever way it ends.
+  struct ReleaseResources {
+    Executor& e;
+    ~ReleaseResources() { e.release_resources(); }
+  } release{*this};
   try {
     RunSummary summary = run_steps(log, progress);
     for (const auto& loop : loop_solvers_) {
@@ -487,7 +496,27 @@ const CompiledBlock& Executor::block_of(const void* ports) const {
   return model_.blocks[b];
 }
 
+void Executor::release_resources() {
+  // Last made, first destroyed, as a scope's objects are.
+  for (std::size_t i = resources_.size(); i-- > 0;) {
+    resource_pointers_[i] = nullptr;
+    resources_[i].reset();
+  }
+}
+
 void Executor::initialize_blocks() {
+  release_resources();  // a run's Jacobian at the start (start_jacobian) may have left them
+  for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+    const int r = model_.blocks[b].resource;
+    if (r < 0) continue;
+    try {
+      resources_[r] = calls_[b].block->make_run_resource();
+    } catch (...) {
+      if (calling_block_ == nullptr) calling_block_ = calls_[b].block;
+      throw;
+    }
+    resource_pointers_[r] = resources_[r].get();
+  }
   // The one call that writes the continuous state: through a Context that allows it.
   for (BlockCall& c : calls_) {
     InitialContext initial = ContextAccess::initial(c.context);

@@ -117,7 +117,9 @@ class Executor {
   void call_part(const StagePart& part, int stage, bool outputs_current);
   RunSummary run_steps(LogSink* log, const Simulation::Progress& progress);
   OdeSystem& continuous_system();  // what the solver integrates
+  // Makes the run's resources (Block::make_run_resource), then initializes every block.
   void initialize_blocks();
+  void release_resources();
   // A major step's outputs, check, row and metrics; between hits also the step updates (at
   // a hit the updates are the caller's).
   void major_step_at_hit(double t, LogSink* log, bool first);
@@ -212,8 +214,10 @@ class Executor {
   std::vector<double> signals_;
   std::vector<double> continuous_state_;
   std::vector<double> discrete_state_;
-  std::vector<double> modes_, scratch_;  // per run, as the states (see Context)
-  std::vector<char> hit_;                // per rate: hit at the current major step
+  std::vector<double> modes_, scratch_;                  // per run, as the states (see Context)
+  std::vector<std::unique_ptr<RunResource>> resources_;  // per block that holds one
+  std::vector<RunResource*> resource_pointers_;          // what Contexts read
+  std::vector<char> hit_;                                // per rate: hit at the current major step
   // Every block's inputs and outputs, side by side, and the states of those that have them
   // (see Context).
   std::vector<SignalSlice> ports_;

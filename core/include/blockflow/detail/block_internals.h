@@ -10,13 +10,17 @@
 
 BLOCKFLOW_API_BEGIN
 
+namespace blockflow {
+class RunResource;
+}
+
 namespace blockflow::detail {
 
 // What the Contexts of every block share. The first fields change from one evaluation to
 // the next: `state` and `derivatives` are the whole continuous state (and its derivative)
 // the call sees (a solver stage's, or the run's); `derivatives` may be null outside
 // derivative calls. The others are fixed for a run: the signal buffer (which the ports are
-// slices of) and the run's discrete states, modes and scratch.
+// slices of) and the run's discrete states, modes, scratch and resources.
 struct Evaluation {
   double time = 0;
   double* state = nullptr;
@@ -28,6 +32,8 @@ struct Evaluation {
   double* discrete_state = nullptr;
   double* modes = nullptr;
   double* scratch = nullptr;
+  // Per block that holds one, its RunResource (Context::resource).
+  RunResource* const* resources = nullptr;
   // Where Context::stop_run() leaves the ports of the block that asked (null: no run).
   const void** stop = nullptr;
 };

@@ -4,9 +4,10 @@
 // A Context is built once per block for a run and read at every call, so it is small: a
 // run of 100 000 blocks reads its Contexts from memory at every pass. It points at the
 // block's outputs in the run's array of slices, with its inputs just before them, last
-// first (input i at ports[-1 - i]: no count to read); ports[states] to ports[states + 3]
-// are its continuous state, discrete state, modes and scratch, as slices of the run's
-// vectors of each (for a block with none of them, four empty slices the blocks share). The
+// first (input i at ports[-1 - i]: no count to read); ports[states] to ports[states + 4]
+// are its continuous state, discrete state, modes, scratch and resource, as slices of the
+// run's vectors of each (a resource's: its index, width 1; for a block with none of them,
+// five empty slices the blocks share). The
 // continuous state's offset is also kept in the Context, in what would be padding: an
 // element of the state (x[0], dx[1]) is then found without reading its slice.
 #pragma once
@@ -21,10 +22,10 @@ namespace blockflow::detail {
 
 // A block's slices of the run's per-block vectors, in the order they follow its outputs.
 struct BlockStates {
-  SignalSlice continuous, discrete, modes, scratch;
+  SignalSlice continuous, discrete, modes, scratch, resource;
 };
 // The shared empty BlockStates that `ports` begins with.
-inline constexpr std::size_t kSharedStateSlices = 4;
+inline constexpr std::size_t kSharedStateSlices = 5;
 
 struct Placement {
   std::size_t outputs;  // index of its first output in `ports`
