@@ -66,7 +66,7 @@ TEST_CASE("every element but a container is empty", "[errors]") {
     <connect from="s" to="g"><block type="Sine" name="t"/></connect>)")) ==
         "test.xml:4: error: unexpected element <block> inside <connect>");
   CHECK(compile_error(diagram(R"(<block type="Sine" name="s"><log signal="s"/></block>)")) ==
-        "test.xml:3: error: unexpected element <log> inside <block>");
+        "test.xml:3: error: a <block> holds only <set> elements, not <log>");
 }
 
 TEST_CASE("a fault far into a large diagram is reported at its own line", "[errors]") {

@@ -215,6 +215,25 @@ class Flattener {
     return out_.scopes.back().get();
   }
 
+  // `--set PATH.NAME=EXPR` where PATH is a block: one of its settings, replacing a <set> of
+  // that name (whether its type takes settings, the compiler checks).
+  void override_settings(BlockDefinition& block) {
+    if (overrides_.empty()) return;
+    const auto overridden = overrides_.find(block.name);
+    if (overridden == overrides_.end()) return;
+    for (auto& [name, o] : overridden->second) {
+      o.used = true;
+      ParameterDefinition setting{name, o.expression, SourceLocation::command_line(), o.option};
+      const auto s = std::find_if(block.sets.begin(), block.sets.end(),
+                                  [&](const ParameterDefinition& d) { return d.name == name; });
+      if (s != block.sets.end()) {
+        *s = std::move(setting);
+      } else {
+        block.sets.push_back(std::move(setting));
+      }
+    }
+  }
+
   void check_overrides_used(const DiagramDefinition& diagram) {
     for (const auto& [path, names] : overrides_) {
       for (const auto& [name, o] : names) {
@@ -327,6 +346,7 @@ class Flattener {
       const int index = static_cast<int>(out_.blocks.size());
       if (own != nullptr) {
         out_.blocks.push_back({std::move(const_cast<BlockDefinition&>(b)), instances_[i].scope});
+        override_settings(out_.blocks.back().definition);
         const BlockDefinition& moved = out_.blocks.back().definition;
         claim(moved.name, moved.where, "block", index);
         continue;
@@ -334,6 +354,7 @@ class Flattener {
       claim(b.name, b.where, "block", index);
       FlatBlock flat{b, instances_[i].scope, instances_[i].group};
       flat.definition.name = instances_[i].prefixed(b.name);
+      override_settings(flat.definition);
       out_.blocks.push_back(std::move(flat));
     }
     if (own != nullptr) own->blocks = std::vector<BlockDefinition>();  // = {} keeps the memory

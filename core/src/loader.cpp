@@ -78,7 +78,7 @@ class Loader {
  private:
   // What an element may hold: which of its children are read, and where they go.
   struct Frame {
-    enum class Kind { kContents, kFileSubsystem, kParameters, kFigure, kLeaf };
+    enum class Kind { kContents, kFileSubsystem, kParameters, kFigure, kBlock, kLeaf };
     Kind kind = Kind::kLeaf;
     std::string name;  // the element's
     int line = 0;
@@ -198,6 +198,14 @@ class Loader {
         return leaf(e);
       case Frame::Kind::kFigure:
         return plot(e, *parent.figure);
+      case Frame::Kind::kBlock:
+        if (e.name != "set") {
+          fail(e, "a <block> holds only <set> elements, not <" + std::string(e.name) + ">");
+        }
+        check_attributes(e, {"name", "value"});
+        parent.diagram->blocks.back().sets.push_back(
+            {required(e, "name"), required(e, "value"), where(e)});
+        return leaf(e);
       case Frame::Kind::kLeaf:
         fail(e, "unexpected element <" + std::string(e.name) + "> inside <" + parent.name + ">");
     }
@@ -462,9 +470,10 @@ class Loader {
   }
 
   void simulation(const Element& e, DiagramDefinition& d) {
-    check_attributes(e, {"start", "stop", "solver", "step", "rtol", "atol", "max_step",
-                         "initial_step", "max_order", "zero_crossings", "algebraic_loops", "algebraic_tolerance",
-                         "algebraic_iterations", "min_event_interval", "max_consecutive_events"});
+    check_attributes(e,
+                     {"start", "stop", "solver", "step", "rtol", "atol", "max_step", "initial_step",
+                      "max_order", "zero_crossings", "algebraic_loops", "algebraic_tolerance",
+                      "algebraic_iterations", "min_event_interval", "max_consecutive_events"});
     SimulationDefinition& s = d.simulation;
     s.start = optional(e, "start");
     s.stop = optional(e, "stop");
@@ -513,7 +522,7 @@ class Loader {
     b.where = where(e);
     b.parameter_lines = attribute_lines(e, b.parameters.size());
     d.blocks.push_back(std::move(b));
-    leaf(e);
+    push(e, Frame::Kind::kBlock, &d);  // its <set> children, if any
   }
 
   // expat turns each tab and line end in an attribute's value into a space (XML 1.0 §3.3.3,

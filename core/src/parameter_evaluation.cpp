@@ -63,6 +63,20 @@ ParameterValues evaluate_block_parameters(const BlockDefinition& block, const Bl
     }
     values.set(spec.name, std::move(value));
   }
+  for (const ParameterDefinition& set : block.sets) {
+    const std::string what = !set.option.empty()
+                                 ? set.option + " " + block.name + "." + set.name
+                                 : describe(block) + ", <set> of '" + set.name + "'";
+    if (!type.takes_settings) {
+      throw DiagramError(set.where, what + ": " + describe(block) +
+                                        " takes no settings: its parameters are attributes");
+    }
+    try {
+      values.add_setting({set.name, scope.vector(set.expression), set.where});
+    } catch (const std::invalid_argument& e) {
+      throw DiagramError(set.where, what + ": " + e.what());
+    }
+  }
   return values;
 }
 

@@ -20,6 +20,7 @@ struct ParameterDefinition {
   std::string name;
   std::string expression;
   SourceLocation where;
+  std::string option = {};  // from the command line: the option ("--set", "--vary")
 };
 
 struct BlockDefinition {
@@ -31,6 +32,9 @@ struct BlockDefinition {
   // Per parameter, the line its attribute is written on, where the element spans several
   // lines (empty: all on where's line), so that a fault in one is reported there.
   std::vector<int> parameter_lines;
+  // Its <set> children, and `--set PATH.NAME` naming it: the settings of a block whose
+  // parameters are not its type's but its file's (an FMU's variables, BlockType::settings).
+  std::vector<ParameterDefinition> sets;
 
   SourceLocation where_of(std::string_view parameter) const {
     for (std::size_t i = 0; i < parameter_lines.size() && i < parameters.size(); ++i) {

@@ -67,6 +67,15 @@ class ParameterValues {
   std::vector<std::pair<std::string, double>> numbers_in_scope() const;
   void set_scope(const ExpressionScope* scope) { scope_ = scope; }
 
+  // A block type that takes_settings: its <set> children (and --set), each value a list.
+  struct Setting {
+    std::string name;
+    Eigen::VectorXd values;
+    SourceLocation where;  // the <set>'s, or the command line
+  };
+  const std::vector<Setting>& settings() const { return settings_; }
+  void add_setting(Setting setting) { settings_.push_back(std::move(setting)); }
+
   // Where the block was written: the diagram file (a subsystem's own file for a block in
   // one) and line, for a block that reads a file its parameters name relative to the
   // diagram's directory. Empty when built outside a diagram.
@@ -80,6 +89,7 @@ class ParameterValues {
   std::vector<std::pair<std::string, Value>> values_;
   const ExpressionScope* scope_ = nullptr;
   SourceLocation where_;
+  std::vector<Setting> settings_;
 };
 
 }  // namespace blockflow

@@ -45,6 +45,9 @@ struct BlockType {
   // Where its output or slope switches: the functions whose sign changes the engine
   // locates in time ("u - lower, u - upper"); empty when it declares none.
   std::string zero_crossings = {};
+  // Takes settings: <set name=… value=…/> children (and --set PATH.NAME), whose names its
+  // file defines rather than its type (an FMU's parameters); see ParameterValues::settings.
+  bool takes_settings = false;
   // Set by register_blocks() (plugin_loader.h), not by the block's author.
   BlockOrigin origin{"built-in", ""};
 };
