@@ -65,6 +65,9 @@ if(NOT BLOCKFLOW_KLU_INCLUDE_DIR)
   message(FATAL_ERROR "KLU not found: run scripts/setup (it installs libsuitesparse-dev)")
 endif()
 message(STATUS "SUNDIALS ${BLOCKFLOW_SUNDIALS_VERSION}: ${BLOCKFLOW_SUNDIALS_INCLUDE_DIR}")
+# The FMU block: an FMU is a zip (minizip, over zlib) holding modelDescription.xml (tinyxml2).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BLOCKFLOW_FMI REQUIRED IMPORTED_TARGET minizip tinyxml2)
 
 add_subdirectory(core)
 add_subdirectory(blocks)

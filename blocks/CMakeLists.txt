@@ -11,6 +11,10 @@ add_library(blockflow_blocks
   events.cpp
   expression_blocks.cpp
   expression_derivatives.cpp
+  fmi/fmu_archive.cpp
+  fmi/fmu_block.cpp
+  fmi/fmu_instance.cpp
+  fmi/model_description.cpp
   from_file.cpp
   library.cpp
   linear.cpp
@@ -31,7 +35,8 @@ target_include_directories(blockflow_blocks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # muParser: the expression blocks (Fcn, ODE) compile their own expressions.
 # The engine's headers only: a program links the block library with one of the engine's
 # two libraries (core/CMakeLists.txt), the runner the shared one, the tests the static one.
-target_link_libraries(blockflow_blocks PUBLIC blockflow_core_api PRIVATE muparser::muparser)
+target_link_libraries(blockflow_blocks PUBLIC blockflow_core_api PRIVATE muparser::muparser
+                      PkgConfig::BLOCKFLOW_FMI ${CMAKE_DL_LIBS})
 set_target_properties(blockflow_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The random sources promise the same numbers on every platform: each operation of theirs one
 # IEEE-754 rounding, never fused into an FMA (GCC contracts by default where FMA exists).

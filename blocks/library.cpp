@@ -9,6 +9,7 @@
 #include "discrete.h"
 #include "events.h"
 #include "expression_blocks.h"
+#include "fmi/fmu_block.h"
 #include "from_file.h"
 #include "linear.h"
 #include "logic.h"
@@ -28,6 +29,7 @@ void register_builtin_blocks(BlockRegistry& registry) {
   blocks::register_source_blocks(registry);
   blocks::register_waveform_blocks(registry);
   blocks::register_from_file_blocks(registry);
+  blocks::register_fmi_blocks(registry);
   blocks::register_noise_blocks(registry);
   blocks::register_arithmetic_blocks(registry);
   blocks::register_algebraic_blocks(registry);

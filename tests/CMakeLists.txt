@@ -1,5 +1,8 @@
 include(Catch)
 
+# The FMUs tests/fmi_test.cpp imports, written for the project (tests/fmus/).
+add_subdirectory(fmus)
+
 add_executable(blockflow_tests
   ${PROJECT_SOURCE_DIR}/examples/blocks/first_order_lag.cpp
   adaptive_test.cpp
@@ -15,6 +18,8 @@ add_executable(blockflow_tests
   engine_test.cpp
   error_control_test.cpp
   expression_blocks_test.cpp
+  fmi_reference_test.cpp
+  fmi_test.cpp
   errors_test.cpp
   events_test.cpp
   from_file_test.cpp
@@ -58,6 +63,10 @@ add_dependencies(blockflow_tests blockflow)
 target_compile_definitions(blockflow_tests PRIVATE
                            BLOCKFLOW_TEST_PLUGINS="${CMAKE_BINARY_DIR}/test_plugins")
 add_dependencies(blockflow_tests c_boundary_plugin failing_open_plugin)
+target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_TEST_FMUS="${BLOCKFLOW_TEST_FMUS_DIR}")
+add_dependencies(blockflow_tests test_fmus)
+# fmi_test.cpp writes broken archives of its own (minizip's zip.h).
+target_link_libraries(blockflow_tests PRIVATE PkgConfig::BLOCKFLOW_FMI)
 # --warn NoTests: a name that reaches Catch mangled (CMake reads an unbalanced '[' in a
 # test's name as the start of a bracket argument) matches nothing, which must fail.
 catch_discover_tests(blockflow_tests EXTRA_ARGS --warn NoTests)
@@ -110,6 +119,11 @@ add_subdirectory(plugins)
 add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:blockflow>
          ${CMAKE_BINARY_DIR}/test_plugins)
 # The same plugins built by clang over libstdc++ and libc++, and the C one by cc and clang.
+# The FMU block against the Reference-FMUs of ../shared, when it is there (else skipped).
+add_test(NAME reference_fmus
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fmi_reference_test.sh $<TARGET_FILE:blockflow_tests>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/reference-fmus)
+set_tests_properties(reference_fmus PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME plugin_compilers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_compilers_test.sh $<TARGET_FILE:blockflow>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_plugins)

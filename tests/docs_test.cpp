@@ -68,6 +68,9 @@ const std::map<std::string, std::string> kRequiredExamples = {
     {"indices", "2, 1"},
     {"file", BLOCKFLOW_SOURCE_DIR "/tests/data/from_file_pwl.csv"},
     {"column", "u"}};
+// Where a type needs its own example of a parameter another type also requires.
+const std::map<std::pair<std::string, std::string>, std::string> kTypeExamples = {
+    {{"FMU", "file"}, BLOCKFLOW_TEST_FMUS "/TestLag2.fmu"}};
 
 // A block of `type` built from its defaults (and the examples above), as the compiler
 // builds one.
@@ -81,8 +84,9 @@ std::unique_ptr<Block> make_block(const BlockType& type) {
       v.text = *p.default_value;
     } else {
       INFO(type.name << " requires '" << p.name << "': give it an example in kRequiredExamples");
-      REQUIRE(kRequiredExamples.count(p.name) == 1);
-      v.text = kRequiredExamples.at(p.name);
+      const auto own = kTypeExamples.find({type.name, p.name});
+      REQUIRE((own != kTypeExamples.end() || kRequiredExamples.count(p.name) == 1));
+      v.text = own != kTypeExamples.end() ? own->second : kRequiredExamples.at(p.name);
     }
     if (p.kind == ParameterKind::kVector) v.numbers = scope.vector(v.text);
     if (p.kind == ParameterKind::kScalar) v.numbers.setConstant(1, 1, scope.scalar(v.text));
@@ -231,6 +235,8 @@ TEST_CASE("every registered type has a `blockflow blocks` page with its blocks' 
     // A block built from the defaults. Where the number of ports is a parameter's (Sum's
     // signs, Product's ops, Mux's inputs, Demux's outputs or widths) the page says
     // "1, 2, ...", and what is checkable is that the ports are numbered so.
+    // Where the ports are a file's (an FMU's variables), the page says so in parentheses.
+    if (page_ports(page, "inputs:") == std::vector<std::string>{"(the"}) continue;
     const std::unique_ptr<Block> block = make_block(*type);
     CHECK(page_ports(page, "inputs:") == as_listed(block->inputs()));
     CHECK(page_ports(page, "outputs:") == as_listed(block->outputs()));

@@ -1,0 +1,440 @@
+#include "fmi/fmu_block.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "blockflow/error.h"
+#include "from_file.h"  // resolve_data_path
+
+namespace blockflow::blocks {
+
+using fmi::InterfaceKind;
+using fmi::ModelDescription;
+using fmi::Variable;
+
+namespace {
+
+constexpr int kMaxEventIterations = 1000;  // fmi2NewDiscreteStates calls at one event
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> names;
+  std::istringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    const auto first = name.find_first_not_of(" \t\n");
+    if (first == std::string::npos) continue;
+    names.push_back(name.substr(first, name.find_last_not_of(" \t\n") - first + 1));
+  }
+  return names;
+}
+
+// The variables of that causality that become ports: those named (in that order), or every
+// number variable of it.
+std::vector<int> port_variables(const ModelDescription& m, const std::string& causality,
+                                const std::string& chosen, const char* parameter) {
+  std::vector<int> ports;
+  if (chosen.empty()) {
+    for (std::size_t i = 0; i < m.variables.size(); ++i) {
+      const Variable& v = m.variables[i];
+      if (v.causality == causality && fmi::is_number(v.type)) ports.push_back(static_cast<int>(i));
+    }
+    return ports;
+  }
+  for (const std::string& name : split_names(chosen)) {
+    const int i = m.find(name);
+    if (i < 0 || m.variables[i].causality != causality) {
+      std::string known;
+      for (const Variable& v : m.variables) {
+        if (v.causality == causality) known += (known.empty() ? "" : ", ") + v.name;
+      }
+      throw BlockError("the FMU has no " + causality + " variable '" + name + "' (its " +
+                           causality + "s: " + (known.empty() ? "none" : known) + ")",
+                       parameter);
+    }
+    const Variable& v = m.variables[i];
+    if (!fmi::is_number(v.type)) {
+      throw BlockError(causality + " '" + name + "' is a " + fmi::type_name(v.type, m.version) +
+                           ": a signal is numbers (Real, Integer and Boolean variables are)",
+                       parameter);
+    }
+    if (std::find(ports.begin(), ports.end(), i) != ports.end()) {
+      throw BlockError(causality + " '" + name + "' is named twice", parameter);
+    }
+    ports.push_back(i);
+  }
+  return ports;
+}
+
+// The variable a <set> names: a parameter (fixed or tunable) of numbers, as many as given.
+int settable_variable(const ModelDescription& m, const std::string& name, long given) {
+  const int i = m.find(name);
+  if (i < 0 || m.variables[i].causality != "parameter") {
+    std::string known;
+    for (const Variable& v : m.variables) {
+      if (v.causality == "parameter") known += (known.empty() ? "" : ", ") + v.name;
+    }
+    throw BlockError("the FMU has no parameter '" + name +
+                     "' to set (its parameters: " + (known.empty() ? "none" : known) + ")");
+  }
+  const Variable& v = m.variables[i];
+  if (!fmi::is_number(v.type)) {
+    throw BlockError("parameter '" + name + "' is a " + fmi::type_name(v.type, m.version) +
+                     ": blockflow sets numbers only");
+  }
+  if (v.variability == "constant") throw BlockError("parameter '" + name + "' is a constant");
+  const auto elements = static_cast<long>(m.elements(v));
+  if (given != elements) {
+    throw BlockError("parameter '" + name + "' has " + std::to_string(elements) +
+                     (elements == 1 ? " element" : " elements") + "; <set> gives " +
+                     std::to_string(given));
+  }
+  return i;
+}
+
+}  // namespace
+
+// An instance, and what it was last handed (so that an evaluation at the same time, state
+// and inputs as the last one hands nothing again).
+struct FmuBlock::Run final : RunResource {
+  std::unique_ptr<fmi::Instance> instance;
+  double time = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> states, inputs;
+  std::vector<double> indicators;  // at the last major step
+  std::vector<double> scratch;
+  bool next_time_defined = false;
+  double next_time = 0;
+  bool terminate = false;  // the FMU asked to stop
+};
+
+FmuBlock::FmuBlock(std::shared_ptr<const LoadedFmu> fmu, InterfaceKind kind, double step,
+                   std::string instance_name, std::vector<int> inputs, std::vector<int> outputs,
+                   std::vector<Setting> settings)
+    : fmu_(std::move(fmu)),
+      kind_(kind),
+      step_(step),
+      instance_name_(std::move(instance_name)),
+      inputs_(std::move(inputs)),
+      outputs_(std::move(outputs)),
+      settings_(std::move(settings)) {
+  const ModelDescription& m = fmu_->model;
+  for (int v : inputs_) {
+    declare_input(m.variables[v].name, static_cast<int>(m.elements(m.variables[v])));
+  }
+  for (int v : outputs_) {
+    // What ModelStructure says it depends on: among the inputs, those that are ports.
+    DependsOn depends = DependsOn::direct_inputs();
+    for (const auto& [output, on] : m.output_dependencies) {
+      if (output != v) continue;
+      std::vector<int> ports;
+      for (int d : on) {
+        const auto p = std::find(inputs_.begin(), inputs_.end(), d);
+        if (p != inputs_.end()) ports.push_back(static_cast<int>(p - inputs_.begin()));
+      }
+      depends = ports.empty() ? DependsOn::nothing() : DependsOn::inputs(std::move(ports));
+    }
+    declare_output(m.variables[v].name, static_cast<int>(m.elements(m.variables[v])), depends);
+  }
+  if (kind_ == InterfaceKind::kModelExchange) {
+    for (const ModelDescription::State& s : m.states) {
+      states_ += static_cast<int>(m.elements(m.variables[s.derivative]));
+    }
+    indicators_ = m.event_indicators;
+    declare_sample_time(SampleTime::continuous());
+  } else {
+    declare_sample_time(SampleTime::discrete(step_));
+  }
+}
+
+void FmuBlock::configure(Configuration& config) {
+  config.set_holds_run_resource();
+  if (kind_ == InterfaceKind::kModelExchange) {
+    config.set_continuous_state_size(states_);
+    // The event indicators, and t minus the next time event.
+    config.set_zero_crossing_count(indicators_ + 1);
+    config.set_resets_state();
+  } else {
+    config.set_discrete_state_size(1);  // the communication point reached
+  }
+}
+
+std::unique_ptr<RunResource> FmuBlock::make_run_resource() const {
+  auto run = std::make_unique<Run>();
+  run->instance = fmi::Instance::create(fmu_->model, fmu_->library, kind_, instance_name_,
+                                        fmu_->unpacked->directory());
+  return run;
+}
+
+FmuBlock::Run& FmuBlock::run_of(const Context& context) const {
+  return *static_cast<Run*>(context.resource());
+}
+
+void FmuBlock::initialize(InitialContext& context) const {
+  Run& run = run_of(context);
+  const double t = context.time();
+  // The diagram's values for its parameters, before initialization (FMI 2.0 section 3.2.3).
+  for (const Setting& s : settings_) {
+    run.instance->set(fmu_->model.variables[s.variable], s.values.data(), s.values.size());
+  }
+  run.instance->enter_initialization(t);
+  run.instance->exit_initialization();
+  run.time = t;
+  if (kind_ == InterfaceKind::kCoSimulation) {
+    context.discrete_state()[0] = t;
+    return;
+  }
+  // Model exchange leaves initialization in event mode (FMI 2.0 section 3.2.3).
+  finish_event(run, t);
+  run.states.assign(static_cast<std::size_t>(states_), 0.0);
+  if (states_ > 0) run.instance->get_states(run.states.data(), run.states.size());
+  std::copy(run.states.begin(), run.states.end(), context.continuous_state().data());
+  run.indicators.assign(static_cast<std::size_t>(indicators_), 0.0);
+  if (indicators_ > 0) run.instance->get_event_indicators(run.indicators.data(), indicators_);
+}
+
+void FmuBlock::synchronize(const Context& context, Run& run) const {
+  if (kind_ == InterfaceKind::kModelExchange) {
+    const double t = context.time();
+    if (!(t == run.time)) {
+      run.instance->set_time(t);
+      run.time = t;
+    }
+    if (states_ > 0) {
+      const auto x = context.continuous_state();
+      if (!std::equal(run.states.begin(), run.states.end(), x.data())) {
+        std::copy_n(x.data(), states_, run.states.begin());
+        run.instance->set_states(run.states.data(), run.states.size());
+      }
+    }
+  }
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < inputs_.size(); ++i) {
+    const auto u = context.input(static_cast<int>(i));
+    const auto n = static_cast<std::size_t>(u.size());
+    if (run.inputs.size() < at + n)
+      run.inputs.resize(at + n, std::numeric_limits<double>::quiet_NaN());
+    if (!std::equal(u.data(), u.data() + n, run.inputs.begin() + static_cast<long>(at))) {
+      std::copy_n(u.data(), n, run.inputs.begin() + static_cast<long>(at));
+      run.instance->set(fmu_->model.variables[inputs_[i]], u.data(), n);
+    }
+    at += n;
+  }
+}
+
+void FmuBlock::output(Context& context) const {
+  Run& run = run_of(context);
+  synchronize(context, run);
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    auto y = context.output(static_cast<int>(i));
+    run.instance->get(fmu_->model.variables[outputs_[i]], y.data(),
+                      static_cast<std::size_t>(y.size()));
+  }
+  if (run.terminate) context.stop_run();
+}
+
+void FmuBlock::update(Context& context) const {
+  if (kind_ != InterfaceKind::kCoSimulation) return;
+  Run& run = run_of(context);
+  // An FMU that asked to stop (a discarded step) takes no more steps: the run ends at this
+  // hit, its outputs those where it stopped.
+  if (run.terminate) return;
+  synchronize(context, run);
+  const double t = context.time();
+  if (run.instance->do_step(t, step_)) run.terminate = true;
+  context.discrete_state()[0] = t + step_;
+}
+
+void FmuBlock::derivatives(Context& context) const {
+  if (states_ == 0) return;
+  Run& run = run_of(context);
+  synchronize(context, run);
+  run.instance->get_derivatives(context.derivatives().data(), static_cast<std::size_t>(states_));
+}
+
+void FmuBlock::zero_crossings(Context& context, std::span<double> g) const {
+  Run& run = run_of(context);
+  synchronize(context, run);
+  if (indicators_ > 0) run.instance->get_event_indicators(g.data(), indicators_);
+  // A time event is located as this function's crossing; without one it never crosses.
+  g[indicators_] = run.next_time_defined ? context.time() - run.next_time : -1;
+}
+
+bool FmuBlock::finish_event(Run& run, double t) const {
+  bool values_changed = false;
+  for (int i = 0;; ++i) {
+    if (i == kMaxEventIterations) {
+      throw fmi::FmiCallError("the FMU's event iteration at t = " + std::to_string(t) +
+                              " did not end after " + std::to_string(kMaxEventIterations) +
+                              " calls");
+    }
+    bool again = false;
+    const fmi::EventUpdate update = run.instance->update_discrete_states(again);
+    values_changed = values_changed || update.values_changed;
+    run.next_time_defined = update.next_time_defined;
+    run.next_time = update.next_time;
+    if (update.terminate) run.terminate = true;
+    if (!again) break;
+  }
+  run.instance->enter_continuous_time_mode();
+  return values_changed;
+}
+
+bool FmuBlock::reset(ResetContext& context) const {
+  Run& run = run_of(context);
+  synchronize(context, run);
+  const double t = context.time();
+  bool terminate = false;
+  const bool asked = run.instance->completed_integrator_step(terminate);
+  if (terminate) run.terminate = true;
+  // A state event: an indicator that changed its domain, z > 0 or z <= 0, since the last
+  // major step (FMI 2.0 section 3.1); a time event: its time reached.
+  run.scratch.resize(run.indicators.size());
+  if (indicators_ > 0) run.instance->get_event_indicators(run.scratch.data(), indicators_);
+  bool state_event = false;
+  for (std::size_t i = 0; i < run.indicators.size(); ++i) {
+    state_event = state_event || (run.indicators[i] > 0) != (run.scratch[i] > 0);
+  }
+  const bool time_event =
+      run.next_time_defined && t >= run.next_time - 1e-12 * std::max(1.0, std::abs(t));
+  if (!asked && !state_event && !time_event) {
+    run.indicators.swap(run.scratch);
+    return false;
+  }
+  run.instance->enter_event_mode();
+  if (finish_event(run, t) && states_ > 0) {
+    run.instance->get_states(run.states.data(), run.states.size());
+    std::copy(run.states.begin(), run.states.end(), context.continuous_state().data());
+  }
+  if (indicators_ > 0) run.instance->get_event_indicators(run.indicators.data(), indicators_);
+  return true;
+}
+
+namespace {
+
+std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {
+  const std::string& file = p.text("file");
+  if (file.find_first_not_of(" \t") == std::string::npos) {
+    throw BlockError("file is empty: name an .fmu file", "file");
+  }
+  auto fmu = std::make_shared<LoadedFmu>();
+  fmu->file = file;
+  const std::string path = resolve_data_path(file, p.where().file);
+  auto fail = [&](const std::string& what) -> BlockError {
+    return BlockError("FMU " + file + " " + what, "file");
+  };
+  try {
+    fmu->unpacked = fmi::UnpackedFmu::unpack(path);
+  } catch (const std::runtime_error& e) {
+    throw fail(e.what());
+  }
+  bool found = false;
+  const std::string xml = fmu->unpacked->read("modelDescription.xml", found);
+  if (!found) throw fail("has no modelDescription.xml");
+  try {
+    fmu->model = fmi::read_model_description(xml);
+  } catch (const std::runtime_error& e) {
+    throw fail(std::string("has a faulty ") + e.what());
+  }
+  const ModelDescription& m = fmu->model;
+
+  std::string chosen = p.text("interface");
+  if (chosen.empty()) chosen = m.co_simulation ? "cs" : "me";
+  if (chosen != "me" && chosen != "cs") {
+    throw BlockError("interface=\"" + chosen +
+                         "\" is neither me (model exchange) nor cs "
+                         "(co-simulation)",
+                     "interface");
+  }
+  const InterfaceKind kind =
+      chosen == "me" ? InterfaceKind::kModelExchange : InterfaceKind::kCoSimulation;
+  const std::optional<fmi::Interface>& offered =
+      kind == InterfaceKind::kModelExchange ? m.model_exchange : m.co_simulation;
+  if (!offered) {
+    throw BlockError(
+        "FMU " + file + " offers no " +
+            (kind == InterfaceKind::kModelExchange ? "model exchange" : "co-simulation") +
+            " (its modelDescription.xml has no <" +
+            (kind == InterfaceKind::kModelExchange ? "ModelExchange" : "CoSimulation") +
+            ">): choose interface=\"" + (chosen == "me" ? "cs" : "me") + "\"",
+        "interface");
+  }
+  if (offered->needs_execution_tool) {
+    throw fail("needs its tool installed to run (needsExecutionTool): blockflow cannot run it");
+  }
+  try {
+    fmu->library = std::make_shared<fmi::FmuLibrary>(
+        fmu->unpacked, fmi::platform_directory(m.version == fmi::FmiVersion::k2 ? 2 : 3),
+        offered->model_identifier);
+  } catch (const std::runtime_error& e) {
+    throw fail(e.what());
+  }
+
+  double step = p.scalar("sample_time");
+  if (kind == InterfaceKind::kCoSimulation) {
+    if (step <= 0) {
+      if (!m.default_experiment.step) {
+        throw BlockError(
+            "co-simulation needs a communication step: give sample_time (the FMU's "
+            "DefaultExperiment has no stepSize)",
+            "sample_time");
+      }
+      step = *m.default_experiment.step;
+    }
+    if (!(step > 0) || !std::isfinite(step)) {
+      throw BlockError("sample_time must be a positive time", "sample_time");
+    }
+  }
+  std::vector<int> inputs = port_variables(m, "input", p.text("inputs"), "inputs");
+  std::vector<int> outputs = port_variables(m, "output", p.text("outputs"), "outputs");
+  std::vector<FmuBlock::Setting> settings;
+  for (const ParameterValues::Setting& s : p.settings()) {
+    settings.push_back({settable_variable(m, s.name, s.values.size()),
+                        std::vector<double>(s.values.data(), s.values.data() + s.values.size())});
+  }
+  const std::string instance_name = m.model_name;
+  auto block = std::make_unique<FmuBlock>(fmu, kind, step, instance_name, std::move(inputs),
+                                          std::move(outputs), std::move(settings));
+  // One instance now, freed at once: a GUID the binary does not know, or a binary that
+  // cannot instantiate, is the diagram's fault, found when it compiles.
+  try {
+    block->make_run_resource();
+  } catch (const std::runtime_error& e) {
+    throw fail(e.what());
+  }
+  return block;
+}
+
+}  // namespace
+
+void register_fmi_blocks(BlockRegistry& registry) {
+  using K = ParameterKind;
+  registry.add(
+      {"FMU",
+       "a Functional Mock-up Unit (FMI 2.0 or 3.0) from another tool: model exchange (its "
+       "states integrated by the diagram's solver, its events located) or co-simulation (its "
+       "own solver, one doStep per sample_time); ports named after its variables",
+       {{"file", K::kText, std::nullopt,
+         "the .fmu file, relative to the diagram's directory; unpacked into a private "
+         "temporary directory when the diagram compiles, removed at exit"},
+        {"interface", K::kText, "",
+         "me (model exchange) or cs (co-simulation); default: cs if the FMU offers it, else me"},
+        {"sample_time", K::kScalar, "-1",
+         "cs: the communication step (s); default: the FMU's DefaultExperiment stepSize"},
+        {"inputs", K::kText, "",
+         "the input variables to make ports of, comma-separated, in port order; default: "
+         "every number input, in the FMU's order"},
+        {"outputs", K::kText, "",
+         "the output variables to make ports of, as inputs; default: every number output"}},
+       {{"(the FMU's inputs)",
+         "one port per input variable, named after it; as wide as it "
+         "(FMI 3.0 arrays)"}},
+       {{"(the FMU's outputs)",
+         "one port per output variable, named after it; integers and "
+         "Booleans as numbers (1 true, 0 false)"}},
+       make_fmu_block,
+       "with interface=\"me\": the FMU's event indicators, and t minus its next time event",
+       /*takes_settings=*/true});
+}
+
+}  // namespace blockflow::blocks
