@@ -118,11 +118,36 @@ void print_markdown(const BlockRegistry& registry) {
   }
 }
 
+// `blockflow blocks DIAGRAM`: each block whose ports and settings its file defines (an
+// FMU's variables), as the block describes itself.
+int describe_diagram(const BlocksOptions& options) {
+  DiagramOptions diagram;
+  diagram.diagram = options.type;
+  diagram.plugins = options.plugins;
+  CompiledModel model;
+  if (!load_and_compile(diagram, model)) return kBadInput;
+  bool any = false;
+  for (const CompiledBlock& b : model.blocks) {
+    const std::string text = b.block->describe();
+    if (text.empty()) continue;
+    std::printf("%sblock '%s' (%s):\n%s", any ? "\n" : "", b.name.c_str(), b.type.c_str(),
+                text.c_str());
+    any = true;
+  }
+  if (!any) {
+    std::printf("%s: no block is built from a file that defines its ports (an FMU); "
+                "`blockflow blocks TYPE` shows a type\n",
+                options.type.c_str());
+  }
+  return kSuccess;
+}
+
 }  // namespace
 
 void setup_blocks(CLI::App& app, BlocksOptions& options) {
   CLI::App* command = app.add_subcommand("blocks", "list the block types, or describe one");
-  command->add_option("type", options.type, "a block type");
+  command->add_option("type", options.type,
+                      "a block type, or a diagram (.xml): what its blocks built from files hold");
   command->add_flag("--markdown", options.markdown,
                     "every type's reference as Markdown (docs/blocks.md is the built-in one)");
   add_plugin_option(*command, options.plugins);
@@ -150,6 +175,9 @@ int run_blocks(const BlocksOptions& options) {
       }
     }
     return kSuccess;
+  }
+  if (options.type.size() > 4 && options.type.substr(options.type.size() - 4) == ".xml") {
+    return describe_diagram(options);
   }
   const BlockType* type = registry.find(options.type);
   if (type == nullptr) {

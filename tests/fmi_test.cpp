@@ -273,3 +273,25 @@ TEST_CASE("An FMU's temporary directory lives as long as its model", "[fmi]") {
   CHECK(entries() == 0);
   unsetenv("TMPDIR");
 }
+
+TEST_CASE("blockflow blocks DIAGRAM lists an FMU's variables", "[fmi][cli]") {
+  TempDir dir;
+  const std::string diagram = (dir.path / "lag.xml").string();
+  std::ofstream(diagram) << fmu_diagram(
+      kCoSimulation,
+      "<block type=\"FMU\" name=\"lag\" file=\"" + test_fmu("TestLag2") + "\" outputs=\"y\"/>",
+      R"(<block type="Constant" name="u" value="0"/><connect from="u" to="lag.u"/>)");
+  const std::string listing = (dir.path / "listing.txt").string();
+  REQUIRE(std::system((std::string(BLOCKFLOW_BINARY) + " blocks " + diagram + " > " + listing)
+                          .c_str()) == 0);
+  std::ifstream in(listing);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::StartsWith("block 'lag' (FMU):\n  " + test_fmu("TestLag2") +
+                                     ": FMI 2.0 model 'TestLag', co-simulation every"));
+  CHECK_THAT(text, Catch::Contains("  inputs (ports):\n    u  Real continuous = 0"));
+  CHECK_THAT(text, Catch::Contains("  outputs (ports):\n    y  Real continuous"));
+  CHECK_THAT(text, Catch::Contains("  parameters (<set name=… value=…/>):\n    tau  Real fixed = 0.5"));
+  // Outputs left out, and the String one, which is never a port.
+  CHECK_THAT(text, Catch::Contains("  not ports:\n    steps  Integer discrete"));
+  CHECK_THAT(text, Catch::Contains("    label  String constant = \"lag\""));
+}

@@ -310,6 +310,47 @@ bool FmuBlock::reset(ResetContext& context) const {
   return true;
 }
 
+std::string FmuBlock::describe() const {
+  const ModelDescription& m = fmu_->model;
+  std::ostringstream out;
+  out << "  " << fmu_->file << ": FMI " << m.fmi_version << " model '" << m.model_name << "', "
+      << (kind_ == InterfaceKind::kModelExchange
+              ? "model exchange, " + std::to_string(states_) + " states, " +
+                    std::to_string(indicators_) + " event indicators"
+              : "co-simulation every " + std::to_string(step_) + " s")
+      << "\n";
+  auto list = [&](const char* heading, auto chosen) {
+    bool any = false;
+    for (std::size_t i = 0; i < m.variables.size(); ++i) {
+      const Variable& v = m.variables[i];
+      if (!chosen(static_cast<int>(i), v)) continue;
+      if (!any) out << "  " << heading << ":\n";
+      any = true;
+      std::ostringstream start;
+      for (std::size_t k = 0; k < v.start.size(); ++k) start << (k > 0 ? " " : "") << v.start[k];
+      if (!v.start_text.empty()) start << '"' << v.start_text << '"';
+      out << "    " << v.name << "  " << fmi::type_name(v.type, m.version);
+      if (m.elements(v) != 1) out << "[" << m.elements(v) << "]";
+      out << " " << v.variability;
+      if (!start.str().empty()) out << " = " << start.str();
+      if (!v.description.empty()) out << "  " << v.description;
+      out << "\n";
+    }
+  };
+  auto is_port = [](const std::vector<int>& ports, int i) {
+    return std::find(ports.begin(), ports.end(), i) != ports.end();
+  };
+  list("inputs (ports)", [&](int i, const Variable&) { return is_port(inputs_, i); });
+  list("outputs (ports)", [&](int i, const Variable&) { return is_port(outputs_, i); });
+  list("parameters (<set name=… value=…/>)",
+       [](int, const Variable& v) { return v.causality == "parameter"; });
+  list("not ports", [&](int i, const Variable& v) {
+    return (v.causality == "input" || v.causality == "output") && !is_port(inputs_, i) &&
+           !is_port(outputs_, i);
+  });
+  return out.str();
+}
+
 namespace {
 
 std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {

@@ -43,6 +43,8 @@ class FmuBlock final : public Block {
   void derivatives(Context& context) const override;
   void zero_crossings(Context& context, std::span<double> g) const override;
   bool reset(ResetContext& context) const override;
+  // The FMU's variables: ports, parameters (settable with <set>) and the rest.
+  std::string describe() const override;
 
  private:
   struct Run;

@@ -128,6 +128,7 @@ Variable read_fmi2_variable(const XMLElement* e) {
   Variable v;
   v.line = e->GetLineNum();
   v.name = required(e, "name");
+  if (const char* d = attribute(e, "description")) v.description = d;
   v.value_reference =
       static_cast<std::uint32_t>(whole_number(e, "valueReference", required(e, "valueReference")));
   if (const char* c = attribute(e, "causality")) v.causality = c;
@@ -158,6 +159,7 @@ Variable read_fmi3_variable(const XMLElement* e, ValueType type) {
   v.line = e->GetLineNum();
   v.type = type;
   v.name = required(e, "name");
+  if (const char* d = attribute(e, "description")) v.description = d;
   v.value_reference =
       static_cast<std::uint32_t>(whole_number(e, "valueReference", required(e, "valueReference")));
   if (const char* c = attribute(e, "causality")) v.causality = c;

@@ -36,6 +36,7 @@ inline bool is_number(ValueType t) {
 
 struct Variable {
   std::string name;
+  std::string description;
   std::uint32_t value_reference = 0;
   std::string causality = "local";  // parameter, calculatedParameter, input, output, local, …
   std::string variability = "continuous";

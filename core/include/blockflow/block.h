@@ -335,6 +335,10 @@ class Block : public detail::ArenaAllocated {
   // port) and declare the state sizes. Default: every input as wide as output 0 or scalar.
   virtual void configure(Configuration& config);
 
+  // What this block is made of where its type's spec sheet cannot say (an FMU's variables),
+  // as lines of text for `blockflow blocks DIAGRAM`; empty for most blocks.
+  virtual std::string describe() const { return {}; }
+
   // --- Run time --------------------------------------------------------------------------
   // What each call may change of the run, besides what it reads (see Context):
   //   initialize     the continuous and discrete states
