@@ -135,9 +135,10 @@ int describe_diagram(const BlocksOptions& options) {
     any = true;
   }
   if (!any) {
-    std::printf("%s: no block is built from a file that defines its ports (an FMU); "
-                "`blockflow blocks TYPE` shows a type\n",
-                options.type.c_str());
+    std::printf(
+        "%s: no block is built from a file that defines its ports (an FMU); "
+        "`blockflow blocks TYPE` shows a type\n",
+        options.type.c_str());
   }
   return kSuccess;
 }

@@ -282,16 +282,45 @@ TEST_CASE("blockflow blocks DIAGRAM lists an FMU's variables", "[fmi][cli]") {
       "<block type=\"FMU\" name=\"lag\" file=\"" + test_fmu("TestLag2") + "\" outputs=\"y\"/>",
       R"(<block type="Constant" name="u" value="0"/><connect from="u" to="lag.u"/>)");
   const std::string listing = (dir.path / "listing.txt").string();
-  REQUIRE(std::system((std::string(BLOCKFLOW_BINARY) + " blocks " + diagram + " > " + listing)
-                          .c_str()) == 0);
+  REQUIRE(std::system(
+              (std::string(BLOCKFLOW_BINARY) + " blocks " + diagram + " > " + listing).c_str()) ==
+          0);
   std::ifstream in(listing);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Catch::StartsWith("block 'lag' (FMU):\n  " + test_fmu("TestLag2") +
                                      ": FMI 2.0 model 'TestLag', co-simulation every"));
   CHECK_THAT(text, Catch::Contains("  inputs (ports):\n    u  Real continuous = 0"));
   CHECK_THAT(text, Catch::Contains("  outputs (ports):\n    y  Real continuous"));
-  CHECK_THAT(text, Catch::Contains("  parameters (<set name=… value=…/>):\n    tau  Real fixed = 0.5"));
+  CHECK_THAT(text,
+             Catch::Contains("  parameters (<set name=… value=…/>):\n    tau  Real fixed = 0.5"));
   // Outputs left out, and the String one, which is never a port.
   CHECK_THAT(text, Catch::Contains("  not ports:\n    steps  Integer discrete"));
   CHECK_THAT(text, Catch::Contains("    label  String constant = \"lag\""));
+}
+
+TEST_CASE("An FMU that can be instantiated only once per process refuses a second instance",
+          "[fmi]") {
+  const CompiledModel model = compile_text(
+      fmu_diagram(R"(<simulation stop="10" solver="rk4" step="0.001"/>)",
+                  "<block type=\"FMU\" name=\"lag\" file=\"" + test_fmu("TestLag3_once") +
+                      "\" sample_time=\"0.001\" outputs=\"y\"/>",
+                  R"(<block type="Constant" name="u" value="0"/><connect from="u" to="lag.u"/>)"));
+  // A second run while the first is running (from its progress report), as a threaded
+  // sweep would start one.
+  std::string second;
+  Simulation first(model);
+  first.run(nullptr, [&](double) {
+    if (!second.empty()) return;
+    try {
+      Simulation(model).run(nullptr);
+      second = "ran";
+    } catch (const SimulationError& e) {
+      second = e.what();
+    }
+  });
+  CHECK_THAT(second, Catch::Contains("can be instantiated only once per process "
+                                     "(canBeInstantiatedOnlyOncePerProcess): run its sweeps "
+                                     "with --jobs 1"));
+  // Once the first has ended, a run may make its instance.
+  CHECK_NOTHROW(Simulation(model).run(nullptr));
 }

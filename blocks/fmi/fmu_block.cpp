@@ -98,6 +98,12 @@ int settable_variable(const ModelDescription& m, const std::string& name, long g
 // An instance, and what it was last handed (so that an evaluation at the same time, state
 // and inputs as the last one hands nothing again).
 struct FmuBlock::Run final : RunResource {
+  explicit Run(const LoadedFmu& fmu) : fmu(fmu) {}
+  ~Run() override {
+    instance.reset();
+    fmu.instances.fetch_sub(1);
+  }
+  const LoadedFmu& fmu;
   std::unique_ptr<fmi::Instance> instance;
   double time = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> states, inputs;
@@ -160,7 +166,16 @@ void FmuBlock::configure(Configuration& config) {
 }
 
 std::unique_ptr<RunResource> FmuBlock::make_run_resource() const {
-  auto run = std::make_unique<Run>();
+  const fmi::Interface& offered = kind_ == InterfaceKind::kModelExchange
+                                      ? *fmu_->model.model_exchange
+                                      : *fmu_->model.co_simulation;
+  const int alive = fmu_->instances.fetch_add(1);
+  auto run = std::make_unique<Run>(*fmu_);
+  if (offered.once_per_process && alive > 0) {
+    throw fmi::FmiCallError("FMU " + fmu_->file +
+                            " can be instantiated only once per process "
+                            "(canBeInstantiatedOnlyOncePerProcess): run its sweeps with --jobs 1");
+  }
   run->instance = fmi::Instance::create(fmu_->model, fmu_->library, kind_, instance_name_,
                                         fmu_->unpacked->directory());
   return run;

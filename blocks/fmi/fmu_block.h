@@ -4,6 +4,7 @@
 // hit of sample_time, its outputs held between).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,9 @@ struct LoadedFmu {
   std::shared_ptr<fmi::UnpackedFmu> unpacked;
   fmi::ModelDescription model;
   std::shared_ptr<fmi::FmuLibrary> library;
+  // Its instances alive now: an FMU that can be instantiated only once per process
+  // (canBeInstantiatedOnlyOncePerProcess) refuses a second, as a threaded sweep would make.
+  mutable std::atomic<int> instances{0};
 };
 
 class FmuBlock final : public Block {

@@ -31,15 +31,15 @@ set(BLOCKFLOW_FMI3_PLATFORM ${_fmu_arch}-${_fmi3_system})
 
 add_custom_target(test_fmus)
 
-# blockflow_test_fmu(NAME VERSION SOURCE XML [BAD_GUID] [NO_BINARY] [CS_ONLY])
+# blockflow_test_fmu(NAME VERSION SOURCE XML [BAD_GUID] [NO_BINARY] [CS_ONLY] [ONCE])
 # Builds SOURCE (with fmu_common.c) for FMI VERSION (2 or 3) as the shared library the
 # modelDescription XML names (its modelIdentifier), with the guid / instantiationToken that XML
 # holds, and packs both as ${CMAKE_CURRENT_BINARY_DIR}/NAME.fmu. The variants change what is
 # packed, never the binary: BAD_GUID packs a modelDescription whose guid / token is not the
 # binary's, NO_BINARY packs no binaries/ folder, CS_ONLY packs a modelDescription without
-# <ModelExchange>.
+# <ModelExchange>, ONCE one whose <CoSimulation> can be instantiated only once per process.
 function(blockflow_test_fmu NAME VERSION SOURCE XML)
-  cmake_parse_arguments(PARSE_ARGV 4 arg "BAD_GUID;NO_BINARY;CS_ONLY" "" "")
+  cmake_parse_arguments(PARSE_ARGV 4 arg "BAD_GUID;NO_BINARY;CS_ONLY;ONCE" "" "")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "blockflow_test_fmu(${NAME}): unknown arguments ${arg_UNPARSED_ARGUMENTS}")
   endif()
@@ -68,11 +68,15 @@ function(blockflow_test_fmu NAME VERSION SOURCE XML)
   set(identifier "${CMAKE_MATCH_1}")
 
   set(packed_xml ${xml})
-  if(arg_BAD_GUID OR arg_CS_ONLY)
+  if(arg_BAD_GUID OR arg_CS_ONLY OR arg_ONCE)
     if(arg_BAD_GUID)
       string(REPLACE "${token_attribute}=\"${token}\""
                      "${token_attribute}=\"{00000000-0000-0000-0000-000000000000}\"" description
                      "${description}")
+    endif()
+    if(arg_ONCE)
+      string(REPLACE "<CoSimulation" "<CoSimulation canBeInstantiatedOnlyOncePerProcess=\"true\""
+                     description "${description}")
     endif()
     if(arg_CS_ONLY)
       string(REGEX REPLACE "[ \t]*<ModelExchange[^>]*/>[ \t]*\n?" "" description "${description}")
@@ -133,6 +137,7 @@ blockflow_test_fmu(TestBall3 3 test_ball.c TestBall.fmi3.xml)
 blockflow_test_fmu(TestLag2_badguid 2 test_lag.c TestLag.fmi2.xml BAD_GUID)
 blockflow_test_fmu(TestLag3_nobinary 3 test_lag.c TestLag.fmi3.xml NO_BINARY)
 blockflow_test_fmu(TestLag2_csonly 2 test_lag.c TestLag.fmi2.xml CS_ONLY)
+blockflow_test_fmu(TestLag3_once 3 test_lag.c TestLag.fmi3.xml ONCE)
 
 # Where the .fmu files are, for the tests that load them.
 set(BLOCKFLOW_TEST_FMUS_DIR ${CMAKE_CURRENT_BINARY_DIR} PARENT_SCOPE)
