@@ -119,10 +119,13 @@ add_subdirectory(plugins)
 add_test(NAME plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.sh $<TARGET_FILE:blockflow>
          ${CMAKE_BINARY_DIR}/test_plugins)
 # The same plugins built by clang over libstdc++ and libc++, and the C one by cc and clang.
-# The FMU block against the Reference-FMUs of ../shared, when it is there (else skipped).
+# The FMU block against the Reference-FMUs of ../shared, when it is there (else skipped),
+# built once into the cache directory (CI shares one between its builds).
+set(BLOCKFLOW_REFERENCE_FMU_CACHE ${CMAKE_BINARY_DIR}/reference-fmus CACHE PATH
+    "where tests/fmi_reference_test.sh builds the Reference-FMUs")
 add_test(NAME reference_fmus
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fmi_reference_test.sh $<TARGET_FILE:blockflow_tests>
-                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/reference-fmus)
+                 ${PROJECT_SOURCE_DIR} ${BLOCKFLOW_REFERENCE_FMU_CACHE})
 set_tests_properties(reference_fmus PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME plugin_compilers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_compilers_test.sh $<TARGET_FILE:blockflow>
