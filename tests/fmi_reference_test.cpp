@@ -245,14 +245,25 @@ TEST_CASE("Reference FMUs in model exchange agree with closed forms", "[.referen
         CHECK(std::abs(bounces[k] - expected[k]) < 1e-8);
       }
     }
-    SECTION("Stair's counter steps at each second") {
-      const Table t = run_text(
-          diagram_of(version, "Stair", "9.5", R"(<log signal="f.counter" every="0.125"/>)"));
-      REQUIRE(t.rows.size() > 30);
-      for (const auto& row : t.rows) {
-        if (row[0] == std::floor(row[0])) continue;  // at an event: either value
-        INFO("t = " << row[0]);
-        CHECK(row[1] == std::floor(row[0]) + 1);
+    SECTION("Stair's counter steps at each second, under any solver") {
+      // Stair has no state: its time events end the steps, each stepped to exactly, under
+      // dopri5 and under rk4 on a grid that misses the seconds (0.012).
+      for (const char* solver : {"dopri5", "rk4"}) {
+        INFO(solver);
+        std::string xml = diagram_of(version, "Stair", "9.5", R"(<log signal="f.counter"/>)");
+        xml.replace(xml.find("dopri5"), 6, std::string(solver) + "\" step=\"0.012");
+        const Table t = run_text(xml);
+        std::vector<double> steps;
+        for (std::size_t i = 1; i < t.rows.size(); ++i) {
+          const double time = t.rows[i][0], counter = t.rows[i][1];
+          INFO("t = " << time);
+          if (counter != t.rows[i - 1][1]) steps.push_back(time);
+          // Every row but the first of an event's two shows the count since the start.
+          const bool before_event = i + 1 < t.rows.size() && t.rows[i + 1][0] == time;
+          if (!before_event) CHECK(counter == std::floor(time) + 1);
+        }
+        REQUIRE(steps.size() == 9);  // at 1, ..., 9, where it asks to terminate
+        for (std::size_t k = 0; k < steps.size(); ++k) CHECK(steps[k] == k + 1.0);
       }
     }
   }
@@ -287,4 +298,22 @@ TEST_CASE("The StateSpace FMU in a loop of blocks agrees with the same plant as 
   for (std::size_t r = 0; r < fmu_run.rows.size(); ++r) {
     CHECK(max_difference(fmu_run.rows[r], blocks_run.rows[r]) < 1e-9);
   }
+}
+
+TEST_CASE("A model-exchange FMU that asks to terminate ends the run there", "[.reference-fmus]") {
+  for (int version : {2, 3}) {
+    INFO("FMI " << version << ".0");
+    // Stair counts to 10 at its time events, one a second, and then asks to terminate.
+    const Table t = run_text("<diagram name=\"stair\"><simulation stop=\"20\" solver=\"dopri5\"/>"
+                             "<block type=\"FMU\" name=\"f\" file=\"" +
+                             fmu(version, "Stair") +
+                             "\" interface=\"me\"/><log signal=\"f.counter\"/></diagram>");
+    CHECK(t.summary.end_time == Approx(9).margin(1e-9));
+    CHECK(t.rows.back()[1] == 10);
+  }
+  // And an input that model exchange could set only at events is refused, for now.
+  CHECK_THAT(compile_error("<diagram name=\"ft\"><block type=\"FMU\" name=\"f\" file=\"" +
+                           fmu(2, "Feedthrough") + "\" interface=\"me\"/></diagram>"),
+             Catch::Contains("input 'Float64_discrete_input' is a discrete Real, which model "
+                             "exchange sets only at events"));
 }

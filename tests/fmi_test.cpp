@@ -168,8 +168,12 @@ TEST_CASE("A model-exchange FMU's state and time events: the ball bounces on tim
         CHECK(time[i] == time[i - 1]);  // the event's two rows
         bounces.push_back(time[i]);
       }
-      // A tick at each multiple of period = 0.5, a time event stepped to (just past it):
-      // each row but the first of an event's two.
+      // A tick at each multiple of period = 0.5, a time event stepped to exactly: its two
+      // rows there, the tick in the second.
+      if (ticks[i] == ticks[i - 1] + 1) {
+        CHECK(time[i] == time[i - 1]);
+        CHECK(time[i] == 0.5 * ticks[i]);
+      }
       const bool before_event = i + 1 < time.size() && time[i + 1] == time[i];
       if (!before_event) CHECK(ticks[i] == std::floor(time[i] / 0.5));
     }
@@ -247,11 +251,12 @@ TEST_CASE("An FMU call that fails ends the run naming the FMU, the call and the 
            <log signal="lag.y"/>)");
     const SimulationError e = run_failure(compile_text(xml));
     const std::string version = std::string(fmu) == "TestLag2" ? "fmi2" : "fmi3";
+    // The step from the hit at 0.5 is taken when its end is due, at the next hit.
     CHECK_THAT(std::string(e.what()),
-               Catch::Contains("block 'lag' (FMU, built-in) threw at t = 0.5: " + version +
-                               "DoStep returned " + version + "Error: ") &&
-                   Catch::Contains("failure requested at t = 0.5"));
-    CHECK(e.time() == 0.5);
+               Catch::Contains("block 'lag' (FMU, built-in) threw at t = 0.59999999999999998: " +
+                               version + "DoStep(0.5, 0.09999999999999998) returned " + version +
+                               "Error: logStatusError: failure requested at t = 0.5"));
+    CHECK(e.time() == Approx(0.6).margin(1e-15));
   }
 }
 
@@ -289,8 +294,8 @@ TEST_CASE("blockflow blocks DIAGRAM lists an FMU's variables", "[fmi][cli]") {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Catch::StartsWith("block 'lag' (FMU):\n  " + test_fmu("TestLag2") +
                                      ": FMI 2.0 model 'TestLag', co-simulation every"));
-  CHECK_THAT(text, Catch::Contains("  inputs (ports):\n    u  Real continuous = 0"));
-  CHECK_THAT(text, Catch::Contains("  outputs (ports):\n    y  Real continuous"));
+  CHECK_THAT(text, Catch::Contains("  inputs (ports, in order):\n    u  Real continuous = 0"));
+  CHECK_THAT(text, Catch::Contains("  outputs (ports, in order):\n    y  Real continuous"));
   CHECK_THAT(text,
              Catch::Contains("  parameters (<set name=… value=…/>):\n    tau  Real fixed = 0.5"));
   // Outputs left out, and the String one, which is never a port.
@@ -318,9 +323,70 @@ TEST_CASE("An FMU that can be instantiated only once per process refuses a secon
       second = e.what();
     }
   });
-  CHECK_THAT(second, Catch::Contains("can be instantiated only once per process "
-                                     "(canBeInstantiatedOnlyOncePerProcess): run its sweeps "
-                                     "with --jobs 1"));
+  CHECK_THAT(second, Catch::Contains("TestLag3_once.fmu can be instantiated only once per "
+                                     "process (canBeInstantiatedOnlyOncePerProcess), and "
+                                     "another run has it: sweep it with --jobs 1"));
   // Once the first has ended, a run may make its instance.
   CHECK_NOTHROW(Simulation(model).run(nullptr));
+}
+
+TEST_CASE("A co-simulation FMU steps from where it is to each hit, and never past the stop",
+          "[fmi]") {
+  const std::string lag = "<block type=\"FMU\" name=\"lag\" file=\"" + test_fmu("TestLag2") +
+                          "\" sample_time=\"0.1\" outputs=\"y\">";
+  const std::string rest = R"(<block type="Constant" name="u" value="0"/>
+    <connect from="u" to="lag.u"/><log signal="lag.y" name="y"/>)";
+  SECTION("from a start between hits: the first step is the rest of the period") {
+    const Table t = run_text(fmu_diagram(R"(<simulation start="0.05" stop="0.5" step="0.01"/>)",
+                                         lag + "</block>", rest));
+    // x = exp(-(t - 0.05) / 0.5) at each hit 0.1, 0.2, ...
+    for (const auto& row : t.rows) {
+      if (row[0] < 0.1 - 1e-12) continue;  // before the first hit: not computed yet
+      INFO("t = " << row[0]);
+      CHECK(std::abs(row[1] - std::exp(-(row[0] - 0.05) / 0.5)) < 1e-12);
+    }
+  }
+  SECTION("the step after the stop time is never taken: a failure there is no failure") {
+    const Table t =
+        run_text(fmu_diagram(R"(<simulation stop="0.5" step="0.01"/>)",
+                             lag + "<set name=\"fail_at\" value=\"0.5\"/></block>", rest));
+    CHECK(t.rows.back()[0] == Approx(0.5).margin(1e-15));
+  }
+}
+
+TEST_CASE("An FMU in an enabled subsystem has its instance, a fresh one at each reset",
+          "[fmi]") {
+  for (const char* reset : {"held", "reset"}) {
+    INFO(reset);
+    // Enabled from t = 0.3: with "reset", the lag starts again from x0 = 1 when enabled.
+    const std::string xml = fmu_diagram(
+        R"(<simulation stop="1" solver="dopri5" rtol="1e-10" atol="1e-12"/>)",
+        std::string(R"(<block type="Step" name="on" time="0.3"/>
+        <subsystem name="s" enable="on" states_when_enabling=")") +
+            reset + R"(">
+          <outport name="y"/>
+          <block type="FMU" name="lag" file=")" + test_fmu("TestLag3") +
+            R"(" interface="me" outputs="y"/>
+          <block type="Constant" name="u" value="0"/>
+          <connect from="u" to="lag.u"/><connect from="lag.y" to="y"/>
+        </subsystem>)",
+        R"(<log signal="s.y" name="y" every="0.1"/>)");
+    const Table t = run_text(xml);
+    for (const auto& row : t.rows) {
+      if (row[0] < 0.35) continue;
+      INFO("t = " << row[0]);
+      // Frozen until enabled at 0.3, then x' = -x / 0.5 from x(0.3) = 1 either way (held:
+      // the state it had, 1, at t = 0, when the subsystem was first initialized).
+      CHECK(std::abs(row[1] - std::exp(-(row[0] - 0.3) / 0.5)) < 1e-8);
+    }
+  }
+}
+
+TEST_CASE("An FMU whose entry name is longer than minizip's buffer is refused", "[fmi]") {
+  TempDir dir;
+  const std::string fmu = (dir.path / "long.fmu").string();
+  write_zip(fmu, std::string(5000, 'a'), "x");
+  CHECK_THAT(compile_error(fmu_diagram(kCoSimulation,
+                                       "<block type=\"FMU\" name=\"f\" file=\"" + fmu + "\"/>", "")),
+             Catch::Contains("holds a file name longer than 4095 bytes"));
 }

@@ -20,8 +20,10 @@ enum Status { kOK, kWarning, kDiscard, kError, kFatal, kPending };
 enum Type { kModelExchange, kCoSimulation };
 
 // Section 2.1.5: the callbacks the environment hands to fmi2Instantiate.
+extern "C" {
 using Logger = void (*)(ComponentEnvironment, String instance_name, Status, String category,
                         String message, ...);
+}
 struct CallbackFunctions {
   Logger logger;
   void* (*allocate_memory)(std::size_t count, std::size_t size);

@@ -71,7 +71,8 @@ void install_signal_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
     std::atexit(remove_at_exit);  // a program that exits without destroying its models
-    for (int s : {SIGTERM, SIGINT, SIGHUP}) {
+    // SIGPIPE too: `blockflow run --out - | head` ends so.
+    for (int s : {SIGTERM, SIGINT, SIGHUP, SIGPIPE}) {
       struct sigaction previous {};
       sigaction(s, nullptr, &previous);
       if (previous.sa_handler != SIG_DFL) continue;  // a handler of the program's own
@@ -134,7 +135,11 @@ std::shared_ptr<UnpackedFmu> UnpackedFmu::unpack(const std::string& fmu) {
                                 0) != UNZ_OK) {
       throw std::runtime_error("is a damaged zip archive");
     }
-    const std::string name = name_buffer;
+    // minizip leaves a name as long as the buffer unterminated.
+    if (info.size_filename >= sizeof name_buffer) {
+      throw std::runtime_error("holds a file name longer than 4095 bytes");
+    }
+    const std::string name(name_buffer, info.size_filename);
     if (escapes(name)) {
       throw std::runtime_error("holds '" + name + "', a path outside the FMU: refused");
     }

@@ -8,8 +8,9 @@
 namespace blockflow::fmi {
 
 // The directory is made with mkdtemp (mode 0700) and removed with everything in it when
-// the last holder lets go, at exit, and when the process ends on SIGTERM, SIGINT or SIGHUP
-// outside a run (inside one the runner stops it at a major step, which ends normally).
+// the last holder lets go, at exit, and when the process dies of SIGTERM, SIGINT, SIGHUP or
+// SIGPIPE (the handler removes it and dies of the signal; where the program handles one of
+// them itself, as `blockflow run` SIGINT and SIGTERM, its own ending removes it).
 class UnpackedFmu {
  public:
   // Throws std::runtime_error saying what is wrong with the file: missing, not a zip, an

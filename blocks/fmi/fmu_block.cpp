@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "blockflow/error.h"
@@ -95,20 +98,48 @@ int settable_variable(const ModelDescription& m, const std::string& name, long g
 
 }  // namespace
 
+// The instances of each FMU file alive in the process, so that an FMU that can be
+// instantiated only once per process (canBeInstantiatedOnlyOncePerProcess) refuses a second:
+// a threaded sweep's other point, compiled from the same file, is one.
+class LiveInstances {
+ public:
+  static int add(const std::string& path) {
+    std::lock_guard<std::mutex> lock(mutex());
+    return counts()[path]++;
+  }
+  static void remove(const std::string& path) {
+    std::lock_guard<std::mutex> lock(mutex());
+    if (--counts()[path] == 0) counts().erase(path);
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::map<std::string, int>& counts() {
+    static std::map<std::string, int> c;
+    return c;
+  }
+};
+
 // An instance, and what it was last handed (so that an evaluation at the same time, state
 // and inputs as the last one hands nothing again).
 struct FmuBlock::Run final : RunResource {
-  explicit Run(const LoadedFmu& fmu) : fmu(fmu) {}
+  // Counted by make_run_resource: uncounted when it goes.
+  explicit Run(std::string path) : path(std::move(path)) {}
   ~Run() override {
     instance.reset();
-    fmu.instances.fetch_sub(1);
+    LiveInstances::remove(path);
   }
-  const LoadedFmu& fmu;
+  const std::string path;  // the FMU file's, as LiveInstances counts it
   std::unique_ptr<fmi::Instance> instance;
-  double time = std::numeric_limits<double>::quiet_NaN();
+  bool initialized = false;
+  double time = std::numeric_limits<double>::quiet_NaN();  // model exchange: the FMU's
+  double communication_point = 0;                          // co-simulation: where the FMU is
   std::vector<double> states, inputs;
-  std::vector<double> indicators;  // at the last major step
-  std::vector<double> scratch;
+  std::vector<double> indicators;       // at the last major step
+  std::vector<double> indicators_now;   // at this one
   bool next_time_defined = false;
   double next_time = 0;
   bool terminate = false;  // the FMU asked to stop
@@ -157,11 +188,9 @@ void FmuBlock::configure(Configuration& config) {
   config.set_holds_run_resource();
   if (kind_ == InterfaceKind::kModelExchange) {
     config.set_continuous_state_size(states_);
-    // The event indicators, and t minus the next time event.
-    config.set_zero_crossing_count(indicators_ + 1);
+    config.set_zero_crossing_count(indicators_);
     config.set_resets_state();
-  } else {
-    config.set_discrete_state_size(1);  // the communication point reached
+    config.set_has_time_events();  // nextEventTime
   }
 }
 
@@ -169,24 +198,34 @@ std::unique_ptr<RunResource> FmuBlock::make_run_resource() const {
   const fmi::Interface& offered = kind_ == InterfaceKind::kModelExchange
                                       ? *fmu_->model.model_exchange
                                       : *fmu_->model.co_simulation;
-  const int alive = fmu_->instances.fetch_add(1);
-  auto run = std::make_unique<Run>(*fmu_);
-  if (offered.once_per_process && alive > 0) {
+  const int others = LiveInstances::add(fmu_->path);
+  auto run = std::make_unique<Run>(fmu_->path);
+  if (offered.once_per_process && others > 0) {
     throw fmi::FmiCallError("FMU " + fmu_->file +
                             " can be instantiated only once per process "
-                            "(canBeInstantiatedOnlyOncePerProcess): run its sweeps with --jobs 1");
+                            "(canBeInstantiatedOnlyOncePerProcess), and another run has it: "
+                            "sweep it with --jobs 1");
   }
   run->instance = fmi::Instance::create(fmu_->model, fmu_->library, kind_, instance_name_,
                                         fmu_->unpacked->directory());
   return run;
 }
 
-FmuBlock::Run& FmuBlock::run_of(const Context& context) const {
+FmuBlock::Run& FmuBlock::run_of(const Context& context) {
   return *static_cast<Run*>(context.resource());
 }
 
 void FmuBlock::initialize(InitialContext& context) const {
   Run& run = run_of(context);
+  // Initialized again (an enabled subsystem's states reset): a fresh instance.
+  if (run.initialized) {
+    run.instance.reset();
+    run.instance = fmi::Instance::create(fmu_->model, fmu_->library, kind_, instance_name_,
+                                         fmu_->unpacked->directory());
+    run.inputs.clear();
+    run.next_time_defined = false;
+    run.terminate = false;
+  }
   const double t = context.time();
   // The diagram's values for its parameters, before initialization (FMI 2.0 section 3.2.3).
   for (const Setting& s : settings_) {
@@ -194,11 +233,10 @@ void FmuBlock::initialize(InitialContext& context) const {
   }
   run.instance->enter_initialization(t);
   run.instance->exit_initialization();
+  run.initialized = true;
   run.time = t;
-  if (kind_ == InterfaceKind::kCoSimulation) {
-    context.discrete_state()[0] = t;
-    return;
-  }
+  run.communication_point = t;
+  if (kind_ == InterfaceKind::kCoSimulation) return;
   // Model exchange leaves initialization in event mode (FMI 2.0 section 3.2.3).
   finish_event(run, t);
   run.states.assign(static_cast<std::size_t>(states_), 0.0);
@@ -227,8 +265,9 @@ void FmuBlock::synchronize(const Context& context, Run& run) const {
   for (std::size_t i = 0; i < inputs_.size(); ++i) {
     const auto u = context.input(static_cast<int>(i));
     const auto n = static_cast<std::size_t>(u.size());
-    if (run.inputs.size() < at + n)
+    if (run.inputs.size() < at + n) {
       run.inputs.resize(at + n, std::numeric_limits<double>::quiet_NaN());
+    }
     if (!std::equal(u.data(), u.data() + n, run.inputs.begin() + static_cast<long>(at))) {
       std::copy_n(u.data(), n, run.inputs.begin() + static_cast<long>(at));
       run.instance->set(fmu_->model.variables[inputs_[i]], u.data(), n);
@@ -239,25 +278,26 @@ void FmuBlock::synchronize(const Context& context, Run& run) const {
 
 void FmuBlock::output(Context& context) const {
   Run& run = run_of(context);
-  synchronize(context, run);
+  if (kind_ == InterfaceKind::kCoSimulation && !run.terminate) {
+    // The step that reaches this hit, with the inputs of the last one (which the FMU still
+    // holds): taken here, when its end is due, so that no step goes past the stop time.
+    const double t = context.time();
+    if (t > run.communication_point) {
+      if (run.instance->do_step(run.communication_point, t - run.communication_point)) {
+        run.terminate = true;
+      }
+      run.communication_point = t;
+    }
+  }
+  // An FMU that has ended takes no inputs (FMI 2.0's StepFailed state): its outputs stay
+  // where it stopped.
+  if (!run.terminate) synchronize(context, run);
   for (std::size_t i = 0; i < outputs_.size(); ++i) {
     auto y = context.output(static_cast<int>(i));
     run.instance->get(fmu_->model.variables[outputs_[i]], y.data(),
                       static_cast<std::size_t>(y.size()));
   }
   if (run.terminate) context.stop_run();
-}
-
-void FmuBlock::update(Context& context) const {
-  if (kind_ != InterfaceKind::kCoSimulation) return;
-  Run& run = run_of(context);
-  // An FMU that asked to stop (a discarded step) takes no more steps: the run ends at this
-  // hit, its outputs those where it stopped.
-  if (run.terminate) return;
-  synchronize(context, run);
-  const double t = context.time();
-  if (run.instance->do_step(t, step_)) run.terminate = true;
-  context.discrete_state()[0] = t + step_;
 }
 
 void FmuBlock::derivatives(Context& context) const {
@@ -271,8 +311,12 @@ void FmuBlock::zero_crossings(Context& context, std::span<double> g) const {
   Run& run = run_of(context);
   synchronize(context, run);
   if (indicators_ > 0) run.instance->get_event_indicators(g.data(), indicators_);
-  // A time event is located as this function's crossing; without one it never crosses.
-  g[indicators_] = run.next_time_defined ? context.time() - run.next_time : -1;
+}
+
+double FmuBlock::next_time_event(const Context& context) const {
+  const Run& run = run_of(context);
+  return run.next_time_defined && !run.terminate ? run.next_time
+                                                 : std::numeric_limits<double>::infinity();
 }
 
 bool FmuBlock::finish_event(Run& run, double t) const {
@@ -288,7 +332,10 @@ bool FmuBlock::finish_event(Run& run, double t) const {
     values_changed = values_changed || update.values_changed;
     run.next_time_defined = update.next_time_defined;
     run.next_time = update.next_time;
-    if (update.terminate) run.terminate = true;
+    if (update.terminate) {
+      run.terminate = true;
+      return values_changed;  // no more calls but for its outputs (FMI 2.0 section 3.2.3)
+    }
     if (!again) break;
   }
   run.instance->enter_continuous_time_mode();
@@ -297,69 +344,89 @@ bool FmuBlock::finish_event(Run& run, double t) const {
 
 bool FmuBlock::reset(ResetContext& context) const {
   Run& run = run_of(context);
+  if (run.terminate) return false;
   synchronize(context, run);
   const double t = context.time();
   bool terminate = false;
   const bool asked = run.instance->completed_integrator_step(terminate);
-  if (terminate) run.terminate = true;
+  // Asked to stop: the outputs again, and the run ends at this instant (Block::reset's true).
+  if (terminate) {
+    run.terminate = true;
+    return true;
+  }
   // A state event: an indicator that changed its domain, z > 0 or z <= 0, since the last
   // major step (FMI 2.0 section 3.1); a time event: its time reached.
-  run.scratch.resize(run.indicators.size());
-  if (indicators_ > 0) run.instance->get_event_indicators(run.scratch.data(), indicators_);
+  run.indicators_now.resize(run.indicators.size());
+  if (indicators_ > 0) run.instance->get_event_indicators(run.indicators_now.data(), indicators_);
   bool state_event = false;
   for (std::size_t i = 0; i < run.indicators.size(); ++i) {
-    state_event = state_event || (run.indicators[i] > 0) != (run.scratch[i] > 0);
+    state_event = state_event || (run.indicators[i] > 0) != (run.indicators_now[i] > 0);
   }
   const bool time_event =
       run.next_time_defined && t >= run.next_time - 1e-12 * std::max(1.0, std::abs(t));
   if (!asked && !state_event && !time_event) {
-    run.indicators.swap(run.scratch);
+    run.indicators.swap(run.indicators_now);
     return false;
+  }
+  // A time event is the FMU's at its own time (FMI 2.0 section 3.2.2): the engine stepped to
+  // it (next_time_event), a rounding error from it at most.
+  if (time_event && !state_event && t > run.next_time) {
+    run.instance->set_time(run.next_time);
+    run.time = run.next_time;
   }
   run.instance->enter_event_mode();
   if (finish_event(run, t) && states_ > 0) {
     run.instance->get_states(run.states.data(), run.states.size());
     std::copy(run.states.begin(), run.states.end(), context.continuous_state().data());
   }
-  if (indicators_ > 0) run.instance->get_event_indicators(run.indicators.data(), indicators_);
+  if (!run.terminate && indicators_ > 0) {
+    run.instance->get_event_indicators(run.indicators.data(), indicators_);
+  }
   return true;
 }
 
 std::string FmuBlock::describe() const {
   const ModelDescription& m = fmu_->model;
   std::ostringstream out;
-  out << "  " << fmu_->file << ": FMI " << m.fmi_version << " model '" << m.model_name << "', "
-      << (kind_ == InterfaceKind::kModelExchange
-              ? "model exchange, " + std::to_string(states_) + " states, " +
-                    std::to_string(indicators_) + " event indicators"
-              : "co-simulation every " + std::to_string(step_) + " s")
-      << "\n";
-  auto list = [&](const char* heading, auto chosen) {
+  out << "  " << fmu_->file << ": FMI " << m.fmi_version << " model '" << m.model_name << "', ";
+  if (kind_ == InterfaceKind::kModelExchange) {
+    out << "model exchange, " << states_ << " states, " << indicators_ << " event indicators\n";
+  } else {
+    out << "co-simulation every " << step_ << " s\n";
+  }
+  auto line = [&](const Variable& v) {
+    out << "    " << v.name << "  " << fmi::type_name(v.type, m.version);
+    if (m.elements(v) != 1) out << "[" << m.elements(v) << "]";
+    out << " " << v.variability;
+    if (!v.start.empty() || !v.start_text.empty()) out << " =";
+    for (double s : v.start) out << " " << s;
+    if (!v.start_text.empty()) out << " \"" << v.start_text << '"';
+    if (!v.description.empty()) out << "  " << v.description;
+    out << "\n";
+  };
+  // The ports in port order (ball.1, ball.2, ...), which `inputs` and `outputs` choose.
+  auto ports = [&](const char* heading, const std::vector<int>& chosen) {
+    if (chosen.empty()) return;
+    out << "  " << heading << ":\n";
+    for (int i : chosen) line(m.variables[i]);
+  };
+  auto others = [&](const char* heading, auto shown) {
     bool any = false;
     for (std::size_t i = 0; i < m.variables.size(); ++i) {
-      const Variable& v = m.variables[i];
-      if (!chosen(static_cast<int>(i), v)) continue;
+      if (!shown(static_cast<int>(i), m.variables[i])) continue;
       if (!any) out << "  " << heading << ":\n";
       any = true;
-      std::ostringstream start;
-      for (std::size_t k = 0; k < v.start.size(); ++k) start << (k > 0 ? " " : "") << v.start[k];
-      if (!v.start_text.empty()) start << '"' << v.start_text << '"';
-      out << "    " << v.name << "  " << fmi::type_name(v.type, m.version);
-      if (m.elements(v) != 1) out << "[" << m.elements(v) << "]";
-      out << " " << v.variability;
-      if (!start.str().empty()) out << " = " << start.str();
-      if (!v.description.empty()) out << "  " << v.description;
-      out << "\n";
+      line(m.variables[i]);
     }
   };
-  auto is_port = [](const std::vector<int>& ports, int i) {
-    return std::find(ports.begin(), ports.end(), i) != ports.end();
+  auto is_port = [](const std::vector<int>& chosen, int i) {
+    return std::find(chosen.begin(), chosen.end(), i) != chosen.end();
   };
-  list("inputs (ports)", [&](int i, const Variable&) { return is_port(inputs_, i); });
-  list("outputs (ports)", [&](int i, const Variable&) { return is_port(outputs_, i); });
-  list("parameters (<set name=… value=…/>)",
-       [](int, const Variable& v) { return v.causality == "parameter"; });
-  list("not ports", [&](int i, const Variable& v) {
+  ports("inputs (ports, in order)", inputs_);
+  ports("outputs (ports, in order)", outputs_);
+  others("parameters (<set name=… value=…/>)",
+         [](int, const Variable& v) { return v.causality == "parameter"; });
+  others("not ports", [&](int i, const Variable& v) {
     return (v.causality == "input" || v.causality == "output") && !is_port(inputs_, i) &&
            !is_port(outputs_, i);
   });
@@ -376,6 +443,9 @@ std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {
   auto fmu = std::make_shared<LoadedFmu>();
   fmu->file = file;
   const std::string path = resolve_data_path(file, p.where().file);
+  std::error_code ec;
+  fmu->path = std::filesystem::weakly_canonical(path, ec).string();
+  if (ec) fmu->path = path;
   auto fail = [&](const std::string& what) -> BlockError {
     return BlockError("FMU " + file + " " + what, "file");
   };
@@ -406,6 +476,10 @@ std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {
       chosen == "me" ? InterfaceKind::kModelExchange : InterfaceKind::kCoSimulation;
   const std::optional<fmi::Interface>& offered =
       kind == InterfaceKind::kModelExchange ? m.model_exchange : m.co_simulation;
+  if (!m.model_exchange && !m.co_simulation) {
+    throw fail("offers neither model exchange nor co-simulation (scheduled execution only?), "
+               "and blockflow imports those two");
+  }
   if (!offered) {
     throw BlockError(
         "FMU " + file + " offers no " +
@@ -442,6 +516,21 @@ std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {
     }
   }
   std::vector<int> inputs = port_variables(m, "input", p.text("inputs"), "inputs");
+  if (kind == InterfaceKind::kModelExchange) {
+    // Such an input may change only at an event (FMI 2.0 section 3.2.3), which blockflow
+    // does not make of an input's change.
+    for (int i : inputs) {
+      const Variable& v = m.variables[i];
+      const bool real = v.type == fmi::ValueType::kFloat64 || v.type == fmi::ValueType::kFloat32;
+      if (!real || v.variability == "discrete") {
+        throw BlockError("input '" + v.name + "' is a discrete " +
+                             fmi::type_name(v.type, m.version) +
+                             ", which model exchange sets only at events: blockflow does not "
+                             "yet; use interface=\"cs\", or leave it out (inputs=\"…\")",
+                         "inputs");
+      }
+    }
+  }
   std::vector<int> outputs = port_variables(m, "output", p.text("outputs"), "outputs");
   std::vector<FmuBlock::Setting> settings;
   for (const ParameterValues::Setting& s : p.settings()) {
@@ -489,7 +578,7 @@ void register_fmi_blocks(BlockRegistry& registry) {
          "one port per output variable, named after it; integers and "
          "Booleans as numbers (1 true, 0 false)"}},
        make_fmu_block,
-       "with interface=\"me\": the FMU's event indicators, and t minus its next time event",
+       "with interface=\"me\": the FMU's event indicators (its time events are stepped to)",
        /*takes_settings=*/true});
 }
 

@@ -4,7 +4,6 @@
 // hit of sample_time, its outputs held between).
 #pragma once
 
-#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,12 +17,10 @@ namespace blockflow::blocks {
 // One FMU file, unpacked and loaded once per block; every run makes its own instance.
 struct LoadedFmu {
   std::string file;  // as the diagram names it, for messages
+  std::string path;  // canonical: what tells two blocks of one FMU file apart from others
   std::shared_ptr<fmi::UnpackedFmu> unpacked;
   fmi::ModelDescription model;
   std::shared_ptr<fmi::FmuLibrary> library;
-  // Its instances alive now: an FMU that can be instantiated only once per process
-  // (canBeInstantiatedOnlyOncePerProcess) refuses a second, as a threaded sweep would make.
-  mutable std::atomic<int> instances{0};
 };
 
 class FmuBlock final : public Block {
@@ -43,16 +40,16 @@ class FmuBlock final : public Block {
   std::unique_ptr<RunResource> make_run_resource() const override;
   void initialize(InitialContext& context) const override;
   void output(Context& context) const override;
-  void update(Context& context) const override;
   void derivatives(Context& context) const override;
   void zero_crossings(Context& context, std::span<double> g) const override;
+  double next_time_event(const Context& context) const override;
   bool reset(ResetContext& context) const override;
   // The FMU's variables: ports, parameters (settable with <set>) and the rest.
   std::string describe() const override;
 
  private:
   struct Run;
-  Run& run_of(const Context& context) const;
+  static Run& run_of(const Context& context);
   // Hands the FMU the context's time, states and inputs where they changed since last.
   void synchronize(const Context& context, Run& run) const;
   // Leaves event mode: fmi2NewDiscreteStates / fmi3UpdateDiscreteStates until the FMU asks

@@ -1,6 +1,11 @@
 #include "fmi/fmu_instance.h"
 
+#include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstdarg>
+#include <filesystem>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -21,19 +26,72 @@ struct Environment {
 
 void keep(Environment* env, int status, const char* category, const char* text) {
   if (env == nullptr || status < 1) return;  // OK: chatter
-  env->last_message =
-      (category != nullptr && *category != '\0' ? std::string(category) + ": " : std::string()) +
-      (text != nullptr ? text : "");
+  std::string message = category != nullptr && *category != '\0' ? std::string(category) + ": "
+                                                                  : std::string();
+  message += text != nullptr ? text : "";
+  // One line, as every error of blockflow's is.
+  for (char& c : message) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  }
+  env->last_message = std::move(message);
 }
 
-extern "C" void log_fmi2(void* env, const char* /*instance*/, int status, const char* category,
-                         const char* format, ...) {
+extern "C" void log_fmi2(void* env, const char* /*instance*/, fmi2::Status status,
+                         const char* category, const char* format, ...) {
   char text[2048];
   va_list args;
   va_start(args, format);
   std::vsnprintf(text, sizeof text, format != nullptr ? format : "", args);
   va_end(args);
-  keep(static_cast<Environment*>(env), status, category, text);
+  keep(static_cast<Environment*>(env), static_cast<int>(status), category, text);
+}
+
+// FMI 2.0's memory callbacks (section 2.1.5), as C functions of the signatures it names.
+extern "C" void* allocate_fmi2(std::size_t count, std::size_t size) {
+  return std::calloc(count, size);
+}
+extern "C" void free_fmi2(void* object) { std::free(object); }
+
+// "fmi2DoStep(0.5, 0.1)": which step failed, each time in its shortest exact digits.
+std::string step_call(const char* call, double t, double h) {
+  char text[80];
+  char* end = text + std::snprintf(text, sizeof text, "%s(", call);
+  end = std::to_chars(end, text + sizeof text, t).ptr;
+  *end++ = ',';
+  *end++ = ' ';
+  end = std::to_chars(end, text + sizeof text - 2, h).ptr;
+  *end++ = ')';
+  return std::string(text, end);
+}
+
+// A file URI of an absolute path (RFC 8089), each byte outside the unreserved set and '/'
+// percent-encoded: the FMI 2.0 fmuResourceLocation.
+std::string file_uri(const std::string& path) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string uri = "file://";
+  for (unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '.' || c == '_' || c == '~') {
+      uri += static_cast<char>(c);
+    } else {
+      uri += '%';
+      uri += hex[c >> 4];
+      uri += hex[c & 15];
+    }
+  }
+  return uri;
+}
+
+// A number for an integer variable: rounded to the nearest whole number, which must be one
+// of the type's (a signal computed as 2.9999999999999996 is 3).
+template <typename T>
+T whole_number(const Variable& v, double value) {
+  const double rounded = std::nearbyint(value);
+  if (!(rounded >= static_cast<double>(std::numeric_limits<T>::lowest()) &&
+        rounded <= static_cast<double>(std::numeric_limits<T>::max()))) {
+    throw FmiCallError("'" + v.name + "' (" + type_name(v.type, FmiVersion::k3) +
+                       ") cannot take the value " + std::to_string(value));
+  }
+  return static_cast<T>(rounded);
 }
 
 extern "C" void log_fmi3(void* env, fmi3::Status status, const char* category,
@@ -66,20 +124,24 @@ class Common : public Instance {
   F optional_function(const std::string& name) const {
     return reinterpret_cast<F>(library_->find(name.c_str()));
   }
-  // Warnings pass (their message kept); a discard, an error or worse is the run's end.
+  // Warnings pass; a discard, an error or worse is the run's end, with what the FMU logged
+  // during the call.
   void check(int status, const char* call) {
+    std::string logged = std::move(env_.last_message);
+    env_.last_message.clear();
     if (status == 0 || status == 1) return;
     std::string message = std::string(call) + " returned " + status_name(status, fmi2_);
-    if (!env_.last_message.empty()) message += ": " + env_.last_message;
-    if (status >= 4) broken_ = true;  // fatal: no call but freeing it is allowed
+    if (!logged.empty()) message += ": " + logged;
+    // After an error only freeing it (or a reset) is allowed (FMI 2.0 section 2.1.3).
+    if (status >= 3) terminable_ = false;
     throw FmiCallError(message);
   }
 
   std::shared_ptr<const FmuLibrary> library_;
   bool fmi2_;
   Environment env_;
-  bool initialized_ = false;
-  bool broken_ = false;
+  // Initialized, and no error since: fmi2Terminate / fmi3Terminate may be called.
+  bool terminable_ = false;
 };
 
 // --- FMI 2.0 -------------------------------------------------------------------------------
@@ -115,8 +177,9 @@ class Fmi2Instance final : public Common {
       boolean_status_ = optional_function<fmi2::GetBooleanStatus>("fmi2GetBooleanStatus");
     }
     auto instantiate = function<fmi2::Instantiate>("fmi2Instantiate");
-    callbacks_ = {reinterpret_cast<fmi2::Logger>(log_fmi2), std::calloc, std::free, nullptr, &env_};
-    const std::string location = "file://" + directory + "/resources";
+    callbacks_ = {log_fmi2, allocate_fmi2, free_fmi2, nullptr, &env_};
+    const std::string location =
+        file_uri(std::filesystem::absolute(directory).string() + "/resources");
     component_ = instantiate(
         name.c_str(),
         kind == InterfaceKind::kModelExchange ? fmi2::kModelExchange : fmi2::kCoSimulation,
@@ -129,17 +192,17 @@ class Fmi2Instance final : public Common {
     }
   }
   ~Fmi2Instance() override {
-    if (initialized_ && !broken_) terminate_(component_);
+    if (terminable_) terminate_(component_);
     free_(component_);
   }
 
   void enter_initialization(double start) override {
     check(setup_(component_, 0, 0.0, start, 0, 0.0), "fmi2SetupExperiment");
     check(enter_init_(component_), "fmi2EnterInitializationMode");
-    initialized_ = true;
   }
   void exit_initialization() override {
     check(exit_init_(component_), "fmi2ExitInitializationMode");
+    terminable_ = true;
   }
   void get(const Variable& v, double* values, std::size_t) override {
     const fmi2::ValueReference vr = v.value_reference;
@@ -173,7 +236,7 @@ class Fmi2Instance final : public Common {
         return;
       }
       default: {
-        const auto i = static_cast<fmi2::Integer>(*values);
+        const auto i = whole_number<fmi2::Integer>(v, *values);
         check(set_integer_(component_, &vr, 1, &i), "fmi2SetInteger");
         return;
       }
@@ -219,7 +282,7 @@ class Fmi2Instance final : public Common {
         terminated != 0) {
       return true;
     }
-    check(status, "fmi2DoStep");
+    check(status, step_call("fmi2DoStep", t, h).c_str());
     return false;
   }
 
@@ -290,16 +353,16 @@ class Fmi3Instance final : public Common {
     }
   }
   ~Fmi3Instance() override {
-    if (initialized_ && !broken_) terminate_(instance_);
+    if (terminable_) terminate_(instance_);
     free_(instance_);
   }
 
   void enter_initialization(double start) override {
     check(enter_init_(instance_, false, 0.0, start, false, 0.0), "fmi3EnterInitializationMode");
-    initialized_ = true;
   }
   void exit_initialization() override {
     check(exit_init_(instance_), "fmi3ExitInitializationMode");
+    terminable_ = true;
   }
   void get(const Variable& v, double* values, std::size_t n) override {
     switch (v.type) {
@@ -400,7 +463,7 @@ class Fmi3Instance final : public Common {
   bool do_step(double t, double h) override {
     fmi3::Boolean event = false, terminate = false, early = false;
     double last = t;
-    check(do_step_(instance_, t, h, true, &event, &terminate, &early, &last), "fmi3DoStep");
+    check(do_step_(instance_, t, h, true, &event, &terminate, &early, &last), step_call("fmi3DoStep", t, h).c_str());
     return terminate;
   }
 
@@ -429,6 +492,8 @@ class Fmi3Instance final : public Common {
     for (std::size_t i = 0; i < n; ++i) {
       if constexpr (std::is_same_v<T, bool>) {
         b[i] = values[i] != 0;
+      } else if constexpr (std::is_integral_v<T>) {
+        b[i] = whole_number<T>(v, values[i]);
       } else {
         b[i] = static_cast<T>(values[i]);
       }

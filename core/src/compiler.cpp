@@ -927,6 +927,7 @@ class Compiler {
       cb.resets_state = config.resets_state();
       cb.supplies_jacobian = config.supplies_jacobian();
       if (config.holds_run_resource()) cb.resource = model_.resource_count++;
+      cb.has_time_events = config.has_time_events();
       cb.zero_crossing_count = config.zero_crossing_count();
       cb.zero_crossing_offset =
           append(model_.zero_crossing_size, cb.zero_crossing_count, "zero crossings");

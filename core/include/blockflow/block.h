@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -290,6 +291,9 @@ class Configuration {
   void set_supplies_jacobian() { supplies_jacobian_ = true; }
   // The block holds an object for each run (Block::make_run_resource).
   void set_holds_run_resource() { holds_run_resource_ = true; }
+  // The block has time events of its own, at times it knows only while it runs
+  // (Block::next_time_event): the solver steps to each.
+  void set_has_time_events() { has_time_events_ = true; }
   int continuous_state_size() const { return continuous_size_; }
   int discrete_state_size() const { return discrete_size_; }
   int mode_count() const { return mode_count_; }
@@ -299,6 +303,7 @@ class Configuration {
   bool resets_state() const { return resets_state_; }
   bool supplies_jacobian() const { return supplies_jacobian_; }
   bool holds_run_resource() const { return holds_run_resource_; }
+  bool has_time_events() const { return has_time_events_; }
 
  private:
   std::span<const int> inputs_;
@@ -312,6 +317,7 @@ class Configuration {
   bool resets_state_ = false;
   bool supplies_jacobian_ = false;
   bool holds_run_resource_ = false;
+  bool has_time_events_ = false;
 };
 
 // Its allocation functions place a compiled model's blocks side by side (block_arena.h).
@@ -385,6 +391,12 @@ class Block : public detail::ArenaAllocated {
   // (docs/events.md). Locate the instant with a zero crossing; the updates of discrete blocks
   // follow, from the outputs after the reset.
   virtual bool reset(ResetContext&) const { return false; }
+  // Blocks that set_has_time_events(): after each major step, the time of the block's next
+  // event (an imported model's nextEventTime), or infinity. The solver ends a step there,
+  // exactly, as at a hit, and the block handles it in reset() at that major step.
+  virtual double next_time_event(const Context&) const {
+    return std::numeric_limits<double>::infinity();
+  }
   // Blocks that set_supplies_jacobian(): adds to `jacobian` the partial derivatives of
   // derivatives() and of the computed outputs (not state outputs) at the context's time,
   // state and inputs (BlockJacobian), exactly where the block can (a linear block's

@@ -3,6 +3,7 @@
 #include "run/executor.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 
 #include "algebraic_loop_solver.h"
@@ -169,6 +170,9 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
                             {b.mode_offset, b.mode_count},
                             {b.scratch_offset, b.scratch_size},
                             {std::max(b.resource, 0), b.resource >= 0 ? 1 : 0}}));
+  }
+  for (std::size_t b = 0; b < model.blocks.size(); ++b) {
+    if (model.blocks[b].has_time_events) time_event_blocks_.push_back(static_cast<int>(b));
   }
   resources_.resize(static_cast<std::size_t>(model.resource_count));
   resource_pointers_.assign(resources_.size(), nullptr);
@@ -504,15 +508,34 @@ void Executor::release_resources() {
   }
 }
 
+double Executor::next_block_time_event(double t) {
+  double earliest = std::numeric_limits<double>::infinity();
+  for (int b : time_event_blocks_) {
+    BlockCall& c = calls_[b];
+    double next = earliest;
+    try {
+      next = model_.blocks[b].block->next_time_event(c.context);
+    } catch (...) {
+      if (calling_block_ == nullptr) calling_block_ = c.block;
+      throw;
+    }
+    if (next > t && !same_time(next, t)) earliest = std::min(earliest, next);
+  }
+  return earliest;
+}
+
 void Executor::initialize_blocks() {
   release_resources();  // a run's Jacobian at the start (start_jacobian) may have left them
   for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
     const int r = model_.blocks[b].resource;
     if (r < 0) continue;
+    // The block itself, not its call (a conditional subsystem's gate stands in its place).
+    const Block* block = model_.blocks[b].block.get();
     try {
-      resources_[r] = calls_[b].block->make_run_resource();
+      resources_[r] = block->make_run_resource();
+      if (resources_[r] == nullptr) throw std::logic_error("its make_run_resource() made none");
     } catch (...) {
-      if (calling_block_ == nullptr) calling_block_ = calls_[b].block;
+      if (calling_block_ == nullptr) calling_block_ = block;
       throw;
     }
     resource_pointers_[r] = resources_[r].get();
@@ -630,8 +653,12 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     if (t >= stop || same_time(t, stop)) break;
     stop_if_requested();
 
+    // A block's own time event ends the step there, as a hit does.
+    const double time_event =
+        time_event_blocks_.empty() ? std::numeric_limits<double>::infinity()
+                                   : next_block_time_event(t);
     if (adaptive) {
-      double t_next = stop;
+      double t_next = std::min(stop, time_event);
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (model_.rate_runs_blocks[r]) t_next = std::min(t_next, next_hit_[r]);
       }
@@ -642,7 +669,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     }
     // Fixed step: grid step after grid step to the next hit or the stop time, which the
     // loop above handles; the major steps on the way have no hit.
-    const double until = std::min(stop, next_event);
+    double until = std::min({stop, next_event, time_event});
     for (;;) {
       double t_next = until;
       if (model_.has_continuous_part) {
@@ -668,6 +695,8 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
       if (progress && summary.major_steps % 4096 == 0) progress(t);
       if (stop_request_ != nullptr) break;
       stop_if_requested();
+      // An event there may have moved a block's next time event before `until`.
+      if (!time_event_blocks_.empty()) until = std::min(until, next_block_time_event(t));
     }
     if (stop_request_ != nullptr) break;
   }

@@ -120,6 +120,8 @@ class Executor {
   // Makes the run's resources (Block::make_run_resource), then initializes every block.
   void initialize_blocks();
   void release_resources();
+  // The earliest of the blocks' own next time events after t (Block::next_time_event).
+  double next_block_time_event(double t);
   // A major step's outputs, check, row and metrics; between hits also the step updates (at
   // a hit the updates are the caller's).
   void major_step_at_hit(double t, LogSink* log, bool first);
@@ -217,6 +219,7 @@ class Executor {
   std::vector<double> modes_, scratch_;                  // per run, as the states (see Context)
   std::vector<std::unique_ptr<RunResource>> resources_;  // per block that holds one
   std::vector<RunResource*> resource_pointers_;          // what Contexts read
+  std::vector<int> time_event_blocks_;  // those with time events of their own
   std::vector<char> hit_;                                // per rate: hit at the current major step
   // Every block's inputs and outputs, side by side, and the states of those that have them
   // (see Context).
