@@ -304,10 +304,10 @@ TEST_CASE("A model-exchange FMU that asks to terminate ends the run there", "[.r
   for (int version : {2, 3}) {
     INFO("FMI " << version << ".0");
     // Stair counts to 10 at its time events, one a second, and then asks to terminate.
-    const Table t = run_text("<diagram name=\"stair\"><simulation stop=\"20\" solver=\"dopri5\"/>"
-                             "<block type=\"FMU\" name=\"f\" file=\"" +
-                             fmu(version, "Stair") +
-                             "\" interface=\"me\"/><log signal=\"f.counter\"/></diagram>");
+    const Table t = run_text(
+        "<diagram name=\"stair\"><simulation stop=\"20\" solver=\"dopri5\"/>"
+        "<block type=\"FMU\" name=\"f\" file=\"" +
+        fmu(version, "Stair") + "\" interface=\"me\"/><log signal=\"f.counter\"/></diagram>");
     CHECK(t.summary.end_time == Approx(9).margin(1e-9));
     CHECK(t.rows.back()[1] == 10);
   }

@@ -354,23 +354,23 @@ TEST_CASE("A co-simulation FMU steps from where it is to each hit, and never pas
   }
 }
 
-TEST_CASE("An FMU in an enabled subsystem has its instance, a fresh one at each reset",
-          "[fmi]") {
+TEST_CASE("An FMU in an enabled subsystem has its instance, a fresh one at each reset", "[fmi]") {
   for (const char* reset : {"held", "reset"}) {
     INFO(reset);
     // Enabled from t = 0.3: with "reset", the lag starts again from x0 = 1 when enabled.
-    const std::string xml = fmu_diagram(
-        R"(<simulation stop="1" solver="dopri5" rtol="1e-10" atol="1e-12"/>)",
-        std::string(R"(<block type="Step" name="on" time="0.3"/>
+    const std::string xml =
+        fmu_diagram(R"(<simulation stop="1" solver="dopri5" rtol="1e-10" atol="1e-12"/>)",
+                    std::string(R"(<block type="Step" name="on" time="0.3"/>
         <subsystem name="s" enable="on" states_when_enabling=")") +
-            reset + R"(">
+                        reset + R"(">
           <outport name="y"/>
-          <block type="FMU" name="lag" file=")" + test_fmu("TestLag3") +
-            R"(" interface="me" outputs="y"/>
+          <block type="FMU" name="lag" file=")" +
+                        test_fmu("TestLag3") +
+                        R"(" interface="me" outputs="y"/>
           <block type="Constant" name="u" value="0"/>
           <connect from="u" to="lag.u"/><connect from="lag.y" to="y"/>
         </subsystem>)",
-        R"(<log signal="s.y" name="y" every="0.1"/>)");
+                    R"(<log signal="s.y" name="y" every="0.1"/>)");
     const Table t = run_text(xml);
     for (const auto& row : t.rows) {
       if (row[0] < 0.35) continue;
@@ -386,7 +386,7 @@ TEST_CASE("An FMU whose entry name is longer than minizip's buffer is refused", 
   TempDir dir;
   const std::string fmu = (dir.path / "long.fmu").string();
   write_zip(fmu, std::string(5000, 'a'), "x");
-  CHECK_THAT(compile_error(fmu_diagram(kCoSimulation,
-                                       "<block type=\"FMU\" name=\"f\" file=\"" + fmu + "\"/>", "")),
+  CHECK_THAT(compile_error(fmu_diagram(
+                 kCoSimulation, "<block type=\"FMU\" name=\"f\" file=\"" + fmu + "\"/>", "")),
              Catch::Contains("holds a file name longer than 4095 bytes"));
 }

@@ -138,8 +138,8 @@ struct FmuBlock::Run final : RunResource {
   double time = std::numeric_limits<double>::quiet_NaN();  // model exchange: the FMU's
   double communication_point = 0;                          // co-simulation: where the FMU is
   std::vector<double> states, inputs;
-  std::vector<double> indicators;       // at the last major step
-  std::vector<double> indicators_now;   // at this one
+  std::vector<double> indicators;      // at the last major step
+  std::vector<double> indicators_now;  // at this one
   bool next_time_defined = false;
   double next_time = 0;
   bool terminate = false;  // the FMU asked to stop
@@ -477,8 +477,9 @@ std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {
   const std::optional<fmi::Interface>& offered =
       kind == InterfaceKind::kModelExchange ? m.model_exchange : m.co_simulation;
   if (!m.model_exchange && !m.co_simulation) {
-    throw fail("offers neither model exchange nor co-simulation (scheduled execution only?), "
-               "and blockflow imports those two");
+    throw fail(
+        "offers neither model exchange nor co-simulation (scheduled execution only?), "
+        "and blockflow imports those two");
   }
   if (!offered) {
     throw BlockError(

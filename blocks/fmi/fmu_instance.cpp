@@ -4,10 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdarg>
-#include <filesystem>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "fmi/fmi2_api.h"
@@ -26,8 +26,8 @@ struct Environment {
 
 void keep(Environment* env, int status, const char* category, const char* text) {
   if (env == nullptr || status < 1) return;  // OK: chatter
-  std::string message = category != nullptr && *category != '\0' ? std::string(category) + ": "
-                                                                  : std::string();
+  std::string message =
+      category != nullptr && *category != '\0' ? std::string(category) + ": " : std::string();
   message += text != nullptr ? text : "";
   // One line, as every error of blockflow's is.
   for (char& c : message) {
@@ -50,7 +50,9 @@ extern "C" void log_fmi2(void* env, const char* /*instance*/, fmi2::Status statu
 extern "C" void* allocate_fmi2(std::size_t count, std::size_t size) {
   return std::calloc(count, size);
 }
-extern "C" void free_fmi2(void* object) { std::free(object); }
+extern "C" void free_fmi2(void* object) {
+  std::free(object);
+}
 
 // "fmi2DoStep(0.5, 0.1)": which step failed, each time in its shortest exact digits.
 std::string step_call(const char* call, double t, double h) {
@@ -463,7 +465,8 @@ class Fmi3Instance final : public Common {
   bool do_step(double t, double h) override {
     fmi3::Boolean event = false, terminate = false, early = false;
     double last = t;
-    check(do_step_(instance_, t, h, true, &event, &terminate, &early, &last), step_call("fmi3DoStep", t, h).c_str());
+    check(do_step_(instance_, t, h, true, &event, &terminate, &early, &last),
+          step_call("fmi3DoStep", t, h).c_str());
     return terminate;
   }
 

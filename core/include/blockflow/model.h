@@ -62,7 +62,7 @@ struct CompiledBlock {
   bool updated_at_major_steps = false;  // see Configuration::set_updated_at_major_steps
   bool resets_state = false;            // see Configuration::set_resets_state
   bool supplies_jacobian = false;       // see Block::jacobian
-  bool has_time_events = false;  // see Block::next_time_event
+  bool has_time_events = false;         // see Block::next_time_event
   int resource = -1;  // its index among the run's resources (Block::make_run_resource), or -1
   // The innermost conditional subsystem it is in (CompiledModel::conditional_subsystems).
   int conditional_subsystem = -1;

@@ -3,8 +3,8 @@
 #include "run/executor.h"
 
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
+#include <stdexcept>
 
 #include "algebraic_loop_solver.h"
 #include "analytic_jacobian.h"
@@ -654,9 +654,8 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     stop_if_requested();
 
     // A block's own time event ends the step there, as a hit does.
-    const double time_event =
-        time_event_blocks_.empty() ? std::numeric_limits<double>::infinity()
-                                   : next_block_time_event(t);
+    const double time_event = time_event_blocks_.empty() ? std::numeric_limits<double>::infinity()
+                                                         : next_block_time_event(t);
     if (adaptive) {
       double t_next = std::min(stop, time_event);
       for (std::size_t r = 0; r < rate_count; ++r) {

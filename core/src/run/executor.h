@@ -219,7 +219,7 @@ class Executor {
   std::vector<double> modes_, scratch_;                  // per run, as the states (see Context)
   std::vector<std::unique_ptr<RunResource>> resources_;  // per block that holds one
   std::vector<RunResource*> resource_pointers_;          // what Contexts read
-  std::vector<int> time_event_blocks_;  // those with time events of their own
+  std::vector<int> time_event_blocks_;                   // those with time events of their own
   std::vector<char> hit_;                                // per rate: hit at the current major step
   // Every block's inputs and outputs, side by side, and the states of those that have them
   // (see Context).
