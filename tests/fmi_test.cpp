@@ -222,6 +222,8 @@ TEST_CASE("A faulty FMU or FMU block gets one error naming the FMU", "[fmi]") {
   CHECK_THAT(error_of("file=\"" + lag2 + "\" outputs=\"speed\""),
              Catch::Contains("the FMU has no output variable 'speed' (its outputs: y, steps, "
                              "positive, label)"));
+  CHECK_THAT(error_of("file=\"" + lag2 + "\" interface=\"me\" sample_time=\"0.1\""),
+             Catch::Contains("sample_time is the co-simulation's communication step"));
   CHECK_THAT(error_of("file=\"" + lag2 + "\" interface=\"xx\""),
              Catch::Contains("interface=\"xx\" is neither me"));
   CHECK_THAT(error_of("file=\"" + lag2 + "\" outputs=\"y\"", "<set name=\"tau2\" value=\"1\"/>"),

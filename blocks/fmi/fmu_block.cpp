@@ -1,6 +1,7 @@
 #include "fmi/fmu_block.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -20,6 +21,12 @@ using fmi::Variable;
 namespace {
 
 constexpr int kMaxEventIterations = 1000;  // fmi2NewDiscreteStates calls at one event
+
+// A time in a message: its shortest exact digits.
+std::string time_text(double t) {
+  char text[32];
+  return std::string(text, std::to_chars(text, text + sizeof text, t).ptr);
+}
 
 std::vector<std::string> split_names(const std::string& text) {
   std::vector<std::string> names;
@@ -323,7 +330,7 @@ bool FmuBlock::finish_event(Run& run, double t) const {
   bool values_changed = false;
   for (int i = 0;; ++i) {
     if (i == kMaxEventIterations) {
-      throw fmi::FmiCallError("the FMU's event iteration at t = " + std::to_string(t) +
+      throw fmi::FmiCallError("the FMU's event iteration at t = " + time_text(t) +
                               " did not end after " + std::to_string(kMaxEventIterations) +
                               " calls");
     }
@@ -452,13 +459,15 @@ std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {
   try {
     fmu->unpacked = fmi::UnpackedFmu::unpack(path);
   } catch (const std::runtime_error& e) {
-    throw fail(e.what());
+    throw fail(path == file ? std::string(e.what()) : "(" + path + ") " + e.what());
   }
   bool found = false;
   const std::string xml = fmu->unpacked->read("modelDescription.xml", found);
   if (!found) throw fail("has no modelDescription.xml");
   try {
     fmu->model = fmi::read_model_description(xml);
+    // Every array's size now, so that a faulty <Dimension> is found here, naming the FMU.
+    for (const Variable& v : fmu->model.variables) fmu->model.elements(v);
   } catch (const std::runtime_error& e) {
     throw fail(std::string("has a faulty ") + e.what());
   }
@@ -502,6 +511,12 @@ std::unique_ptr<Block> make_fmu_block(const ParameterValues& p) {
   }
 
   double step = p.scalar("sample_time");
+  if (kind == InterfaceKind::kModelExchange && step != -1) {
+    throw BlockError(
+        "sample_time is the co-simulation's communication step: in model exchange "
+        "the diagram's solver takes the FMU's steps",
+        "sample_time");
+  }
   if (kind == InterfaceKind::kCoSimulation) {
     if (step <= 0) {
       if (!m.default_experiment.step) {
