@@ -33,7 +33,7 @@ struct BlockDefinition {
   // lines (empty: all on where's line), so that a fault in one is reported there.
   std::vector<int> parameter_lines;
   // Its <set> children, and `--set PATH.NAME` naming it: the settings of a block whose
-  // parameters are not its type's but its file's (an FMU's variables, BlockType::settings).
+  // parameters are not its type's but its file's (an FMU's; BlockType::takes_settings).
   std::vector<ParameterDefinition> sets;
 
   SourceLocation where_of(std::string_view parameter) const {
