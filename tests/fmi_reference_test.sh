@@ -6,9 +6,20 @@
 # Usage: fmi_reference_test.sh TESTS_BINARY SOURCE_DIR WORK
 set -euo pipefail
 tests=$1 source=$2 work=$3
-reference=$source/../shared/reference-fmus
-if [ ! -f "$reference/CMakeLists.txt" ]; then
-  echo "SKIP: $reference is not here (external test material; see docs/fmi.md)"
+# ../shared next to the project; or, for a clone (as CI's), next to the repository it was
+# cloned from; or BLOCKFLOW_SHARED.
+candidates=("${BLOCKFLOW_SHARED:-}" "$source/../shared")
+origin=$(git -C "$source" remote get-url origin 2>/dev/null || true)
+[ -d "$origin" ] && candidates+=("$origin/../shared")
+reference=
+for shared in "${candidates[@]}"; do
+  if [ -n "$shared" ] && [ -f "$shared/reference-fmus/CMakeLists.txt" ]; then
+    reference=$shared/reference-fmus
+    break
+  fi
+done
+if [ -z "$reference" ]; then
+  echo "SKIP: no ../shared/reference-fmus (external test material; see docs/fmi.md)"
   exit 77
 fi
 reference=$(cd "$reference" && pwd)
