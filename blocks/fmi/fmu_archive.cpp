@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -121,8 +122,9 @@ std::shared_ptr<UnpackedFmu> UnpackedFmu::unpack(const std::string& fmu) {
                              std::strerror(errno));
   }
   std::shared_ptr<UnpackedFmu> unpacked(new UnpackedFmu(templ));
-  auto* cleanup = new Cleanup;
-  unpacked->cleanup_ = cleanup;
+  // Owned here until published: a fault before then frees it (the directory itself goes
+  // with `unpacked`).
+  auto cleanup = std::make_unique<Cleanup>();
   cleanup->directories.push_back(templ);
 
   std::uint64_t total = 0, entries = 0;
@@ -193,7 +195,8 @@ std::shared_ptr<UnpackedFmu> UnpackedFmu::unpack(const std::string& fmu) {
   {
     std::lock_guard<std::mutex> lock(cleanups_mutex);
     cleanup->next = cleanups.load();
-    cleanups.store(cleanup);
+    unpacked->cleanup_ = cleanup.get();
+    cleanups.store(cleanup.release());  // in the list for the process's life
   }
   install_signal_handlers();
   return unpacked;
