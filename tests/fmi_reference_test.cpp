@@ -220,16 +220,8 @@ TEST_CASE("Reference FMUs in model exchange agree with closed forms", "[.referen
     SECTION("BouncingBall bounces when the closed form says, to 1e-8") {
       const Table t = run_text(
           diagram_of(version, "BouncingBall", "2.5", R"(<log signal="f.h"/><log signal="f.v"/>)"));
-      // Dropped from h = 1 at rest (g = 9.81, e = 0.7): the first bounce at sqrt(2/g),
-      // each next one 2 e^k v1 / g later, v1 = sqrt(2 g).
-      const double g = 9.81, e = 0.7;
-      std::vector<double> expected;
-      double t_k = std::sqrt(2 / g), v = std::sqrt(2 * g);
-      for (int k = 0; k < 6; ++k) {
-        expected.push_back(t_k);
-        v *= e;
-        t_k += 2 * v / g;
-      }
+      // Dropped from h = 1 at rest, g = 9.81, e = 0.7.
+      const std::vector<double> expected = bounce_times(1, 9.81, 0.7, 6);
       // A bounce: two rows at one time, v negative then positive.
       std::vector<double> bounces;
       const auto times = t.column("time");

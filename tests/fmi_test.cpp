@@ -149,16 +149,8 @@ TEST_CASE("A model-exchange FMU's state and time events: the ball bounces on tim
       <log signal="ball.bounces" name="bounces"/><log signal="ball.ticks" name="ticks"/>)";
     const Table t = run_text(fmu_diagram(
         R"(<simulation stop="2.4" solver="dopri5" rtol="1e-10" atol="1e-12"/>)", block, rest));
-    // Dropped from h = 1 at rest (g = 9.81, e = 0.7): bounce k at sqrt(2/g) + sum of the
-    // flights 2 e^j v1 / g before it, v1 = sqrt(2 g).
-    const double g = 9.81, e = 0.7;
-    std::vector<double> expected;
-    double bounce = std::sqrt(2 / g), v = std::sqrt(2 * g);
-    for (int k = 0; k < 6; ++k) {
-      expected.push_back(bounce);
-      v *= e;
-      bounce += 2 * v / g;
-    }
+    // Dropped from h = 1 at rest, g = 9.81, e = 0.7.
+    const std::vector<double> expected = bounce_times(1, 9.81, 0.7, 6);
     std::vector<double> bounces;
     const auto time = t.column("time");
     const auto count = t.column("bounces");

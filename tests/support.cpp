@@ -233,6 +233,17 @@ const CompiledBlock& block_named(const CompiledModel& model, const std::string& 
   throw std::logic_error("no block " + name);
 }
 
+std::vector<double> bounce_times(double h0, double g, double e, int count) {
+  std::vector<double> times;
+  double t = std::sqrt(2 * h0 / g), v = std::sqrt(2 * g * h0);
+  for (int k = 0; k < count; ++k) {
+    times.push_back(t);
+    v *= e;
+    t += 2 * v / g;
+  }
+  return times;
+}
+
 double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) throw std::logic_error("max_difference of unequal lengths");
   double worst = 0;

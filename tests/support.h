@@ -59,6 +59,10 @@ std::unique_ptr<Block> make_builtin_block(const std::string& type,
 const CompiledBlock& block_named(const CompiledModel& model, const std::string& name);
 // The largest |a[i] - b[i]|; the lengths must agree.
 double max_difference(const std::vector<double>& a, const std::vector<double>& b);
+// A ball dropped at rest from h0 under gravity g, bouncing with restitution e: its first
+// `count` bounce times, the first at sqrt(2 h0 / g), each next one 2 e^k v1 / g later,
+// v1 = sqrt(2 g h0).
+std::vector<double> bounce_times(double h0, double g, double e, int count);
 
 // `<diagram>` around `body`, with a simulation element.
 std::string diagram(const std::string& body,
