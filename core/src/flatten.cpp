@@ -224,8 +224,9 @@ class Flattener {
     for (auto& [name, o] : overridden->second) {
       o.used = true;
       ParameterDefinition setting{name, o.expression, SourceLocation::command_line(), o.option};
-      const auto s = std::find_if(block.sets.begin(), block.sets.end(),
-                                  [&](const ParameterDefinition& d) { return d.name == name; });
+      const auto s =
+          std::find_if(block.sets.begin(), block.sets.end(),
+                       [&](const ParameterDefinition& d) { return d.name == setting.name; });
       if (s != block.sets.end()) {
         *s = std::move(setting);
       } else {
