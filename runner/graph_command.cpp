@@ -11,11 +11,15 @@
 #include <sstream>
 
 // g++ 12 sees maybe-uninitialized edge iterators inside write_graphviz (a false positive).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/graphviz.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 #include "blockflow/text.h"
 #include "commands.h"

@@ -42,6 +42,7 @@ add_executable(blockflow_tests
   run_layout_test.cpp
   run_plan_test.cpp
   solver_test.cpp
+  stepped_run_test.cpp
   source_blocks_test.cpp
   support.cpp
   transport_delay_test.cpp

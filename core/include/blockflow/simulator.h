@@ -87,6 +87,21 @@ class Simulation {
   // throws SimulationError (naming the block) after writing the rows so far.
   RunSummary run(LogSink* log, const Progress& progress = {});
 
+  // A run in steps, driven from outside the model (an FMU's doStep, a co-simulation
+  // master): start() initializes the blocks and computes the outputs at the start time;
+  // advance_to(t) takes the run to t and computes the outputs there, without t's major
+  // step (its row, its updates), which the next advance takes first, with what the blocks
+  // read from outside as it is then; finish() ends the run. After something outside the
+  // model that its blocks read has changed (an input block's value), refresh_outputs()
+  // computes the outputs at the current time again, and the next advance treats the
+  // instant as an event (the solver restarted). advance_to returns false when the run
+  // ended before t: at its stop time, or by a block's stop_run(). Errors as run()'s.
+  void start(LogSink* log = nullptr);
+  bool advance_to(double t, LogSink* log = nullptr);
+  void refresh_outputs();
+  RunSummary finish();
+  double time() const;  // of the run in steps
+
   // Makes run() stop at its next major step with SimulationStopped, the rows so far written.
   // Async-signal-safe: a signal handler may call it while run() is running.
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }

@@ -219,7 +219,9 @@ Executor::Executor(const CompiledModel& model, const SimulationOptions& options,
   interpolated_.resize(continuous_state_.size());
 }
 
-Executor::~Executor() = default;
+Executor::~Executor() {
+  release_resources();
+}
 
 OdeSystem& Executor::continuous_system() {
   return *continuous_;
@@ -290,26 +292,69 @@ void Executor::write_row(LogSink& log, double t) {
   ++rows_;
 }
 
-RunSummary Executor::run(LogSink* log, const Simulation::Progress& progress) {
-  calling_block_ = nullptr;
-  for (auto& loop : loop_solvers_) loop->restart();
-  // A run's resources last as long as it does, whichever way it ends.
-  struct ReleaseResources {
-    Executor& e;
-    ~ReleaseResources() { e.release_resources(); }
-  } release{*this};
+template <typename Call>
+auto Executor::guarded(Call&& body) {
   try {
-    RunSummary summary = run_steps(log, progress);
-    for (const auto& loop : loop_solvers_) {
-      summary.algebraic_solves += loop->solves();
-      summary.newton_iterations += loop->iterations();
-    }
-    return summary;
+    return body();
   } catch (const SimulationError&) {
     throw;
   } catch (...) {
     block_threw();
   }
+}
+
+RunSummary Executor::run(LogSink* log, const Simulation::Progress& progress) {
+  // A run's resources last as long as it does, whichever way it ends.
+  struct ReleaseResources {
+    Executor& e;
+    ~ReleaseResources() { e.release_resources(); }
+  } release{*this};
+  return guarded([&] {
+    restart_run();
+    begin_steps(log);
+    advance_steps(log, progress, std::numeric_limits<double>::infinity());
+    return end_steps();
+  });
+}
+
+void Executor::restart_run() {
+  calling_block_ = nullptr;
+  for (auto& loop : loop_solvers_) loop->restart();
+}
+
+void Executor::start(LogSink* log) {
+  guarded([&] {
+    restart_run();
+    begin_steps(log);
+    show_outputs(stepping_.t);
+  });
+  started_ = true;
+}
+
+bool Executor::advance(double until, LogSink* log) {
+  if (!started_) throw std::logic_error("Simulation::advance_to before start");
+  if (inputs_changed_) {
+    // What the blocks read from outside jumped: an event there, as a reset's.
+    inputs_changed_ = false;
+    state_placed_ = false;
+    after_crossing_ = true;
+    solver_->restart();
+  }
+  return guarded([&] { return !advance_steps(log, {}, until); });  // reached `until`
+}
+
+void Executor::refresh_outputs() {
+  if (!started_) throw std::logic_error("Simulation::refresh_outputs before start");
+  inputs_changed_ = true;
+  guarded([&] { show_outputs(stepping_.t); });
+}
+
+RunSummary Executor::finish() {
+  if (!started_) throw std::logic_error("Simulation::finish before start");
+  started_ = false;
+  RunSummary summary = guarded([&] { return end_steps(); });
+  release_resources();
+  return summary;
 }
 
 std::vector<double> Executor::start_jacobian(bool analytic) {
@@ -552,16 +597,18 @@ void Executor::initialize_blocks() {
   }
 }
 
-RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progress) {
+void Executor::begin_steps(LogSink* log) {
   std::fill(signals_.begin(), signals_.end(), 0.0);
   std::fill(continuous_state_.begin(), continuous_state_.end(), 0.0);
   std::fill(discrete_state_.begin(), discrete_state_.end(), 0.0);
   std::fill(modes_.begin(), modes_.end(), 0.0);  // "no mode yet", as the blocks read it
   std::fill(scratch_.begin(), scratch_.end(), 0.0);
   solver_ = make_solver(model_.solver, model_.continuous_state_size, model_.solver_settings);
-  const bool adaptive = solver_->error_controlled() && model_.continuous_state_size > 0;
-  hold_mode_ = adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;
-  const bool leaves_state_in_stage = solver_->leaves_state_in_stage();
+  Stepping& s = stepping_;
+  s = Stepping{};
+  s.adaptive = solver_->error_controlled() && model_.continuous_state_size > 0;
+  hold_mode_ = s.adaptive && model_.zero_crossings && model_.zero_crossing_size > 0;
+  s.leaves_state_in_stage = solver_->leaves_state_in_stage();
   state_placed_ = false;
   after_crossing_ = false;
   stop_request_ = nullptr;
@@ -570,15 +617,13 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   events_ = 0;
 
   const double start = model_.start_time;
-  const double stop = model_.stop_time;
   // The header first: a fault in a block's first calls leaves a CSV with its header.
   if (log != nullptr) {
     std::vector<std::string> names;
     for (const LogColumn& column : model_.logs) names.push_back(column.name);
     log->columns(names);
   }
-  double* x = continuous_state_.data();
-  begin_evaluation(start, x, nullptr, true);
+  begin_evaluation(start, continuous_state_.data(), nullptr, true);
   initialize_blocks();
   call_each(constant_calls_, &Block::output);
 
@@ -589,7 +634,7 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     next_k_[r] = model_.rates[r].first_hit_at_or_after(start);
     next_hit_[r] = model_.rates[r].hit_time(next_k_[r]);
   }
-  std::int64_t grid_k = static_cast<std::int64_t>(std::floor(start / model_.step));
+  s.grid_k = static_cast<std::int64_t>(std::floor(start / model_.step));
 
   rows_ = 0;
   row_.assign(model_.logs.size(), kNotDue);
@@ -601,32 +646,61 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
   }
   step_quarters_.resize(steps_measured_.size());
 
-  const SampleTime grid = SampleTime::discrete(model_.step);
-  double grid_next = grid.hit_time(grid_k);
-  RunSummary summary;
-  double t = start;
-  // The earliest next hit of any rate: between hits, a step tests this one time, not each
-  // rate's (every next hit is at or after t, so a rate is hit at t only if this one is).
-  auto earliest_hit = [&] {
-    double earliest = std::numeric_limits<double>::infinity();
-    for (std::size_t r = 0; r < rate_count; ++r) earliest = std::min(earliest, next_hit_[r]);
-    return earliest;
-  };
-  auto stop_if_requested = [&] {
-    if (stop_requested_.load(std::memory_order_relaxed)) {
-      throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
-    }
-  };
-  double next_event = earliest_hit();
+  s.grid_next = SampleTime::discrete(model_.step).hit_time(s.grid_k);
+  s.t = start;
+  s.next_event = earliest_hit();
   // hit_ is set only while a step's hits are handled, and all 0 between them.
   std::fill(hit_.begin(), hit_.end(), 0);
   if (!model_.conditional_subsystems.empty()) {
     // Each enable and trigger as its signal starts (the rates hit there computed too),
     // before the first row.
-    for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], t);
-    start_conditions(t);
+    for (std::size_t r = 0; r < rate_count; ++r) hit_[r] = same_time(next_hit_[r], s.t);
+    start_conditions(s.t);
     std::fill(hit_.begin(), hit_.end(), 0);
   }
+}
+
+// The earliest next hit of any rate: between hits, a step tests this one time, not each
+// rate's (every next hit is at or after t, so a rate is hit at t only if this one is).
+double Executor::earliest_hit() const {
+  double earliest = std::numeric_limits<double>::infinity();
+  for (double hit : next_hit_) earliest = std::min(earliest, hit);
+  return earliest;
+}
+
+bool Executor::advance_steps(LogSink* log, const Simulation::Progress& progress, double pause) {
+  Stepping& s = stepping_;
+  if (s.ended) return true;
+  // The step loop's state in locals while it runs (the compiler cannot keep members in
+  // registers across a block's call), stored back when it pauses or ends.
+  double t = s.t;
+  double next_event = s.next_event;
+  std::int64_t grid_k = s.grid_k;
+  double grid_next = s.grid_next;
+  RunSummary& summary = s.summary;
+  const bool adaptive = s.adaptive;
+  const bool leaves_state_in_stage = s.leaves_state_in_stage;
+  const double stop = model_.stop_time;
+  const std::size_t rate_count = model_.rates.size();
+  const SampleTime grid = SampleTime::discrete(model_.step);
+  double* x = continuous_state_.data();
+  const bool pauses = pause < std::numeric_limits<double>::infinity();
+  auto reached = [](double time, double target) {
+    return time >= target || same_time(time, target);
+  };
+  auto store = [&] {
+    s.t = t;
+    s.next_event = next_event;
+    s.grid_k = grid_k;
+    s.grid_next = grid_next;
+  };
+  auto stop_if_requested = [&] {
+    if (stop_requested_.load(std::memory_order_relaxed)) {
+      store();
+      throw SimulationStopped({model_.file, 0}, "stopped on request at t = " + time_text(t), t);
+    }
+  };
+  if (pauses && reached(t, pause)) return false;  // there already
   for (;;) {
     const bool any_hit = same_time(next_event, t);
     if (any_hit) {
@@ -657,48 +731,70 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     const double time_event = time_event_blocks_.empty() ? std::numeric_limits<double>::infinity()
                                                          : next_block_time_event(t);
     if (adaptive) {
-      double t_next = std::min(stop, time_event);
+      double t_next = std::min({stop, time_event, pause});
       for (std::size_t r = 0; r < rate_count; ++r) {
         if (model_.rate_runs_blocks[r]) t_next = std::min(t_next, next_hit_[r]);
       }
       if (hold_mode_) evaluate_crossings(t, x, crossings_start_);
       t = integrate_adaptive(t, t_next, log, summary);
       next_event = earliest_hit();  // the rows logged inside the step moved their rates on
-      continue;
-    }
-    // Fixed step: grid step after grid step to the next hit or the stop time, which the
-    // loop above handles; the major steps on the way have no hit.
-    double until = std::min({stop, next_event, time_event});
-    for (;;) {
-      double t_next = until;
-      if (model_.has_continuous_part) {
-        // The next grid point after t, kept from step to step (a hit time costs a division).
-        while (grid_next <= t + time_tolerance(t)) grid_next = grid.hit_time(++grid_k);
-        t_next = std::min(t_next, grid_next);
+    } else {
+      // Fixed step: grid step after grid step to the next hit or the stop time, which the
+      // loop above handles; the major steps on the way have no hit.
+      double until = std::min({stop, next_event, time_event, pause});
+      for (;;) {
+        double t_next = until;
+        if (model_.has_continuous_part) {
+          // The next grid point after t, kept from step to step (a hit time costs a division).
+          while (grid_next <= t + time_tolerance(t)) grid_next = grid.hit_time(++grid_k);
+          t_next = std::min(t_next, grid_next);
+        }
+        if (model_.continuous_state_size > 0) {
+          const double h = solver_->step(continuous_system(), t, t_next - t, continuous_state_);
+          state_placed_ = leaves_state_in_stage;
+          after_crossing_ = false;  // a reset's jump lies behind
+          t = h < t_next - t ? t + h : t_next;
+        } else {
+          // Without states a continuous signal is known at any time: its metrics reduce the
+          // inside of the step too.
+          if (!steps_measured_.empty()) measure_inside_step(t, t_next - t, t_next);
+          t = t_next;
+          after_crossing_ = false;
+        }
+        if (t >= until || same_time(until, t)) break;  // as the hit test above
+        major_step_between_hits(t, log, false);
+        ++summary.major_steps;
+        if (progress && summary.major_steps % 4096 == 0) progress(t);
+        if (stop_request_ != nullptr) break;
+        stop_if_requested();
+        // An event there may have moved a block's next time event before `until`.
+        if (!time_event_blocks_.empty()) until = std::min(until, next_block_time_event(t));
       }
-      if (model_.continuous_state_size > 0) {
-        const double h = solver_->step(continuous_system(), t, t_next - t, continuous_state_);
-        state_placed_ = leaves_state_in_stage;
-        after_crossing_ = false;  // a reset's jump lies behind
-        t = h < t_next - t ? t + h : t_next;
-      } else {
-        // Without states a continuous signal is known at any time: its metrics reduce the
-        // inside of the step too.
-        if (!steps_measured_.empty()) measure_inside_step(t, t_next - t, t_next);
-        t = t_next;
-        after_crossing_ = false;
-      }
-      if (t >= until || same_time(until, t)) break;  // as the hit test above
-      major_step_between_hits(t, log, false);
-      ++summary.major_steps;
-      if (progress && summary.major_steps % 4096 == 0) progress(t);
       if (stop_request_ != nullptr) break;
-      stop_if_requested();
-      // An event there may have moved a block's next time event before `until`.
-      if (!time_event_blocks_.empty()) until = std::min(until, next_block_time_event(t));
     }
-    if (stop_request_ != nullptr) break;
+    // Paused before the major step at `pause`, which the next advance takes (with what the
+    // blocks read from outside the model then); the outputs there shown meanwhile.
+    if (pauses && reached(t, pause)) {
+      store();
+      show_outputs(t);
+      return false;
+    }
   }
+  store();
+  s.ended = true;
+  return true;
+}
+
+void Executor::show_outputs(double t) {
+  for (std::size_t r = 0; r < model_.rates.size(); ++r) hit_[r] = same_time(next_hit_[r], t);
+  compute_outputs(t);
+  std::fill(hit_.begin(), hit_.end(), 0);
+  check_finite(t, true);
+}
+
+RunSummary Executor::end_steps() {
+  RunSummary summary = stepping_.summary;
+  const double t = stepping_.t;
   if (stop_request_ != nullptr) summary.stopped_by = block_of(stop_request_).name;
   summary.end_time = t;
   summary.rows = rows_;
@@ -708,6 +804,10 @@ RunSummary Executor::run_steps(LogSink* log, const Simulation::Progress& progres
     summary.metrics.push_back({model_.metrics[i].name, metrics_[i].value()});
   }
   summary.solver = solver_->stats();
+  for (const auto& loop : loop_solvers_) {
+    summary.algebraic_solves += loop->solves();
+    summary.newton_iterations += loop->iterations();
+  }
   return summary;
 }
 

@@ -38,6 +38,12 @@ class Executor {
   Executor& operator=(const Executor&) = delete;
 
   RunSummary run(LogSink* log, const Simulation::Progress& progress);
+  // A run in steps (see Simulation::start).
+  void start(LogSink* log);
+  bool advance(double until, LogSink* log);
+  void refresh_outputs();
+  RunSummary finish();
+  double time() const { return stepping_.t; }
   // df/dx at the start of a run (the blocks initialized, every output computed there),
   // dense, column by column: with `analytic`, the blocks' own partials in the columns they
   // give (OdeSystem::jacobian) and central differences in the others; without, central
@@ -115,7 +121,20 @@ class Executor {
   // A stage of a part (see OdeSystemParts): at stage 0 of a step (outputs current) its
   // derivatives only.
   void call_part(const StagePart& part, int stage, bool outputs_current);
-  RunSummary run_steps(LogSink* log, const Simulation::Progress& progress);
+  // Calls `body`; an exception from a block's code leaves as a SimulationError naming it.
+  template <typename Call>
+  auto guarded(Call&& body);
+  void restart_run();
+  // The run's steps: begun (the blocks initialized at the start time), advanced to `pause`
+  // (infinity: to the end; returns false when paused there, before its major step), ended
+  // (the summary).
+  void begin_steps(LogSink* log);
+  bool advance_steps(LogSink* log, const Simulation::Progress& progress, double pause);
+  RunSummary end_steps();
+  // The outputs at t as its major step computes them, for a master that reads them before
+  // it (a run in steps): no row, no update.
+  void show_outputs(double t);
+  double earliest_hit() const;     // of any rate
   OdeSystem& continuous_system();  // what the solver integrates
   // Makes the run's resources (Block::make_run_resource), then initializes every block.
   void initialize_blocks();
@@ -272,6 +291,20 @@ class Executor {
   double stage_crossing_ = 0;             // the earliest stage time at which a crossing showed
   double stage_bracket_ = 0;              // see confirm_stage_crossing
   const Block* calling_block_ = nullptr;  // the block whose code threw (at evaluation_.time)
+  // The step loop's state between advances of a run in steps (see advance_steps).
+  struct Stepping {
+    bool adaptive = false;  // an error-controlled solver, and states to integrate
+    bool leaves_state_in_stage = false;
+    bool ended = false;  // at the stop time, or stopped by a block
+    double t = 0;
+    double next_event = 0;  // the earliest next hit
+    std::int64_t grid_k = 0;
+    double grid_next = 0;  // the fixed-step solver's next grid point
+    RunSummary summary;
+  };
+  Stepping stepping_;
+  bool started_ = false;         // a run in steps, between start() and finish()
+  bool inputs_changed_ = false;  // refresh_outputs() since the last advance
   std::vector<std::int64_t> next_k_;
   std::vector<double> next_hit_;
 };
