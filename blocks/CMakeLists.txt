@@ -11,6 +11,8 @@ add_library(blockflow_blocks
   events.cpp
   expression_blocks.cpp
   expression_derivatives.cpp
+  fmi/export/exported_description.cpp
+  fmi/export/exported_model.cpp
   fmi/fmu_archive.cpp
   fmi/fmu_block.cpp
   fmi/fmu_instance.cpp
@@ -43,3 +45,15 @@ set_target_properties(blockflow_blocks PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(noise.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 endif()
+
+# The binary of the FMUs `blockflow export-fmu` writes: the engine, the built-in blocks and
+# the FMI functions in one shared library that exports those functions only (no dependency
+# on an installed blockflow).
+add_library(blockflow_fmu SHARED fmi/export/exported_instance.cpp fmi/export/fmi2_export.cpp
+            fmi/export/fmi3_export.cpp)
+target_link_libraries(blockflow_fmu PRIVATE blockflow_blocks blockflow_core_static)
+target_link_options(blockflow_fmu PRIVATE
+                    "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/fmi/export/fmu_export.map")
+set_target_properties(blockflow_fmu PROPERTIES LINK_DEPENDS
+                      ${CMAKE_CURRENT_SOURCE_DIR}/fmi/export/fmu_export.map)
+install(TARGETS blockflow_fmu LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/blockflow)

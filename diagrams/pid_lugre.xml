@@ -56,6 +56,12 @@
   <subsystem name="plant" file="servo_lugre.xml"/>
   <connect from="u" to="plant.u"/>
 
+  <!-- what an FMU of this loop shows (blockflow export-fmu, docs/fmi.md); a run ignores them -->
+  <outport name="theta"/>
+  <outport name="command"/>
+  <connect from="plant.theta" to="theta"/>
+  <connect from="u" to="command"/>
+
   <log signal="yd" name="yd" every="Ts"/>
   <log signal="y" name="y" every="Ts"/>
   <log signal="e" name="e" every="Ts"/>

@@ -112,4 +112,13 @@ struct BlocksOptions {
 void setup_blocks(CLI::App& app, BlocksOptions& options);
 int run_blocks(const BlocksOptions& options);
 
+struct ExportFmuOptions {
+  std::string diagram;
+  std::string out;
+  std::string fmi_version = "2";
+  std::string interface = "cs";
+};
+void setup_export_fmu(CLI::App& app, ExportFmuOptions& options);
+int run_export_fmu(const ExportFmuOptions& options);
+
 }  // namespace blockflow::runner

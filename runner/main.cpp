@@ -1,4 +1,4 @@
-// blockflow: validate, run, plot, draw, sweep and list block diagrams.
+// blockflow: validate, run, plot, draw, sweep, list and export block diagrams.
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -19,12 +19,14 @@ int main(int argc, char** argv) {
   PlotOptions plot;
   GraphOptions graph;
   SweepOptions sweep;
+  ExportFmuOptions export_fmu;
   setup_run(app, run);
   setup_validate(app, validate);
   setup_blocks(app, blocks);
   setup_plot(app, plot);
   setup_graph(app, graph);
   setup_sweep(app, sweep);
+  setup_export_fmu(app, export_fmu);
 
   std::vector<std::string> commands;
   for (const CLI::App* command : app.get_subcommands({})) commands.push_back(command->get_name());
@@ -69,6 +71,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("plot")) return run_plot(plot);
     if (app.got_subcommand("graph")) return run_graph(graph);
     if (app.got_subcommand("sweep")) return run_sweep(sweep);
+    if (app.got_subcommand("export-fmu")) return run_export_fmu(export_fmu);
   } catch (const std::exception& e) {
     // A fault of blockflow itself, not of the diagram: say so plainly.
     std::fprintf(stderr, "blockflow: internal error: %s\n", e.what());

@@ -19,6 +19,7 @@ add_executable(blockflow_tests
   error_control_test.cpp
   expression_blocks_test.cpp
   fmi_reference_test.cpp
+  fmu_export_api_test.cpp
   fmi_test.cpp
   errors_test.cpp
   events_test.cpp
@@ -57,6 +58,11 @@ target_link_libraries(blockflow_tests PRIVATE blockflow::blocks blockflow_core_s
 # The run plan is the engine's own (core/src/plan), tested without running a model.
 target_include_directories(blockflow_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 # BLOCKFLOW_BINARY: the runner, whose `blockflow blocks` pages tests/docs_test.cpp reads.
+# BLOCKFLOW_FMU_LIBRARY: the exported FMUs' binary, whose FMI functions
+# tests/fmu_export_api_test.cpp calls.
+add_dependencies(blockflow_tests blockflow_fmu)
+target_compile_definitions(blockflow_tests PRIVATE
+                           BLOCKFLOW_FMU_LIBRARY="$<TARGET_FILE:blockflow_fmu>")
 target_compile_definitions(blockflow_tests PRIVATE BLOCKFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                    BLOCKFLOW_BINARY="$<TARGET_FILE:blockflow>")
 add_dependencies(blockflow_tests blockflow)
@@ -128,6 +134,24 @@ add_test(NAME reference_fmus
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fmi_reference_test.sh $<TARGET_FILE:blockflow_tests>
                  ${PROJECT_SOURCE_DIR} ${BLOCKFLOW_REFERENCE_FMU_CACHE})
 set_tests_properties(reference_fmus PROPERTIES SKIP_RETURN_CODE 77)
+# blockflow export-fmu: FMUs of the example and paper diagrams, imported back; and run by
+# fmusim (../shared/fmusim, external: skipped without it).
+add_test(NAME fmu_export
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fmu_export_test.sh $<TARGET_FILE:blockflow>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fmu_export)
+add_test(NAME fmu_export_fmusim
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fmu_export_test.sh $<TARGET_FILE:blockflow>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fmu_export_fmusim --fmusim)
+set_tests_properties(fmu_export_fmusim PROPERTIES SKIP_RETURN_CODE 77)
+if(BLOCKFLOW_SANITIZE)
+  # fmusim is not instrumented: the sanitizers' runtime must come first into it to load the
+  # exported FMU's instrumented binary (its leaks are fmusim's; ours are checked by the
+  # tests binary, which calls the same functions).
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set_tests_properties(fmu_export_fmusim PROPERTIES ENVIRONMENT
+                       "BLOCKFLOW_FMUSIM_PRELOAD=${asan_runtime}")
+endif()
 add_test(NAME plugin_compilers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_compilers_test.sh $<TARGET_FILE:blockflow>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_plugins)

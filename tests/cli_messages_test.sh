@@ -85,7 +85,7 @@ done
 
 # A misspelt command or option gets its close match; a bad option value names the option.
 check "a misspelt command" test "$(status_of "$blockflow" rn "$first")" = 2
-check "gets its match and the commands" test "$(cat err.txt)" = "blockflow: error: unknown command 'rn'; did you mean 'run'? (commands: run, validate, blocks, plot, graph, sweep)"
+check "gets its match and the commands" test "$(cat err.txt)" = "blockflow: error: unknown command 'rn'; did you mean 'run'? (commands: run, validate, blocks, plot, graph, sweep, export-fmu)"
 check "a misspelt option" test "$(status_of "$blockflow" run "$first" --max-stp 0.1)" = 2
 check "gets its match" test "$(cat err.txt)" = "blockflow: error: run has no option '--max-stp'; did you mean '--max-step'? (see blockflow run --help)"
 check "--max-step abc exits 2" test "$(status_of "$blockflow" run "$first" --max-step abc)" = 2

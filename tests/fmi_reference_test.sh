@@ -6,23 +6,13 @@
 # Usage: fmi_reference_test.sh TESTS_BINARY SOURCE_DIR WORK
 set -euo pipefail
 tests=$1 source=$2 work=$3
-# ../shared next to the project; or, for a clone (as CI's), next to the repository it was
-# cloned from; or BLOCKFLOW_SHARED.
-candidates=("${BLOCKFLOW_SHARED:-}" "$source/../shared")
-origin=$(git -C "$source" remote get-url origin 2>/dev/null || true)
-[ -d "$origin" ] && candidates+=("$origin/../shared")
-reference=
-for shared in "${candidates[@]}"; do
-  if [ -n "$shared" ] && [ -f "$shared/reference-fmus/CMakeLists.txt" ]; then
-    reference=$shared/reference-fmus
-    break
-  fi
-done
-if [ -z "$reference" ]; then
+source "$(dirname "$0")/find_shared.sh"
+find_shared "$source" reference-fmus/CMakeLists.txt
+if [ -z "$shared" ]; then
   echo "SKIP: no ../shared/reference-fmus (external test material; see docs/fmi.md)"
   exit 77
 fi
-reference=$(cd "$reference" && pwd)
+reference=$shared/reference-fmus
 mkdir -p "$work"
 for v in 2 3; do
   if [ ! -f "$work/build$v/fmus/BouncingBall.fmu" ]; then

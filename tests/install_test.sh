@@ -43,4 +43,18 @@ if "$prefix/bin/blockflow" validate "$src/examples/plugins/coulomb_servo.xml" 2>
   echo "FAILED: ran without its plugin"; exit 1
 fi
 grep -q "error: diagram needs plugin friction_models; load it with --plugin or BLOCKFLOW_PLUGIN_PATH" err.txt
+# The installed runner packs the installed FMU binary; the FMU runs in the installed runner.
+"$prefix/bin/blockflow" export-fmu "$src/examples/fmu/mass_spring_damper.xml" -o msd.fmu
+cat > back.xml <<'EOF'
+<diagram name="back" format="1">
+  <simulation stop="1" step="1e-3"/>
+  <block type="Constant" name="no_force" value="0"/>
+  <block type="FMU" name="msd" file="msd.fmu" sample_time="1e-3"/>
+  <connect from="no_force" to="msd.F"/>
+  <log signal="msd.x" name="x"/>
+</diagram>
+EOF
+"$prefix/bin/blockflow" run back.xml -o back.csv -q
+test "$(wc -l <back.csv)" = 1002
+echo "ok: the installed export-fmu writes an FMU that runs"
 echo "all install checks passed"
