@@ -8,6 +8,7 @@
 #include "blockflow/diagram.h"
 #include "blockflow/error.h"
 #include "blockflow/log_sink.h"
+#include "fmi/export/exported_ports.h"
 #include "library.h"
 #include "support.h"
 
@@ -45,44 +46,18 @@ Rows run_in_steps(const CompiledModel& model, int pieces) {
   return rows;
 }
 
-// A value set from outside the model, and where a signal's value is shown outside: what an
-// exported FMU's inputs and outputs are.
-class OutsideValue final : public Block {
- public:
-  explicit OutsideValue(const double* value) : value_(value) {
-    declare_output("y", 1);
-    declare_sample_time(SampleTime::continuous());
-  }
-  void output(Context& c) const override { c.output_value(0) = *value_; }
-
- private:
-  const double* value_;
-};
-
-class ShownValue final : public Block {
- public:
-  explicit ShownValue(double* value) : value_(value) {
-    declare_input("u", 1);
-    declare_sample_time(SampleTime::continuous());
-  }
-  void output(Context& c) const override {
-    if (c.major_step()) *value_ = c.input_value(0);
-  }
-
- private:
-  double* value_;
-};
-
+// A value set from outside the model, and where a signal's value is shown outside: an
+// exported FMU's inputs and outputs (fmi::ExportedInput, fmi::ExportedOutput).
 struct Outside {
   double input = 1;
   double shown = std::nan("");
   BlockRegistry registry = builtin_registry();
   Outside() {
     registry.add({"OutsideValue", "test", {}, {}, {}, [this](const ParameterValues&) {
-                    return std::make_unique<OutsideValue>(&input);
+                    return std::make_unique<fmi::ExportedInput>(&input);
                   }});
     registry.add({"ShownValue", "test", {}, {}, {}, [this](const ParameterValues&) {
-                    return std::make_unique<ShownValue>(&shown);
+                    return std::make_unique<fmi::ExportedOutput>(&shown);
                   }});
   }
   // outside -> gain (3) -> shown, and outside -> integrator -> x (logged).

@@ -153,30 +153,19 @@ BLOCKFLOW_FMI_EXPORT Status fmi2SetReal(Component c, const ValueReference* vr, s
 }
 
 // The FMU's variables are all reals: an integer, boolean or string reference is not one.
-BLOCKFLOW_FMI_EXPORT Status fmi2GetInteger(Component c, const ValueReference*, std::size_t n,
-                                           Integer*) {
-  return n == 0 ? kOK : unsupported(c, "fmi2GetInteger (the FMU has no integer variables)");
-}
-BLOCKFLOW_FMI_EXPORT Status fmi2SetInteger(Component c, const ValueReference*, std::size_t n,
-                                           const Integer*) {
-  return n == 0 ? kOK : unsupported(c, "fmi2SetInteger (the FMU has no integer variables)");
-}
-BLOCKFLOW_FMI_EXPORT Status fmi2GetBoolean(Component c, const ValueReference*, std::size_t n,
-                                           Boolean*) {
-  return n == 0 ? kOK : unsupported(c, "fmi2GetBoolean (the FMU has no boolean variables)");
-}
-BLOCKFLOW_FMI_EXPORT Status fmi2SetBoolean(Component c, const ValueReference*, std::size_t n,
-                                           const Boolean*) {
-  return n == 0 ? kOK : unsupported(c, "fmi2SetBoolean (the FMU has no boolean variables)");
-}
-BLOCKFLOW_FMI_EXPORT Status fmi2GetString(Component c, const ValueReference*, std::size_t n,
-                                          String*) {
-  return n == 0 ? kOK : unsupported(c, "fmi2GetString (the FMU has no string variables)");
-}
-BLOCKFLOW_FMI_EXPORT Status fmi2SetString(Component c, const ValueReference*, std::size_t n,
-                                          const String*) {
-  return n == 0 ? kOK : unsupported(c, "fmi2SetString (the FMU has no string variables)");
-}
+#define BLOCKFLOW_FMI2_NOT_A_TYPE(Type, CType)                                                 \
+  BLOCKFLOW_FMI_EXPORT Status fmi2Get##Type(Component c, const ValueReference*, std::size_t n, \
+                                            CType*) {                                          \
+    return n == 0 ? kOK : unsupported(c, "fmi2Get" #Type " (the FMU has no such variables)");  \
+  }                                                                                            \
+  BLOCKFLOW_FMI_EXPORT Status fmi2Set##Type(Component c, const ValueReference*, std::size_t n, \
+                                            const CType*) {                                    \
+    return n == 0 ? kOK : unsupported(c, "fmi2Set" #Type " (the FMU has no such variables)");  \
+  }
+BLOCKFLOW_FMI2_NOT_A_TYPE(Integer, Integer)
+BLOCKFLOW_FMI2_NOT_A_TYPE(Boolean, Boolean)
+BLOCKFLOW_FMI2_NOT_A_TYPE(String, String)
+#undef BLOCKFLOW_FMI2_NOT_A_TYPE
 
 // canGetAndSetFMUstate, canSerializeFMUstate, providesDirectionalDerivative are false.
 BLOCKFLOW_FMI_EXPORT Status fmi2GetFMUstate(Component c, void**) {
