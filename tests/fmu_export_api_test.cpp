@@ -133,8 +133,14 @@ TEST_CASE("An exported FMU's FMI 2.0 functions: steps, inputs, parameters, the e
   auto put = [&](unsigned vr, double v) { return set(c, &vr, 1, &v); };
   REQUIRE(setup(c, 0, 0, 0, 1, 2) == kOK);
   REQUIRE(enter(c) == kOK);
+  // In Initialization Mode the outputs and calculated parameters follow what is set.
+  REQUIRE(put(kU, 2) == kOK);
+  CHECK(value(kDirect) == 4);
+  CHECK(value(kBandwidth) == 2);
   REQUIRE(put(kTau, 0.25) == kOK);
+  CHECK(value(kBandwidth) == 4);
   REQUIRE(put(kU, 1) == kOK);
+  CHECK(value(kDirect) == 2);
   REQUIRE(exit(c) == kOK);
   CHECK(value(kDirect) == 2);
   CHECK(value(kY) == 0);

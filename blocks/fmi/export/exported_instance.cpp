@@ -63,6 +63,7 @@ ExportedModel& ExportedInstance::model() const {
 
 void ExportedInstance::start_run() {
   ended_ = false;
+  initializing_ = false;
   model().start(start_, stop_);
 }
 
@@ -76,6 +77,11 @@ void check_reference(const ExportedModel& model, unsigned variable) {
 
 double ExportedInstance::get(unsigned variable) {
   check_reference(model(), variable);
+  using Causality = ExportedVariable::Causality;
+  const Causality c = model().variables()[variable].causality;
+  if (initializing_ && (c == Causality::kOutput || c == Causality::kCalculatedParameter)) {
+    model().preview(start_, stop_);
+  }
   return model().get(variable);
 }
 
@@ -97,6 +103,7 @@ double ExportedInstance::time() const {
 
 void ExportedInstance::reset() {
   ended_ = false;
+  initializing_ = false;
   model().reset();
 }
 

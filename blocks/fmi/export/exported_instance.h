@@ -55,6 +55,8 @@ class ExportedInstance {
     start_ = start;
     stop_ = stop;
   }
+  // Initialization Mode: outputs read there are computed (ExportedModel::preview).
+  void enter_initialization() { initializing_ = true; }
   void start_run();
   double get(unsigned variable);
   void set(unsigned variable, double value);
@@ -70,6 +72,7 @@ class ExportedInstance {
   std::optional<double> stop_;
   bool failed_ = false;
   bool ended_ = false;
+  bool initializing_ = false;
 };
 
 }  // namespace blockflow::fmi

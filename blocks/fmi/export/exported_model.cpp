@@ -143,13 +143,18 @@ void ExportedModel::set(std::size_t variable, double value) {
   if (v.causality == ExportedVariable::Causality::kInput && values_[variable] != value) {
     inputs_changed_ = true;
   }
+  if (v.causality == ExportedVariable::Causality::kParameter && simulation_ != nullptr) {
+    simulation_.reset();  // a preview's, made with the parameter's value before
+    model_.reset();
+  }
   values_[variable] = value;
 }
 
 double ExportedModel::get(std::size_t variable) {
   const ExportedVariable& v = variables_.at(variable);
   if (v.causality == ExportedVariable::Causality::kIndependent) return time();
-  if (v.causality == ExportedVariable::Causality::kOutput && started() && inputs_changed_) {
+  if (v.causality == ExportedVariable::Causality::kOutput && simulation_ != nullptr &&
+      inputs_changed_) {
     simulation_->refresh_outputs();
     inputs_changed_ = false;
   }
@@ -157,6 +162,20 @@ double ExportedModel::get(std::size_t variable) {
 }
 
 void ExportedModel::start(double start, std::optional<double> stop) {
+  // A preview's run is the run, if nothing changed since but the inputs.
+  if (simulation_ == nullptr || model_->start_time != start ||
+      model_->stop_time != stop.value_or(std::numeric_limits<double>::max())) {
+    begin_run(start, stop);
+  }
+  started_ = true;
+}
+
+void ExportedModel::preview(double start, std::optional<double> stop) {
+  if (started_) return;
+  if (simulation_ == nullptr) begin_run(start, stop);
+}
+
+void ExportedModel::begin_run(double start, std::optional<double> stop) {
   CompileOptions options;
   for (std::size_t i = 0; i < variables_.size(); ++i) {
     if (variables_[i].causality != ExportedVariable::Causality::kParameter) continue;
@@ -194,7 +213,7 @@ void ExportedModel::calculate_parameters() {
 }
 
 bool ExportedModel::do_step(double t, double h) {
-  if (!started()) throw std::logic_error("doStep before initialization");
+  if (!started_) throw std::logic_error("doStep before initialization");
   const double now = simulation_->time();
   if (!same_time(t, now)) {
     throw std::invalid_argument("the step starts at t = " + number_text(t) +
@@ -212,6 +231,7 @@ double ExportedModel::time() const {
 }
 
 void ExportedModel::reset() {
+  started_ = false;
   simulation_.reset();
   model_.reset();
   for (std::size_t i = 0; i < variables_.size(); ++i) values_[i] = variables_[i].start;

@@ -60,7 +60,11 @@ class ExportedModel {
   // Compiles the diagram with the parameters as set and starts the run at `start`, to run
   // until `stop` (none: as far as the master asks).
   void start(double start, std::optional<double> stop);
-  bool started() const { return simulation_ != nullptr; }
+  bool started() const { return started_; }
+  // Before start(), during a master's initialization: the outputs and calculated
+  // parameters at `start` as the parameters and inputs now set give them (a run begun for
+  // the purpose, begun again after a parameter changes).
+  void preview(double start, std::optional<double> stop);
   // From the current communication point `t` to t + h; false when the run ended before
   // (at its stop time or by a block's stop_run()), at time().
   bool do_step(double t, double h);
@@ -71,6 +75,7 @@ class ExportedModel {
  private:
   // The calculated parameters' values from the others' as set (before a run starts).
   void calculate_parameters();
+  void begin_run(double start, std::optional<double> stop);
 
   std::string file_;
   std::string diagram_name_;
@@ -83,6 +88,7 @@ class ExportedModel {
   std::unique_ptr<CompiledModel> model_;
   std::unique_ptr<Simulation> simulation_;
   bool inputs_changed_ = false;
+  bool started_ = false;  // start(): the parameters fixed
 };
 
 }  // namespace blockflow::fmi

@@ -121,7 +121,10 @@ BLOCKFLOW_FMI_EXPORT Status fmi2SetupExperiment(Component c, Boolean, Real, Real
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2EnterInitializationMode(Component c) {
-  return guarded(c, "fmi2EnterInitializationMode", [](ExportedInstance&) { return kOK; });
+  return guarded(c, "fmi2EnterInitializationMode", [](ExportedInstance& in) {
+    in.enter_initialization();
+    return kOK;
+  });
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2ExitInitializationMode(Component c) {

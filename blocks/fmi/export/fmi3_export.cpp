@@ -119,6 +119,7 @@ BLOCKFLOW_FMI_EXPORT Status fmi3EnterInitializationMode(Instance c, Boolean, Flo
   return guarded(c, "fmi3EnterInitializationMode", [&](ExportedInstance& in) {
     in.set_experiment(start_time,
                       stop_time_defined ? std::optional<double>(stop_time) : std::nullopt);
+    in.enter_initialization();
     return kOK;
   });
 }
