@@ -3,6 +3,7 @@
 // engine, the built-in blocks and the FMI functions, libblockflow_fmu.so, built with
 // blockflow) and the diagram with the subsystem files it includes, as resources.
 #include <minizip/zip.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -50,6 +51,12 @@ void collect_files(const DiagramDefinition& d, std::set<fs::path>& files) {
   for (const SubsystemDefinition& s : d.subsystems) {
     if (s.body) collect_files(*s.body, files);
     if (s.file.empty()) continue;
+    if (fs::path(s.file).is_absolute()) {
+      // The FMU would read it from there, not from its resources.
+      throw DiagramError(s.where, "subsystem '" + s.name + "': its file '" + s.file +
+                                      "' is named by an absolute path, which an FMU cannot "
+                                      "carry: name it relative to the diagram");
+    }
     const fs::path path =
         fs::absolute(fs::path(s.where.file.str()).parent_path() / s.file).lexically_normal();
     if (!files.insert(path).second) continue;
@@ -69,6 +76,63 @@ fs::path common_directory(const std::set<fs::path>& files) {
     common = shared;
   }
   return common;
+}
+
+// The platform's directory under binaries/ (FMI 2.0 section 2.4, FMI 3.0 section 2.5.1).
+#if defined(__x86_64__)
+constexpr const char* kPlatform2 = "linux64";
+constexpr const char* kPlatform3 = "x86_64-linux";
+#elif defined(__aarch64__)
+constexpr const char* kPlatform2 = nullptr;  // FMI 2.0 names none
+constexpr const char* kPlatform3 = "aarch64-linux";
+#else
+constexpr const char* kPlatform2 = nullptr;
+constexpr const char* kPlatform3 = nullptr;
+#endif
+
+// Where the FMU's files go, staged as the archive will hold them, and the diagram compiled
+// from there, as the FMU's binary will: a file a block names but the FMU does not carry
+// (FromFile's CSV, an FMU inside) is found missing now, not on the master's machine.
+// Returns the faults found there, as `validate` would print them, or "".
+std::string check_self_contained(const std::map<std::string, std::string>& files,
+                                 const std::string& top, const fs::path& common) {
+  std::string name = (fs::temp_directory_path() / "blockflow-export-XXXXXX").string();
+  const char* made = mkdtemp(name.data());
+  if (made == nullptr)
+    throw std::runtime_error(std::string("cannot stage the FMU: ") + std::strerror(errno));
+  const fs::path stage(made);
+  struct Remove {
+    fs::path path;
+    ~Remove() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } remove{stage};
+  for (const auto& [inside, on_disk] : files) {
+    fs::create_directories((stage / inside).parent_path());
+    fs::copy_file(on_disk, stage / inside);
+  }
+  const fs::path resources = stage / "resources";
+  try {
+    const fmi::ExportedModel staged((resources / top).string());
+  } catch (const DiagramError& e) {
+    // Each fault's file as the user knows it (the staged paths are the diagram's own below
+    // `common`); a path inside a message, as the FMU would see it.
+    const std::string staged = (resources / "model").string() + "/";
+    std::string text;
+    std::istringstream lines(e.what());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind(staged, 0) == 0) line = (common / line.substr(staged.size())).string();
+      for (std::size_t at = line.find(staged); at != std::string::npos; at = line.find(staged)) {
+        line.replace(at, staged.size(), "resources/model/");
+      }
+      text += line + "\n";
+    }
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    return text + " (in the FMU, which carries the diagram and its subsystem files only: " +
+           "name other files by absolute paths)";
+  }
+  return "";
 }
 
 // The FMU's binary, built with blockflow: beside the runner in a build tree (bin/, lib/),
@@ -93,7 +157,7 @@ void add_to_zip(zipFile zip, const std::string& name, const std::string& bytes) 
                             Z_DEFAULT_COMPRESSION, bytes.size() > 0xffffffffu) != ZIP_OK ||
       zipWriteInFileInZip(zip, bytes.data(), static_cast<unsigned>(bytes.size())) != ZIP_OK ||
       zipCloseFileInZip(zip) != ZIP_OK) {
-    throw std::runtime_error("cannot write " + name + " into the archive");
+    throw std::runtime_error("cannot add " + name + " to the archive");
   }
 }
 
@@ -128,7 +192,16 @@ int run_export_fmu(const ExportFmuOptions& options) {
       files["resources/model/" + f.lexically_relative(common).string()] = f.string();
     }
     top = "model/" + diagram.lexically_relative(common).string();
+    const std::string missing = check_self_contained(files, top, common);
+    if (!missing.empty()) {
+      std::fprintf(stderr, "%s\n", missing.c_str());
+      return kBadInput;
+    }
     id = model_identifier(model.name());
+    if ((version == 3 ? kPlatform3 : kPlatform2) == nullptr) {
+      throw std::runtime_error("FMI " + options.fmi_version +
+                               ".0 has no name for this platform's binaries");
+    }
     description = fmi::exported_model_description(model, version, id,
                                                   fmi::instantiation_token(read_bytes(diagram)));
   } catch (const DiagramError& e) {
@@ -155,20 +228,23 @@ int run_export_fmu(const ExportFmuOptions& options) {
     }
     try {
       add_to_zip(zip, "modelDescription.xml", description);
-      // The platform's directory: FMI 2.0 section 2.4, FMI 3.0 section 2.5.1.
-      const std::string binaries = version == 3 ? "binaries/x86_64-linux/" : "binaries/linux64/";
-      add_to_zip(zip, binaries + id + ".so", read_bytes(fmu_library()));
+      const std::string platform = version == 3 ? kPlatform3 : kPlatform2;
+      add_to_zip(zip, "binaries/" + platform + "/" + id + ".so", read_bytes(fmu_library()));
       add_to_zip(zip, std::string("resources/") + fmi::kExportedDiagramIndex, top + "\n");
       for (const auto& [inside, on_disk] : files) add_to_zip(zip, inside, read_bytes(on_disk));
     } catch (...) {
       zipClose(zip, nullptr);
       throw;
     }
+    errno = 0;
     if (zipClose(zip, nullptr) != ZIP_OK) throw std::runtime_error("cannot finish the archive");
-    if (!out.commit()) throw std::runtime_error("cannot write " + options.out);
+    if (!out.commit()) throw std::runtime_error("cannot finish the file");
   } catch (const std::exception& e) {
+    const int error = errno;
     out.discard();
-    std::fprintf(stderr, "blockflow: error: %s\n", e.what());
+    std::fprintf(stderr, "blockflow: error: cannot write the FMU to %s: %s%s%s\n",
+                 options.out.c_str(), e.what(), error != 0 ? ": " : "",
+                 error != 0 ? std::strerror(error) : "");
     return kSimulationFailed;
   }
   return kSuccess;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "fmi/export/exported_description.h"
 #include "fmi/export/exported_model.h"
 #include "fmi/fmi2_api.h"
 #include "fmi/fmi3_api.h"
@@ -164,15 +165,48 @@ TEST_CASE("An exported FMU's FMI 2.0 functions: steps, inputs, parameters, the e
     CHECK(terminated(c, kTerminated, &ended) == kOK);
     CHECK(ended == 1);
   }
-  SECTION("a step from elsewhere is an error, and the instance refuses what follows") {
+  SECTION("a step from elsewhere is an error; then values are read, steps refused, reset allowed") {
     logged.clear();
     CHECK(step(c, 1.5, 0.1, 1) == kError);
     CHECK_THAT(logged, Catch::Contains("fmi2DoStep: the step starts at t = 1.5, but the model "
                                        "is at t = 2"));
-    double v = 0;
-    unsigned vr = kY;
-    CHECK(get(c, &vr, 1, &v) == kError);
-    CHECK_THAT(logged, Catch::Contains("refused, an earlier call failed"));
+    CHECK(value(kY) == Approx(lag_after(y2, 3, 0.25, 1)).margin(1e-9));  // for debugging
+    CHECK(step(c, 2, 0.1, 1) == kError);
+    CHECK_THAT(logged, Catch::Contains("fmi2DoStep: refused, an earlier call failed"));
+    // Reset: instantiated again, the parameters and inputs as the diagram gives them.
+    REQUIRE(lib.get<ComponentCall>("fmi2Reset")(c) == kOK);
+    REQUIRE(setup(c, 0, 0, 0, 1, 1) == kOK);
+    REQUIRE(enter(c) == kOK);
+    REQUIRE(put(kU, 1) == kOK);
+    REQUIRE(exit(c) == kOK);
+    REQUIRE(step(c, 0, 1, 1) == kOK);
+    CHECK(value(kY) == Approx(lag_after(0, 1, 0.5, 1)).margin(1e-9));  // tau 0.5 again
+  }
+  SECTION("a step of negative or no finite size is an error") {
+    CHECK(step(c, 2, -0.1, 1) == kError);
+    CHECK_THAT(logged, Catch::Contains("the step size must be finite and not negative: -0.1"));
+  }
+  SECTION("calls out of the standard's order are errors") {
+    CHECK(setup(c, 0, 0, 0, 1, 3) == kError);
+    CHECK_THAT(logged, Catch::Contains(
+                           "fmi2SetupExperiment: setting up the experiment is not allowed after "
+                           "initialization"));
+  }
+  SECTION("after Terminate, no step") {
+    REQUIRE(lib.get<ComponentCall>("fmi2Terminate")(c) == kOK);
+    CHECK(value(0) == 2);
+    CHECK(step(c, 2, 0.1, 1) == kError);
+    CHECK_THAT(logged, Catch::Contains("fmi2DoStep: a step is not allowed after termination"));
+  }
+  SECTION("a status the FMU cannot give is discarded, the instance unharmed") {
+    Status status = kFatal;
+    CHECK(lib.get<Status (*)(Component, StatusKind, Status*)>("fmi2GetStatus")(
+              c, kPendingStatus, &status) == kDiscard);
+    Boolean ended = 1;
+    CHECK(terminated(c, kDoStepStatus, &ended) == kDiscard);
+    CHECK(terminated(c, kTerminated, &ended) == kOK);
+    CHECK(ended == 0);
+    CHECK(value(kY) > 0);
   }
   SECTION("a parameter is fixed once the run has started") {
     CHECK(put(kTau, 1) == kError);
@@ -275,4 +309,23 @@ TEST_CASE("A Stop block ends an exported FMU's run: discarded, terminated, at it
   CHECK(lib.get<GetRealStatus>("fmi2GetRealStatus")(c, kLastSuccessfulTime, &last) == kOK);
   CHECK(last == Approx(0.3).margin(1e-12));
   lib.get<FreeInstance>("fmi2FreeInstance")(c);
+}
+
+TEST_CASE("An exported FMU's model description lists each output's direct feedthrough",
+          "[fmu-export]") {
+  const Resources resources;
+  const blockflow::fmi::ExportedModel model((resources.directory / "model" / "lag.xml").string());
+  // y is the lag's state: no input at the same instant; direct is 2u: u (index 2, vr 1).
+  const std::string v2 = blockflow::fmi::exported_model_description(model, 2, "lag", "{t}");
+  CHECK_THAT(v2, Catch::Contains(R"(<Unknown index="3" dependencies=""/>)"));
+  CHECK_THAT(
+      v2, Catch::Contains(R"(<Unknown index="4" dependencies="2" dependenciesKind="dependent"/>)"));
+  CHECK_THAT(v2, Catch::Contains(R"(name="bandwidth" valueReference="5")"
+                                 R"( causality="calculatedParameter")"));
+  const std::string v3 = blockflow::fmi::exported_model_description(model, 3, "lag", "{t}");
+  CHECK_THAT(v3, Catch::Contains(R"(<Output valueReference="2" dependencies=""/>)"));
+  CHECK_THAT(v3,
+             Catch::Contains(
+                 R"(<Output valueReference="3" dependencies="1" dependenciesKind="dependent"/>)"));
+  CHECK_THAT(v3, Catch::Contains(R"(<InitialUnknown valueReference="5"/>)"));
 }

@@ -81,6 +81,22 @@ run_fmusim() {  # FMU OUT [fmusim options]
   fi
 }
 
+if [ "$mode" != --fmusim ]; then
+  sed "s|DIAGRAM|$source/examples/fmu/mass_spring_damper.xml|" > loop_blocks.xml <<'EOF'
+<diagram name="loop_blocks" format="1">
+  <simulation stop="10" solver="rk4" step="1e-3"/>
+  <subsystem name="msd" file="DIAGRAM"/>
+  <block type="Gain" name="feedback" gain="-5"/>
+  <block type="ZeroOrderHold" name="held" sample_time="1e-3"/>
+  <connect from="msd.x" to="feedback"/>
+  <connect from="feedback" to="held"/>
+  <connect from="held" to="msd.F"/>
+  <log signal="msd.x" name="x" every="1e-3"/>
+</diagram>
+EOF
+  "$blockflow" run loop_blocks.xml -q --no-figures --out loop_blocks.csv
+fi
+
 for v in 2 3; do
   echo "FMI $v.0:"
   check "export-fmu writes the mass-spring-damper" \
@@ -125,6 +141,23 @@ for v in 2 3; do
   <log signal="loop.command" name="command"/>
 </diagram>
 EOF
+    # In a loop closed by a blockflow gain: the FMU's outputs are states (no direct
+    # feedthrough listed), so no algebraic loop; the same as the diagram with its feedback
+    # held over each 1 ms step, as a co-simulation's input is.
+    sed "s/VERSION/$v/g" > loop$v.xml <<'EOF'
+<diagram name="loop" format="1">
+  <simulation stop="10" solver="rk4" step="1e-3"/>
+  <block type="FMU" name="msd" file="msdVERSION.fmu" sample_time="1e-3"/>
+  <block type="Gain" name="feedback" gain="-5"/>
+  <connect from="msd.x" to="feedback"/>
+  <connect from="feedback" to="msd.F"/>
+  <log signal="msd.x" name="x"/>
+</diagram>
+EOF
+    check "an exported FMU in a loop with a block runs (its outputs' dependencies listed)" \
+      "$blockflow" run loop$v.xml -q --no-figures --out loop$v.csv
+    check "and is the diagram with its feedback held over each step, to 1e-9" \
+      agree loop$v.csv x loop_blocks.csv x 1e-9
     check "blockflow runs the exported FMUs, imported back" \
       "$blockflow" run back$v.xml -q --no-figures --out back$v.csv
     check "the mass-spring-damper's x is the diagram's own to 1e-9" \
@@ -164,6 +197,44 @@ EOF
   <connect from="c" to="y"/>
 </diagram>
 EOF
+  cat > same_name.xml <<'EOF'
+<diagram name="same_name" format="1">
+  <parameters>
+    <parameter name="y" value="3"/>
+  </parameters>
+  <outport name="y"/>
+  <block type="Constant" name="c" value="y"/>
+  <connect from="c" to="y"/>
+</diagram>
+EOF
+  cat > no_ports.xml <<'EOF'
+<diagram name="no_ports" format="1">
+  <block type="Constant" name="c" value="1"/>
+</diagram>
+EOF
+  mkdir -p elsewhere
+  printf 'time,v\n0,1\n1,2\n' > elsewhere/data.csv
+  cat > elsewhere/offset.xml <<'EOF'
+<diagram name="offset" format="1">
+  <outport name="y"/>
+  <block type="Constant" name="c" value="10"/>
+  <connect from="c" to="y"/>
+</diagram>
+EOF
+  sed "s|ABSOLUTE|$PWD/elsewhere/offset.xml|" > absolute.xml <<'EOF'
+<diagram name="absolute" format="1">
+  <outport name="y"/>
+  <subsystem name="b" file="ABSOLUTE"/>
+  <connect from="b.y" to="y"/>
+</diagram>
+EOF
+  cat > data_file.xml <<'EOF'
+<diagram name="data_file" format="1">
+  <outport name="y"/>
+  <block type="FromFile" name="data" file="elsewhere/data.csv" column="v"/>
+  <connect from="data" to="y"/>
+</diagram>
+EOF
   echo "not an FMU" > kept.fmu
   fails_with() {  # STATUS EXPECTED_LINE COMMAND...
     local status=$1 line=$2
@@ -182,12 +253,26 @@ EOF
   check "an outport is one element wide: its line, exit 2" fails_with 2 \
     "wide.xml:2: error: width mismatch: input 'u' of block 'y' (Outport) takes width 1" \
     "$blockflow" export-fmu wide.xml -o wide.fmu
+  check "a parameter named as an outport: its line, exit 2" fails_with 2 \
+    "same_name.xml:3: error: parameter 'y' has the name of outport 'y': an FMU's variables need names of their own" \
+    "$blockflow" export-fmu same_name.xml -o same_name.fmu
+  check "no inport or outport: exit 2" fails_with 2 \
+    "no_ports.xml:1: error: diagram 'no_ports' has no <inport> or <outport> at its top level" \
+    "$blockflow" export-fmu no_ports.xml -o no_ports.fmu
+  check "a subsystem named by an absolute path: its line, exit 2" fails_with 2 \
+    "absolute.xml:3: error: subsystem 'b': its file '$PWD/elsewhere/offset.xml' is named by an absolute path" \
+    "$blockflow" export-fmu absolute.xml -o absolute.fmu
+  check "a data file the FMU would not carry: found missing now, exit 2" fails_with 2 \
+    "$PWD/data_file.xml:3: error: block 'data' (FromFile): cannot read the CSV file 'resources/model/elsewhere/data.csv': no such file (in the FMU" \
+    "$blockflow" export-fmu data_file.xml -o data_file.fmu
   check "a plugin the FMU cannot carry: its line, exit 2" fails_with 2 \
     "plugin.xml:2: error: an exported FMU cannot load plugin 'lag'" \
     "$blockflow" export-fmu plugin.xml -o plugin.fmu
   check "a directory that is not there: exit 2" fails_with 2 \
     "blockflow: error: cannot write the FMU to no/such/dir/x.fmu" \
     "$blockflow" export-fmu "$source/examples/fmu/mass_spring_damper.xml" -o no/such/dir/x.fmu
-  check "nothing half-written is left" bash -c '! ls plugin.fmu* kept.fmu.partial 2>/dev/null'
+  check "nothing half-written is left" bash -c \
+    'for f in plugin.fmu same_name.fmu no_ports.fmu absolute.fmu data_file.fmu kept.fmu.partial; do
+       [ ! -e "$f" ] || exit 1; done'
 fi
 [ "$failures" = 0 ] || { echo "$failures failed"; exit 1; }

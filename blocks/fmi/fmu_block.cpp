@@ -198,7 +198,19 @@ void FmuBlock::configure(Configuration& config) {
     config.set_zero_crossing_count(indicators_);
     config.set_resets_state();
     config.set_has_time_events();  // nextEventTime
+  } else if (!inputs_.empty()) {
+    // So that update() runs at each hit: the inputs the next doStep holds are set there,
+    // after every block's outputs at the hit. In a loop through outputs that do not feed
+    // through, this block's output() comes before its drivers', and reads their last
+    // values. (The state is when they were set.)
+    config.set_discrete_state_size(1);
   }
+}
+
+void FmuBlock::update(Context& context) const {
+  Run& run = run_of(context);
+  if (!run.terminate) synchronize(context, run);
+  context.discrete_state()[0] = context.time();
 }
 
 std::unique_ptr<RunResource> FmuBlock::make_run_resource() const {

@@ -40,6 +40,7 @@ class FmuBlock final : public Block {
   std::unique_ptr<RunResource> make_run_resource() const override;
   void initialize(InitialContext& context) const override;
   void output(Context& context) const override;
+  void update(Context& context) const override;  // co-simulation: the step's inputs
   void derivatives(Context& context) const override;
   void zero_crossings(Context& context, std::span<double> g) const override;
   double next_time_event(const Context& context) const override;

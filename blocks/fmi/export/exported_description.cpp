@@ -72,6 +72,23 @@ std::string attributes_of(const ExportedVariable& v) {
   return a;
 }
 
+// An output's direct feedthrough (FMI 2.0 section 2.2.8, FMI 3.0 section 2.4.8): the
+// inputs it depends on, by index from 1 (2.0) or value reference (3.0); none listed, none.
+std::string dependencies(const ExportedVariable& v, bool v3) {
+  std::string list, kinds;
+  for (std::size_t input : v.depends_on) {
+    if (!list.empty()) {
+      list += ' ';
+      kinds += ' ';
+    }
+    list += std::to_string(v3 ? input : input + 1);
+    kinds += "dependent";
+  }
+  std::string a = " dependencies=\"" + list + "\"";
+  if (!list.empty()) a += " dependenciesKind=\"" + kinds + "\"";
+  return a;
+}
+
 bool has_start(const ExportedVariable& v) {
   return v.causality == Causality::kInput || v.causality == Causality::kParameter;
 }
@@ -96,8 +113,9 @@ std::string exported_model_description(const ExportedModel& model, int fmi_versi
       << " canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"false\""
       << " canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\"";
   }
-  x << "/>\n  <DefaultExperiment startTime=\"0\" stopTime=\"" << number_text(model.default_stop())
-    << "\" stepSize=\"" << number_text(model.step()) << "\"/>\n  <ModelVariables>\n";
+  x << "/>\n  <DefaultExperiment startTime=\"" << number_text(model.default_start())
+    << "\" stopTime=\"" << number_text(model.default_stop()) << "\" stepSize=\""
+    << number_text(model.step()) << "\"/>\n  <ModelVariables>\n";
   const std::vector<ExportedVariable>& variables = model.variables();
   // FMI 2.0: their indices from 1; 3.0: value references. Initial unknowns: the outputs
   // and the calculated parameters.
@@ -119,14 +137,20 @@ std::string exported_model_description(const ExportedModel& model, int fmi_versi
   }
   x << "  </ModelVariables>\n  <ModelStructure>\n";
   if (v3) {
-    for (std::size_t vr : outputs) x << "    <Output valueReference=\"" << vr << "\"/>\n";
+    for (std::size_t vr : outputs) {
+      x << "    <Output valueReference=\"" << vr << "\"" << dependencies(variables[vr], v3)
+        << "/>\n";
+    }
     for (std::size_t vr : initial_unknowns) {
       x << "    <InitialUnknown valueReference=\"" << vr << "\"/>\n";
     }
   } else {
     if (!outputs.empty()) {
       x << "    <Outputs>\n";
-      for (std::size_t index : outputs) x << "      <Unknown index=\"" << index << "\"/>\n";
+      for (std::size_t index : outputs) {
+        x << "      <Unknown index=\"" << index << "\"" << dependencies(variables[index - 1], v3)
+          << "/>\n";
+      }
       x << "    </Outputs>\n";
     }
     if (!initial_unknowns.empty()) {

@@ -1,5 +1,7 @@
 #include "exported_instance.h"
 
+#include "blockflow/text.h"
+
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -61,10 +63,35 @@ ExportedModel& ExportedInstance::model() const {
   return *model_;
 }
 
+void ExportedInstance::require(State state, const char* what) const {
+  if (state_ == state) return;
+  static const char* const names[] = {"after instantiation", "in initialization mode",
+                                      "after initialization", "after termination"};
+  throw std::logic_error(std::string(what) + " is not allowed " + names[static_cast<int>(state_)]);
+}
+
+void ExportedInstance::set_experiment(double start, std::optional<double> stop) {
+  require(State::kInstantiated, "setting up the experiment");
+  start_ = start;
+  stop_ = stop;
+}
+
+void ExportedInstance::enter_initialization() {
+  require(State::kInstantiated, "entering initialization mode");
+  state_ = State::kInitialization;
+}
+
 void ExportedInstance::start_run() {
+  require(State::kInitialization, "leaving initialization mode");
   ended_ = false;
-  initializing_ = false;
   model().start(start_, stop_);
+  state_ = State::kStepping;
+}
+
+void ExportedInstance::terminate() {
+  require(State::kStepping, "terminating");
+  model().finish();
+  state_ = State::kTerminated;
 }
 
 namespace {
@@ -79,7 +106,8 @@ double ExportedInstance::get(unsigned variable) {
   check_reference(model(), variable);
   using Causality = ExportedVariable::Causality;
   const Causality c = model().variables()[variable].causality;
-  if (initializing_ && (c == Causality::kOutput || c == Causality::kCalculatedParameter)) {
+  if (state_ == State::kInitialization &&
+      (c == Causality::kOutput || c == Causality::kCalculatedParameter)) {
     model().preview(start_, stop_);
   }
   return model().get(variable);
@@ -87,11 +115,14 @@ double ExportedInstance::get(unsigned variable) {
 
 void ExportedInstance::set(unsigned variable, double value) {
   check_reference(model(), variable);
+  if (state_ == State::kTerminated)
+    throw std::logic_error("setting is not allowed after termination");
   model().set(variable, value);
 }
 
 bool ExportedInstance::do_step(double t, double h) {
-  if (ended_) throw std::runtime_error("the run has ended, at t = " + std::to_string(time()));
+  require(State::kStepping, "a step");
+  if (ended_) throw std::runtime_error("the run has ended, at t = " + number_text(time()));
   const bool reached = model().do_step(t, h);
   ended_ = !reached;
   return reached;
@@ -102,8 +133,9 @@ double ExportedInstance::time() const {
 }
 
 void ExportedInstance::reset() {
+  failed_ = false;
   ended_ = false;
-  initializing_ = false;
+  state_ = State::kInstantiated;
   model().reset();
 }
 

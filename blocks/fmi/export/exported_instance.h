@@ -27,11 +27,16 @@ class ExportedInstance {
   // Tells the master, through its logger; `status` is FMI's number.
   virtual void log(int status, const char* category, const std::string& message) const = 0;
 
+  // What a call may do after one failed (the standard's error state): freeing or resetting
+  // the instance, and reading its values (for debugging).
+  enum class AfterFailure { kRefused, kAllowed };
+
   // Calls body(*this), which returns a status; an exception is logged ("FUNCTION: what")
-  // and returned as Error, after which every call but freeing is refused.
+  // and returned as Error, after which every call but those kAllowed is refused.
   template <typename Body>
-  int guarded(const char* function, Body&& body) {
-    if (failed_) {
+  int guarded(const char* function, Body&& body,
+              AfterFailure after_failure = AfterFailure::kRefused) {
+    if (failed_ && after_failure == AfterFailure::kRefused) {
       log(kStatusError, "logStatusError",
           std::string(function) + ": refused, an earlier call failed");
       return kStatusError;
@@ -50,29 +55,32 @@ class ExportedInstance {
 
   // Reads the diagram in `resources`, whose hash must be `token`.
   void load(const std::string& resources, const std::string& token);
-  // The experiment's start and stop time (none: as far as the master asks), for start_run.
-  void set_experiment(double start, std::optional<double> stop) {
-    start_ = start;
-    stop_ = stop;
-  }
-  // Initialization Mode: outputs read there are computed (ExportedModel::preview).
-  void enter_initialization() { initializing_ = true; }
-  void start_run();
+  // The standard's states, each call allowed in some (a call in another throws,
+  // naming what it needs): instantiated, then initialization (parameters, inputs and
+  // outputs at the start), then stepping, then terminated; reset goes back to the first.
+  // The experiment's start and stop time (none: as far as the master asks), before
+  // initialization.
+  void set_experiment(double start, std::optional<double> stop);
+  void enter_initialization();
+  void start_run();  // leaving initialization
   double get(unsigned variable);
   void set(unsigned variable, double value);
   bool do_step(double t, double h);  // false: the run ended before t + h
   bool ended() const { return ended_; }
   double time() const;
+  void terminate();
   void reset();
 
  private:
+  enum class State { kInstantiated, kInitialization, kStepping, kTerminated };
+  void require(State state, const char* what) const;
   ExportedModel& model() const;
   std::unique_ptr<ExportedModel> model_;
   double start_ = 0;
   std::optional<double> stop_;
+  State state_ = State::kInstantiated;
   bool failed_ = false;
-  bool ended_ = false;
-  bool initializing_ = false;
+  bool ended_ = false;  // the run ended before a doStep's end
 };
 
 }  // namespace blockflow::fmi

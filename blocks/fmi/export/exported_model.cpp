@@ -1,10 +1,13 @@
 #include "exported_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 #include "blockflow/compiler.h"
@@ -21,18 +24,41 @@ namespace {
 constexpr const char* kInportType = "Inport";
 constexpr const char* kOutportType = "Outport";
 
-// "0.25", " 1e-3 ": what the master may set; "sqrt(k / m)" is calculated.
-bool is_number(const std::string& text) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  std::strtod(begin, &end);
-  if (end == begin) return false;
-  while (*end == ' ' || *end == '\t') ++end;
-  return *end == '\0';
+// "0.25", "2*pi": what the master may set; "sqrt(k / m)" is calculated from others.
+bool names_no_parameter(const std::string& expression) {
+  try {
+    ExpressionScope nothing;
+    nothing.value(expression);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+// A compile's faults, one line each, as one line.
+std::string one_line(std::string text) {
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  std::string out;
+  for (char c : text) {
+    if (c == '\n') {
+      out += "; ";
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 std::size_t variable_index(const ParameterValues& values) {
   return static_cast<std::size_t>(values.scalar("variable"));
+}
+
+// A port block's variable, from its parameter as compiled.
+std::size_t variable_index_of(const CompiledBlock& b) {
+  for (const auto& [name, expression] : b.parameters) {
+    if (name == "variable") return static_cast<std::size_t>(std::stoul(expression));
+  }
+  throw std::logic_error("a port block without its variable");
 }
 
 }  // namespace
@@ -59,7 +85,21 @@ ExportedModel::ExportedModel(const std::string& diagram_file)
     throw DiagramError(r.where, "an exported FMU cannot load plugin '" + r.plugin +
                                     "': its diagram may use the built-in blocks only");
   }
-  variables_.push_back({"time", ExportedVariable::Causality::kIndependent, 0, ""});
+  if (definition_.inports.empty() && definition_.outports.empty()) {
+    throw DiagramError(definition_.where, "diagram '" + definition_.name +
+                                              "' has no <inport> or <outport> at its top "
+                                              "level: an FMU of it would take and show nothing");
+  }
+  variables_.push_back({"time", ExportedVariable::Causality::kIndependent, 0, "", {}});
+  // An FMU's variables are found by name: each needs its own ("time" is the independent one).
+  std::map<std::string, std::string> taken{{"time", "the FMU's independent variable"}};
+  auto claim = [&](const std::string& name, const SourceLocation& where, const std::string& what) {
+    const auto [it, fresh] = taken.emplace(name, what + " '" + name + "'");
+    if (!fresh) {
+      throw DiagramError(where, what + " '" + name + "' has the name of " + it->second +
+                                    ": an FMU's variables need names of their own");
+    }
+  };
   // The ports as blocks of the same names, so that the connections naming them still do.
   auto port_block = [&](const PortDefinition& p, const char* type, ExportedVariable::Causality c) {
     BlockDefinition block;
@@ -67,8 +107,9 @@ ExportedModel::ExportedModel(const std::string& diagram_file)
     block.name = p.name;
     block.parameters.emplace_back("variable", std::to_string(variables_.size()));
     block.where = p.where;
+    claim(p.name, p.where, c == ExportedVariable::Causality::kInput ? "inport" : "outport");
     definition_.blocks.push_back(std::move(block));
-    variables_.push_back({p.name, c, 0, ""});
+    variables_.push_back({p.name, c, 0, "", {}});
   };
   for (const PortDefinition& p : definition_.inports) {
     port_block(p, kInportType, ExportedVariable::Causality::kInput);
@@ -89,10 +130,12 @@ ExportedModel::ExportedModel(const std::string& diagram_file)
     }
     scope.define(p.name, value);
     if (value.numbers.size() == 1) {
-      const auto causality = is_number(p.expression)
+      claim(p.name, p.where, "parameter");
+      // One that names no other parameter ("0.25", "2*pi") is the master's to set.
+      const auto causality = names_no_parameter(p.expression)
                                  ? ExportedVariable::Causality::kParameter
                                  : ExportedVariable::Causality::kCalculatedParameter;
-      variables_.push_back({p.name, causality, value.numbers(0, 0), p.expression});
+      variables_.push_back({p.name, causality, value.numbers(0, 0), p.expression, {}});
     }
   }
   values_.resize(variables_.size());
@@ -120,6 +163,8 @@ ExportedModel::ExportedModel(const std::string& diagram_file)
   // Checked now; and the step it derives from its own span kept, which a master's stop
   // time must not change (a fixed-step solver's default step is a thousandth of the run).
   const CompiledModel model = compile(definition_, registry_);
+  find_dependencies(model);
+  default_start_ = model.start_time;
   default_stop_ = model.stop_time;
   step_ = model.step;
   if (!definition_.simulation.step) definition_.simulation.step = number_text(model.step);
@@ -162,11 +207,9 @@ double ExportedModel::get(std::size_t variable) {
 }
 
 void ExportedModel::start(double start, std::optional<double> stop) {
-  // A preview's run is the run, if nothing changed since but the inputs.
-  if (simulation_ == nullptr || model_->start_time != start ||
-      model_->stop_time != stop.value_or(std::numeric_limits<double>::max())) {
-    begin_run(start, stop);
-  }
+  // Afresh, not from a preview: an input set since would be an edge at the start time
+  // (a triggered subsystem's, an enable's) that a run begun with it never sees.
+  begin_run(start, stop);
   started_ = true;
 }
 
@@ -189,31 +232,96 @@ void ExportedModel::begin_run(double start, std::optional<double> stop) {
   DiagramDefinition definition = definition_;
   definition.simulation.start = number_text(start);
   simulation_.reset();
-  model_ = std::make_unique<CompiledModel>(compile(definition, registry_, options));
+  try {
+    model_ = std::make_unique<CompiledModel>(compile(definition, registry_, options));
+  } catch (const DiagramError& e) {
+    // The diagram compiled as written: the master's values are what changed.
+    std::string set;
+    for (std::size_t i = 0; i < variables_.size(); ++i) {
+      if (variables_[i].causality != ExportedVariable::Causality::kParameter) continue;
+      if (values_[i] == variables_[i].start) continue;
+      set += (set.empty() ? "" : ", ") + variables_[i].name + " = " + number_text(values_[i]);
+    }
+    throw std::runtime_error((set.empty() ? std::string() : "with " + set + " (the master's): ") +
+                             one_line(e.what()));
+  }
   simulation_ = std::make_unique<Simulation>(*model_);
   simulation_->start();
   inputs_changed_ = false;
 }
 
+void ExportedModel::find_dependencies(const CompiledModel& model) {
+  // Back from each outport through the outputs that depend on inputs at the same instant
+  // (DependsOn, Feedthrough), to the inports reached; a state, a delay or a held discrete
+  // output ends a path. An algebraic output counts as depending on every input.
+  std::map<const Block*, std::size_t> inport_variable;
+  std::vector<std::size_t> outport_block(variables_.size(), model.blocks.size());
+  for (std::size_t b = 0; b < model.blocks.size(); ++b) {
+    const CompiledBlock& cb = model.blocks[b];
+    if (cb.type != kInportType && cb.type != kOutportType) continue;
+    const std::size_t v = variable_index_of(cb);
+    if (cb.type == kInportType) inport_variable[cb.block.get()] = v;
+    if (cb.type == kOutportType) outport_block[v] = b;
+  }
+  for (std::size_t v = 0; v < variables_.size(); ++v) {
+    if (outport_block[v] == model.blocks.size()) continue;
+    std::set<std::size_t> inputs;
+    std::set<std::pair<int, int>> seen;  // (block, output port)
+    std::vector<PortRef> pending{model.blocks[outport_block[v]].drivers[0]};
+    while (!pending.empty()) {
+      const PortRef at = pending.back();
+      pending.pop_back();
+      if (at.block < 0 || !seen.insert({at.block, at.port}).second) continue;
+      const CompiledBlock& cb = model.blocks[static_cast<std::size_t>(at.block)];
+      const auto inport = inport_variable.find(cb.block.get());
+      if (inport != inport_variable.end()) {
+        inputs.insert(inport->second);
+        continue;
+      }
+      const PortDeclaration& out = cb.block->outputs()[static_cast<std::size_t>(at.port)];
+      const std::vector<PortDeclaration>& ins = cb.block->inputs();
+      for (std::size_t i = 0; i < ins.size(); ++i) {
+        const std::vector<int>& listed = out.depends_on.indices();
+        const bool depends =
+            out.algebraic_residual != kNotAlgebraic ||
+            (out.depends_on.on_direct_inputs() && ins[i].feedthrough == Feedthrough::kDirect) ||
+            std::find(listed.begin(), listed.end(), static_cast<int>(i)) != listed.end();
+        if (depends && out.state == kNotState) pending.push_back(cb.drivers[i]);
+      }
+    }
+    variables_[v].depends_on.assign(inputs.begin(), inputs.end());
+  }
+}
+
 void ExportedModel::calculate_parameters() {
   // In the diagram's order, as its compile evaluates them, the master's values in place.
+  std::map<std::string, std::size_t> parameters;  // the FMU's, by name
+  for (std::size_t i = 0; i < variables_.size(); ++i) {
+    const ExportedVariable::Causality c = variables_[i].causality;
+    if (c == ExportedVariable::Causality::kParameter ||
+        c == ExportedVariable::Causality::kCalculatedParameter) {
+      parameters[variables_[i].name] = i;
+    }
+  }
   ExpressionScope scope;
-  std::size_t v = 0;
   for (const ParameterDefinition& p : definition_.parameters) {
-    while (v < variables_.size() && variables_[v].name != p.name) ++v;
-    if (v < variables_.size() &&
-        variables_[v].causality == ExportedVariable::Causality::kParameter) {
-      scope.define(p.name, values_[v]);
+    const auto v = parameters.find(p.name);
+    if (v != parameters.end() &&
+        variables_[v->second].causality == ExportedVariable::Causality::kParameter) {
+      scope.define(p.name, values_[v->second]);
       continue;
     }
     const ExpressionScope::Value value = scope.value(p.expression);
     scope.define(p.name, value);
-    if (v < variables_.size()) values_[v] = value.numbers(0, 0);  // a calculated one
+    if (v != parameters.end()) values_[v->second] = value.numbers(0, 0);  // a calculated one
   }
 }
 
 bool ExportedModel::do_step(double t, double h) {
-  if (!started_) throw std::logic_error("doStep before initialization");
+  if (!started_ || simulation_ == nullptr) throw std::logic_error("no run to step");
+  if (!(h >= 0) || !std::isfinite(h)) {
+    throw std::invalid_argument("the step size must be finite and not negative: " + number_text(h));
+  }
   const double now = simulation_->time();
   if (!same_time(t, now)) {
     throw std::invalid_argument("the step starts at t = " + number_text(t) +
@@ -227,11 +335,19 @@ bool ExportedModel::do_step(double t, double h) {
 }
 
 double ExportedModel::time() const {
-  return simulation_ != nullptr ? simulation_->time() : 0;
+  return simulation_ != nullptr ? simulation_->time() : end_time_;
+}
+
+void ExportedModel::finish() {
+  if (simulation_ == nullptr) return;
+  end_time_ = simulation_->time();
+  simulation_->finish();
+  simulation_.reset();
 }
 
 void ExportedModel::reset() {
   started_ = false;
+  end_time_ = 0;
   simulation_.reset();
   model_.reset();
   for (std::size_t i = 0; i < variables_.size(); ++i) values_[i] = variables_[i].start;

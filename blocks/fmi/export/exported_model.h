@@ -34,6 +34,9 @@ struct ExportedVariable {
   Causality causality = Causality::kInput;
   double start = 0;        // a parameter's value as the diagram gives it; an input's 0
   std::string expression;  // a parameter's, as written
+  // An output's direct feedthrough: the inputs (their indices among the variables) whose
+  // value at an instant its value at that instant depends on.
+  std::vector<std::size_t> depends_on;
 };
 
 class ExportedModel {
@@ -46,6 +49,7 @@ class ExportedModel {
   ExportedModel& operator=(const ExportedModel&) = delete;
 
   const std::string& name() const { return diagram_name_; }
+  double default_start() const { return default_start_; }
   double default_stop() const { return default_stop_; }
   double step() const { return step_; }  // the solver's, or its default
   // In value-reference order: time (0), the inputs, the outputs, the parameters.
@@ -69,16 +73,21 @@ class ExportedModel {
   // (at its stop time or by a block's stop_run()), at time().
   bool do_step(double t, double h);
   double time() const;
+  // The run ended by the master (Terminate): its resources released; values still readable.
+  void finish();
   // Back to before start(), the parameters and inputs as the diagram gives them.
   void reset();
 
  private:
   // The calculated parameters' values from the others' as set (before a run starts).
   void calculate_parameters();
+  // Each output's depends_on, from the compiled model's per-output feedthrough.
+  void find_dependencies(const CompiledModel& model);
   void begin_run(double start, std::optional<double> stop);
 
   std::string file_;
   std::string diagram_name_;
+  double default_start_ = 0;
   double default_stop_ = 0;
   double step_ = 0;
   DiagramDefinition definition_;  // the top-level ports as blocks
@@ -89,6 +98,7 @@ class ExportedModel {
   std::unique_ptr<Simulation> simulation_;
   bool inputs_changed_ = false;
   bool started_ = false;  // start(): the parameters fixed
+  double end_time_ = 0;   // where finish() found the run
 };
 
 }  // namespace blockflow::fmi

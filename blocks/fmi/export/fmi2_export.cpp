@@ -38,18 +38,24 @@ Fmi2Instance* instance_of(Component c) {
 // Runs `body` on the instance: an exception is logged and reported as fmi2Error, and the
 // instance refuses every later call but freeing it (the standard's Error state).
 template <typename Body>
-Status guarded(Component c, const char* function, Body&& body) {
+Status guarded(
+    Component c, const char* function, Body&& body,
+    ExportedInstance::AfterFailure after_failure = ExportedInstance::AfterFailure::kRefused) {
   if (c == nullptr) return kError;
-  return static_cast<Status>(instance_of(c)->guarded(function, std::forward<Body>(body)));
+  return static_cast<Status>(
+      instance_of(c)->guarded(function, std::forward<Body>(body), after_failure));
 }
 
 template <typename Value, typename Convert>
 Status get_values(Component c, const ValueReference* vr, std::size_t n, Value* values,
                   const char* function, Convert convert) {
-  return guarded(c, function, [&](ExportedInstance& in) {
-    for (std::size_t i = 0; i < n; ++i) values[i] = convert(in.get(vr[i]));
-    return kOK;
-  });
+  return guarded(
+      c, function,
+      [&](ExportedInstance& in) {
+        for (std::size_t i = 0; i < n; ++i) values[i] = convert(in.get(vr[i]));
+        return kOK;
+      },
+      ExportedInstance::AfterFailure::kAllowed);
 }
 
 template <typename Value>
@@ -135,14 +141,20 @@ BLOCKFLOW_FMI_EXPORT Status fmi2ExitInitializationMode(Component c) {
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2Terminate(Component c) {
-  return guarded(c, "fmi2Terminate", [](ExportedInstance&) { return kOK; });
+  return guarded(c, "fmi2Terminate", [](ExportedInstance& in) {
+    in.terminate();
+    return kOK;
+  });
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2Reset(Component c) {
-  return guarded(c, "fmi2Reset", [](ExportedInstance& in) {
-    in.reset();
-    return kOK;
-  });
+  return guarded(
+      c, "fmi2Reset",
+      [](ExportedInstance& in) {
+        in.reset();
+        return kOK;
+      },
+      ExportedInstance::AfterFailure::kAllowed);
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2GetReal(Component c, const ValueReference* vr, std::size_t n,
@@ -217,34 +229,37 @@ BLOCKFLOW_FMI_EXPORT Status fmi2CancelStep(Component c) {
   return unsupported(c, "fmi2CancelStep");  // doStep never returns fmi2Pending
 }
 
+// Section 4.2.3: a status the FMU cannot give is fmi2Discard (not a failure of the instance).
 BLOCKFLOW_FMI_EXPORT Status fmi2GetStatus(Component c, StatusKind kind, Status* value) {
-  return guarded(c, "fmi2GetStatus", [&](ExportedInstance&) -> int {
-    if (kind != kDoStepStatus) throw std::invalid_argument("no such status");
-    *value = kOK;
-    return kOK;
-  });
+  if (c == nullptr || value == nullptr) return kError;
+  if (kind != kDoStepStatus) return kDiscard;
+  *value = kOK;  // doStep never returns fmi2Pending
+  return kOK;
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2GetRealStatus(Component c, StatusKind kind, Real* value) {
-  return guarded(c, "fmi2GetRealStatus", [&](ExportedInstance& in) -> int {
-    if (kind != kLastSuccessfulTime) throw std::invalid_argument("no such real status");
-    *value = in.time();
-    return kOK;
-  });
+  if (c == nullptr || value == nullptr) return kError;
+  if (kind != kLastSuccessfulTime) return kDiscard;
+  return guarded(
+      c, "fmi2GetRealStatus",
+      [&](ExportedInstance& in) {
+        *value = in.time();
+        return kOK;
+      },
+      ExportedInstance::AfterFailure::kAllowed);
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2GetIntegerStatus(Component c, StatusKind, Integer*) {
-  return unsupported(c, "fmi2GetIntegerStatus");
+  return c == nullptr ? kError : kDiscard;
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2GetBooleanStatus(Component c, StatusKind kind, Boolean* value) {
-  return guarded(c, "fmi2GetBooleanStatus", [&](ExportedInstance& in) -> int {
-    if (kind != kTerminated) throw std::invalid_argument("no such boolean status");
-    *value = in.ended() ? 1 : 0;
-    return kOK;
-  });
+  if (c == nullptr || value == nullptr) return kError;
+  if (kind != kTerminated) return kDiscard;
+  *value = instance_of(c)->ended() ? 1 : 0;
+  return kOK;
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi2GetStringStatus(Component c, StatusKind, String*) {
-  return unsupported(c, "fmi2GetStringStatus");
+  return c == nullptr ? kError : kDiscard;
 }

@@ -36,9 +36,12 @@ Fmi3Instance* instance_of(Instance c) {
 }
 
 template <typename Body>
-Status guarded(Instance c, const char* function, Body&& body) {
+Status guarded(
+    Instance c, const char* function, Body&& body,
+    ExportedInstance::AfterFailure after_failure = ExportedInstance::AfterFailure::kRefused) {
   if (c == nullptr) return kError;
-  return static_cast<Status>(instance_of(c)->guarded(function, std::forward<Body>(body)));
+  return static_cast<Status>(
+      instance_of(c)->guarded(function, std::forward<Body>(body), after_failure));
 }
 
 Status unsupported(Instance c, const char* function) {
@@ -132,23 +135,33 @@ BLOCKFLOW_FMI_EXPORT Status fmi3ExitInitializationMode(Instance c) {
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi3Terminate(Instance c) {
-  return guarded(c, "fmi3Terminate", [](ExportedInstance&) { return kOK; });
+  return guarded(c, "fmi3Terminate", [](ExportedInstance& in) {
+    in.terminate();
+    return kOK;
+  });
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi3Reset(Instance c) {
-  return guarded(c, "fmi3Reset", [](ExportedInstance& in) {
-    in.reset();
-    return kOK;
-  });
+  return guarded(
+      c, "fmi3Reset",
+      [](ExportedInstance& in) {
+        in.reset();
+        return kOK;
+      },
+      ExportedInstance::AfterFailure::kAllowed);
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi3GetFloat64(Instance c, const ValueReference* vr, std::size_t n,
                                            Float64* values, std::size_t n_values) {
-  return guarded(c, "fmi3GetFloat64", [&](ExportedInstance& in) {
-    if (n_values != n) throw std::invalid_argument("every variable is a scalar: nValues != nvr");
-    for (std::size_t i = 0; i < n; ++i) values[i] = in.get(vr[i]);
-    return kOK;
-  });
+  return guarded(
+      c, "fmi3GetFloat64",
+      [&](ExportedInstance& in) {
+        if (n_values != n)
+          throw std::invalid_argument("every variable is a scalar: nValues != nvr");
+        for (std::size_t i = 0; i < n; ++i) values[i] = in.get(vr[i]);
+        return kOK;
+      },
+      ExportedInstance::AfterFailure::kAllowed);
 }
 
 BLOCKFLOW_FMI_EXPORT Status fmi3SetFloat64(Instance c, const ValueReference* vr, std::size_t n,

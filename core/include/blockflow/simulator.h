@@ -95,7 +95,9 @@ class Simulation {
   // model that its blocks read has changed (an input block's value), refresh_outputs()
   // computes the outputs at the current time again, and the next advance treats the
   // instant as an event (the solver restarted). advance_to returns false when the run
-  // ended before t: at its stop time, or by a block's stop_run(). Errors as run()'s.
+  // ended before t: at its stop time, or by a block's stop_run(). Errors as run()'s; after
+  // one the run is over (its resources released): another call throws std::logic_error
+  // until the next start().
   void start(LogSink* log = nullptr);
   bool advance_to(double t, LogSink* log = nullptr);
   void refresh_outputs();

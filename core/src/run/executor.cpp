@@ -322,17 +322,30 @@ void Executor::restart_run() {
   for (auto& loop : loop_solvers_) loop->restart();
 }
 
+template <typename Call>
+auto Executor::stepped(Call&& body) {
+  // A run in steps that failed is over, as run() is: its resources released, and every
+  // later call refused but a new start().
+  try {
+    return guarded(std::forward<Call>(body));
+  } catch (...) {
+    started_ = false;
+    release_resources();
+    throw;
+  }
+}
+
 void Executor::start(LogSink* log) {
-  guarded([&] {
+  started_ = true;
+  stepped([&] {
     restart_run();
     begin_steps(log);
     show_outputs(stepping_.t);
   });
-  started_ = true;
 }
 
 bool Executor::advance(double until, LogSink* log) {
-  if (!started_) throw std::logic_error("Simulation::advance_to before start");
+  if (!started_) throw std::logic_error("Simulation::advance_to without a run started");
   if (inputs_changed_) {
     // What the blocks read from outside jumped: an event there, as a reset's.
     inputs_changed_ = false;
@@ -340,17 +353,17 @@ bool Executor::advance(double until, LogSink* log) {
     after_crossing_ = true;
     solver_->restart();
   }
-  return guarded([&] { return !advance_steps(log, {}, until); });  // reached `until`
+  return stepped([&] { return !advance_steps(log, {}, until); });  // reached `until`
 }
 
 void Executor::refresh_outputs() {
-  if (!started_) throw std::logic_error("Simulation::refresh_outputs before start");
+  if (!started_) throw std::logic_error("Simulation::refresh_outputs without a run started");
   inputs_changed_ = true;
-  guarded([&] { show_outputs(stepping_.t); });
+  stepped([&] { show_outputs(stepping_.t); });
 }
 
 RunSummary Executor::finish() {
-  if (!started_) throw std::logic_error("Simulation::finish before start");
+  if (!started_) throw std::logic_error("Simulation::finish without a run started");
   started_ = false;
   RunSummary summary = guarded([&] { return end_steps(); });
   release_resources();
@@ -787,7 +800,10 @@ bool Executor::advance_steps(LogSink* log, const Simulation::Progress& progress,
 
 void Executor::show_outputs(double t) {
   for (std::size_t r = 0; r < model_.rates.size(); ++r) hit_[r] = same_time(next_hit_[r], t);
+  // A block's stop_run() is its major step's to decide, with what it reads then.
+  const void* stop_request = stop_request_;
   compute_outputs(t);
+  stop_request_ = stop_request;
   std::fill(hit_.begin(), hit_.end(), 0);
   check_finite(t, true);
 }

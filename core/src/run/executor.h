@@ -124,6 +124,9 @@ class Executor {
   // Calls `body`; an exception from a block's code leaves as a SimulationError naming it.
   template <typename Call>
   auto guarded(Call&& body);
+  // guarded(), and a run in steps that throws is over.
+  template <typename Call>
+  auto stepped(Call&& body);
   void restart_run();
   // The run's steps: begun (the blocks initialized at the start time), advanced to `pause`
   // (infinity: to the end; returns false when paused there, before its major step), ended
