@@ -110,7 +110,12 @@ TEST_CASE("An error-controlled run in steps ends where the whole run does, withi
                                                    R"(<simulation stop="3" solver="dopri5"
                                                       rtol="1e-10" atol="1e-12"/>)"));
   const Rows stepped = run_in_steps(model, 30);
+  const Rows whole = whole_run(model);
   const SignalTable& t = stepped.table;
+  // The pauses end steps early, so not the same steps: the same end within the tolerance.
+  CHECK(whole.table.times().back() == 3);
+  CHECK(t.at(t.rows() - 1, t.find("x")) ==
+        Approx(whole.table.at(whole.table.rows() - 1, whole.table.find("x"))).epsilon(1e-9));
   // A row at the start of each piece (its major step) and one at the end.
   REQUIRE(t.rows() >= 31);
   CHECK(t.times().back() == 3);
