@@ -21,21 +21,13 @@
 #include "commands.h"
 #include "fmi/export/exported_description.h"
 #include "fmi/export/exported_model.h"
+#include "fmi/fmu_archive.h"
 #include "output_file.h"
 
 namespace blockflow::runner {
 namespace {
 
 namespace fs = std::filesystem;
-using fmi::ExportedVariable;
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw std::runtime_error("cannot read " + path);
-  return text.str();
-}
 
 // A C identifier from the diagram's name: the binary's file name and the FMU's
 // modelIdentifier.
@@ -77,18 +69,6 @@ fs::path common_directory(const std::set<fs::path>& files) {
   }
   return common;
 }
-
-// The platform's directory under binaries/ (FMI 2.0 section 2.4, FMI 3.0 section 2.5.1).
-#if defined(__x86_64__)
-constexpr const char* kPlatform2 = "linux64";
-constexpr const char* kPlatform3 = "x86_64-linux";
-#elif defined(__aarch64__)
-constexpr const char* kPlatform2 = nullptr;  // FMI 2.0 names none
-constexpr const char* kPlatform3 = "aarch64-linux";
-#else
-constexpr const char* kPlatform2 = nullptr;
-constexpr const char* kPlatform3 = nullptr;
-#endif
 
 // Where the FMU's files go, staged as the archive will hold them, and the diagram compiled
 // from there, as the FMU's binary will: a file a block names but the FMU does not carry
@@ -179,6 +159,7 @@ int run_export_fmu(const ExportFmuOptions& options) {
   std::string id;
   std::string description;
   std::string top;                           // the diagram's path in the archive
+  std::string platform;                      // binaries/PLATFORM/
   std::map<std::string, std::string> files;  // in the archive -> on disk
   try {
     const fmi::ExportedModel model(options.diagram);
@@ -198,12 +179,14 @@ int run_export_fmu(const ExportFmuOptions& options) {
       return kBadInput;
     }
     id = model_identifier(model.name());
-    if ((version == 3 ? kPlatform3 : kPlatform2) == nullptr) {
+    // Where the FMU block, importing, looks for this platform's binary (fmu_archive.h).
+    platform = fmi::platform_directory(version);
+    if (platform == "unknown-linux") {
       throw std::runtime_error("FMI " + options.fmi_version +
                                ".0 has no name for this platform's binaries");
     }
-    description = fmi::exported_model_description(model, version, id,
-                                                  fmi::instantiation_token(read_bytes(diagram)));
+    description = fmi::exported_model_description(
+        model, version, id, fmi::instantiation_token(fmi::file_bytes(diagram)));
   } catch (const DiagramError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kBadInput;
@@ -228,10 +211,9 @@ int run_export_fmu(const ExportFmuOptions& options) {
     }
     try {
       add_to_zip(zip, "modelDescription.xml", description);
-      const std::string platform = version == 3 ? kPlatform3 : kPlatform2;
-      add_to_zip(zip, "binaries/" + platform + "/" + id + ".so", read_bytes(fmu_library()));
+      add_to_zip(zip, "binaries/" + platform + "/" + id + ".so", fmi::file_bytes(fmu_library()));
       add_to_zip(zip, std::string("resources/") + fmi::kExportedDiagramIndex, top + "\n");
-      for (const auto& [inside, on_disk] : files) add_to_zip(zip, inside, read_bytes(on_disk));
+      for (const auto& [inside, on_disk] : files) add_to_zip(zip, inside, fmi::file_bytes(on_disk));
     } catch (...) {
       zipClose(zip, nullptr);
       throw;

@@ -2,10 +2,6 @@
 
 #include "blockflow/text.h"
 
-#include <cstdint>
-#include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace blockflow::fmi {
@@ -34,23 +30,13 @@ std::string resources_from_uri(const std::string& uri) {
   return decoded;
 }
 
-namespace {
-std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read the FMU's resource " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-}  // namespace
-
 void ExportedInstance::load(const std::string& resources, const std::string& token) {
   std::string directory = resources;
   if (!directory.empty() && directory.back() != '/') directory += '/';
-  std::string top = file_text(directory + kExportedDiagramIndex);
+  std::string top = file_bytes(directory + kExportedDiagramIndex);
   while (!top.empty() && (top.back() == '\n' || top.back() == '\r')) top.pop_back();
   const std::string file = directory + top;
-  const std::string expected = instantiation_token(file_text(file));
+  const std::string expected = instantiation_token(file_bytes(file));
   if (token != expected) {
     throw std::runtime_error("the token '" + token + "' is not this FMU's (" + expected +
                              "): its modelDescription.xml and its resources differ");

@@ -22,6 +22,10 @@ namespace blockflow::fmi {
 // from resources/, on one line).
 inline constexpr const char* kExportedDiagramIndex = "blockflow-diagram.txt";
 
+// A whole file's bytes (a diagram, the FMU's binary); std::runtime_error naming it if it
+// cannot be read.
+std::string file_bytes(const std::string& path);
+
 // What modelDescription.xml names the FMU's make by (guid, instantiationToken): a hash of
 // the diagram as exported, which the binary checks against the one it is given.
 std::string instantiation_token(const std::string& diagram_text);

@@ -1,8 +1,6 @@
 // The FMI 2.0 co-simulation functions of an FMU that `blockflow export-fmu` made (FMI 2.0.4,
 // sections 2.1 and 4): what a master calls, each one on an ExportedModel. The only symbols
 // the FMU's shared library exports (see fmu_export.map).
-#include <cstdarg>
-#include <cstring>
 #include <exception>
 #include <memory>
 #include <optional>
