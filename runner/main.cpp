@@ -4,6 +4,9 @@
 #include <exception>
 #include <string>
 #include <vector>
+#if __has_include(<malloc.h>)
+#include <malloc.h>
+#endif
 
 #include "blockflow/text.h"
 
@@ -11,6 +14,14 @@
 
 int main(int argc, char** argv) {
   using namespace blockflow::runner;
+  // Large arrays from the heap, not each its own mapping: compiling a 10^5-block diagram
+  // builds arrays of tens of MB stage after stage, and a mapping is faulted in page by page
+  // and returned when freed, where the heap reuses the pages the stage before freed
+  // (validate of 300 001 blocks: 2.3 s -> 1.85 s; scripts/bench). glibc's default is 128 KiB,
+  // growing to 32 MiB. Without glibc, allocation is as it is.
+#ifdef M_MMAP_THRESHOLD
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+#endif
   CLI::App app{"blockflow: simulate block diagrams written in XML"};
   app.require_subcommand(1);
   RunOptions run;

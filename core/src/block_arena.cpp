@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <new>
 
 #include "blockflow/block.h"
+#include "prefault.h"
 
 namespace blockflow {
 namespace {
@@ -74,8 +76,13 @@ void* BlockArena::take(std::size_t size, std::size_t alignment) {
       return chunks_.back().bytes.get() + at;
     }
   }
-  const std::size_t bytes = std::max(kChunkBytes, size + sizeof(Header) + alignment);
-  chunks_.push_back({std::make_unique<std::byte[]>(bytes), bytes});
+  // Each chunk twice the one before, up to 64 times the first: a model of 10^5 blocks takes
+  // few chunks, one of ten blocks no more memory than it did. Left uninitialised (the blocks
+  // are constructed there), and made present at once when large (prefault.h).
+  const std::size_t grown = kChunkBytes << std::min<std::size_t>(chunks_.size(), 6);
+  const std::size_t bytes = std::max(grown, size + sizeof(Header) + alignment);
+  chunks_.push_back({std::make_unique_for_overwrite<std::byte[]>(bytes), bytes});
+  detail::prefault(chunks_.back().bytes.get(), bytes);
   const std::size_t at = object_at(chunks_.back(), 0);
   used_ = at + size;
   return chunks_.back().bytes.get() + at;
