@@ -23,6 +23,7 @@
 #include "blockflow/parameters.h"
 #include "blockflow/registry.h"
 #include "blockflow/text.h"
+#include "prefault.h"
 
 namespace blockflow {
 namespace {
@@ -54,28 +55,53 @@ struct Element {
 
 class Loader {
  public:
-  Loader(const std::string& file, std::string_view text) : file_(file), text_(text) {}
-
-  DiagramDefinition load() {
-    // The encoding the text declares (UTF-8 if none).
-    std::unique_ptr<XML_ParserStruct, decltype(&XML_ParserFree)> parser(XML_ParserCreate(nullptr),
-                                                                        &XML_ParserFree);
-    if (!parser) throw std::bad_alloc();
-    parser_ = parser.get();
+  explicit Loader(const std::string& file)
+      : file_(file), parser_(XML_ParserCreate(nullptr)) {  // the encoding the text declares
+    if (parser_ == nullptr) throw std::bad_alloc();
     XML_SetUserData(parser_, this);
     XML_SetElementHandler(parser_, &callback<&Loader::start>, &callback<&Loader::end>);
     XML_SetStartDoctypeDeclHandler(parser_, &callback<&Loader::doctype>);
+  }
+  ~Loader() { XML_ParserFree(parser_); }
+  Loader(const Loader&) = delete;
+  Loader& operator=(const Loader&) = delete;
+
+  DiagramDefinition load(std::string_view text) {
     // In one call: expat 2.5, given pieces, scans a token that spans them again from its
     // start at each (a long comment or value would take quadratic time).
-    if (XML_Parse(parser_, text_.data(), static_cast<int>(text_.size()), XML_TRUE) !=
-        XML_STATUS_OK) {
+    if (text.empty()) return parse("", 0);
+    void* buffer = XML_GetBuffer(parser_, static_cast<int>(text.size()));
+    if (buffer == nullptr) throw std::bad_alloc();
+    std::copy(text.begin(), text.end(), static_cast<char*>(buffer));
+    return parse(static_cast<const char*>(buffer), text.size());
+  }
+
+  // A regular file of `size` bytes, read straight into the parser's buffer (XML_Parse would
+  // copy it there again: tens of MB for a generated diagram). None if it is no longer that
+  // size (it grows, or shrank): the caller reads it as it comes.
+  std::optional<DiagramDefinition> load(std::ifstream& in, std::size_t size) {
+    // One byte more than the file's, to see that it ends there.
+    char* buffer = static_cast<char*>(XML_GetBuffer(parser_, static_cast<int>(size + 1)));
+    if (buffer == nullptr) throw std::bad_alloc();
+    in.read(buffer, static_cast<std::streamsize>(size + 1));
+    if (static_cast<std::size_t>(in.gcount()) != size) return std::nullopt;
+    return parse(buffer, size);
+  }
+
+ private:
+  DiagramDefinition parse(const char* text, std::size_t size) {
+    text_ = std::string_view(text, size);
+    // (expat gives no buffer of 0 bytes, and parses none without one.)
+    const XML_Status status = size == 0
+                                  ? XML_Parse(parser_, text, 0, XML_TRUE)
+                                  : XML_ParseBuffer(parser_, static_cast<int>(size), XML_TRUE);
+    if (status != XML_STATUS_OK) {
       if (fault_) std::rethrow_exception(fault_);
       malformed();
     }
     return std::move(diagram_);
   }
 
- private:
   // What an element may hold: which of its children are read, and where they go.
   struct Frame {
     enum class Kind { kContents, kFileSubsystem, kParameters, kFigure, kBlock, kLeaf };
@@ -85,9 +111,10 @@ class Loader {
     DiagramDefinition* diagram = nullptr;  // kContents, kParameters: where children go
     bool is_diagram = false;               // kContents: the top level (not a subsystem)
     bool seen_simulation = false;
-    std::optional<SubsystemDefinition> subsystem;  // a subsystem's: added to its parent at its end
-    std::shared_ptr<DiagramDefinition> body;       // an inline subsystem's contents
-    std::optional<FigureDefinition> figure;
+    // Held apart: a frame is pushed and popped for each of 10^5 elements, nearly all leaves.
+    std::unique_ptr<SubsystemDefinition> subsystem;  // added to its parent at its end
+    std::shared_ptr<DiagramDefinition> body;         // an inline subsystem's contents
+    std::unique_ptr<FigureDefinition> figure;
   };
 
   // expat's callbacks are C: no exception may cross them. A fault is kept, the parse
@@ -169,8 +196,7 @@ class Loader {
     // A tag with a tab or line end is read again as written: for its values' white space
     // and its attributes' lines.
     written_.clear();
-    if (e.offset < text_.size() &&
-        text_.substr(e.offset, e.length).find_first_of("\t\n\r") != std::string_view::npos) {
+    if (e.offset < text_.size() && spans_lines(text_.substr(e.offset, e.length))) {
       written_ = written_attributes(e);
     }
     e.attributes = with_white_space_kept(e);
@@ -287,19 +313,24 @@ class Loader {
     // size. Over all the text (a subsystem's count too, and a comment's): a bound, itself
     // bounded by what the text could hold.
     const std::size_t most = text_.size() / kShortestElement;
-    diagram_.blocks.reserve(std::min(occurrences("<block"), most));
-    diagram_.connections.reserve(std::min(occurrences("<connect"), most));
+    const auto [blocks, connections] = count_blocks_and_connections();
+    detail::reserve_present(diagram_.blocks, std::min(blocks, most));
+    detail::reserve_present(diagram_.connections, std::min(connections, most));
     push(e, Frame::Kind::kContents, &diagram_);
     stack_.back().is_diagram = true;
   }
 
-  std::size_t occurrences(std::string_view what) const {
-    std::size_t count = 0;
-    for (std::size_t at = text_.find(what); at != std::string_view::npos;
-         at = text_.find(what, at + what.size())) {
-      ++count;
+  // How often "<block" and "<connect" occur in the text, in one pass over it.
+  std::pair<std::size_t, std::size_t> count_blocks_and_connections() const {
+    std::size_t blocks = 0;
+    std::size_t connections = 0;
+    for (std::size_t at = text_.find('<'); at != std::string_view::npos;
+         at = text_.find('<', at + 1)) {
+      const std::string_view tag = text_.substr(at + 1, 7);
+      blocks += tag.starts_with("block");
+      connections += tag.starts_with("connect");
     }
-    return count;
+    return {blocks, connections};
   }
 
   // An element of a diagram or of an inline subsystem.
@@ -360,7 +391,7 @@ class Loader {
     f.title = optional(e, "title").value_or("");
     f.where = where(e);
     push(e, Frame::Kind::kFigure);
-    stack_.back().figure = std::move(f);
+    stack_.back().figure = std::make_unique<FigureDefinition>(std::move(f));
   }
 
   void plot(const Element& e, FigureDefinition& f) {
@@ -460,7 +491,7 @@ class Loader {
       push(e, Frame::Kind::kContents, body.get());
       stack_.back().body = std::move(body);
     }
-    stack_.back().subsystem = std::move(s);
+    stack_.back().subsystem = std::make_unique<SubsystemDefinition>(std::move(s));
   }
 
   void set(const Element& e, SubsystemDefinition& s) {
@@ -551,6 +582,13 @@ class Loader {
     if (!restored || k != written_.size()) return e.attributes;
     attributes_.push_back(nullptr);
     return attributes_.data();
+  }
+
+  // Whether `tag` holds a tab or a line end. (Not find_first_of: it calls memchr once per
+  // character, and every tag of a diagram of 10^5 blocks is looked at.)
+  static bool spans_lines(std::string_view tag) {
+    return std::any_of(tag.begin(), tag.end(),
+                       [](char c) { return c == '\t' || c == '\n' || c == '\r'; });
   }
 
   // The attributes of `e` as its start tag's text has them, NAME = "VALUE" or 'VALUE', in
@@ -666,7 +704,7 @@ DiagramDefinition load_diagram_text(const std::string& text, const std::string& 
     throw DiagramError({file_name, 0}, "the diagram is larger than " +
                                            std::to_string(kMaxDiagramBytes >> 20) + " MiB");
   }
-  return Loader(file_name, text).load();
+  return Loader(file_name).load(text);
 }
 
 DiagramDefinition load_diagram_file(const std::string& path) {
@@ -675,15 +713,25 @@ DiagramDefinition load_diagram_file(const std::string& path) {
                                        std::to_string(kMaxDiagramBytes >> 20) + " MiB");
   };
   std::error_code ec;
-  std::string text;
+  std::uintmax_t size = 0;
+  bool sized = false;  // a regular file, of `size` bytes
   if (std::filesystem::is_regular_file(path, ec)) {
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!ec && size > kMaxDiagramBytes) throw too_large();
-    if (!ec) text.reserve(size);  // read into one allocation of the file's size
+    size = std::filesystem::file_size(path, ec);
+    sized = !ec;
+    if (sized && size > kMaxDiagramBytes) throw too_large();
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DiagramError({path, 0}, "cannot open the diagram file");
-  // Read in large pieces straight into the string (a stream copy costs twice as much).
+  if (sized) {
+    if (auto diagram = Loader(path).load(in, static_cast<std::size_t>(size))) {
+      return std::move(*diagram);
+    }
+    in.clear();
+    in.seekg(0);
+  }
+  // A pipe, or a file that changed size: read in large pieces straight into the string (a
+  // stream copy costs twice as much).
+  std::string text;
   char piece[1 << 16];
   while (in.read(piece, sizeof piece) || in.gcount() > 0) {
     text.append(piece, static_cast<std::size_t>(in.gcount()));
