@@ -29,6 +29,7 @@ add_executable(blockflow_tests
   logic_blocks_test.cpp
   lookup_blocks_test.cpp
   hierarchy_test.cpp
+  name_index_test.cpp
   linear_blocks_test.cpp
   main.cpp
   mechanical_test.cpp

@@ -9,6 +9,8 @@
 #include <unordered_map>
 
 #include "blockflow/text.h"
+#include "name_index.h"
+#include "prefault.h"
 
 namespace blockflow::detail {
 namespace {
@@ -25,6 +27,15 @@ struct Endpoint {
   FlatPort block;    // kBlock
 };
 
+// A flat block's name inside its instance: its path without the instance's.
+struct LocalName {
+  const std::deque<FlatBlock>* blocks = nullptr;
+  std::size_t prefix = 0;  // the instance's path and its '.'
+  std::string_view operator()(int b) const {
+    return std::string_view((*blocks)[b].definition.name).substr(prefix);
+  }
+};
+
 // One subsystem instance (the diagram itself is instance 0).
 struct Instance {
   std::string path;  // "" for the diagram, "plant", "plant.motor", ...
@@ -32,10 +43,8 @@ struct Instance {
   const ExpressionScope* scope = nullptr;
   SourceLocation where;  // the <subsystem> element (the diagram's own element for 0)
   std::map<std::string, int> children;
-  // Its blocks, by name: their indices in FlatDiagram::blocks. Hashed: a generated diagram
-  // has 10^5 of them. Keys are copies (short names are kept in the node): a key viewing the
-  // block's own name cost a cache miss more per lookup.
-  std::unordered_map<std::string, int> blocks;
+  // Its blocks, by name: their indices in FlatDiagram::blocks (a generated diagram has 10^5).
+  NameIndex<LocalName> blocks;
   std::map<std::string, Endpoint> inport_drivers;   // set by the parent's connections
   std::map<std::string, Endpoint> outport_drivers;  // set by its own connections
   std::map<std::string, SourceLocation> driven_at;  // "in:NAME" / "out:NAME" -> connect line
@@ -50,11 +59,10 @@ struct Instance {
   // The block `text` names, or a port of it ("block.port"): none has a '.' in its name.
   std::optional<FlatPort> block_port(std::string_view text) const {
     const std::size_t dot = text.find('.');
-    const auto found = blocks.find(std::string(text.substr(0, dot)));
-    if (found == blocks.end()) return std::nullopt;
-    return FlatPort{found->second, dot == std::string_view::npos
-                                       ? std::string()
-                                       : std::string(text.substr(dot + 1))};
+    const int found = blocks.find(text.substr(0, dot));
+    if (found < 0) return std::nullopt;
+    return FlatPort{
+        found, dot == std::string_view::npos ? std::string() : std::string(text.substr(dot + 1))};
   }
   std::string title() const {
     return path.empty() ? "diagram '" + definition->name + "'" : "subsystem '" + path + "'";
@@ -134,6 +142,7 @@ class Flattener {
     }
     instances_.push_back({});
     Instance& root = instances_[0];
+    root.blocks = NameIndex<LocalName>({&out_.blocks, 0});
     root.definition = &diagram;
     root.where = diagram.where;
     root.scope = define_scope(0, nullptr, {});
@@ -318,18 +327,18 @@ class Flattener {
         throw DiagramError(where, std::string(what) + " name '" + name +
                                       "' contains '.', which separates the parts of a path");
       }
-      std::unordered_map<std::string, int>& blocks = instances_[i].blocks;
+      NameIndex<LocalName>& blocks = instances_[i].blocks;
       std::optional<int> first_line;
       if (auto other = names.find(name); other != names.end()) {
         first_line = other->second;
       } else if (block < 0) {
-        if (auto b = blocks.find(name); b != blocks.end()) {
-          first_line = out_.blocks[b->second].definition.where.line;
+        if (const int b = blocks.find(name); b >= 0) {
+          first_line = out_.blocks[b].definition.where.line;
         } else {
           names.emplace(name, where.line);
         }
-      } else if (auto [b, fresh] = blocks.try_emplace(name, block); !fresh) {
-        first_line = out_.blocks[b->second].definition.where.line;
+      } else if (const int b = blocks.try_add(name, block); b != block) {
+        first_line = out_.blocks[b].definition.where.line;
       }
       if (first_line) {
         // Blocks are claimed before subsystems: the error goes to the later line of the two.
@@ -352,11 +361,11 @@ class Flattener {
         claim(moved.name, moved.where, "block", index);
         continue;
       }
-      claim(b.name, b.where, "block", index);
       FlatBlock flat{b, instances_[i].scope, instances_[i].group};
       flat.definition.name = instances_[i].prefixed(b.name);
       override_settings(flat.definition);
-      out_.blocks.push_back(std::move(flat));
+      out_.blocks.push_back(std::move(flat));  // first: the index reads its name there
+      claim(b.name, b.where, "block", index);
     }
     if (own != nullptr) own->blocks = std::vector<BlockDefinition>();  // = {} keeps the memory
     std::vector<std::pair<int, const SubsystemDefinition*>> conditional_here;
@@ -365,6 +374,7 @@ class Flattener {
       std::shared_ptr<const DiagramDefinition> body = s.file.empty() ? s.body : read(s, files);
       Instance child;
       child.path = instances_[i].prefixed(s.name);
+      child.blocks = NameIndex<LocalName>({&out_.blocks, child.path.size() + 1});
       child.definition = body.get();
       child.where = s.where;
       const int c = static_cast<int>(instances_.size());
@@ -399,7 +409,7 @@ class Flattener {
           [&] { source = signal(i, s.enable ? *s.enable : *s.trigger, s.where, false); });
       pending_groups_.push_back({conditional.first, source});
     }
-    if (i == 0) out_.connections.reserve(out_.connections.size() + d.connections.size());
+    if (i == 0) reserve_present(out_.connections, out_.connections.size() + d.connections.size());
     for (const ConnectionDefinition& c : d.connections) connect(i, c);
     if (own != nullptr) own->connections = std::vector<ConnectionDefinition>();
     for (const LogDefinition& log : d.logs) {
@@ -437,8 +447,7 @@ class Flattener {
       throw DiagramError(where, "unknown block or subsystem '" + head + "'");
     }
     const Instance& in = instances_[i];
-    std::vector<std::string> known;
-    for (const auto& [name, block] : in.blocks) known.emplace_back(name);
+    std::vector<std::string> known = in.blocks.names();
     std::sort(known.begin(), known.end());  // the suggestion must not depend on hashing
     for (const auto& [name, c] : in.children) known.push_back(name);
     for (const PortDefinition& p : in.definition->inports) known.push_back(p.name);
@@ -468,7 +477,7 @@ class Flattener {
     const Instance& sub = instances_[child->second];
     if (sub.outport(rest)) return {Endpoint::Kind::kOutport, child->second, rest, {}};
     if (deep && rest.find('.') != std::string::npos) return signal(child->second, rest, where);
-    if (deep && sub.blocks.count(rest)) return signal(child->second, rest, where);
+    if (deep && sub.blocks.find(rest) >= 0) return signal(child->second, rest, where);
     throw DiagramError(where, "subsystem '" + sub.path + "' has no outport '" + rest +
                                   "'; its outports: " + port_list(sub.definition->outports));
   }
