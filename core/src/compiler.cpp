@@ -36,6 +36,7 @@
 #include "flatten.h"
 #include "lists.h"
 #include "parameter_evaluation.h"
+#include "prefault.h"
 #include "simulation_settings.h"
 
 namespace blockflow {
@@ -177,18 +178,17 @@ class Compiler {
   void build_blocks() {
     std::vector<std::string> type_names;
     for (const BlockType* t : registry_.types()) type_names.push_back(t->name);
-    model_.blocks.reserve(flat_.blocks.size());
+    detail::reserve_present(model_.blocks, flat_.blocks.size());
     for (; !flat_.blocks.empty(); flat_.blocks.pop_front()) {
       detail::FlatBlock& flat = flat_.blocks.front();
-      BlockDefinition& def = flat.definition;  // its name unique: flatten() checks
-      CompiledBlock b;
+      BlockDefinition& def = flat.definition;           // its name unique: flatten() checks
+      CompiledBlock& b = model_.blocks.emplace_back();  // in place: 10^5 of them
       b.block = make_block(flat, type_names, b.origin);
       b.name = std::move(def.name);
       b.type = std::move(def.type);
       b.parameters = std::move(def.parameters);
       b.where = std::move(def.where);
       b.conditional_subsystem = flat.group;
-      model_.blocks.push_back(std::move(b));
     }
     first_input_.reserve(model_.blocks.size() + 1);
     first_output_.reserve(model_.blocks.size() + 1);
@@ -255,25 +255,18 @@ class Compiler {
   // no such port (reported).
   std::optional<PortRef> resolve_port(const std::string& text, bool output,
                                       const SourceLocation& where) {
-    // Built on first use (by a log or metric): connections come resolved from flatten().
-    if (index_.empty()) {
-      index_.reserve(model_.blocks.size());
-      for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
-        index_.emplace(model_.blocks[b].name, static_cast<int>(b));
-      }
-    }
-    auto it = index_.find(text);
+    int block = find_block(text);
     std::string block_name = text;
     std::string port_name;
-    if (it == index_.end()) {
+    if (block < 0) {
       const std::size_t dot = text.rfind('.');
       if (dot != std::string::npos) {
         block_name = text.substr(0, dot);
         port_name = text.substr(dot + 1);
-        it = index_.find(block_name);
+        block = find_block(block_name);
       }
     }
-    if (it == index_.end()) {
+    if (block < 0) {
       diagnostics_.add(where, [&] {
         std::vector<std::string> names;
         for (const CompiledBlock& b : model_.blocks) names.push_back(b.name);
@@ -282,7 +275,29 @@ class Compiler {
       });
       return std::nullopt;
     }
-    return resolve_port({it->second, port_name}, output, where);
+    return resolve_port({block, port_name}, output, where);
+  }
+
+  // The block named `name`, or -1. Looked for by logs and metrics (connections come
+  // resolved from flatten()): a diagram logs a few signals, and a few scans of 10^5 names
+  // cost less than hashing them all, so the index is built only once lookups are many.
+  int find_block(std::string_view name) {
+    constexpr int kScansBeforeIndex = 8;
+    if (index_.empty() && scans_ < kScansBeforeIndex) {
+      ++scans_;
+      for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+        if (model_.blocks[b].name == name) return static_cast<int>(b);
+      }
+      return -1;
+    }
+    if (index_.empty()) {
+      index_.reserve(model_.blocks.size());
+      for (std::size_t b = 0; b < model_.blocks.size(); ++b) {
+        index_.emplace(model_.blocks[b].name, static_cast<int>(b));
+      }
+    }
+    const auto found = index_.find(name);
+    return found == index_.end() ? -1 : found->second;
   }
 
   // A port of a block, by its name or number ("" when the block has one); none if there is
@@ -1385,6 +1400,7 @@ class Compiler {
   // The blocks by name (the keys view the model's names, which never move: the blocks are
   // reserved).
   std::unordered_map<std::string_view, int> index_;
+  int scans_ = 0;  // lookups by name without the index (see find_block)
   DiagramDefinition* consumed_;
   // Every block's inputs, and outputs, numbered block after block: block b's start at
   // first_input_[b] (first_output_[b]); one more at the end.
