@@ -77,12 +77,15 @@ void* BlockArena::take(std::size_t size, std::size_t alignment) {
     }
   }
   // Each chunk twice the one before, up to 64 times the first: a model of 10^5 blocks takes
-  // few chunks, one of ten blocks no more memory than it did. Left uninitialised (the blocks
-  // are constructed there), and made present at once when large (prefault.h).
+  // few chunks, one of ten blocks no more memory than it did. Made present at once when
+  // large (prefault.h), then zeroed as before: a block's member it forgets to set reads 0,
+  // not what the heap held.
   const std::size_t grown = kChunkBytes << std::min<std::size_t>(chunks_.size(), 6);
   const std::size_t bytes = std::max(grown, size + sizeof(Header) + alignment);
-  chunks_.push_back({std::make_unique_for_overwrite<std::byte[]>(bytes), bytes});
-  detail::prefault(chunks_.back().bytes.get(), bytes);
+  std::unique_ptr<std::byte[]> chunk(new std::byte[bytes]);
+  detail::prefault(chunk.get(), bytes);
+  std::fill_n(chunk.get(), bytes, std::byte{0});
+  chunks_.push_back({std::move(chunk), bytes});
   const std::size_t at = object_at(chunks_.back(), 0);
   used_ = at + size;
   return chunks_.back().bytes.get() + at;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,7 +24,6 @@
 #include "blockflow/parameters.h"
 #include "blockflow/registry.h"
 #include "blockflow/text.h"
-#include "prefault.h"
 
 namespace blockflow {
 namespace {
@@ -35,6 +35,8 @@ constexpr std::size_t kMaxElementDepth = 256;
 // The shortest <block> or <connect> there can be (`<block type="X" name="y"/>`): the
 // count of either is at most the text's size over this.
 constexpr std::size_t kShortestElement = 26;
+// expat takes a text's size as an int, and doubles its buffer as it grows.
+static_assert(kMaxDiagramBytes < std::numeric_limits<int>::max() / 2);
 
 // An attribute as its start tag's text has it: the value before expat read it, and the
 // line its name is on.
@@ -71,7 +73,7 @@ class Loader {
     // start at each (a long comment or value would take quadratic time).
     if (text.empty()) return parse("", 0);
     void* buffer = XML_GetBuffer(parser_, static_cast<int>(text.size()));
-    if (buffer == nullptr) throw std::bad_alloc();
+    if (buffer == nullptr) malformed();  // expat's verdict: out of memory
     std::copy(text.begin(), text.end(), static_cast<char*>(buffer));
     return parse(static_cast<const char*>(buffer), text.size());
   }
@@ -82,7 +84,7 @@ class Loader {
   std::optional<DiagramDefinition> load(std::ifstream& in, std::size_t size) {
     // One byte more than the file's, to see that it ends there.
     char* buffer = static_cast<char*>(XML_GetBuffer(parser_, static_cast<int>(size + 1)));
-    if (buffer == nullptr) throw std::bad_alloc();
+    if (buffer == nullptr) malformed();
     in.read(buffer, static_cast<std::streamsize>(size + 1));
     if (static_cast<std::size_t>(in.gcount()) != size) return std::nullopt;
     return parse(buffer, size);
@@ -314,8 +316,8 @@ class Loader {
     // bounded by what the text could hold.
     const std::size_t most = text_.size() / kShortestElement;
     const auto [blocks, connections] = count_blocks_and_connections();
-    detail::reserve_present(diagram_.blocks, std::min(blocks, most));
-    detail::reserve_present(diagram_.connections, std::min(connections, most));
+    diagram_.blocks.reserve(std::min(blocks, most));
+    diagram_.connections.reserve(std::min(connections, most));
     push(e, Frame::Kind::kContents, &diagram_);
     stack_.back().is_diagram = true;
   }

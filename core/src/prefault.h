@@ -1,47 +1,51 @@
 // The pages of a large array reserved for 10^5 elements, made present in one call before it
-// is filled, as huge pages where the system has them. Filled element by element, each 4 KiB
-// page costs a fault, and on a virtual machine a second one in the host: `blockflow
-// validate` of a 300 001-block diagram, whose largest arrays are 30 to 94 MB, took 1.6 s of
-// CPU with them faulted page by page, 1.45 s made present at once, 1.25 s as huge pages
-// (scripts/bench, validate_lags). Only a hint: where the system cannot (before Linux 5.14,
-// transparent huge pages off, another system), the pages come as they did.
+// is filled, as huge pages where the system has them. Filled element by element, each page
+// costs a fault, and on a virtual machine a second one in the host: `blockflow validate` of
+// a 300 001-block diagram, whose largest arrays are 30 to 94 MB, took 1.6 s of CPU with them
+// faulted page by page, 1.45 s made present at once, 1.25 s as huge pages (scripts/bench,
+// validate_lags). Only for arrays sized exactly (a count, not an estimate: what is made
+// present is resident). Both are hints: on a system without them the pages come as they
+// did. The huge-page mark stays on that range of the heap after the array is freed; what
+// the heap places there later may come in huge pages too, never beyond what the array held.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#include <unistd.h>
+#if !defined(MADV_POPULATE_WRITE)
+#define MADV_POPULATE_WRITE 23  // Linux 5.14; older kernels refuse it (EINVAL), harmlessly
+#endif
 #endif
 
 namespace blockflow::detail {
 
 inline void prefault(const void* data, std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+#if defined(__linux__)
   constexpr std::size_t kWorthIt = std::size_t{1} << 20;  // below this, faults cost little
-  constexpr std::uintptr_t kPage = 4096;
-  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
   if (bytes < kWorthIt) return;
+  static const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
   // Only whole pages inside the array: whatever shares its first and last is left as it is.
   const auto start = reinterpret_cast<std::uintptr_t>(data);
-  const auto inside = [&](std::uintptr_t page) {
-    return std::pair{(start + page - 1) & ~(page - 1), (start + bytes) & ~(page - 1)};
-  };
-  if (const auto [begin, end] = inside(kHugePage); end > begin) {
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
-  if (const auto [begin, end] = inside(kPage); end > begin) {
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
-  }
+  const std::uintptr_t begin = (start + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (start + bytes) & ~(page - 1);
+  if (end <= begin) return;
+    // The kernel uses huge pages for the aligned huge parts of a range so marked.
+#if defined(MADV_HUGEPAGE)
+  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
 #else
   (void)data;
   (void)bytes;
 #endif
 }
 
-// `items.reserve(count)`, the new capacity made present (prefault).
+// `items.reserve(count)`, the new capacity made present (prefault). `count` is what the
+// array will hold.
 template <typename T>
 void reserve_present(std::vector<T>& items, std::size_t count) {
   const std::size_t before = items.capacity();
