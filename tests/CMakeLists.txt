@@ -31,6 +31,7 @@ add_executable(blockflow_tests
   hierarchy_test.cpp
   name_index_test.cpp
   linear_blocks_test.cpp
+  loader_test.cpp
   main.cpp
   mechanical_test.cpp
   memory_discontinuities_test.cpp

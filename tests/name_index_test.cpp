@@ -1,16 +1,11 @@
-// The flattener's index of block names (core/src/name_index.h), and the loader's two ways
-// in: a file read into the parser's buffer and text given whole must read the same.
+// The flattener's index of block names (core/src/name_index.h).
 #include <algorithm>
-#include <cstdio>
 #include <deque>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
-#include "blockflow/diagram.h"
-#include "blockflow/error.h"
 #include "name_index.h"
 
 namespace {
@@ -27,20 +22,6 @@ struct NameIn {
 struct SameHash {
   std::size_t operator()(std::string_view) const { return ~std::size_t{0}; }  // the last slot
 };
-
-std::string text_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string error_of(auto&& load) {
-  try {
-    load();
-  } catch (const blockflow::DiagramError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 
@@ -85,38 +66,4 @@ TEST_CASE("the name index tells apart names that share a slot", "[name-index]") 
     CHECK(index.find(names[static_cast<std::size_t>(i)]) == i);
   }
   CHECK(index.find("u") == -1);
-}
-
-TEST_CASE("a diagram file reads as its text does, faults included", "[loader]") {
-  const std::string dir = BLOCKFLOW_SOURCE_DIR;
-  for (const char* name : {"/diagrams/pid_lugre.xml", "/examples/fmu/mass_spring_damper.xml"}) {
-    const std::string path = dir + name;
-    const blockflow::DiagramDefinition from_file = blockflow::load_diagram_file(path);
-    const blockflow::DiagramDefinition from_text =
-        blockflow::load_diagram_text(text_of(path), path);
-    REQUIRE(from_file.blocks.size() == from_text.blocks.size());
-    REQUIRE(!from_file.blocks.empty());
-    for (std::size_t b = 0; b < from_file.blocks.size(); ++b) {
-      CHECK(from_file.blocks[b].name == from_text.blocks[b].name);
-      CHECK(from_file.blocks[b].parameters == from_text.blocks[b].parameters);
-      CHECK(from_file.blocks[b].where.to_string() == from_text.blocks[b].where.to_string());
-    }
-    CHECK(from_file.connections.size() == from_text.connections.size());
-  }
-
-  const std::string broken = "/tmp/blockflow_name_index_test_broken.xml";
-  const std::string text =
-      "<diagram name=\"d\">\n  <block type=\"Gain\" name=\"g\"/>\n  <block type=\"Gain\" "
-      "name=\"h\">\n</diagram>\n";
-  std::ofstream(broken, std::ios::binary) << text;
-  const std::string from_file = error_of([&] { blockflow::load_diagram_file(broken); });
-  CHECK(from_file.find(broken + ":4: error: malformed XML: mismatched tag") == 0);
-  CHECK(from_file == error_of([&] { blockflow::load_diagram_text(text, broken); }));
-  std::remove(broken.c_str());
-
-  const std::string empty = "/tmp/blockflow_name_index_test_empty.xml";
-  std::ofstream(empty, std::ios::binary).flush();
-  const std::string of_empty = error_of([&] { blockflow::load_diagram_file(empty); });
-  CHECK(of_empty.find(empty + ":1: error: malformed XML: no element found") == 0);
-  std::remove(empty.c_str());
 }

@@ -14,7 +14,8 @@
 
 namespace blockflow::detail {
 
-// `NameOf`: a callable giving the name of an index added, valid while the index lives.
+// `NameOf`: a callable giving the name of an index added, valid while the index lives. A
+// default-constructed index is empty, and is given its NameOf before a name is added.
 template <typename NameOf, typename Hash = std::hash<std::string_view>>
 class NameIndex {
  public:
