@@ -41,6 +41,7 @@ add_executable(blockflow_tests
   metrics_test.cpp
   paper_test.cpp
   pid_test.cpp
+  prefault_test.cpp
   plugin_host_test.cpp
   run_layout_test.cpp
   run_plan_test.cpp

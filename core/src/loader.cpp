@@ -24,6 +24,7 @@
 #include "blockflow/parameters.h"
 #include "blockflow/registry.h"
 #include "blockflow/text.h"
+#include "prefault.h"
 
 namespace blockflow {
 namespace {
@@ -555,6 +556,7 @@ class Loader {
     b.where = where(e);
     b.parameter_lines = attribute_lines(e, b.parameters.size());
     d.blocks.push_back(std::move(b));
+    if (&d == &diagram_) blocks_ahead_.added();
     push(e, Frame::Kind::kBlock, &d);  // its <set> children, if any
   }
 
@@ -684,6 +686,7 @@ class Loader {
       check_attributes(e, {"from", "to"});  // names the unknown attribute
     });
     d.connections.push_back({std::move(from), std::move(to), where(e)});
+    if (&d == &diagram_) connections_ahead_.added();
     leaf(e);
   }
 
@@ -692,6 +695,9 @@ class Loader {
   XML_Parser parser_ = nullptr;
   std::exception_ptr fault_;  // thrown in a callback, thrown again past the parser
   DiagramDefinition diagram_;
+  // The top level's arrays, reserved from a count of the text's tags (see root()).
+  detail::PresentAhead<BlockDefinition> blocks_ahead_{diagram_.blocks};
+  detail::PresentAhead<ConnectionDefinition> connections_ahead_{diagram_.connections};
   std::vector<Frame> stack_;               // the open elements, the root first
   std::vector<WrittenAttribute> written_;  // the current element's, when read again
   // The current element's attributes when white space in a value was restored.

@@ -9,6 +9,7 @@
 // the heap places there later may come in huge pages too, never beyond what the array held.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -53,5 +54,33 @@ void reserve_present(std::vector<T>& items, std::size_t count) {
   if (items.capacity() == before) return;
   prefault(items.data() + items.size(), (items.capacity() - items.size()) * sizeof(T));
 }
+
+// An array reserved from an estimate, made present a window at a time ahead of its
+// elements as it fills (what is made present is resident: all of an estimate at once could
+// be memory the array never uses). The windows end on huge-page boundaries, so that they
+// join into huge pages.
+template <typename T>
+class PresentAhead {
+ public:
+  explicit PresentAhead(std::vector<T>& items) : items_(items) {}
+
+  // After an element is added at the end.
+  void added() {
+    const auto begin = reinterpret_cast<std::uintptr_t>(items_.data());
+    const std::uintptr_t filled = begin + items_.size() * sizeof(T);
+    const std::uintptr_t end = begin + items_.capacity() * sizeof(T);
+    if (ahead_ < begin || ahead_ > end) ahead_ = filled;  // the first, or it has moved
+    if (filled < ahead_) return;
+    const std::uintptr_t to = std::min(end, (filled + kWindow) & ~(kHugePage - 1));
+    if (to > filled) prefault(reinterpret_cast<const void*>(filled), to - filled);
+    ahead_ = to;
+  }
+
+ private:
+  static constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
+  static constexpr std::uintptr_t kWindow = std::uintptr_t{8} << 20;
+  std::vector<T>& items_;
+  std::uintptr_t ahead_ = 0;  // made present up to here
+};
 
 }  // namespace blockflow::detail
