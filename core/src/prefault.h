@@ -2,11 +2,12 @@
 // is filled, as huge pages where the system has them. Filled element by element, each page
 // costs a fault, and on a virtual machine a second one in the host: `blockflow validate` of
 // a 300 001-block diagram, whose largest arrays are 30 to 94 MB, took 1.6 s of CPU with them
-// faulted page by page, 1.45 s made present at once, 1.25 s as huge pages (scripts/bench,
-// validate_lags). Only for arrays sized exactly (a count, not an estimate: what is made
-// present is resident). Both are hints: on a system without them the pages come as they
-// did. The huge-page mark stays on that range of the heap after the array is freed; what
-// the heap places there later may come in huge pages too, never beyond what the array held.
+// faulted page by page, about 1.25 s with them made present at once as huge pages
+// (scripts/bench, validate_lags). What is made present is resident: an array reserved from
+// an estimate is made present as it fills (PresentAhead). Both are hints: on a system
+// without them the pages come as they did. The huge-page mark stays on that range of the
+// heap after the array is freed; what the heap places there later may come in huge pages
+// too, never beyond what the array held.
 #pragma once
 
 #include <algorithm>
