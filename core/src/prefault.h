@@ -35,8 +35,8 @@ inline void prefault(const void* data, std::size_t bytes) {
   const std::uintptr_t begin = (start + page - 1) & ~(page - 1);
   const std::uintptr_t end = (start + bytes) & ~(page - 1);
   if (end <= begin) return;
-    // The kernel uses huge pages for the aligned huge parts of a range so marked.
 #if defined(MADV_HUGEPAGE)
+  // The kernel uses huge pages for the aligned huge parts of a range so marked.
   madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #endif
   madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
