@@ -14,22 +14,16 @@
 
 #include "blockflow/diagram.h"
 #include "blockflow/error.h"
+#include "support.h"
 
 namespace {
+
+using blockflow::testing::diagram_error;
+using blockflow::testing::source_path;
 
 std::string text_of(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-template <typename Load>
-std::string error_of(Load&& load) {
-  try {
-    load();
-  } catch (const blockflow::DiagramError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // A file of its own for this test, removed at the end.
@@ -47,13 +41,12 @@ struct ScratchFile {
 }  // namespace
 
 TEST_CASE("a diagram file reads as its text does", "[loader]") {
-  const std::string dir = BLOCKFLOW_SOURCE_DIR;
   // Tags on one line and tags over several (their attributes' lines, a matrix's rows).
   for (const char* name :
-       {"/diagrams/pid_lugre.xml", "/diagrams/servo_lugre.xml", "/diagrams/rbf_pid_lugre.xml",
-        "/examples/models/thermostat.xml", "/examples/models/lookup_actuator.xml"}) {
+       {"diagrams/pid_lugre.xml", "diagrams/servo_lugre.xml", "diagrams/rbf_pid_lugre.xml",
+        "examples/models/thermostat.xml", "examples/models/lookup_actuator.xml"}) {
     INFO(name);
-    const std::string path = dir + name;
+    const std::string path = source_path(name);
     const blockflow::DiagramDefinition file = blockflow::load_diagram_file(path);
     const blockflow::DiagramDefinition text = blockflow::load_diagram_text(text_of(path), path);
     REQUIRE(!file.blocks.empty());
@@ -88,19 +81,19 @@ TEST_CASE("a diagram file's faults are its text's", "[loader]") {
       "<diagram name=\"d\">\n  <block type=\"Gain\" name=\"g\"/>\n  <block type=\"Gain\" "
       "name=\"h\">\n</diagram>\n";
   const ScratchFile broken(text, "broken.xml");
-  const std::string from_file = error_of([&] { blockflow::load_diagram_file(broken.path); });
+  const std::string from_file = diagram_error([&] { blockflow::load_diagram_file(broken.path); });
   CHECK(from_file.find(broken.path + ":4: error: malformed XML: mismatched tag") == 0);
-  CHECK(from_file == error_of([&] { blockflow::load_diagram_text(text, broken.path); }));
+  CHECK(from_file == diagram_error([&] { blockflow::load_diagram_text(text, broken.path); }));
 
   const ScratchFile empty("", "empty.xml");
-  const std::string of_empty = error_of([&] { blockflow::load_diagram_file(empty.path); });
+  const std::string of_empty = diagram_error([&] { blockflow::load_diagram_file(empty.path); });
   CHECK(of_empty.find(empty.path + ":1: error: malformed XML: no element found") == 0);
-  CHECK(of_empty == error_of([&] { blockflow::load_diagram_text("", empty.path); }));
+  CHECK(of_empty == diagram_error([&] { blockflow::load_diagram_text("", empty.path); }));
 }
 
 TEST_CASE("a diagram from a pipe reads as from its file", "[loader]") {
   // Its size unknown: read as it comes, not into the parser's buffer at once.
-  const std::string path = std::string(BLOCKFLOW_SOURCE_DIR) + "/diagrams/servo_lugre.xml";
+  const std::string path = source_path("diagrams/servo_lugre.xml");
   const std::string fifo = (std::filesystem::temp_directory_path() /
                             ("blockflow_loader_test_" + std::to_string(::getpid()) + ".fifo"))
                                .string();

@@ -70,8 +70,6 @@ class Loader {
   Loader& operator=(const Loader&) = delete;
 
   DiagramDefinition load(std::string_view text) {
-    // In one call: expat 2.5, given pieces, scans a token that spans them again from its
-    // start at each (a long comment or value would take quadratic time).
     if (text.empty()) return parse("", 0);
     void* buffer = XML_GetBuffer(parser_, static_cast<int>(text.size()));
     if (buffer == nullptr) malformed();  // expat's verdict: out of memory
@@ -94,7 +92,9 @@ class Loader {
  private:
   DiagramDefinition parse(const char* text, std::size_t size) {
     text_ = std::string_view(text, size);
-    // (expat gives no buffer of 0 bytes, and parses none without one.)
+    // In one call: expat 2.5, given pieces, scans a token that spans them again from its
+    // start at each (a long comment or value would take quadratic time). (It gives no
+    // buffer of 0 bytes, and parses none without one.)
     const XML_Status status = size == 0
                                   ? XML_Parse(parser_, text, 0, XML_TRUE)
                                   : XML_ParseBuffer(parser_, static_cast<int>(size), XML_TRUE);
